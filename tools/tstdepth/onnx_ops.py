@@ -1,0 +1,168 @@
+"""Reference maths and ONNX symbolics of the ``tstdepth`` custom ops (doc/custom_ops.md).
+
+The ``*_ref`` functions are written directly from the contract (unfolded BatchNorm blobs in the
+contract's order) and work for float32 and float64; the autograd Functions use them as forward and
+emit the custom node (domain ``tstdepth``) as symbolic, so the weights become initializers that
+follow the data inputs in the node's input list.
+"""
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+
+DOMAIN = "tstdepth"
+
+# How the SFF multiplies a 64-channel map by a 1-channel attention map in the exported forms:
+# "conv"      - expand the 1-channel map to C channels with a constant all-ones 1x1 Conv (exact),
+#               then an elementwise Mul of equal shapes;
+# "broadcast" - plain broadcasting Mul (N,C,H,W)*(N,1,H,W).
+SFF_BROADCAST = "broadcast"
+
+
+def broadcast_channels(a, c):
+    if SFF_BROADCAST == "broadcast":
+        return a
+    ones = torch.ones(c, 1, 1, 1, dtype=a.dtype)
+    return F.conv2d(a, ones)
+
+
+# --------------------------------------------------------------------------------------------
+# Reference maths (contract)
+# --------------------------------------------------------------------------------------------
+
+def _conv_bn(x, w, gamma, beta, mean, var, eps):
+    y = F.conv2d(x, w)
+    inv = gamma / torch.sqrt(var + eps)
+    return y * inv.view(1, -1, 1, 1) + (beta - mean * inv).view(1, -1, 1, 1)
+
+
+def _relu6(x):
+    return torch.clamp(x, 0.0, 6.0)
+
+
+def attention_ref(t, g, num_heads, key_dim, value_dim, scale, eps, *blobs):
+    if len(blobs) != 20:
+        raise ValueError("SharedTokenAttention expects 20 unfolded blobs, got %d" % len(blobs))
+    n, _, h, w = t.shape
+    hw, hw_g = h * w, g.shape[2] * g.shape[3]
+    q = _conv_bn(t, *blobs[0:5], eps).reshape(n, num_heads, key_dim, hw)
+    k = _conv_bn(g, *blobs[5:10], eps).reshape(n, num_heads, key_dim, hw_g)
+    v = _conv_bn(g, *blobs[10:15], eps).reshape(n, num_heads, value_dim, hw_g)
+    logits = scale * torch.einsum("nhcp,nhcq->nhpq", q, k)     # p: local, q: global positions
+    a = torch.softmax(logits, dim=-1)
+    o = torch.einsum("nhcq,nhpq->nhcp", v, a).reshape(n, num_heads * value_dim, h, w)
+    return t + _conv_bn(_relu6(o), *blobs[15:20], eps)
+
+
+def ffn_ref(t, eps, *blobs):
+    if len(blobs) != 12:
+        raise ValueError("TokenFFN expects 12 unfolded blobs, got %d" % len(blobs))
+    a = _conv_bn(t, *blobs[0:5], eps)
+    wdw, bdw = blobs[5], blobs[6]
+    a = F.conv2d(a, wdw, bdw, padding=1, groups=wdw.shape[0])
+    return t + _conv_bn(_relu6(a), *blobs[7:12], eps)
+
+
+def adaptive_pool_matrix(n_in, n_out):
+    """P (n_out x n_in) with (P @ x) == adaptive average pooling of x along that axis (PyTorch rule)."""
+    p = np.zeros((n_out, n_in), dtype=np.float64)
+    for i in range(n_out):
+        start = (i * n_in) // n_out
+        end = -((-(i + 1) * n_in) // n_out)     # ceil((i+1)*n_in/n_out)
+        p[i, start:end] = 1.0 / (end - start)
+    return p
+
+
+def resize_matrix(n_in, n_out):
+    """R (n_out x n_in): 1-D bilinear (linear) resize, align_corners=False, PyTorch rule."""
+    r = np.zeros((n_out, n_in), dtype=np.float64)
+    ratio = n_in / n_out
+    for d in range(n_out):
+        s = max((d + 0.5) * ratio - 0.5, 0.0)
+        i0 = min(int(np.floor(s)), n_in - 1)
+        i1 = min(i0 + 1, n_in - 1)
+        l1 = s - i0
+        r[d, i0] += 1.0 - l1
+        r[d, i1] += l1
+    return r
+
+
+def adaptive_pool_ref(x, ref):
+    ph = torch.from_numpy(adaptive_pool_matrix(x.shape[2], ref.shape[2])).to(x.dtype)
+    pw = torch.from_numpy(adaptive_pool_matrix(x.shape[3], ref.shape[3])).to(x.dtype)
+    return torch.einsum("ih,nchw,jw->ncij", ph, x, pw)
+
+
+def resize_ref(x, ref):
+    rh = torch.from_numpy(resize_matrix(x.shape[2], ref.shape[2])).to(x.dtype)
+    rw = torch.from_numpy(resize_matrix(x.shape[3], ref.shape[3])).to(x.dtype)
+    return torch.einsum("ih,nchw,jw->ncij", rh, x, rw)
+
+
+# --------------------------------------------------------------------------------------------
+# Autograd Functions with ONNX symbolics (the "dnn" export form)
+# --------------------------------------------------------------------------------------------
+
+class SharedTokenAttentionFn(torch.autograd.Function):
+    @staticmethod
+    def forward(ctx, t, g, num_heads, key_dim, value_dim, scale, eps, *blobs):
+        return attention_ref(t, g, num_heads, key_dim, value_dim, scale, eps, *blobs)
+
+    @staticmethod
+    def symbolic(gr, t, g, num_heads, key_dim, value_dim, scale, eps, *blobs):
+        out = gr.op(DOMAIN + "::SharedTokenAttention", t, g, *blobs,
+                    num_heads_i=int(num_heads), key_dim_i=int(key_dim), value_dim_i=int(value_dim),
+                    scale_f=float(scale), eps_f=float(eps))
+        out.setType(t.type())
+        return out
+
+
+class TokenFFNFn(torch.autograd.Function):
+    @staticmethod
+    def forward(ctx, t, eps, *blobs):
+        return ffn_ref(t, eps, *blobs)
+
+    @staticmethod
+    def symbolic(gr, t, eps, *blobs):
+        out = gr.op(DOMAIN + "::TokenFFN", t, *blobs, eps_f=float(eps), act_after_fc1_i=0)
+        out.setType(t.type())
+        return out
+
+
+class AdaptiveAvgPoolLikeFn(torch.autograd.Function):
+    @staticmethod
+    def forward(ctx, x, ref):
+        return F.adaptive_avg_pool2d(x, (int(ref.shape[2]), int(ref.shape[3])))
+
+    @staticmethod
+    def symbolic(gr, x, ref):
+        return gr.op(DOMAIN + "::AdaptiveAvgPoolLike", x, ref)
+
+
+class ResizeBilinearLikeFn(torch.autograd.Function):
+    @staticmethod
+    def forward(ctx, x, ref):
+        return F.interpolate(x, size=(int(ref.shape[2]), int(ref.shape[3])), mode="bilinear",
+                             align_corners=False)
+
+    @staticmethod
+    def symbolic(gr, x, ref):
+        return gr.op(DOMAIN + "::ResizeBilinearLike", x, ref)
+
+
+class ResizeConstFn(torch.autograd.Function):
+    """Standard-form bilinear resize: ONNX Resize with constant output sizes (fixed input size)."""
+
+    @staticmethod
+    def forward(ctx, x, size):
+        return F.interpolate(x, size=tuple(size), mode="bilinear", align_corners=False)
+
+    @staticmethod
+    def symbolic(gr, x, size):
+        n, c = x.type().sizes()[:2]
+        roi = gr.op("Constant", value_t=torch.tensor([], dtype=torch.float32))
+        scales = gr.op("Constant", value_t=torch.tensor([], dtype=torch.float32))
+        sizes = gr.op("Constant", value_t=torch.tensor([n, c, size[0], size[1]], dtype=torch.int64))
+        return gr.op("Resize", x, roi, scales, sizes, mode_s="linear",
+                     coordinate_transformation_mode_s="pytorch_half_pixel",
+                     nearest_mode_s="floor", cubic_coeff_a_f=-0.75)
