@@ -1,0 +1,36 @@
+# Standalone build of the cv::tstdepth module against an installed OpenCV (Debian 12: 4.6 + contrib).
+#   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build -j2 && ctest --test-dir build
+# The module itself lives in modules/tstdepth/ and can also be dropped into an opencv_contrib checkout
+# (OPENCV_EXTRA_MODULES_PATH); see modules/tstdepth/CMakeLists.txt.
+cmake_minimum_required(VERSION 3.16)
+project(tstdepth VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# The layers' kernels are written for Eigen's vectorised paths; AVX2+FMA is the baseline of every
+# x86-64 CPU this targets (robot PCs, Jetson-class ARM builds pass NONE).
+set(TSTDEPTH_CPU_BASELINE "AVX2" CACHE STRING "Instruction set baseline: NONE, AVX2, AVX512 or NATIVE")
+set_property(CACHE TSTDEPTH_CPU_BASELINE PROPERTY STRINGS NONE AVX2 AVX512 NATIVE)
+option(TSTDEPTH_BUILD_TESTS "Build opencv_test_tstdepth and opencv_perf_tstdepth" ON)
+option(TSTDEPTH_BUILD_SAMPLES "Build the sample binaries" ON)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+enable_testing()
+if(TSTDEPTH_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  add_subdirectory(ts)
+endif()
+add_subdirectory(modules/tstdepth)

@@ -1,0 +1,69 @@
+# cv::tstdepth — Token-Sharing Transformer monocular depth estimation.
+#
+# Two ways to build this folder:
+#  * in-tree: copied into an opencv_contrib checkout and found through OPENCV_EXTRA_MODULES_PATH.
+#    OpenCV's build system defines ocv_define_module, which globs include/, src/ (recursively),
+#    test/ and perf/ by itself and builds opencv_tstdepth, opencv_test_tstdepth and
+#    opencv_perf_tstdepth with the real opencv_ts. OpenCV must be configured WITH_EIGEN.
+#    (Not testable on Debian, which ships no OpenCV sources: keep this branch minimal.)
+#  * standalone: from the repository's top-level CMakeLists.txt against an installed OpenCV.
+set(the_description "Token-Sharing Transformer (TST) monocular depth estimation")
+
+if(COMMAND ocv_define_module)
+  if(NOT HAVE_EIGEN)
+    ocv_module_disable(tstdepth)
+  endif()
+  ocv_define_module(tstdepth opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn
+                    OPTIONAL opencv_videoio WRAP python)
+  ocv_include_directories(${EIGEN_INCLUDE_PATH})
+  return()
+endif()
+
+file(GLOB_RECURSE tstdepth_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(opencv_tstdepth SHARED ${tstdepth_sources})
+target_include_directories(opencv_tstdepth
+  PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> ${OpenCV_INCLUDE_DIRS}
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(opencv_tstdepth PUBLIC ${OpenCV_LIBS} PRIVATE Eigen3::Eigen Threads::Threads)
+target_compile_options(opencv_tstdepth PRIVATE -Wall -Wextra)
+# The library registers its layers when it is loaded; keep it linked even if a binary only
+# reaches cv::dnn (--as-needed would otherwise drop it).
+target_link_options(opencv_tstdepth INTERFACE "LINKER:--no-as-needed")
+
+if(TSTDEPTH_CPU_BASELINE STREQUAL "AVX2")
+  target_compile_options(opencv_tstdepth PRIVATE -mavx2 -mfma -mf16c)
+elseif(TSTDEPTH_CPU_BASELINE STREQUAL "AVX512")
+  target_compile_options(opencv_tstdepth PRIVATE -mavx512f -mavx512bw -mavx512vl -mavx512dq -mfma -mf16c)
+elseif(TSTDEPTH_CPU_BASELINE STREQUAL "NATIVE")
+  target_compile_options(opencv_tstdepth PRIVATE -march=native)
+endif()
+
+if(TSTDEPTH_BUILD_TESTS)
+  set(TSTDEPTH_TESTDATA_DIR ${PROJECT_SOURCE_DIR}/testdata)
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*.cpp)
+  add_executable(opencv_test_tstdepth ${test_sources})
+  target_link_libraries(opencv_test_tstdepth PRIVATE opencv_tstdepth tstdepth_ts)
+  target_include_directories(opencv_test_tstdepth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_compile_definitions(opencv_test_tstdepth PRIVATE
+    TSTDEPTH_TEST_DATA_DIR="${TSTDEPTH_TESTDATA_DIR}")
+  add_test(NAME opencv_test_tstdepth COMMAND opencv_test_tstdepth)
+
+  file(GLOB perf_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/perf/*.cpp)
+  add_executable(opencv_perf_tstdepth ${perf_sources})
+  target_link_libraries(opencv_perf_tstdepth PRIVATE opencv_tstdepth tstdepth_ts)
+  target_include_directories(opencv_perf_tstdepth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/perf)
+  target_compile_definitions(opencv_perf_tstdepth PRIVATE
+    TSTDEPTH_TEST_DATA_DIR="${TSTDEPTH_TESTDATA_DIR}")
+  # A smoke run so a broken perf binary is caught by ctest; timings are read from the binary itself.
+  add_test(NAME opencv_perf_tstdepth_smoke
+           COMMAND opencv_perf_tstdepth --perf_min_samples=1 --perf_time_limit=0.01 --perf_warmup=0)
+endif()
+
+if(TSTDEPTH_BUILD_SAMPLES)
+  file(GLOB sample_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/samples/*.cpp)
+  foreach(sample ${sample_sources})
+    get_filename_component(sample_name ${sample} NAME_WE)
+    add_executable(${sample_name} ${sample})
+    target_link_libraries(${sample_name} PRIVATE opencv_tstdepth)
+  endforeach()
+endif()

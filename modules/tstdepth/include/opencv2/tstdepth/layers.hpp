@@ -1,0 +1,79 @@
+// This file is part of the cv::tstdepth module (Token-Sharing Transformer monocular depth).
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+#ifndef OPENCV_TSTDEPTH_LAYERS_HPP
+#define OPENCV_TSTDEPTH_LAYERS_HPP
+
+#include <opencv2/core.hpp>
+#include <opencv2/dnn.hpp>
+
+namespace cv {
+namespace tstdepth {
+
+//! @addtogroup tstdepth
+//! @{
+
+/** @brief Registers the module's custom layers in cv::dnn's LayerFactory.
+
+The layers are registered under the type names `tstdepth.<Op>` that OpenCV's ONNX importer looks
+up for a node of op type `<Op>` in the custom domain `tstdepth`, so call this (or just link the
+library: it also registers them when loaded) before cv::dnn::readNetFromONNX(). Calling it more
+than once is harmless. The op contract is documented in doc/custom_ops.md.
+*/
+CV_EXPORTS_W void registerLayers();
+
+//! The ONNX domain of the module's custom ops.
+static const char* const kOnnxDomain = "tstdepth";
+
+/** @brief Multi-head cross-attention of a local token with the shared global token (TST's MHCA).
+
+Inputs: local token t (N x Cn x h x w) and global token g (N x Cg x h' x w'). Output
+`t + BN(Conv1x1(ReLU6(softmax(scale * q^T k) v)))` with q = BN(Conv1x1(t)), k, v = BN(Conv1x1(g)).
+Parameters: `num_heads`, `key_dim`, `value_dim` (per head), `scale` (default 1), `eps` (default 1e-5);
+blobs Wq,q.gamma,q.beta,q.mean,q.var, Wk,..., Wv,..., Wp,... (20, BatchNorm unfolded) or
+Wq,bq,Wk,bk,Wv,bv,Wp,bp (8, folded).
+*/
+class CV_EXPORTS SharedTokenAttentionLayer : public dnn::Layer
+{
+public:
+    static const char* const kType;  //!< "tstdepth.SharedTokenAttention"
+    static Ptr<SharedTokenAttentionLayer> create(const dnn::LayerParams& params);
+};
+
+/** @brief Feed-forward network with BatchNorm and ReLU6 and a residual (TopFormer's Mlp).
+
+Input t (N x C x h x w); output `t + BN2(Conv1x1(ReLU6(DW3x3(BN1(Conv1x1(t))))))`.
+Parameters: `eps` (default 1e-5), `act_after_fc1` (default 0). Blobs W1,1.gamma,1.beta,1.mean,
+1.var, Wdw, bdw, W2, 2.gamma, 2.beta, 2.mean, 2.var (12) or W1,b1,Wdw,bdw,W2,b2 (6).
+*/
+class CV_EXPORTS TokenFFNLayer : public dnn::Layer
+{
+public:
+    static const char* const kType;  //!< "tstdepth.TokenFFN"
+    static Ptr<TokenFFNLayer> create(const dnn::LayerParams& params);
+};
+
+/** @brief Adaptive average pooling of input 0 to the spatial size of input 1 (PyTorch semantics:
+windows [floor(i*H/h), ceil((i+1)*H/h)) ).
+*/
+class CV_EXPORTS AdaptiveAvgPoolLikeLayer : public dnn::Layer
+{
+public:
+    static const char* const kType;  //!< "tstdepth.AdaptiveAvgPoolLike"
+    static Ptr<AdaptiveAvgPoolLikeLayer> create(const dnn::LayerParams& params);
+};
+
+/** @brief Bilinear resize of input 0 to the spatial size of input 1, matching PyTorch
+`interpolate(mode="bilinear", align_corners=False)`.
+*/
+class CV_EXPORTS ResizeBilinearLikeLayer : public dnn::Layer
+{
+public:
+    static const char* const kType;  //!< "tstdepth.ResizeBilinearLike"
+    static Ptr<ResizeBilinearLikeLayer> create(const dnn::LayerParams& params);
+};
+
+//! @}
+
+}} // namespace cv::tstdepth
+
+#endif

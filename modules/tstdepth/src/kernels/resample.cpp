@@ -1,0 +1,95 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#include "resample.hpp"
+
+#include <opencv2/core/utility.hpp>
+#include <algorithm>
+#include <vector>
+
+namespace cv { namespace tstdepth { namespace kernels {
+
+template <typename PlaneFn>
+static void forEachPlane(int planes, double workPerPlane, PlaneFn fn)
+{
+    auto run = [&](const Range& r) { for (int p = r.start; p < r.end; p++) fn(p); };
+    if (planes * workPerPlane < 1e5)
+        run(Range(0, planes));
+    else
+        parallel_for_(Range(0, planes), run);
+}
+
+void adaptiveAvgPool(const float* in, float* out, int planes, int inH, int inW, int outH, int outW)
+{
+    // Integer window bounds, exactly as PyTorch computes them (no floating-point rounding).
+    std::vector<int> y0(outH), y1(outH), x0(outW), x1(outW);
+    for (int i = 0; i < outH; i++)
+    {
+        y0[i] = (int)((int64)i * inH / outH);
+        y1[i] = (int)(((int64)(i + 1) * inH + outH - 1) / outH);
+    }
+    for (int j = 0; j < outW; j++)
+    {
+        x0[j] = (int)((int64)j * inW / outW);
+        x1[j] = (int)(((int64)(j + 1) * inW + outW - 1) / outW);
+    }
+    forEachPlane(planes, (double)inH * inW, [&](int p)
+    {
+        const float* src = in + (size_t)p * inH * inW;
+        float* dst = out + (size_t)p * outH * outW;
+        for (int i = 0; i < outH; i++)
+            for (int j = 0; j < outW; j++)
+            {
+                double sum = 0;
+                for (int y = y0[i]; y < y1[i]; y++)
+                    for (int x = x0[j]; x < x1[j]; x++)
+                        sum += src[(size_t)y * inW + x];
+                dst[i * outW + j] = (float)(sum / ((y1[i] - y0[i]) * (x1[j] - x0[j])));
+            }
+    });
+}
+
+namespace {
+struct Tap { int i0, i1; float w1; };  // value = (1 - w1) * src[i0] + w1 * src[i1]
+
+std::vector<Tap> bilinearTaps(int in, int out)
+{
+    std::vector<Tap> taps(out);
+    const double scale = (double)in / out;
+    for (int d = 0; d < out; d++)
+    {
+        // float arithmetic as in PyTorch's CPU kernel (area_pixel_compute_source_index).
+        float s = (float)((d + 0.5) * scale - 0.5);
+        if (s < 0.f)
+            s = 0.f;
+        const int i0 = std::min((int)s, in - 1);
+        const int i1 = std::min(i0 + 1, in - 1);
+        taps[d] = Tap{ i0, i1, s - (float)i0 };
+    }
+    return taps;
+}
+} // namespace
+
+void resizeBilinear(const float* in, float* out, int planes, int inH, int inW, int outH, int outW)
+{
+    const std::vector<Tap> ty = bilinearTaps(inH, outH), tx = bilinearTaps(inW, outW);
+    forEachPlane(planes, 4.0 * outH * outW, [&](int p)
+    {
+        const float* src = in + (size_t)p * inH * inW;
+        float* dst = out + (size_t)p * outH * outW;
+        for (int i = 0; i < outH; i++)
+        {
+            const float* r0 = src + (size_t)ty[i].i0 * inW;
+            const float* r1 = src + (size_t)ty[i].i1 * inW;
+            const float wy = ty[i].w1;
+            float* d = dst + (size_t)i * outW;
+            for (int j = 0; j < outW; j++)
+            {
+                const Tap& t = tx[j];
+                const float top = r0[t.i0] + t.w1 * (r0[t.i1] - r0[t.i0]);
+                const float bottom = r1[t.i0] + t.w1 * (r1[t.i1] - r1[t.i0]);
+                d[j] = top + wy * (bottom - top);
+            }
+        }
+    });
+}
+
+}}} // namespace cv::tstdepth::kernels

@@ -1,0 +1,93 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#include "../precomp.hpp"
+#include "conv_bn.hpp"
+
+#include <cmath>
+
+namespace cv { namespace tstdepth {
+
+int64 FoldedConv::learnableParams() const
+{
+    return (int64)weights.total() + (fromBatchNorm ? 2 : 1) * (int64)outChannels;
+}
+
+double FoldedConv::macs(double positions) const
+{
+    const double outElems = positions * outChannels;
+    return outElems * inChannels * kernelArea + (fromBatchNorm ? 2.0 : 1.0) * outElems;
+}
+
+static Mat vectorBlob(const std::vector<Mat>& blobs, size_t idx, int expected,
+                      const std::string& what, const char* role)
+{
+    const Mat& m = blobs[idx];
+    if (m.type() != CV_32F || (int)m.total() != expected)
+        CV_Error(Error::StsUnmatchedSizes,
+                 format("%s: %s (blob %d) must hold %d float32 values (one per output channel), "
+                        "got %d values of type %d", what.c_str(), role, (int)idx, expected,
+                        (int)m.total(), m.type()));
+    return m.reshape(1, expected);
+}
+
+FoldedConv readConv(const std::vector<Mat>& blobs, size_t first, bool batchNorm, float eps,
+                    int kernelArea, const std::string& what)
+{
+    const size_t need = batchNorm ? 5 : 2;
+    if (blobs.size() < first + need)
+        CV_Error(Error::StsBadArg, format("%s: expected %d weight blobs starting at blob %d, "
+                                          "the layer has %d", what.c_str(), (int)need, (int)first,
+                                          (int)blobs.size()));
+    const Mat& W = blobs[first];
+    const bool spatialOk = (W.dims == 4 && W.size[2] * W.size[3] == kernelArea) ||
+                           (W.dims == 2 && kernelArea == 1);
+    if (W.type() != CV_32F || !spatialOk)
+        CV_Error(Error::StsUnmatchedSizes,
+                 format("%s: weight (blob %d) must be float32 Cout x Cin x k x k with k*k = %d "
+                        "(or Cout x Cin for 1x1), got %s of type %d", what.c_str(), (int)first,
+                        kernelArea, dnn::toString(dnn::shape(W)).c_str(), W.type()));
+
+    FoldedConv conv;
+    conv.outChannels = W.size[0];
+    conv.inChannels = W.size[1];
+    conv.kernelArea = kernelArea;
+    conv.fromBatchNorm = batchNorm;
+    const int cols = conv.inChannels * kernelArea;
+    conv.weights = W.reshape(1, conv.outChannels).clone();
+    CV_Assert(conv.weights.cols == cols);
+
+    if (!batchNorm)
+    {
+        conv.bias = vectorBlob(blobs, first + 1, conv.outChannels, what, "bias").clone();
+        return conv;
+    }
+    const Mat gamma = vectorBlob(blobs, first + 1, conv.outChannels, what, "BatchNorm gamma");
+    const Mat beta  = vectorBlob(blobs, first + 2, conv.outChannels, what, "BatchNorm beta");
+    const Mat mean  = vectorBlob(blobs, first + 3, conv.outChannels, what, "BatchNorm mean");
+    const Mat var   = vectorBlob(blobs, first + 4, conv.outChannels, what, "BatchNorm variance");
+    conv.bias.create(conv.outChannels, 1, CV_32F);
+    for (int o = 0; o < conv.outChannels; o++)
+    {
+        const float v = var.at<float>(o);
+        if (!(v >= 0.f) || !std::isfinite(v))
+            CV_Error(Error::StsBadArg, format("%s: BatchNorm variance of channel %d is %g; it must "
+                                              "be finite and >= 0", what.c_str(), o, v));
+        // Fold in double: the variances of a trained net can be tiny, and the test references are
+        // computed in double precision.
+        const double s = gamma.at<float>(o) / std::sqrt((double)v + eps);
+        float* w = conv.weights.ptr<float>(o);
+        for (int c = 0; c < cols; c++)
+            w[c] = (float)(w[c] * s);
+        conv.bias.at<float>(o) = (float)(beta.at<float>(o) - mean.at<float>(o) * s);
+    }
+    return conv;
+}
+
+void checkConvShape(const FoldedConv& conv, int outC, int inC, const std::string& what)
+{
+    if (conv.outChannels != outC || conv.inChannels != inC)
+        CV_Error(Error::StsUnmatchedSizes,
+                 format("%s: weight must be %d x %d (out x in channels), got %d x %d",
+                        what.c_str(), outC, inC, conv.outChannels, conv.inChannels));
+}
+
+}} // namespace cv::tstdepth

@@ -1,0 +1,40 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#ifndef OPENCV_TSTDEPTH_CONV_BN_HPP
+#define OPENCV_TSTDEPTH_CONV_BN_HPP
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+namespace cv { namespace tstdepth {
+
+/** A convolution with its BatchNorm folded in: out = W * in + b, W stored Cout x (Cin*kh*kw)
+ *  row-major. It remembers whether the file stored the BatchNorm unfolded, because the paper's
+ *  parameter and MAC counts differ between "conv + BN" and "conv with bias". */
+struct FoldedConv
+{
+    Mat weights;         //!< CV_32F, Cout x (Cin*kh*kw), continuous
+    Mat bias;            //!< CV_32F, Cout x 1
+    int outChannels = 0;
+    int inChannels = 0;  //!< per group
+    int kernelArea = 1;
+    bool fromBatchNorm = false;  //!< stored as conv (no bias) + BatchNorm(gamma, beta, mean, var)
+
+    //! Learnable parameters as stored in the file: W + (gamma, beta) or W + b.
+    int64 learnableParams() const;
+    //! thop-convention MACs for `positions` output pixels: conv + (BN: 2/elem, bias: 1/elem).
+    double macs(double positions) const;
+};
+
+/** Reads one convolution starting at blobs[first]: either 5 blobs (W, gamma, beta, mean, var) when
+ *  `batchNorm`, or 2 blobs (W, b). W may be 4-D (Cout x Cin x kh x kw) or 2-D (Cout x Cin).
+ *  `what` names the convolution in error messages ("SharedTokenAttention 'name': q projection"). */
+FoldedConv readConv(const std::vector<Mat>& blobs, size_t first, bool batchNorm, float eps,
+                    int kernelArea, const std::string& what);
+
+//! Throws a cv::Exception naming `what` unless conv.outChannels == outC and conv.inChannels == inC.
+void checkConvShape(const FoldedConv& conv, int outC, int inC, const std::string& what);
+
+}} // namespace cv::tstdepth
+
+#endif

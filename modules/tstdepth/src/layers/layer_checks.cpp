@@ -1,0 +1,44 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#include "../precomp.hpp"
+#include "layer_checks.hpp"
+
+namespace cv { namespace tstdepth {
+
+std::string layerLabel(const dnn::Layer& layer, const char* op)
+{
+    return format("%s '%s'", op, layer.name.c_str());
+}
+
+void checkInputs4D(const std::vector<dnn::MatShape>& inputs, size_t count, const std::string& label)
+{
+    if (inputs.size() != count)
+        CV_Error(Error::StsBadArg, format("%s: expects %d input(s), got %d", label.c_str(),
+                                          (int)count, (int)inputs.size()));
+    for (size_t i = 0; i < inputs.size(); i++)
+    {
+        const dnn::MatShape& s = inputs[i];
+        if (s.size() != 4 || dnn::total(s) <= 0)
+            CV_Error(Error::StsBadArg, format("%s: input %d must be a non-empty 4-D N x C x H x W "
+                                              "tensor, got shape %s", label.c_str(), (int)i,
+                                              dnn::toString(s).c_str()));
+    }
+}
+
+int requiredPositiveInt(const dnn::LayerParams& params, const char* key, const std::string& label)
+{
+    if (!params.has(key))
+        CV_Error(Error::StsBadArg, format("%s: required attribute '%s' is missing", label.c_str(), key));
+    const int v = params.get<int>(key);
+    if (v < 1)
+        CV_Error(Error::StsBadArg, format("%s: attribute '%s' must be >= 1, got %d", label.c_str(),
+                                          key, v));
+    return v;
+}
+
+dnn::MatShape shapeLikeReference(const std::vector<dnn::MatShape>& inputs, const std::string& label)
+{
+    checkInputs4D(inputs, 2, label);
+    return dnn::shape(inputs[0][0], inputs[0][1], inputs[1][2], inputs[1][3]);
+}
+
+}} // namespace cv::tstdepth

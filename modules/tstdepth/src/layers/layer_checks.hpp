@@ -1,0 +1,26 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#ifndef OPENCV_TSTDEPTH_LAYER_CHECKS_HPP
+#define OPENCV_TSTDEPTH_LAYER_CHECKS_HPP
+
+#include <opencv2/dnn.hpp>
+#include <string>
+#include <vector>
+
+namespace cv { namespace tstdepth {
+
+//! "SharedTokenAttention 'conn.0.attn'": how every message of a layer starts.
+std::string layerLabel(const dnn::Layer& layer, const char* op);
+
+//! Throws unless there are exactly `count` inputs and each is 4-D (N x C x H x W) and non-empty.
+void checkInputs4D(const std::vector<dnn::MatShape>& inputs, size_t count, const std::string& label);
+
+//! Reads a required positive integer attribute, with a message that names it when it is missing.
+int requiredPositiveInt(const dnn::LayerParams& params, const char* key, const std::string& label);
+
+/** Output shape of the "...Like" ops: input 0's N x C with input 1's H x W. Checks two 4-D inputs.
+ *  Input 1 is only a size reference; its batch and channels are not used. */
+dnn::MatShape shapeLikeReference(const std::vector<dnn::MatShape>& inputs, const std::string& label);
+
+}} // namespace cv::tstdepth
+
+#endif

@@ -1,0 +1,15 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#ifndef OPENCV_TSTDEPTH_TEST_PRECOMP_HPP
+#define OPENCV_TSTDEPTH_TEST_PRECOMP_HPP
+
+#include "opencv2/ts.hpp"
+#include "opencv2/tstdepth.hpp"
+#include <opencv2/dnn.hpp>
+#include <opencv2/dnn/shape_utils.hpp>
+
+namespace opencv_test {
+using namespace cv;
+using namespace cvtest;
+}
+
+#endif
