@@ -1,0 +1,25 @@
+// Summary statistics of one perf test's samples.
+#ifndef TSTDEPTH_OPENCV2_TS_PERF_STATS_HPP
+#define TSTDEPTH_OPENCV2_TS_PERF_STATS_HPP
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace perf {
+
+struct SampleStats {  // all times in milliseconds
+  std::size_t samples = 0;
+  double mean = 0, median = 0, min = 0, max = 0, stddev = 0;
+};
+
+// Median of an even count is the mean of the two middle samples; stddev is the
+// population standard deviation. No samples -> all zero.
+SampleStats computeStats(const std::vector<double>& samplesMs);
+
+// "(samples=10   mean=12.340   median=12.100   min=11.900   stddev=0.400 (3.2%))"
+std::string formatPerfStat(const SampleStats& s);
+
+}  // namespace perf
+
+#endif  // TSTDEPTH_OPENCV2_TS_PERF_STATS_HPP
