@@ -1,0 +1,210 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
+// DepthEstimator: image in, metric depth out, through an exported TST model in cv::dnn.
+#include "precomp.hpp"
+#include "onnx_metadata.hpp"
+#include "image_preprocessing.hpp"
+
+#include <opencv2/imgproc.hpp>
+#include <sys/stat.h>
+
+namespace cv { namespace tstdepth {
+
+DepthEstimator::~DepthEstimator() {}
+
+namespace {
+
+Scalar parseTriple(const std::string& text, const Scalar& fallback, const char* key)
+{
+    if (text.empty())
+        return fallback;
+    double a, b, c;
+    if (std::sscanf(text.c_str(), "%lf,%lf,%lf", &a, &b, &c) != 3)
+        CV_Error(Error::StsParseError, format("model metadata %s = '%s' is not three comma-separated "
+                                              "numbers", key, text.c_str()));
+    return Scalar(a, b, c);
+}
+
+void checkModelFile(const std::string& path)
+{
+    struct stat st;
+    if (path.empty())
+        CV_Error(Error::StsBadArg, "DepthEstimator: no model path given (e.g. models/tst.onnx)");
+    if (stat(path.c_str(), &st) != 0)
+        CV_Error(Error::StsObjectNotFound, format("DepthEstimator: model file '%s' does not exist",
+                                                  path.c_str()));
+    if (!S_ISREG(st.st_mode))
+        CV_Error(Error::StsBadArg, format("DepthEstimator: model path '%s' is not a regular file "
+                                          "(a directory?)", path.c_str()));
+}
+
+class DepthEstimatorImpl CV_FINAL : public DepthEstimator
+{
+public:
+    DepthEstimatorImpl(const String& modelPath, const Params& requested)
+    {
+        checkModelFile(modelPath);
+        metadata_ = readOnnxMetadata(modelPath);
+        registerLayers();
+        try
+        {
+            net_ = dnn::readNetFromONNX(modelPath);
+        }
+        catch (const cv::Exception& e)
+        {
+            CV_Error(Error::StsParseError, format("DepthEstimator: cv::dnn could not import '%s' (is it "
+                "a TST model exported by tools/export_onnx.py --form dnn?): %s", modelPath.c_str(),
+                e.what()));
+        }
+        if (net_.empty())
+            CV_Error(Error::StsParseError, format("DepthEstimator: '%s' holds no network", modelPath.c_str()));
+        init(requested);
+    }
+
+    DepthEstimatorImpl(const dnn::Net& net, const Params& requested) : net_(net)
+    {
+        if (net_.empty())
+            CV_Error(Error::StsBadArg, "DepthEstimator: the network is empty");
+        init(requested);
+    }
+
+    void estimate(InputArray image, OutputArray depth) CV_OVERRIDE
+    {
+        std::vector<Mat> depths;
+        run(std::vector<Mat>{ image.getMat() }, depths);
+        depths[0].copyTo(depth);
+    }
+
+    void estimateBatch(InputArrayOfArrays images, OutputArrayOfArrays depths) CV_OVERRIDE
+    {
+        std::vector<Mat> in, out;
+        images.getMatVector(in);
+        if (in.empty())
+            CV_Error(Error::StsBadArg, "DepthEstimator::estimateBatch: no images given");
+        run(in, out);
+        depths.create((int)out.size(), 1, CV_32F);
+        for (size_t i = 0; i < out.size(); i++)
+        {
+            depths.create(out[i].size(), CV_32F, (int)i);
+            out[i].copyTo(depths.getMatRef((int)i));
+        }
+    }
+
+    Params getParams() const CV_OVERRIDE { return params_; }
+    double getModelMaxDepth() const CV_OVERRIDE { return modelMaxDepth_; }
+    String getMetadata(const String& key) const CV_OVERRIDE
+    {
+        auto it = metadata_.find(key);
+        return it == metadata_.end() ? String() : it->second;
+    }
+    void getLastTimings(double& forwardMs, double& totalMs) const CV_OVERRIDE
+    {
+        forwardMs = lastForwardMs_;
+        totalMs = lastTotalMs_;
+    }
+
+private:
+    void init(const Params& requested)
+    {
+        params_ = requested;
+        if (params_.inputSize == Size())
+        {
+            int h = 480, w = 640;
+            const String stored = getMetadata("tstdepth.input_size");
+            if (!stored.empty() && (std::sscanf(stored.c_str(), "%dx%d", &h, &w) != 2 || h <= 0 || w <= 0))
+                CV_Error(Error::StsParseError, "model metadata tstdepth.input_size = '" + stored +
+                                               "' is not HxW");
+            params_.inputSize = Size(w, h);
+        }
+        if (params_.inputSize.width < 1 || params_.inputSize.height < 1)
+            CV_Error(Error::StsBadArg, format("DepthEstimator::Params::inputSize must be positive, "
+                     "got %dx%d (width x height); leave it empty for the model's own size",
+                     params_.inputSize.width, params_.inputSize.height));
+        if (params_.mean[0] < 0)
+            params_.mean = parseTriple(getMetadata("tstdepth.mean"), Scalar(0.485, 0.456, 0.406), "tstdepth.mean");
+        if (params_.std[0] < 0)
+            params_.std = parseTriple(getMetadata("tstdepth.std"), Scalar(0.229, 0.224, 0.225), "tstdepth.std");
+        for (int c = 0; c < 3; c++)
+            if (!(params_.std[c] > 0))
+                CV_Error(Error::StsBadArg, format("DepthEstimator::Params::std[%d] = %g must be > 0", c, params_.std[c]));
+        if (params_.interpolation != INTER_LINEAR && params_.interpolation != INTER_NEAREST)
+            CV_Error(Error::StsBadArg, "DepthEstimator::Params::interpolation must be INTER_LINEAR or INTER_NEAREST");
+        const String maxDepth = getMetadata("tstdepth.max_depth");
+        modelMaxDepth_ = maxDepth.empty() ? 0.0 : std::atof(maxDepth.c_str());
+
+        net_.setPreferableBackend(params_.backend);
+        net_.setPreferableTarget(params_.target);
+        checkIsDepthNetwork();
+    }
+
+    // A depth network maps N x 3 x H x W to N x 1 x H x W; anything else is the wrong model.
+    void checkIsDepthNetwork()
+    {
+        const std::vector<int> outs = net_.getUnconnectedOutLayers();
+        if (outs.size() != 1)
+            CV_Error(Error::StsBadArg, format("DepthEstimator: the model has %d outputs; a TST depth "
+                                              "model has exactly one", (int)outs.size()));
+        const Size s = params_.inputSize;
+        std::vector<dnn::MatShape> in, out;
+        try
+        {
+            net_.getLayerShapes(dnn::shape(1, 3, s.height, s.width), outs[0], in, out);
+        }
+        catch (const cv::Exception& e)
+        {
+            CV_Error(Error::StsBadArg, format("DepthEstimator: the model does not accept a 1x3x%dx%d "
+                     "image tensor; is it a TST depth model? (%s)", s.height, s.width, e.what()));
+        }
+        if (out.size() != 1 || out[0] != dnn::shape(1, 1, s.height, s.width))
+            CV_Error(Error::StsBadArg, format("DepthEstimator: the model maps a 1x3x%dx%d image to %s, "
+                     "not to a 1x1x%dx%d depth map; is it a TST depth model?", s.height, s.width,
+                     out.empty() ? "nothing" : dnn::toString(out[0]).c_str(), s.height, s.width));
+    }
+
+    void run(const std::vector<Mat>& images, std::vector<Mat>& depths)
+    {
+        const int64 t0 = getTickCount();
+        std::vector<Mat> planes;  // normalised RGB at the network size, one per image
+        for (size_t i = 0; i < images.size(); i++)
+            planes.push_back(toNetworkInput(images[i], params_.inputSize, params_.mean, params_.std,
+                                            format("image %d", (int)i)));
+        const Mat blob = dnn::blobFromImages(planes, 1.0, Size(), Scalar(), /*swapRB=*/false, false, CV_32F);
+
+        net_.setInput(blob);
+        const int64 t1 = getTickCount();
+        const Mat out = net_.forward();  // a view that the next forward overwrites: copied below
+        lastForwardMs_ = (getTickCount() - t1) * 1000.0 / getTickFrequency();
+
+        depths.resize(images.size());
+        const Size netSize(out.size[3], out.size[2]);
+        for (size_t i = 0; i < images.size(); i++)
+        {
+            const Mat d(netSize, CV_32F, (void*)out.ptr<float>((int)i));
+            resize(d, depths[i], images[i].size(), 0, 0, params_.interpolation);
+            if (params_.maxDepth > 0 || params_.minDepth > 0)
+                depths[i] = max(min(depths[i], params_.maxDepth > 0 ? params_.maxDepth : DBL_MAX),
+                                params_.minDepth);
+        }
+        lastTotalMs_ = (getTickCount() - t0) * 1000.0 / getTickFrequency();
+    }
+
+    dnn::Net net_;
+    Params params_;
+    std::map<std::string, std::string> metadata_;
+    double modelMaxDepth_ = 0;
+    double lastForwardMs_ = 0, lastTotalMs_ = 0;
+};
+
+} // namespace
+
+Ptr<DepthEstimator> DepthEstimator::create(const String& modelPath, const Params& params)
+{
+    return makePtr<DepthEstimatorImpl>(modelPath, params);
+}
+
+Ptr<DepthEstimator> DepthEstimator::create(const dnn::Net& net, const Params& params)
+{
+    return makePtr<DepthEstimatorImpl>(net, params);
+}
+
+}} // namespace cv::tstdepth

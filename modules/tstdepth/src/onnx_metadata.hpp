@@ -1,0 +1,19 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#ifndef OPENCV_TSTDEPTH_ONNX_METADATA_HPP
+#define OPENCV_TSTDEPTH_ONNX_METADATA_HPP
+
+#include <map>
+#include <string>
+
+namespace cv { namespace tstdepth {
+
+/** Reads ModelProto.metadata_props (the key/value strings tools/export_onnx.py writes:
+ *  tstdepth.variant, tstdepth.max_depth, tstdepth.mean, ...) from an ONNX file.
+ *  cv::dnn does not expose them, and the estimator needs the model's normalisation and depth range.
+ *  Walks the top level of the protobuf wire format only, skipping the graph by its length, so it
+ *  also detects a truncated file early. Throws cv::Exception naming the file if it is not ONNX. */
+std::map<std::string, std::string> readOnnxMetadata(const std::string& path);
+
+}} // namespace cv::tstdepth
+
+#endif

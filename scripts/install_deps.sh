@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs everything cv::tstdepth needs on Debian 12 (bookworm) from Debian's own packages:
+# the C++ toolchain and libraries, the Python tooling that defines and exports the model
+# (python3-torch, python3-onnx: PyPI is not needed), and Node.js for the ONNX Runtime peer check.
+set -euo pipefail
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+
+packages=(
+  build-essential cmake pkg-config git
+  libopencv-dev libopencv-contrib-dev libeigen3-dev libgtest-dev
+  libopenblas0-pthread
+  python3 python3-numpy python3-torch python3-onnx python3-opencv
+)
+# Node.js runs ONNX Runtime (npm onnxruntime-node) for the standard-op export check; keep a newer
+# node if the machine already has one.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+echo "install_deps: all packages present"
