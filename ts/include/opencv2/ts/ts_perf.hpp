@@ -20,6 +20,7 @@
 #include <opencv2/core.hpp>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "opencv2/ts/perf_sampler.hpp"
 #include "opencv2/ts/ts_print.hpp"
@@ -104,6 +105,9 @@ class TestBase : public ::testing::Test {
 
   // Per-test RNG (seeded from --test_seed) used by WARMUP_RNG.
   cv::RNG& rng() { return rng_; }
+
+  // The samples taken so far, in ms (not in OpenCV's API; lets a test check its own timing).
+  const std::vector<double>& perfSamplesMs() const { return sampler_.samplesMs(); }
 
   Declare declare;
 
