@@ -5,8 +5,8 @@ make the BN and attention arithmetic invisible in a comparison. ``randomize`` th
 1. draws random gamma/beta for every BN (including the attention projection, whose init is 0),
 2. sets the running statistics to the per-channel batch statistics of a calibration forward pass
    (so activations stay O(1) through the whole net in eval mode), floors tiny variances and
-   perturbs them randomly, then halves the q/k BN affines (softmax logits std ~2, not one-hot),
-3. rescales the last head conv so that the depth logits have mean ~0 and std ~1.5: the output
+   perturbs them randomly, then scales the q/k BN affines (softmax logits std ~1.5, not one-hot),
+3. rescales the last head conv so that the depth logits have mean ~0 and std ~1: the output
    is then spread over (0, max_depth) instead of saturating.
 """
 
@@ -29,7 +29,8 @@ def image_like(shape, seed):
         for ch in range(c):
             img = np.zeros((h, w))
             # a few octaves of bilinearly upsampled noise + a gradient
-            for cells, amp in ((3, 0.5), (8, 0.3), (24, 0.15)):
+            for px, amp in ((80, 0.5), (30, 0.3), (10, 0.15)):   # feature size in pixels
+                cells = max(2, int(round(max(h, w) / px)))
                 grid = rng.rand(cells + 1, cells + 1)
                 gy, gx = yy * cells, xx * cells
                 y0, x0 = np.floor(gy).astype(int).clip(0, cells - 1), np.floor(gx).astype(int).clip(0, cells - 1)
@@ -50,7 +51,7 @@ def randomize(model, seed=0, calib_size=(240, 320), perturb=True):
         if isinstance(m, nn.Conv2d):
             # Kaiming-normal-like fan-in init keeps the raw activations O(1)
             fan_in = m.in_channels // m.groups * m.kernel_size[0] * m.kernel_size[1]
-            m.weight.copy_(torch.randn(m.weight.shape, generator=gen) * math.sqrt(2.0 / fan_in))
+            m.weight.copy_(torch.randn(m.weight.shape, generator=gen) * math.sqrt(1.0 / fan_in))
             if m.bias is not None:
                 m.bias.copy_(0.1 * torch.randn(m.bias.shape, generator=gen))
         elif isinstance(m, nn.BatchNorm2d):
@@ -80,12 +81,27 @@ def randomize(model, seed=0, calib_size=(240, 320), perturb=True):
             m.running_var.mul_(torch.exp(0.3 * torch.randn(m.running_var.shape, generator=gen)))
     model.eval()
     # soften the attention: with O(1) q and k the 16-dim logits have std ~8 and the softmax is
-    # nearly one-hot, which amplifies float32 rounding ~10x; halve the q and k BN affines
-    for m in model.modules():
-        if isinstance(m, SharedTokenAttention):
-            for bn in (m.to_q.bn, m.to_k.bn):
-                bn.weight.mul_(0.5)
-                bn.bias.mul_(0.5)
+    # nearly one-hot, which amplifies float32 rounding ~10x; scale the q and k BN affines so that
+    # the logits of the calibration image have std ~1.5
+    attns = [m for m in model.modules() if isinstance(m, SharedTokenAttention)]
+    stds = {}
+    hooks = []
+    for a in attns:
+        def pre(mod, inp):
+            t, g = inp
+            n = t.shape[0]
+            q = mod.to_q(t).reshape(n, mod.num_heads, mod.key_dim, -1)
+            k = mod.to_k(g).reshape(n, mod.num_heads, mod.key_dim, -1)
+            stds[mod] = float((mod.scale * torch.einsum("nhcp,nhcq->nhpq", q, k)).std())
+        hooks.append(a.register_forward_pre_hook(pre))
+    model(x)
+    for h in hooks:
+        h.remove()
+    for a in attns:
+        f = math.sqrt(1.5 / stds[a])
+        for bn in (a.to_q.bn, a.to_k.bn):
+            bn.weight.mul_(f)
+            bn.bias.mul_(f)
     # spread the output: normalise the depth logits of the calibration image
     last = model.head[-1]
     feats = {}
@@ -93,7 +109,7 @@ def randomize(model, seed=0, calib_size=(240, 320), perturb=True):
     model(x)
     hnd.remove()
     z = feats["z"]
-    s = 1.5 / float(z.std())
+    s = 1.0 / float(z.std())
     last.weight.mul_(s)
     last.bias.copy_(last.bias * s - float(z.mean()) * s)
     model.train(was_training)

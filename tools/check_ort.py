@@ -1,0 +1,87 @@
+#!/usr/bin/python3
+"""Runs the standard-form ONNX files through ONNX Runtime (tools/ort/run_ort.js) and compares
+the depth with PyTorch.
+
+  /usr/bin/python3 tools/check_ort.py [--dir DIR] [--tol 1e-3] [--mean-tol 2e-5]
+
+DIR is a tools/make_roundtrip_fixtures.py output (manifest_standard.txt); without --dir the
+fixtures are generated into a temporary directory first. The reference is the float64 PyTorch
+forward of the same float32 weights; the float32 PyTorch model itself is 1e-4..5e-4 m (max) away
+from it on these random nets, so the default max tolerance is 1e-3 m (1e-4 of max_depth) and the
+mean absolute error must stay below 2e-5 m. Exit status 0: all passed or skipped (node or
+onnxruntime-node missing: message "SKIP"), 1: a comparison failed, 2: an error.
+"""
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+
+import numpy as np  # noqa: E402
+
+RUN_ORT = os.path.join(HERE, "ort", "run_ort.js")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--dir")
+    ap.add_argument("--tol", type=float, default=1e-3, help="max abs error [m]")
+    ap.add_argument("--mean-tol", type=float, default=2e-5, help="mean abs error [m]")
+    ap.add_argument("--threads", type=int, default=2)
+    args = ap.parse_args(argv)
+
+    node = shutil.which("node")
+    if node is None:
+        print("SKIP: node not found; install nodejs to run the ONNX Runtime check")
+        return 0
+    if not os.path.isdir(os.path.join(HERE, "ort", "node_modules", "onnxruntime-node")):
+        print("SKIP: onnxruntime-node missing; run: cd tools/ort && ONNXRUNTIME_NODE_INSTALL=skip npm ci")
+        return 0
+
+    tmp = None
+    d = args.dir
+    if d is None or not os.path.exists(os.path.join(d, "manifest_standard.txt")):
+        import warnings
+        warnings.filterwarnings("ignore")
+        import torch
+        torch.set_num_threads(2)
+        from make_roundtrip_fixtures import make
+        if d is None:
+            tmp = d = tempfile.mkdtemp(prefix="tstdepth_ort_")
+        make(d, standard=True)
+    failed = 0
+    try:
+        with open(os.path.join(d, "manifest_standard.txt")) as f:
+            cases = [ln.split() for ln in f if ln.strip()]
+        for variant, size, model, inp, ref in cases:
+            out = os.path.join(d, "ort_" + os.path.basename(ref))
+            r = subprocess.run([node, RUN_ORT, os.path.join(d, model), os.path.join(d, inp), out,
+                                "--threads", str(args.threads)], capture_output=True, text=True)
+            if r.returncode != 0:
+                print("FAIL %s %s: run_ort.js exited %d: %s" % (variant, size, r.returncode, r.stderr.strip()))
+                failed += 1
+                continue
+            y, yref = np.load(out), np.load(os.path.join(d, ref))
+            if y.shape != yref.shape:
+                print("FAIL %s %s: shape %s, expected %s" % (variant, size, y.shape, yref.shape))
+                failed += 1
+                continue
+            err = np.abs(y.astype(np.float64) - yref)
+            ok = err.max() <= args.tol and err.mean() <= args.mean_tol
+            failed += not ok
+            print("%s %-5s %-8s max abs err %.2e m, mean %.2e m   (%s)"
+                  % ("ok  " if ok else "FAIL", variant, size, err.max(), err.mean(), r.stdout.strip()))
+    finally:
+        if tmp:
+            shutil.rmtree(tmp, ignore_errors=True)
+    print("%d of %d ONNX Runtime comparisons failed" % (failed, len(cases)))
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,85 @@
+#!/usr/bin/python3
+"""Round-trip fixtures for the C++ cv::dnn tests and the ONNX Runtime check (not committed).
+
+  /usr/bin/python3 tools/make_roundtrip_fixtures.py --out build/tstdepth_fixtures
+
+For TST and TST-S (random weights + random BN statistics, fixed seeds) writes into DIR:
+  <v>_dnn.onnx                         dnn form (custom ops), one file for every size
+  <v>_<H>x<W>.input.npy                1 x 3 x H x W normalised image-like input (float32)
+  <v>_<H>x<W>.output.npy               1 x 1 x H x W depth from PyTorch, computed in float64
+                                       (the float32 PyTorch model itself is ~1e-4 m away from it)
+  <v>_<H>x<W>.output_f32.npy           the same from the float32 PyTorch model
+  <v>_<H>x<W>.standard.onnx            standard form at that size (ONNX Runtime), unless --no-standard
+  manifest.txt                         one line per case: variant size onnx input output   (dnn form)
+  manifest_standard.txt                same for the standard-form files
+with <v> = tst / tst_s and sizes 240x320, 480x640, 192x640, 384x1280. Paths are relative to DIR.
+"""
+
+import argparse
+import copy
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import numpy as np  # noqa: E402
+import torch  # noqa: E402
+
+from tstdepth.export import build_model, export_model  # noqa: E402
+from tstdepth.random_init import image_like  # noqa: E402
+
+VARIANTS = (("TST", "tst", 1), ("TST-S", "tst_s", 2))      # (variant, file prefix, seed)
+SIZES = ((240, 320), (480, 640), (192, 640), (384, 1280))
+
+
+def make(out, standard=True, sizes=SIZES, variants=VARIANTS, log=print):
+    os.makedirs(out, exist_ok=True)
+    man, man_std = [], []
+    for variant, prefix, seed in variants:
+        t0 = time.time()
+        model = build_model(variant, seed=seed, random_bn_stats=True)
+        model64 = copy.deepcopy(model).double()
+        dnn_name = "%s_dnn.onnx" % prefix
+        export_model(model, os.path.join(out, dnn_name), "dnn", size=(480, 640))
+        for i, (h, w) in enumerate(sizes):
+            base = "%s_%dx%d" % (prefix, h, w)
+            x = image_like((1, 3, h, w), 100 * seed + i)
+            with torch.no_grad():
+                y64 = model64(torch.from_numpy(x).double()).numpy().astype(np.float32)
+                y32 = model(torch.from_numpy(x)).numpy()
+            np.save(os.path.join(out, base + ".input.npy"), np.ascontiguousarray(x, dtype=np.float32))
+            np.save(os.path.join(out, base + ".output.npy"), np.ascontiguousarray(y64))
+            np.save(os.path.join(out, base + ".output_f32.npy"), np.ascontiguousarray(y32))
+            size = "%dx%d" % (h, w)
+            man.append("%s %s %s %s %s" % (variant, size, dnn_name, base + ".input.npy", base + ".output.npy"))
+            if standard:
+                std_name = base + ".standard.onnx"
+                export_model(model, os.path.join(out, std_name), "standard", size=(h, w))
+                man_std.append("%s %s %s %s %s" % (variant, size, std_name, base + ".input.npy",
+                                                   base + ".output.npy"))
+            log("%s %s: depth mean %.2f std %.2f m, |f32 - f64| max %.2e m"
+                % (variant, size, y64.mean(), y64.std(), np.abs(y32 - y64).max()))
+        log("%s done in %.1f s" % (variant, time.time() - t0))
+    with open(os.path.join(out, "manifest.txt"), "w") as f:
+        f.write("\n".join(man) + "\n")
+    if standard:
+        with open(os.path.join(out, "manifest_standard.txt"), "w") as f:
+            f.write("\n".join(man_std) + "\n")
+    return man, man_std
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--no-standard", action="store_true", help="skip the standard-form (ORT) files")
+    args = ap.parse_args(argv)
+    torch.set_num_threads(2)
+    import warnings
+    warnings.filterwarnings("ignore")
+    make(args.out, standard=not args.no_standard)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
