@@ -93,5 +93,14 @@ PERF_TEST_F(CustomFixture, usesFixtureMembers)
   SANITY_CHECK(out);
 }
 
+// A second test on the same fixture: gtest must see one fixture type per suite.
+PERF_TEST_F(CustomFixture, secondTestSameFixture)
+{
+  double total = 0;
+  TEST_CYCLE_N(2) total = cv::sum(input)[0];
+  EXPECT_EQ(64.0 * 64.0, total);
+  SANITY_CHECK(total);
+}
+
 }  // namespace
 }  // namespace opencv_test

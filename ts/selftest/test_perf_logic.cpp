@@ -127,6 +127,15 @@ TEST(PerfStats, computesMedianMeanMinMaxStddev) {
   EXPECT_EQ(0u, perf::computeStats({}).samples);
 }
 
+TEST(PerfStats, timesKeepFourSignificantDigits) {
+  EXPECT_EQ("12.34", perf::formatMs(12.344));
+  EXPECT_EQ("0.03947", perf::formatMs(0.039471));
+  EXPECT_EQ("0.000080", perf::formatMs(8e-5));
+  EXPECT_EQ("1094", perf::formatMs(1094.4));
+  EXPECT_EQ("123457", perf::formatMs(123456.7));
+  EXPECT_EQ("0", perf::formatMs(0));
+}
+
 TEST(PerfStats, perfStatLine) {
   perf::SampleStats s;
   s.samples = 10;
@@ -134,7 +143,7 @@ TEST(PerfStats, perfStatLine) {
   s.median = 12.1;
   s.min = 11.9;
   s.stddev = 0.4;
-  EXPECT_EQ("(samples=10   mean=12.340   median=12.100   min=11.900   stddev=0.400 (3.2%))", perf::formatPerfStat(s));
+  EXPECT_EQ("(samples=10   mean=12.34   median=12.10   min=11.90   stddev=0.4000 (3.2%))", perf::formatPerfStat(s));
 }
 
 std::vector<perf::detail::PerfRecord> someRecords() {
@@ -152,8 +161,8 @@ std::vector<perf::detail::PerfRecord> someRecords() {
 TEST(PerfReport, csvQuotesFieldsThatNeedIt) {
   EXPECT_EQ(
       "name,params,samples,median_ms,mean_ms,min_ms,max_ms,stddev_ms,failed\n"
-      "Size_MatType_blur.blur/0,\"(640x480, CV_8UC1)\",3,2.000000,2.000000,1.000000,3.000000,0.816497,0\n"
-      "\"Quote.\"\"odd\"\"\",,1,0.500000,0.500000,0.500000,0.500000,0.000000,1\n",
+      "Size_MatType_blur.blur/0,\"(640x480, CV_8UC1)\",3,2,2,1,3,0.816496581,0\n"
+      "\"Quote.\"\"odd\"\"\",,1,0.5,0.5,0.5,0.5,0,1\n",
       perf::detail::formatCsv(someRecords()));
 }
 

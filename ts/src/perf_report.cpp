@@ -35,8 +35,8 @@ void printSummaryTable(const std::vector<PerfRecord>& records, std::ostream& os)
   std::vector<std::vector<std::string>> rows;
   for (const PerfRecord& r : records) {
     rows.push_back({r.name + (r.failed ? " (FAILED)" : ""), r.params.empty() ? "-" : r.params,
-                    std::to_string(r.stats.samples), fmt("%.3f", r.stats.median), fmt("%.3f", r.stats.mean),
-                    fmt("%.3f", r.stats.min)});
+                    std::to_string(r.stats.samples), formatMs(r.stats.median), formatMs(r.stats.mean),
+                    formatMs(r.stats.min)});
   }
   size_t width[6];
   for (int c = 0; c < 6; ++c) {
@@ -67,7 +67,7 @@ std::string formatCsv(const std::vector<PerfRecord>& records) {
   for (const PerfRecord& r : records) {
     out += csvField(r.name) + "," + csvField(r.params) + "," + std::to_string(r.stats.samples);
     for (double v : {r.stats.median, r.stats.mean, r.stats.min, r.stats.max, r.stats.stddev})
-      out += "," + fmt("%.6f", v);
+      out += "," + fmt("%.9g", v);
     out += std::string(",") + (r.failed ? "1" : "0") + "\n";
   }
   return out;

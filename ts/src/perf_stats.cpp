@@ -25,11 +25,21 @@ SampleStats computeStats(const std::vector<double>& samplesMs) {
   return s;
 }
 
-std::string formatPerfStat(const SampleStats& s) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "(samples=%zu   mean=%.3f   median=%.3f   min=%.3f   stddev=%.3f (%.1f%%))",
-                s.samples, s.mean, s.median, s.min, s.stddev, s.mean > 0 ? 100.0 * s.stddev / s.mean : 0.0);
+std::string formatMs(double ms) {
+  // Four significant digits in fixed notation: "12.34", "0.03947", "1094".
+  // A fixed %.3f would print 0.000 for sub-microsecond bodies, %g would switch to 8e-05.
+  int decimals = 0;
+  if (ms > 0 && ms < 1000) decimals = std::min(6, 3 - static_cast<int>(std::floor(std::log10(ms))));
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, ms);
   return buf;
+}
+
+std::string formatPerfStat(const SampleStats& s) {
+  char pct[32];
+  std::snprintf(pct, sizeof pct, "%.1f%%", s.mean > 0 ? 100.0 * s.stddev / s.mean : 0.0);
+  return "(samples=" + std::to_string(s.samples) + "   mean=" + formatMs(s.mean) + "   median=" + formatMs(s.median) +
+         "   min=" + formatMs(s.min) + "   stddev=" + formatMs(s.stddev) + " (" + pct + "))";
 }
 
 }  // namespace perf

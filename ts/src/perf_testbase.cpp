@@ -129,9 +129,9 @@ void TestBase::report() {
 
   // Also lands in --gtest_output=xml/json reports.
   RecordProperty("perf_samples", static_cast<int>(stats.samples));
-  RecordProperty("perf_median_ms", cv::format("%.6f", stats.median));
-  RecordProperty("perf_mean_ms", cv::format("%.6f", stats.mean));
-  RecordProperty("perf_min_ms", cv::format("%.6f", stats.min));
+  RecordProperty("perf_median_ms", cv::format("%.9g", stats.median));
+  RecordProperty("perf_mean_ms", cv::format("%.9g", stats.mean));
+  RecordProperty("perf_min_ms", cv::format("%.9g", stats.min));
 }
 
 // --- SANITY_CHECK ------------------------------------------------------------------

@@ -17,7 +17,10 @@ struct SampleStats {  // all times in milliseconds
 // population standard deviation. No samples -> all zero.
 SampleStats computeStats(const std::vector<double>& samplesMs);
 
-// "(samples=10   mean=12.340   median=12.100   min=11.900   stddev=0.400 (3.2%))"
+// A time in ms with 4 significant digits, never in exponent notation.
+std::string formatMs(double ms);
+
+// "(samples=10   mean=12.34   median=12.10   min=11.90   stddev=0.4000 (3.2%))"
 std::string formatPerfStat(const SampleStats& s);
 
 }  // namespace perf

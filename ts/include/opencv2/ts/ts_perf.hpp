@@ -170,6 +170,11 @@ void sanityCheck(const char* name, const T& value, const Ignored&...) {
 
 // Non-parameterized. As in OpenCV, `test_case_name` is only a name (the fixture
 // is perf::TestBase); use PERF_TEST_F for a fixture class of your own.
+//
+// Each test gets its own class in its own namespace (that is where its
+// PerfTestBody lives), but gtest insists that all tests of one suite share a
+// fixture type id. So these register through GTEST_TEST_ (what TEST_F
+// expands to) with the id of the common base instead of the generated class.
 #define TSTDEPTH_PERF_PROXY_NS_(test_case_name, test_name) test_case_name##_##test_name##_perf_proxy
 #define PERF_TEST(test_case_name, test_name)                                     \
   namespace TSTDEPTH_PERF_PROXY_NS_(test_case_name, test_name) {                 \
@@ -180,7 +185,10 @@ void sanityCheck(const char* name, const T& value, const Ignored&...) {
    protected:                                                                    \
     void PerfTestBody() override;                                                \
   };                                                                             \
-  TEST_F(test_case_name, test_name) { RunPerfTestBody(); }                       \
+  GTEST_TEST_(test_case_name, test_name, test_case_name,                          \
+              ::testing::internal::GetTypeId<::perf::TestBase>()) {              \
+    RunPerfTestBody();                                                           \
+  }                                                                              \
   }                                                                              \
   void TSTDEPTH_PERF_PROXY_NS_(test_case_name, test_name)::test_case_name::PerfTestBody()
 
@@ -196,7 +204,10 @@ void sanityCheck(const char* name, const T& value, const Ignored&...) {
    protected:                                                               \
     void PerfTestBody() override;                                           \
   };                                                                        \
-  TEST_F(fixture, testname) { RunPerfTestBody(); }                          \
+  GTEST_TEST_(fixture, testname, fixture,                                   \
+              ::testing::internal::GetTypeId<tstdepth_perf_fixture_base>()) {  \
+    RunPerfTestBody();                                                      \
+  }                                                                         \
   }                                                                         \
   void TSTDEPTH_PERF_PROXY_NS_(fixture, testname)::fixture::PerfTestBody()
 
