@@ -24,7 +24,8 @@ set_property(CACHE TSTDEPTH_CPU_BASELINE PROPERTY STRINGS NONE AVX2 AVX512 NATIV
 option(TSTDEPTH_BUILD_TESTS "Build opencv_test_tstdepth and opencv_perf_tstdepth" ON)
 option(TSTDEPTH_BUILD_SAMPLES "Build the sample binaries" ON)
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio dnn OPTIONAL_COMPONENTS hdf)
+add_compile_definitions($<$<BOOL:${OpenCV_hdf_FOUND}>:TSTDEPTH_HAVE_HDF>)  # NYU labeled .mat reader
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 

@@ -13,5 +13,7 @@ custom cv::dnn layers (see tstdepth/layers.hpp) that an exported ONNX model disp
 #include "opencv2/tstdepth/layers.hpp"
 #include "opencv2/tstdepth/model_complexity.hpp"
 #include "opencv2/tstdepth/depth_estimator.hpp"
+#include "opencv2/tstdepth/evaluation.hpp"
+#include "opencv2/tstdepth/datasets.hpp"
 
 #endif

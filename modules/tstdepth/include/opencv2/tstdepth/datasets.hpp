@@ -46,7 +46,8 @@ DEPTH_KITTI_VELODYNE needs the image size and calibration: use readKittiVelodyne
 CV_EXPORTS_W Mat readDepth(const String& path, int encoding = DEPTH_AUTO);
 
 /** @brief Reads a NumPy .npy file (little-endian u1 i1 u2 i2 i4 f4 f8, C order, 1-3 dims).
-(n,) gives n x 1; (h, w) gives h x w; (h, w, c) with c <= 4 gives h x w with c channels. */
+(n,) gives n x 1; (h, w) gives h x w; (h, w, c) with c <= 4 gives h x w with c channels; leading
+dimensions of size 1 are dropped first, so (1, 1, h, w) gives h x w. */
 CV_EXPORTS_W Mat readNpy(const String& path);
 /** @brief Writes a 2-D Mat as .npy ((h, w) or (h, w, c)); 8U, 8S, 16U, 16S, 32S, 32F, 64F. */
 CV_EXPORTS_W void writeNpy(const String& path, InputArray m);
@@ -102,7 +103,7 @@ struct CV_EXPORTS_W_SIMPLE DepthSample
 };
 
 /** @brief Reads a colour image: any cv::imread format (returned BGR, 8-bit), or a .npy of
-h x w x 3 uint8 in NumPy's RGB order (returned converted to BGR). */
+h x w x 3 RGB, uint8 or float in [0, 1] (returned converted to 8-bit BGR). */
 CV_EXPORTS_W Mat readColorImage(const String& path);
 
 /** @brief Loads one frame. For a .bin depth (or DEPTH_KITTI_VELODYNE) the calibration is looked

@@ -1,0 +1,27 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
+// Small path helpers shared by the dataset readers (std::filesystem behind one seam).
+#ifndef OPENCV_TSTDEPTH_DATASETS_PATH_UTILS_HPP
+#define OPENCV_TSTDEPTH_DATASETS_PATH_UTILS_HPP
+
+#include <string>
+
+namespace cv { namespace tstdepth { namespace detail {
+
+bool fileExists(const std::string& path);
+bool directoryExists(const std::string& path);
+//! `relative` resolved against `base` (returned unchanged if absolute).
+std::string joinPath(const std::string& base, const std::string& relative);
+std::string parentPath(const std::string& path);
+//! Lower-case extension with the dot (".png"), "" if none.
+std::string lowerExtension(const std::string& path);
+//! File name without folder and extension ("000000" for ".../velodyne/000000.bin").
+std::string fileStem(const std::string& path);
+//! `path` without its extension (keeps the folders).
+std::string withoutExtension(const std::string& path);
+//! Throws cv::Exception naming `what` and `path` if the file does not exist.
+void requireFile(const std::string& path, const std::string& what);
+
+}}} // namespace cv::tstdepth::detail
+
+#endif
