@@ -16,9 +16,16 @@ DEFAULT_OPSET = 11
 DNN_FORBIDDEN = {"Shape", "Gather", "Reshape", "Resize", "Upsample", "ConstantOfShape", "Expand", "Range"}
 
 
+def form_has_custom_ops(model):
+    from .model import _FormMixin
+    return any(isinstance(m, _FormMixin) and m.form == "dnn" for m in model.modules())
+
+
 def _export_graph(model, x, opset, dynamic):
     buf = io.BytesIO()
     kwargs = {}
+    if form_has_custom_ops(model):
+        kwargs["custom_opsets"] = {DOMAIN: 1}
     if dynamic:
         kwargs["dynamic_axes"] = {"image": {0: "N", 2: "H", 3: "W"}, "depth": {0: "N", 2: "H", 3: "W"}}
     with warnings.catch_warnings():
@@ -28,7 +35,7 @@ def _export_graph(model, x, opset, dynamic):
             # PRESERVE (model already in eval mode) skips torch's eval-mode Conv+BN fusion pass;
             # no constant folding keeps the BN parameters as separate initializers.
             training=torch.onnx.TrainingMode.PRESERVE, do_constant_folding=False,
-            custom_opsets={DOMAIN: 1}, keep_initializers_as_inputs=False, **kwargs)
+            keep_initializers_as_inputs=False, **kwargs)
     return onnx.load_from_string(buf.getvalue())
 
 
