@@ -6,7 +6,8 @@ numpy custom layers of tools/tstdepth/cv2_python_layers.py and compare with the 
                                              [--model-check] [--tol-layers 1e-5] [--tol 1e-3]
 
 --layers     every case of a make_layer_fixtures.py directory (max abs error <= --tol-layers)
---roundtrip  every line of DIR/manifest.txt of make_roundtrip_fixtures.py (max <= --tol [m])
+--roundtrip  every line of DIR/manifest.txt of make_roundtrip_fixtures.py (max <= --tol [m]),
+             and of DIR/manifest_standard.txt if present (standard form, plain cv2.dnn)
 --model-check  exports TST and TST-S (dnn form, random BN stats) here and compares cv2.dnn with
              the float32 and float64 PyTorch model at 240x320 and 480x640, batch 1 and 2.
 This checks the exporter and the contract, not the C++ layers (those have their own tests).
@@ -53,9 +54,9 @@ def check_layers(d, tol):
     return bad, len(names)
 
 
-def check_roundtrip(d, tol):
+def check_roundtrip(d, tol, manifest="manifest.txt"):
     bad = n = 0
-    for line in open(os.path.join(d, "manifest.txt")):
+    for line in open(os.path.join(d, manifest)):
         if not line.strip():
             continue
         variant, size, model, inp, out = line.split()
@@ -65,7 +66,8 @@ def check_roundtrip(d, tol):
         ok = err.max() <= tol
         bad += not ok
         n += 1
-        print("%s %-5s %-8s max abs err %.2e m, mean %.2e m" % ("ok  " if ok else "FAIL", variant, size, err.max(), err.mean()))
+        print("%s %-5s %-8s %-24s max abs err %.2e m, mean %.2e m"
+              % ("ok  " if ok else "FAIL", variant, size, model, err.max(), err.mean()))
     return bad, n
 
 
@@ -118,6 +120,10 @@ def main(argv=None):
     if args.roundtrip:
         b, n = check_roundtrip(args.roundtrip, args.tol)
         bad, total = bad + b, total + n
+        if os.path.exists(os.path.join(args.roundtrip, "manifest_standard.txt")):
+            # the standard form needs no custom layer: plain cv2.dnn
+            b, n = check_roundtrip(args.roundtrip, args.tol, "manifest_standard.txt")
+            bad, total = bad + b, total + n
     if args.model_check:
         b, n = model_check(args.tol)
         bad, total = bad + b, total + n

@@ -134,9 +134,11 @@ class AdaptiveAvgPoolLike(_FormMixin, nn.Module):
             return onnx_ops.AdaptiveAvgPoolLikeFn.apply(x, ref)
         size = (int(ref.shape[-2]), int(ref.shape[-1]))
         if self.form == "standard":
-            ph = torch.from_numpy(onnx_ops.adaptive_pool_matrix(int(x.shape[-2]), size[0])).to(x.dtype)
             pwt = torch.from_numpy(onnx_ops.adaptive_pool_matrix(int(x.shape[-1]), size[1]).T.copy()).to(x.dtype)
-            return torch.matmul(ph, torch.matmul(x, pwt))
+            pht = torch.from_numpy(onnx_ops.adaptive_pool_matrix(int(x.shape[-2]), size[0]).T.copy()).to(x.dtype)
+            # constants only as the second MatMul operand (x Pw^T, then transposed rows)
+            y = torch.matmul(x, pwt)
+            return torch.matmul(y.transpose(2, 3), pht).transpose(2, 3)
         return F.adaptive_avg_pool2d(x, size)
 
 
