@@ -33,10 +33,18 @@ const char* encodingName(int encoding)
     }
 }
 
-Mat scaled16(const Mat& raw, double metresPerUnit)
+// value / unitsPerMetre in double, rounded once to float: the exact metres of the stored integer
+// (convertTo's float scale factor would add a rounding of its own).
+Mat scaled16(const Mat& raw, double unitsPerMetre)
 {
-    Mat d;
-    raw.convertTo(d, CV_32F, metresPerUnit);   // 0 stays 0 = invalid
+    Mat d(raw.size(), CV_32F);
+    for (int y = 0; y < raw.rows; y++)
+    {
+        const ushort* s = raw.ptr<ushort>(y);
+        float* o = d.ptr<float>(y);
+        for (int x = 0; x < raw.cols; x++)
+            o[x] = (float)(s[x] / unitsPerMetre);   // 0 stays 0 = invalid
+    }
     return d;
 }
 
@@ -111,10 +119,10 @@ Mat decodeDepth(InputArray _raw, int encoding)
         CV_Error(Error::StsBadArg, "decodeDepth: empty depth image");
     switch (encoding)
     {
-    case DEPTH_MILLIMETRES: return scaled16(require16U(raw, encoding), 1e-3);
-    case DEPTH_KITTI_PNG: return scaled16(require16U(raw, encoding), 1.0 / 256.0);
-    case DEPTH_TUM: return scaled16(require16U(raw, encoding), 1.0 / 5000.0);
-    case DEPTH_TENTH_MILLIMETRES: return scaled16(require16U(raw, encoding), 1e-4);
+    case DEPTH_MILLIMETRES: return scaled16(require16U(raw, encoding), 1000.0);
+    case DEPTH_KITTI_PNG: return scaled16(require16U(raw, encoding), 256.0);
+    case DEPTH_TUM: return scaled16(require16U(raw, encoding), 5000.0);
+    case DEPTH_TENTH_MILLIMETRES: return scaled16(require16U(raw, encoding), 10000.0);
     case DEPTH_SUN_RGBD:
     {
         // SUN RGB-D stores the 13-bit-shifted value rotated by 3 bits.
@@ -125,7 +133,7 @@ Mat decodeDepth(InputArray _raw, int encoding)
             for (int x = 0; x < r.cols; x++)
                 p[x] = (ushort)((p[x] >> 3) | (p[x] << 13));
         }
-        return scaled16(r, 1e-3);
+        return scaled16(r, 1000.0);
     }
     case DEPTH_NYU_RAW_DISPARITY: return nyuDisparityToMetres(require16U(raw, encoding));
     case DEPTH_METRES:
@@ -163,7 +171,7 @@ Mat readDepth(const String& path, int encoding)
 
     Mat raw;
     if (ext == ".npy")
-        raw = readNpy(path);
+        raw = loadNpy(path);
     else
         raw = imread(path, IMREAD_UNCHANGED | IMREAD_ANYDEPTH);
     if (raw.empty())
@@ -197,7 +205,7 @@ Mat readColorImage(const String& path)
     Mat img;
     if (detail::lowerExtension(path) == ".npy")
     {
-        Mat rgb = readNpy(path);
+        Mat rgb = loadNpy(path);
         // uint8 RGB, or float RGB in [0, 1] as image pipelines often save it (FastDepth's rgb.npy).
         if (rgb.type() == CV_32FC3 || rgb.type() == CV_64FC3)
             rgb.convertTo(rgb, CV_8U, 255.0);

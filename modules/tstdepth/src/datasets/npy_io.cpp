@@ -16,7 +16,7 @@ namespace {
 
 [[noreturn]] void npyError(const std::string& path, const std::string& what)
 {
-    CV_Error(Error::StsParseError, "readNpy('" + path + "'): " + what);
+    CV_Error(Error::StsParseError, "loadNpy('" + path + "'): " + what);
 }
 
 // The value of `key` in the header's Python dict literal, e.g. 'descr': '<f4'.
@@ -70,17 +70,17 @@ const char* descrFromDepth(int depth)
     case CV_32S: return "<i4";
     case CV_32F: return "<f4";
     case CV_64F: return "<f8";
-    default: CV_Error(Error::StsUnsupportedFormat, "writeNpy: unsupported Mat depth");
+    default: CV_Error(Error::StsUnsupportedFormat, "saveNpy: unsupported Mat depth");
     }
 }
 
 } // namespace
 
-Mat readNpy(const String& path)
+Mat loadNpy(const String& path)
 {
     std::ifstream f(path, std::ios::binary);
     if (!f)
-        CV_Error(Error::StsObjectNotFound, "readNpy: cannot open '" + path + "'");
+        CV_Error(Error::StsObjectNotFound, "loadNpy: cannot open '" + path + "'");
     char magic[8] = {};
     f.read(magic, 8);
     if (!f || std::memcmp(magic, "\x93NUMPY", 6) != 0)
@@ -146,7 +146,7 @@ Mat readNpy(const String& path)
     return m;
 }
 
-void writeNpy(const String& path, InputArray _m)
+void saveNpy(const String& path, InputArray _m)
 {
     Mat m = _m.getMat();
     CV_Assert(m.dims == 2);
@@ -161,14 +161,14 @@ void writeNpy(const String& path, InputArray _m)
     header.push_back('\n');
     std::ofstream f(path, std::ios::binary);
     if (!f)
-        CV_Error(Error::StsError, "writeNpy: cannot create '" + path + "' (does its folder exist?)");
+        CV_Error(Error::StsError, "saveNpy: cannot create '" + path + "' (does its folder exist?)");
     const unsigned char len[2] = {(unsigned char)(header.size() & 0xff), (unsigned char)(header.size() >> 8)};
     f.write("\x93NUMPY\x01\x00", 8);
     f.write((const char*)len, 2);
     f.write(header.data(), (std::streamsize)header.size());
     f.write((const char*)m.data, (std::streamsize)(m.total() * m.elemSize()));
     if (!f)
-        CV_Error(Error::StsError, "writeNpy: writing '" + path + "' failed");
+        CV_Error(Error::StsError, "saveNpy: writing '" + path + "' failed");
 }
 
 }} // namespace cv::tstdepth

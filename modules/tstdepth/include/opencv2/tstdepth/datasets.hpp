@@ -48,9 +48,9 @@ CV_EXPORTS_W Mat readDepth(const String& path, int encoding = DEPTH_AUTO);
 /** @brief Reads a NumPy .npy file (little-endian u1 i1 u2 i2 i4 f4 f8, C order, 1-3 dims).
 (n,) gives n x 1; (h, w) gives h x w; (h, w, c) with c <= 4 gives h x w with c channels; leading
 dimensions of size 1 are dropped first, so (1, 1, h, w) gives h x w. */
-CV_EXPORTS_W Mat readNpy(const String& path);
+CV_EXPORTS_W Mat loadNpy(const String& path);
 /** @brief Writes a 2-D Mat as .npy ((h, w) or (h, w, c)); 8U, 8S, 16U, 16S, 32S, 32F, 64F. */
-CV_EXPORTS_W void writeNpy(const String& path, InputArray m);
+CV_EXPORTS_W void saveNpy(const String& path, InputArray m);
 
 /** @brief One frame's calibration for projecting a KITTI Velodyne scan into a camera image:
 pixel ~ P * [R_rect 0; 0 1] * [Tr_velo_to_cam; 0 0 0 1] * [x y z 1]^T. All CV_64F. */
