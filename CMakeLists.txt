@@ -35,3 +35,8 @@ if(TSTDEPTH_BUILD_TESTS)
   add_subdirectory(ts)
 endif()
 add_subdirectory(modules/tstdepth)
+
+option(TSTDEPTH_BUILD_SYNTH "Build the synthetic RGB-D generator (needs EGL, assimp, libzip)" ON)
+if(TSTDEPTH_BUILD_SYNTH)
+  add_subdirectory(apps/synth)
+endif()

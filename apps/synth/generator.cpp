@@ -1,0 +1,430 @@
+// Frame generation loop, post-processing and the BTS-style writer (list.txt + per-frame JSON).
+#include "synth.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace synth {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------------------
+cv::Mat depthToMillimetres(const cv::Mat& d) {
+    CV_Assert(d.type() == CV_32F);
+    cv::Mat out(d.size(), CV_16U);
+    for (int y = 0; y < d.rows; ++y) {
+        const float* s = d.ptr<float>(y);
+        uint16_t* o = out.ptr<uint16_t>(y);
+        for (int x = 0; x < d.cols; ++x) {
+            double mm = double(s[x]) * 1000.0;
+            o[x] = (s[x] > 0 && mm < 65535.0) ? uint16_t(std::lround(mm)) : uint16_t(0);
+        }
+    }
+    return out;
+}
+
+static inline double srgbEncode(double v) {
+    v = std::clamp(v, 0.0, 1.0);
+    return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
+}
+
+cv::Mat toneMap(const cv::Mat& lin, Rng& rng, double sensorNoise, bool blur) {
+    CV_Assert(lin.type() == CV_32FC3);
+    // Auto-exposure on the log-average luminance (camera-like, with a little random bias).
+    double sumLog = 0;
+    size_t n = 0;
+    for (int y = 0; y < lin.rows; y += 2) {
+        const cv::Vec3f* p = lin.ptr<cv::Vec3f>(y);
+        for (int x = 0; x < lin.cols; x += 2) {
+            double Y = 0.2126 * p[x][0] + 0.7152 * p[x][1] + 0.0722 * p[x][2];
+            sumLog += std::log(1e-4 + std::min(Y, 50.0));
+            ++n;
+        }
+    }
+    double logAvg = std::exp(sumLog / std::max<size_t>(n, 1));
+    double key = 0.30 * std::exp(rng.normal() * 0.15);
+    double exposure = key / std::max(logAvg, 1e-4);
+    cv::Vec3d cast(1 + 0.035 * rng.normal(), 1 + 0.02 * rng.normal(), 1 + 0.035 * rng.normal());
+    const double vign = rng.uniform(0.05, 0.25);
+    const double cxn = lin.cols * 0.5, cyn = lin.rows * 0.5, rmax2 = cxn * cxn + cyn * cyn;
+    // 1024-entry LUT for the filmic curve + sRGB (input clamped to 16x white).
+    std::vector<float> lut(4097);
+    for (int i = 0; i <= 4096; ++i) {
+        double x = i / 4096.0 * 16.0;
+        double f = (x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14);
+        lut[size_t(i)] = float(255.0 * srgbEncode(f));
+    }
+    cv::Mat f(lin.size(), CV_32FC3);
+    for (int y = 0; y < lin.rows; ++y) {
+        const cv::Vec3f* p = lin.ptr<cv::Vec3f>(y);
+        cv::Vec3f* o = f.ptr<cv::Vec3f>(y);
+        for (int x = 0; x < lin.cols; ++x) {
+            double dx = x - cxn, dy = y - cyn;
+            double v = exposure * (1.0 - vign * (dx * dx + dy * dy) / rmax2);
+            for (int c = 0; c < 3; ++c) {
+                double val = std::clamp(double(p[x][c]) * v * cast[c], 0.0, 16.0) / 16.0 * 4096.0;
+                int i0 = int(val);
+                double t = val - i0;
+                o[x][2 - c] = i0 >= 4096 ? lut[4096] : float(lut[size_t(i0)] * (1 - t) + lut[size_t(i0) + 1] * t);  // RGB -> BGR
+            }
+        }
+    }
+    if (blur) {
+        double s = rng.uniform(0.45, 0.8);
+        cv::GaussianBlur(f, f, cv::Size(0, 0), s, s, cv::BORDER_REPLICATE);
+    }
+    if (sensorNoise > 0) {
+        cv::Mat noise(f.size(), CV_32FC3);
+        cv::RNG cr(rng.next());
+        cr.fill(noise, cv::RNG::NORMAL, 0.0, 255.0 * sensorNoise);
+        // Signal-dependent (shot-like) component: brighter pixels get a bit more noise.
+        cv::Mat scale;
+        f.convertTo(scale, CV_32F, 1.0 / 255.0, 0.25);
+        cv::sqrt(scale, scale);
+        cv::multiply(noise, scale, noise);
+        f += noise;
+    }
+    cv::Mat out;
+    f.convertTo(out, CV_8UC3);
+    return out;
+}
+
+cv::Mat kinectDepth(const cv::Mat& d, const cv::Mat& inst, Rng& rng) {
+    CV_Assert(d.type() == CV_32F);
+    const double bf = 0.075 * 580.0;  // baseline x focal (m px)
+    cv::Mat out = d.clone();
+    cv::RNG cr(rng.next());
+    // Edge holes: large depth jumps, spread sideways like the Kinect's projector shadow.
+    cv::Mat edges(d.size(), CV_8U, cv::Scalar(0));
+    for (int y = 1; y < d.rows - 1; ++y)
+        for (int x = 1; x < d.cols - 1; ++x) {
+            float z = d.at<float>(y, x);
+            float zx = d.at<float>(y, x + 1), zy = d.at<float>(y + 1, x);
+            if (z <= 0) continue;
+            if (std::abs(zx - z) > 0.08f * z || std::abs(zy - z) > 0.08f * z || (inst.at<int>(y, x) != inst.at<int>(y, x + 1) && std::abs(zx - z) > 0.04f * z))
+                edges.at<uint8_t>(y, x) = 255;
+        }
+    cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 3));
+    cv::dilate(edges, edges, k);
+    for (int y = 0; y < d.rows; ++y)
+        for (int x = 0; x < d.cols; ++x) {
+            float& z = out.at<float>(y, x);
+            if (z <= 0) continue;
+            if ((edges.at<uint8_t>(y, x) && cr.uniform(0.f, 1.f) < 0.7f) || z < 0.45f || z > 8.0f) { z = 0; continue; }
+            double disp = bf / z + cr.gaussian(0.05);
+            disp = std::round(disp * 8.0) / 8.0;  // 1/8 px quantisation
+            z = disp > 0 ? float(bf / disp) : 0.f;
+        }
+    // A few random dropout blobs (dark / specular surfaces).
+    int blobs = int(rng.uniform(0, 6));
+    for (int i = 0; i < blobs; ++i) {
+        cv::Point c(int(rng.uniform(0, d.cols)), int(rng.uniform(0, d.rows)));
+        cv::ellipse(out, c, cv::Size(int(rng.uniform(3, 18)), int(rng.uniform(3, 12))), rng.uniform(0, 180), 0, 360, cv::Scalar(0), -1);
+    }
+    return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+namespace {
+
+std::string jsonEscape(const std::string& s) {
+    std::string r;
+    for (unsigned char c : s) {
+        if (c == '"' || c == '\\') { r += '\\'; r += char(c); }
+        else if (c < 0x20) { char b[8]; std::snprintf(b, sizeof(b), "\\u%04x", c); r += b; }
+        else r += char(c);
+    }
+    return r;
+}
+std::string num(double v, int prec = 6) {
+    char b[64];
+    std::snprintf(b, sizeof(b), "%.*f", prec, v);
+    return b;
+}
+
+class WorkQueue {
+public:
+    explicit WorkQueue(int n) {
+        for (int i = 0; i < std::max(1, n); ++i) th_.emplace_back([this] { loop(); });
+    }
+    ~WorkQueue() { try { finish(); } catch (...) {} }
+    void push(std::function<void()> f) {
+        std::unique_lock<std::mutex> lk(mu_);
+        cvFull_.wait(lk, [&] { return q_.size() < 8; });
+        q_.push_back(std::move(f));
+        cv_.notify_one();
+    }
+    void finish() {
+        {
+            std::lock_guard<std::mutex> lk(mu_);
+            if (done_) return;
+            done_ = true;
+        }
+        cv_.notify_all();
+        for (auto& t : th_) t.join();
+        if (!error_.empty()) throw std::runtime_error(error_);
+    }
+private:
+    void loop() {
+        for (;;) {
+            std::function<void()> f;
+            {
+                std::unique_lock<std::mutex> lk(mu_);
+                cv_.wait(lk, [&] { return done_ || !q_.empty(); });
+                if (q_.empty()) return;
+                f = std::move(q_.front());
+                q_.pop_front();
+                cvFull_.notify_one();
+            }
+            try { f(); } catch (const std::exception& e) { std::lock_guard<std::mutex> lk(mu_); error_ = e.what(); }
+        }
+    }
+    std::vector<std::thread> th_;
+    std::deque<std::function<void()>> q_;
+    std::mutex mu_;
+    std::condition_variable cv_, cvFull_;
+    bool done_ = false;
+    std::string error_;
+};
+
+bool acceptView(const RenderOutput& o, const Scene& s, int objectsInScene) {
+    const int N = o.depth.rows * o.depth.cols;
+    int valid = 0, nearPx = 0, shell = 0;
+    std::map<int, int> counts;
+    std::vector<float> zs;
+    zs.reserve(size_t(N / 16 + 1));
+    for (int y = 0; y < o.depth.rows; ++y) {
+        const float* d = o.depth.ptr<float>(y);
+        const int* id = o.instance.ptr<int>(y);
+        for (int x = 0; x < o.depth.cols; ++x) {
+            if (d[x] > 0) ++valid;
+            if (d[x] > 0 && d[x] < 0.5f) ++nearPx;
+            if (id[x] > 0 && id[x] < 10) ++shell;
+            if (id[x] >= 10) ++counts[id[x]];
+            if (((x | y) & 3) == 0 && d[x] > 0) zs.push_back(d[x]);
+        }
+    }
+    (void)s;
+    if (valid < 0.85 * N || nearPx > 0.04 * N || zs.empty()) return false;
+    std::nth_element(zs.begin(), zs.begin() + long(zs.size() / 2), zs.end());
+    if (zs[zs.size() / 2] < 1.3f) return false;
+    int objects = 0;
+    for (auto& kv : counts) if (kv.second > N * 0.004) ++objects;
+    if (objects < std::min(3, objectsInScene)) return false;
+    if (objectsInScene > 2 && shell > 0.8 * N) return false;
+    return true;
+}
+
+}  // namespace
+
+cv::Mat contactSheet(const std::string& dir, int maxFrames, int pairsPerRow) {
+    std::ifstream lf(fs::path(dir) / "list.txt");
+    std::string a, b;
+    std::vector<cv::Mat> tiles;
+    while ((int)tiles.size() < maxFrames && (lf >> a >> b)) {
+        cv::Mat rgb = cv::imread((fs::path(dir) / a).string(), cv::IMREAD_COLOR);
+        cv::Mat d = cv::imread((fs::path(dir) / b).string(), cv::IMREAD_UNCHANGED);
+        if (rgb.empty() || d.empty()) continue;
+        cv::Mat d8, dc;
+        d.convertTo(d8, CV_8U, 255.0 / 8000.0);  // 0-8 m
+        cv::applyColorMap(d8, dc, cv::COLORMAP_TURBO);
+        dc.setTo(cv::Scalar(0, 0, 0), d == 0);
+        cv::Size ts(320, 240);
+        cv::resize(rgb, rgb, ts, 0, 0, cv::INTER_AREA);
+        cv::resize(dc, dc, ts, 0, 0, cv::INTER_NEAREST);
+        cv::Mat pair;
+        cv::hconcat(rgb, dc, pair);
+        tiles.push_back(pair);
+    }
+    if (tiles.empty()) return cv::Mat();
+    pairsPerRow = std::max(1, pairsPerRow);
+    while (tiles.size() % size_t(pairsPerRow)) tiles.push_back(cv::Mat::zeros(tiles[0].size(), CV_8UC3));
+    std::vector<cv::Mat> rowsM;
+    for (size_t i = 0; i < tiles.size(); i += size_t(pairsPerRow)) {
+        cv::Mat r;
+        cv::hconcat(std::vector<cv::Mat>(tiles.begin() + long(i), tiles.begin() + long(i) + pairsPerRow), r);
+        rowsM.push_back(r);
+    }
+    cv::Mat sheet;
+    cv::vconcat(rowsM, sheet);
+    return sheet;
+}
+
+GeneratorStats runGenerator(const GeneratorOptions& opt) {
+    if (opt.output.empty()) throw std::runtime_error("--output=DIR is required");
+    const auto t0 = std::chrono::steady_clock::now();
+    AssetPaths paths = AssetPaths::discover(opt.furnitureDir);
+    if (paths.furniture.empty())
+        throw std::runtime_error("no Sweet Home 3D furniture catalogs (*.sh3f) in " + opt.furnitureDir +
+                                 ": install the Debian package sweethome3d-furniture");
+    Library lib(paths);
+    if (lib.items.empty()) throw std::runtime_error("furniture catalogs could not be parsed");
+    if (paths.jar.empty() && opt.progress)
+        std::cerr << "tstdepth_synth: sweethome3d.jar not found (package sweethome3d): using procedural floor/wall textures only\n";
+    const Intrinsics K = Intrinsics::nyu().scaled(opt.width, opt.height);
+    Renderer R(K, opt.render);
+    if (opt.progress) std::cerr << "tstdepth_synth: " << lib.items.size() << " furniture models, renderer " << R.glRenderer() << "\n";
+
+    fs::create_directories(opt.output);
+    GeneratorStats st;
+    struct Row { std::string rgb, depth; };
+    std::vector<Row> rows;
+    std::mutex creditsMu;
+    std::map<std::string, std::string> credits;  // key -> line
+    WorkQueue pool(std::max(1, opt.threads));
+    const std::string ext = opt.jpeg ? ".jpg" : ".png";
+    int sceneIdx = 0, emptyScenes = 0;
+    while (st.frames < opt.count) {
+        const uint64_t sceneSeed = hashCombine(opt.seed, uint64_t(sceneIdx));
+        SceneOptions so;
+        so.roomType = opt.roomType;
+        auto scene = std::make_shared<Scene>(buildScene(lib, sceneSeed, so));
+        char sname[96];
+        std::snprintf(sname, sizeof(sname), "%s_%04d", scene->roomType.c_str(), sceneIdx);
+        const std::string sceneName = sname;
+        ++sceneIdx;
+        R.setScene(*scene, &lib);
+        int objectsInScene = 0;
+        for (const Instance& in : scene->instances) if (in.id >= 10 && in.label != "door" && in.label != "window") ++objectsInScene;
+        int made = 0;
+        const int views = std::min(opt.viewsPerScene, opt.count - st.frames);
+        for (int v = 0; v < views; ++v) {
+            Rng vr(hashCombine(sceneSeed, 1000 + uint64_t(v)));
+            RenderOutput out;
+            Mat4 pose;
+            bool ok = false;
+            for (int attempt = 0; attempt < 20 && !ok; ++attempt) {
+                pose = sampleCameraPose(*scene, vr);
+                R.renderGeometry(pose, out);
+                ok = acceptView(out, *scene, objectsInScene);
+                if (!ok) ++st.rejected;
+            }
+            if (!ok) continue;
+            R.renderColor(pose, out);
+            const int frame = st.frames++;
+            ++made;
+            char fn[64];
+            std::snprintf(fn, sizeof(fn), "%05d", frame);
+            Row row{sceneName + "/rgb_" + fn + ext, sceneName + "/sync_depth_" + fn + ".png"};
+            rows.push_back(row);
+            fs::create_directories(fs::path(opt.output) / sceneName);
+            const uint64_t frameSeed = hashCombine(sceneSeed, 5000 + uint64_t(v));
+            auto job = [&, scene, out, pose, row, frame, frameSeed, sceneName, fnS = std::string(fn)]() {
+                Rng fr(frameSeed);
+                cv::Mat rgb = toneMap(out.color, fr, opt.sensorNoise, opt.blur);
+                cv::Mat depthM = opt.kinectNoise ? kinectDepth(out.depth, out.instance, fr) : out.depth;
+                cv::Mat mm = depthToMillimetres(depthM);
+                cv::Mat ids;
+                out.instance.convertTo(ids, CV_16U);
+                const fs::path dir = fs::path(opt.output);
+                std::vector<int> params;
+                if (opt.jpeg) params = {cv::IMWRITE_JPEG_QUALITY, 95};
+                else params = {cv::IMWRITE_PNG_COMPRESSION, 1};
+                if (!cv::imwrite((dir / row.rgb).string(), rgb, params)) throw std::runtime_error("cannot write " + row.rgb);
+                const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, 1};
+                if (!cv::imwrite((dir / row.depth).string(), mm, png)) throw std::runtime_error("cannot write " + row.depth);
+                const std::string instName = sceneName + "/instance_" + fnS + ".png";
+                cv::imwrite((dir / instName).string(), ids, png);
+                // Metadata.
+                std::map<int, int> pix;
+                for (int y = 0; y < out.instance.rows; ++y) {
+                    const int* p = out.instance.ptr<int>(y);
+                    for (int x = 0; x < out.instance.cols; ++x) ++pix[p[x]];
+                }
+                std::ostringstream js;
+                js << "{\n  \"frame\": " << frame << ",\n  \"scene\": \"" << sceneName << "\",\n  \"room_type\": \"" << scene->roomType
+                   << "\",\n  \"room_size_m\": [" << num(scene->roomW, 4) << ", " << num(scene->roomL, 4) << ", " << num(scene->roomH, 4) << "],\n";
+                js << "  \"rgb\": \"" << row.rgb << "\",\n  \"depth\": \"" << row.depth << "\",\n  \"depth_unit\": \"millimetre, z along the optical axis, 0 = invalid\",\n";
+                js << "  \"depth_noise\": \"" << (opt.kinectNoise ? "kinect" : "none") << "\",\n";
+                js << "  \"instance\": \"" << instName << "\",\n  \"instance_encoding\": \"uint16 id, 0 = background/outside, 1 floor, 2 ceiling, 3-6 walls, 7 baseboard, 8 corridor, >= 10 objects\",\n";
+                js << "  \"intrinsics\": {\"width\": " << K.width << ", \"height\": " << K.height << ", \"fx\": " << num(K.fx) << ", \"fy\": " << num(K.fy)
+                   << ", \"cx\": " << num(K.cx) << ", \"cy\": " << num(K.cy) << "},\n";
+                js << "  \"camera_frame\": \"OpenCV: x right, y down, z forward\",\n  \"world_frame\": \"metres, z up, floor at z = 0, room spans [0, W] x [0, L]\",\n";
+                js << "  \"camera_to_world\": [";
+                for (int r = 0; r < 4; ++r) {
+                    js << (r ? ", " : "") << "[";
+                    for (int c = 0; c < 4; ++c) js << (c ? ", " : "") << num(pose(r, c), 7);
+                    js << "]";
+                }
+                js << "],\n  \"lights\": [";
+                for (size_t i = 0; i < scene->lights.size(); ++i) {
+                    const Light& L = scene->lights[i];
+                    js << (i ? ", " : "") << "{\"position\": [" << num(L.position[0], 4) << ", " << num(L.position[1], 4) << ", " << num(L.position[2], 4)
+                       << "], \"color\": [" << num(L.color[0], 3) << ", " << num(L.color[1], 3) << ", " << num(L.color[2], 3) << "], \"intensity\": " << num(L.intensity, 3) << "}";
+                }
+                js << "],\n  \"window_view\": \"" << (scene->hdri >= 0 ? fs::path(lib.hdriPath(scene->hdri)).filename().string() + " (Blender studio light, CC0, Greg Zaal / HDRI Haven)" : std::string("none")) << "\",\n";
+                js << "  \"objects\": [\n";
+                std::vector<std::string> creditLines;
+                bool first = true;
+                for (const Instance& in : scene->instances) {
+                    if (in.item < 0) continue;
+                    const FurnitureItem& f = lib.items[size_t(in.item)];
+                    int px = pix.count(int(in.id)) ? pix[int(in.id)] : 0;
+                    js << (first ? "" : ",\n") << "    {\"id\": " << in.id << ", \"label\": \"" << jsonEscape(in.label) << "\", \"name\": \"" << jsonEscape(f.name)
+                       << "\", \"catalog\": \"" << jsonEscape(f.catalog) << "\", \"category\": \"" << jsonEscape(f.category) << "\", \"creator\": \""
+                       << jsonEscape(f.creator) << "\", \"license\": \"" << jsonEscape(f.license) << "\", \"position\": [" << num(in.center[0], 4) << ", "
+                       << num(in.center[1], 4) << ", " << num(in.center[2], 4) << "], \"yaw\": " << num(in.yaw, 4) << ", \"size\": [" << num(in.size[0], 4)
+                       << ", " << num(in.size[1], 4) << ", " << num(in.size[2], 4) << "], \"pixels\": " << px << "}";
+                    first = false;
+                    std::string line = f.name + " by " + (f.creator.empty() ? std::string("unknown") : f.creator) + " (" + f.catalog + "; " + f.license + ")";
+                    if (f.ccBy() && std::find(creditLines.begin(), creditLines.end(), line) == creditLines.end()) creditLines.push_back(line);
+                }
+                js << "\n  ],\n  \"credits\": [";
+                for (size_t i = 0; i < creditLines.size(); ++i) js << (i ? ", " : "") << "\"" << jsonEscape(creditLines[i]) << "\"";
+                js << "]\n}\n";
+                std::ofstream(dir / (sceneName + "/meta_" + fnS + ".json")) << js.str();
+                std::lock_guard<std::mutex> lk(creditsMu);
+                for (const std::string& l : creditLines) credits[l] = l;
+            };
+            pool.push(job);
+            if (opt.progress) {
+                double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                int w = 30, fill = int(w * double(st.frames) / opt.count);
+                std::fprintf(stderr, "\r[%s%s] %d/%d frames, %d scenes, %.2f frames/s ", std::string(size_t(fill), '#').c_str(),
+                             std::string(size_t(w - fill), ' ').c_str(), st.frames, opt.count, sceneIdx, st.frames / std::max(sec, 1e-9));
+                std::fflush(stderr);
+            }
+        }
+        if (made == 0 && ++emptyScenes > 50 + opt.count)
+            throw std::runtime_error("no acceptable views found; the scene grammar or assets look broken");
+    }
+    pool.finish();
+    if (opt.progress) std::fprintf(stderr, "\n");
+    st.scenes = sceneIdx;
+    {
+        std::ofstream lf(fs::path(opt.output) / "list.txt");
+        for (const Row& r : rows) lf << r.rgb << " " << r.depth << "\n";
+    }
+    {
+        std::ofstream cf(fs::path(opt.output) / "CREDITS.txt");
+        cf << "Furniture models from the Sweet Home 3D catalogs (Debian package sweethome3d-furniture).\n"
+              "CC-BY 3.0 models used in this data set (attribution required):\n";
+        for (auto& kv : credits) cf << "  " << kv.first << "\n";
+        cf << "CC0 models (BlendSwap-CC-0) need no credit. Window views: Blender studio-light HDRIs (CC0, Greg Zaal, HDRI Haven).\n"
+              "Floor/wall textures: Sweet Home 3D default textures (eTeks, GPL / CC-BY 3.0) where used.\n";
+    }
+    {
+        std::ofstream inf(fs::path(opt.output) / "info.json");
+        inf << "{\"generator\": \"tstdepth_synth\", \"seed\": " << opt.seed << ", \"count\": " << opt.count << ", \"views_per_scene\": " << opt.viewsPerScene
+            << ", \"width\": " << K.width << ", \"height\": " << K.height << ", \"fx\": " << num(K.fx) << ", \"fy\": " << num(K.fy) << ", \"cx\": " << num(K.cx)
+            << ", \"cy\": " << num(K.cy) << ", \"depth_unit\": \"mm\", \"kinect_noise\": " << (opt.kinectNoise ? "true" : "false") << "}\n";
+    }
+    st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return st;
+}
+
+}  // namespace synth

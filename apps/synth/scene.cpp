@@ -1,0 +1,877 @@
+// Seeded room grammar: room shell with doors/windows, furniture along walls and in the middle,
+// chairs at tables, small objects on surfaces, ceiling/window lights; NYU-style camera sampling.
+#include "synth.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cstdlib>
+#include <iostream>
+
+namespace synth {
+
+// ---------------------------------------------------------------------------------------------
+// Library
+Library::Library(const AssetPaths& paths) : paths_(paths) {
+    for (const std::string& f : paths.furniture) {
+        try {
+            auto v = loadFurnitureCatalog(f);
+            items.insert(items.end(), v.begin(), v.end());
+        } catch (const std::exception& e) {
+            std::cerr << "tstdepth_synth: skipping " << f << ": " << e.what() << "\n";
+        }
+    }
+    byRole.assign(size_t(Role::Count), {});
+    for (size_t i = 0; i < items.size(); ++i) byRole[size_t(items[i].role)].push_back(int(i));
+    if (!paths.jar.empty()) {
+        for (const TextureItem& t : loadTextureCatalog(paths.jar)) {
+            if (t.category == "Floor") floorTextures.push_back(t);
+            else if (t.category == "Wall") wallTextures.push_back(t);
+        }
+    }
+}
+
+const ZipArchive& Library::zip(const std::string& path) {
+    auto it = zips_.find(path);
+    if (it != zips_.end()) return *it->second;
+    auto z = std::make_unique<ZipArchive>(path);
+    const ZipArchive& r = *z;
+    zips_[path] = std::move(z);
+    return r;
+}
+
+std::shared_ptr<Mesh> Library::mesh(int item) {
+    auto it = meshes_.find(item);
+    if (it != meshes_.end()) return it->second;
+    std::shared_ptr<Mesh> m;
+    try {
+        const FurnitureItem& f = items[size_t(item)];
+        m = loadFurnitureMesh(f, zip(f.archive));
+    } catch (const std::exception& e) {
+        std::cerr << "tstdepth_synth: cannot load " << items[size_t(item)].name << ": " << e.what() << "\n";
+    }
+    if (meshes_.size() > 600) meshes_.clear();  // bound memory; reload on demand
+    meshes_[item] = m;
+    return m;
+}
+
+cv::Mat Library::texture(const TextureItem& t) {
+    const std::string key = t.archive + ":" + t.image;
+    auto it = textures_.find(key);
+    if (it != textures_.end()) return it->second;
+    std::vector<uint8_t> bytes;
+    cv::Mat img;
+    if (zip(t.archive).read(t.image, bytes)) img = cv::imdecode(bytes, cv::IMREAD_COLOR);
+    textures_[key] = img;
+    return img;
+}
+
+cv::Mat Library::hdri(int i) {
+    auto it = hdris_.find(i);
+    if (it != hdris_.end()) return it->second;
+    cv::Mat img = cv::imread(paths_.hdris[size_t(i)], cv::IMREAD_UNCHANGED);
+    if (!img.empty()) {
+        if (img.channels() == 4) cv::cvtColor(img, img, cv::COLOR_BGRA2RGB);
+        else if (img.channels() == 3) cv::cvtColor(img, img, cv::COLOR_BGR2RGB);
+        img.convertTo(img, CV_32FC3);
+        if (img.cols > 1024) cv::resize(img, img, cv::Size(1024, 512), 0, 0, cv::INTER_AREA);
+    }
+    hdris_[i] = img;
+    return img;
+}
+
+// ---------------------------------------------------------------------------------------------
+namespace {
+
+Mat4 placeMatrix(const Vec3& pos, double yaw, double sx = 1, double sy = 1, double sz = 1) {
+    double c = std::cos(yaw), s = std::sin(yaw);
+    return Mat4(c * sx, -s * sy, 0, pos[0], s * sx, c * sy, 0, pos[1], 0, 0, sz, pos[2], 0, 0, 0, 1);
+}
+
+cv::Mat paintTexture(cv::Vec3d bgr, double amp, double blur, uint64_t seed, int size = 256) {
+    cv::RNG rng(seed);
+    cv::Mat n(size, size, CV_32F);
+    rng.fill(n, cv::RNG::NORMAL, 0.0, 1.0);
+    if (blur > 0) {  // tileable: blur a 3x3 tiling and keep the centre
+        cv::Mat big;
+        cv::repeat(n, 3, 3, big);
+        cv::GaussianBlur(big, big, cv::Size(0, 0), blur, blur);
+        big(cv::Rect(size, size, size, size)).copyTo(n);
+    }
+    cv::Scalar m, sd;
+    cv::meanStdDev(n, m, sd);
+    n = (n - m[0]) / std::max(sd[0], 1e-6);
+    cv::Mat fine(size, size, CV_32F);
+    rng.fill(fine, cv::RNG::NORMAL, 0.0, 1.0);
+    n = n * amp + fine * (amp * 0.35);
+    cv::Mat out(size, size, CV_8UC3);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            double f = 1.0 + n.at<float>(y, x);
+            out.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<uchar>(bgr[0] * f), cv::saturate_cast<uchar>(bgr[1] * f),
+                                                cv::saturate_cast<uchar>(bgr[2] * f));
+        }
+    return out;
+}
+
+struct Surface {  // room surface material
+    cv::Mat texture;
+    double tw = 1, th = 1;  // metres per texture repeat
+    cv::Vec3f kd{0.8f, 0.8f, 0.8f};
+    std::string name;
+};
+
+std::shared_ptr<Mesh> makeMesh(const Surface& s) {
+    auto m = std::make_shared<Mesh>();
+    Material mat;
+    mat.kd = s.kd;
+    mat.ns = 8;
+    mat.ks = cv::Vec3f(0.03f, 0.03f, 0.03f);
+    if (!s.texture.empty()) { mat.texture = 0; m->textures.push_back(s.texture); }
+    m->materials.push_back(mat);
+    return m;
+}
+
+void addQuad(Mesh& m, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& n,
+             const cv::Vec2d& ta, const cv::Vec2d& tb, const cv::Vec2d& tc, const cv::Vec2d& td) {
+    uint32_t base = uint32_t(m.vertices.size() / 8);
+    m.addVertex(a, n, ta[0], ta[1]);
+    m.addVertex(b, n, tb[0], tb[1]);
+    m.addVertex(c, n, tc[0], tc[1]);
+    m.addVertex(d, n, td[0], td[1]);
+    m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+}
+
+void finish(Mesh& m) {
+    m.groups.clear();
+    if (!m.indices.empty()) m.groups.push_back({0, uint32_t(m.indices.size()), 0});
+    m.computeBounds();
+}
+
+// Sorted breakpoints 0..len every `step`, plus extra cuts inside (0, len).
+std::vector<double> breaks(double len, double step, const std::vector<double>& extra = {}) {
+    std::vector<double> v;
+    int n = std::max(1, int(std::ceil(len / step - 1e-9)));
+    for (int i = 0; i <= n; ++i) v.push_back(len * i / n);
+    for (double e : extra) if (e > 1e-6 && e < len - 1e-6) v.push_back(e);
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end(), [](double a, double b) { return std::abs(a - b) < 1e-7; }), v.end());
+    return v;
+}
+
+// T-junction-free grid over origin + a*U + b*V (a in us, b in vs). Small cells also keep near-plane
+// clipping local: clipped huge triangles crack on llvmpipe.
+template <class Skip, class UV>
+void addGrid(Mesh& m, const Vec3& origin, const Vec3& U, const Vec3& V, const std::vector<double>& us,
+             const std::vector<double>& vs, const Vec3& n, Skip skip, UV uv) {
+    const uint32_t base = uint32_t(m.vertices.size() / 8), nu = uint32_t(us.size());
+    for (double b : vs)
+        for (double a : us) {
+            cv::Vec2d t = uv(a, b);
+            m.addVertex(origin + U * a + V * b, n, t[0], t[1]);
+        }
+    for (size_t j = 0; j + 1 < vs.size(); ++j)
+        for (size_t i = 0; i + 1 < us.size(); ++i) {
+            if (skip(0.5 * (us[i] + us[i + 1]), 0.5 * (vs[j] + vs[j + 1]))) continue;
+            uint32_t a = base + uint32_t(j) * nu + uint32_t(i), b = a + 1, c = a + nu + 1, d = a + nu;
+            m.indices.insert(m.indices.end(), {a, b, c, a, c, d});
+        }
+}
+const double kCell = 0.25;
+
+std::shared_ptr<Mesh> planeMesh(const Surface& s, double W, double L, double z, bool up) {
+    auto m = makeMesh(s);
+    addGrid(*m, Vec3(0, 0, z), Vec3(1, 0, 0), Vec3(0, 1, 0), breaks(W, kCell), breaks(L, kCell), Vec3(0, 0, up ? 1 : -1),
+            [](double, double) { return false; }, [&](double a, double b) { return cv::Vec2d(a / s.tw, (L - b) / s.th); });
+    finish(*m);
+    return m;
+}
+
+struct WallDef { Vec3 start, dir, n; double len; };
+struct Opening { int wall; double s0, s1, z0, z1; bool door; };
+
+std::array<WallDef, 4> wallDefs(double W, double L) {
+    return {WallDef{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, W}, WallDef{{W, 0, 0}, {0, 1, 0}, {-1, 0, 0}, L},
+            WallDef{{W, L, 0}, {-1, 0, 0}, {0, -1, 0}, W}, WallDef{{0, L, 0}, {0, -1, 0}, {1, 0, 0}, L}};
+}
+
+// Wall face with rectangular holes, plus reveals of thickness t (all on one shared grid).
+std::shared_ptr<Mesh> wallMesh(const Surface& s, const WallDef& w, double H, const std::vector<Opening>& ops, double t) {
+    auto m = makeMesh(s);
+    std::vector<double> sx, zx;
+    for (const Opening& o : ops) { sx.push_back(o.s0); sx.push_back(o.s1); zx.push_back(o.z0); zx.push_back(o.z1); }
+    const std::vector<double> us = breaks(w.len, kCell, sx), vs = breaks(H, kCell, zx);
+    auto inside = [&](double a, double b) {
+        for (const Opening& o : ops) if (a > o.s0 && a < o.s1 && b > o.z0 && b < o.z1) return true;
+        return false;
+    };
+    addGrid(*m, w.start, w.dir, Vec3(0, 0, 1), us, vs, w.n, inside, [&](double a, double b) { return cv::Vec2d(a / s.tw, (H - b) / s.th); });
+    auto sub = [](const std::vector<double>& v, double lo, double hi) {
+        std::vector<double> r;
+        for (double x : v) if (x >= lo - 1e-7 && x <= hi + 1e-7) r.push_back(x);
+        return r;
+    };
+    const std::vector<double> ts = {0.0, t};
+    const auto never = [](double, double) { return false; };
+    for (const Opening& o : ops) {
+        const std::vector<double> oz = sub(vs, o.z0, o.z1), os = sub(us, o.s0, o.s1);
+        const Vec3 out = -w.n;
+        auto uvS = [&](double a, double b) { return cv::Vec2d(a / s.tw, b / s.th); };
+        addGrid(*m, w.start + w.dir * o.s0, out, Vec3(0, 0, 1), ts, oz, w.dir, never, uvS);
+        addGrid(*m, w.start + w.dir * o.s1, out, Vec3(0, 0, 1), ts, oz, -w.dir, never, uvS);
+        addGrid(*m, w.start + Vec3(0, 0, o.z1), w.dir, out, os, ts, Vec3(0, 0, -1), never, uvS);
+        addGrid(*m, w.start + Vec3(0, 0, o.z0), w.dir, out, os, ts, Vec3(0, 0, 1), never, uvS);
+    }
+    finish(*m);
+    return m;
+}
+
+std::shared_ptr<Mesh> boxMesh(const Surface& s, const Vec3& lo, const Vec3& hi) {
+    auto m = makeMesh(s);
+    const Vec3 c[8] = {{lo[0], lo[1], lo[2]}, {hi[0], lo[1], lo[2]}, {hi[0], hi[1], lo[2]}, {lo[0], hi[1], lo[2]},
+                       {lo[0], lo[1], hi[2]}, {hi[0], lo[1], hi[2]}, {hi[0], hi[1], hi[2]}, {lo[0], hi[1], hi[2]}};
+    const cv::Vec2d a(0, 0), b(1, 0), d(1, 1), e(0, 1);
+    addQuad(*m, c[0], c[1], c[5], c[4], {0, -1, 0}, a, b, d, e);
+    addQuad(*m, c[1], c[2], c[6], c[5], {1, 0, 0}, a, b, d, e);
+    addQuad(*m, c[2], c[3], c[7], c[6], {0, 1, 0}, a, b, d, e);
+    addQuad(*m, c[3], c[0], c[4], c[7], {-1, 0, 0}, a, b, d, e);
+    addQuad(*m, c[4], c[5], c[6], c[7], {0, 0, 1}, a, b, d, e);
+    addQuad(*m, c[0], c[3], c[2], c[1], {0, 0, -1}, a, b, d, e);
+    finish(*m);
+    return m;
+}
+
+// 2D footprint with a vertical extent, for collision tests.
+struct Box2 {
+    double x0, y0, x1, y1, z0, z1;
+    bool overlaps(const Box2& o, double margin = 0) const {
+        return x0 < o.x1 + margin && o.x0 < x1 + margin && y0 < o.y1 + margin && o.y0 < y1 + margin && z0 < o.z1 && o.z0 < z1;
+    }
+};
+
+Box2 footprint(const Vec3& c, double yaw, double w, double d, double z0, double h) {
+    double cs = std::abs(std::cos(yaw)), sn = std::abs(std::sin(yaw));
+    double ex = 0.5 * (w * cs + d * sn), ey = 0.5 * (w * sn + d * cs);
+    return {c[0] - ex, c[1] - ey, c[0] + ex, c[1] + ey, z0, z0 + h};
+}
+
+struct Placed {
+    int item;
+    Vec3 pos;  // bottom centre
+    double yaw;
+    Box2 box;
+    int wall = -1;
+    double s = 0;  // position along the wall
+    Role role;
+};
+
+class Builder {
+public:
+    Builder(Library& lib, uint64_t seed) : lib_(lib), rng_(seed) {}
+    Scene build(const SceneOptions& opt);
+
+private:
+    Library& lib_;
+    Rng rng_;
+    Scene sc_;
+    double W_ = 4, L_ = 4, H_ = 2.6, T_ = 0.18;
+    std::vector<Opening> openings_;
+    std::vector<Box2> reserved_;  // door swing zones etc.
+    std::vector<Placed> placed_;
+    std::array<WallDef, 4> walls_;
+    uint32_t nextId_ = 10;
+
+    int pickItem(Role r, double maxW = 1e9, double maxD = 1e9, double maxH = 1e9) {
+        const auto& v = lib_.byRole[size_t(r)];
+        std::vector<int> ok;
+        for (int i : v) {
+            const FurnitureItem& f = lib_.items[size_t(i)];
+            if (f.width <= maxW && f.depth <= maxD && f.height <= maxH) ok.push_back(i);
+        }
+        if (ok.empty()) return -1;
+        for (int tries = 0; tries < 4; ++tries) {
+            int i = rng_.pick(ok);
+            if (lib_.mesh(i)) return i;
+        }
+        return -1;
+    }
+    bool freeAt(const Box2& b, int ignore = -1, double margin = 0.02) const {
+        if (b.x0 < -1e-6 || b.y0 < -1e-6 || b.x1 > W_ + 1e-6 || b.y1 > L_ + 1e-6) return false;
+        for (size_t i = 0; i < placed_.size(); ++i)
+            if (int(i) != ignore && placed_[i].box.overlaps(b, margin)) return false;
+        for (const Box2& r : reserved_)
+            if (r.overlaps(b)) return false;
+        return true;
+    }
+    int commit(int item, const Vec3& pos, double yaw, const Box2& box, int wall = -1, double s = 0) {
+        Placed p{item, pos, yaw, box, wall, s, lib_.items[size_t(item)].role};
+        placed_.push_back(p);
+        return int(placed_.size()) - 1;
+    }
+    // Against wall `w` at position s (centre along the wall); returns placed index or -1.
+    int tryWall(int item, int w, double s, double gap = 0.02, bool check = true, double zOverride = -1) {
+        const FurnitureItem& f = lib_.items[size_t(item)];
+        const WallDef& wd = walls_[size_t(w)];
+        if (s - f.width / 2 < 0.02 || s + f.width / 2 > wd.len - 0.02) return -1;
+        double yaw = std::atan2(wd.n[0], -wd.n[1]);
+        double z = zOverride >= 0 ? zOverride : f.elevation;
+        Vec3 pos = wd.start + wd.dir * s + wd.n * (f.depth / 2 + gap) + Vec3(0, 0, z);
+        Box2 b = footprint(pos, yaw, f.width, f.depth, z, f.height);
+        if (check && !freeAt(b)) return -1;
+        // Keep tall items out of window openings; keep everything out of door openings.
+        for (const Opening& o : openings_) {
+            if (o.wall != w) continue;
+            if (s + f.width / 2 > o.s0 - 0.03 && s - f.width / 2 < o.s1 + 0.03 && (o.door || z + f.height > o.z0 - 0.03) && z < o.z1)
+                return -1;
+        }
+        return commit(item, pos, yaw, b, w, s);
+    }
+    int placeAlongWall(int item, int tries = 25, int wall = -1) {
+        if (item < 0) return -1;
+        const FurnitureItem& f = lib_.items[size_t(item)];
+        for (int t = 0; t < tries; ++t) {
+            int w = wall >= 0 ? wall : rng_.randint(4);
+            double len = walls_[size_t(w)].len;
+            if (len < f.width + 0.1) continue;
+            double s = rng_.uniform(f.width / 2 + 0.05, len - f.width / 2 - 0.05);
+            if (rng_.chance(0.3)) s = rng_.chance(0.5) ? f.width / 2 + 0.03 : len - f.width / 2 - 0.03;  // corner
+            int r = tryWall(item, w, s);
+            if (r >= 0) return r;
+        }
+        return -1;
+    }
+    int placeCentre(int item, double yawJitter = 0.15, int tries = 25) {
+        if (item < 0) return -1;
+        const FurnitureItem& f = lib_.items[size_t(item)];
+        for (int t = 0; t < tries; ++t) {
+            double yaw = rng_.randint(4) * CV_PI / 2 + rng_.uniform(-yawJitter, yawJitter);
+            double m = 0.6 + 0.5 * std::max(f.width, f.depth);
+            if (W_ < 2 * m || L_ < 2 * m) return -1;
+            Vec3 pos(rng_.uniform(m, W_ - m), rng_.uniform(m, L_ - m), f.elevation);
+            Box2 b = footprint(pos, yaw, f.width, f.depth, f.elevation, f.height);
+            if (freeAt(b, -1, 0.25)) return commit(item, pos, yaw, b);
+        }
+        return -1;
+    }
+    int placeAt(int item, const Vec3& pos, double yaw, int ignore = -1, double margin = 0.02) {
+        if (item < 0) return -1;
+        const FurnitureItem& f = lib_.items[size_t(item)];
+        Box2 b = footprint(pos, yaw, f.width, f.depth, pos[2], f.height);
+        if (!freeAt(b, ignore, margin)) return -1;
+        return commit(item, pos, yaw, b);
+    }
+    // Beside a wall-placed item (nightstands by a bed).
+    void besides(int parent, Role r, int count) {
+        if (parent < 0) return;
+        const Placed p = placed_[size_t(parent)];
+        const FurnitureItem& pf = lib_.items[size_t(p.item)];
+        int item = pickItem(r, 0.7, 0.7, 0.9);
+        if (item < 0 || p.wall < 0) return;
+        const FurnitureItem& f = lib_.items[size_t(item)];
+        for (int side = 0; side < 2 && count > 0; ++side) {
+            double s = p.s + (side == 0 ? -1 : 1) * (pf.width / 2 + f.width / 2 + 0.05);
+            if (tryWall(item, p.wall, s) >= 0) --count;
+        }
+    }
+    void chairsAround(int table, int maxChairs) {
+        if (table < 0) return;
+        const Placed t = placed_[size_t(table)];
+        const FurnitureItem& tf = lib_.items[size_t(t.item)];
+        int chair = pickItem(rng_.chance(0.85) ? Role::Chair : Role::Stool, 0.7, 0.75, 1.2);
+        if (chair < 0) return;
+        const FurnitureItem& cf = lib_.items[size_t(chair)];
+        struct S { double ox, oy, face; };
+        std::vector<S> spots;
+        double hw = tf.width / 2, hd = tf.depth / 2, inset = cf.depth * 0.5 - 0.12;
+        int nW = tf.width > 1.3 ? 2 : 1;
+        for (int k = 0; k < nW; ++k) {
+            double ox = nW == 1 ? 0 : (k == 0 ? -tf.width / 4 : tf.width / 4);
+            spots.push_back({ox, -(hd + inset), 0});          // chair in front of table edge -y
+            spots.push_back({ox, hd + inset, CV_PI});
+        }
+        if (tf.depth > 0.7) { spots.push_back({-(hw + inset), 0, -CV_PI / 2}); spots.push_back({hw + inset, 0, CV_PI / 2}); }
+        int n = 0;
+        for (size_t i = 0; i < spots.size() && n < maxChairs; ++i) {
+            if (rng_.chance(0.2)) continue;
+            double c = std::cos(t.yaw), s = std::sin(t.yaw);
+            Vec3 pos(t.pos[0] + c * spots[i].ox - s * spots[i].oy, t.pos[1] + s * spots[i].ox + c * spots[i].oy, 0);
+            // Chair front (-y local) must face the table: chair yaw = table yaw + face + pi.
+            double yaw = t.yaw + spots[i].face + rng_.uniform(-0.15, 0.15);
+            if (spots[i].face == 0) yaw += 0;  // chair at -y side faces +y
+            yaw += CV_PI;
+            if (placeAt(chair, pos, yaw, table, 0.0) >= 0) ++n;
+        }
+    }
+    int inFrontOf(int parent, Role r, double dist) {
+        if (parent < 0) return -1;
+        const Placed p = placed_[size_t(parent)];
+        const FurnitureItem& pf = lib_.items[size_t(p.item)];
+        int item = pickItem(r, 1.6, 1.0, 0.8);
+        if (item < 0) return -1;
+        const FurnitureItem& f = lib_.items[size_t(item)];
+        Vec3 front(std::sin(p.yaw), -std::cos(p.yaw), 0);
+        Vec3 pos = p.pos + front * (pf.depth / 2 + dist + f.depth / 2);
+        pos[2] = f.elevation;
+        return placeAt(item, pos, p.yaw + (rng_.chance(0.5) ? 0 : CV_PI), -1, 0.05);
+    }
+    // Small objects on the top surface of a placed item.
+    void onTop(int parent, const std::vector<Role>& roles, int count) {
+        if (parent < 0) return;
+        const Placed p = placed_[size_t(parent)];
+        const FurnitureItem& pf = lib_.items[size_t(p.item)];
+        if (pf.dropOnTop <= 0.2 || pf.dropOnTop > 1.9) return;
+        const double top = p.pos[2] + pf.dropOnTop;
+        std::vector<Box2> local;
+        for (int k = 0; k < count * 3 && count > 0; ++k) {
+            int item = pickItem(roles[size_t(rng_.randint(int(roles.size())))], pf.width * 0.8, pf.depth * 0.8, 0.7);
+            if (item < 0) continue;
+            const FurnitureItem& f = lib_.items[size_t(item)];
+            double ax = pf.width / 2 - f.width / 2 - 0.02, ay = pf.depth / 2 - f.depth / 2 - 0.02;
+            if (ax < 0 || ay < 0) continue;
+            double ox = rng_.uniform(-ax, ax), oy = rng_.uniform(-ay, ay);
+            double c = std::cos(p.yaw), s = std::sin(p.yaw);
+            Vec3 pos(p.pos[0] + c * ox - s * oy, p.pos[1] + s * ox + c * oy, top);
+            double yaw = p.yaw + rng_.uniform(-0.6, 0.6);
+            Box2 b = footprint(pos, yaw, f.width, f.depth, top, f.height);
+            bool clash = false;
+            for (const Box2& o : local) clash = clash || o.overlaps(b, 0.01);
+            if (clash) continue;
+            local.push_back(b);
+            Placed q{item, pos, yaw, b, -1, 0, f.role};
+            placed_.push_back(q);
+            if (--count <= 0) break;
+        }
+    }
+    void floorClutter(const std::vector<Role>& roles, int count) {
+        for (int k = 0; k < count * 3 && count > 0; ++k) {
+            int item = pickItem(roles[size_t(rng_.randint(int(roles.size())))], 0.9, 0.9, 1.0);
+            if (item < 0) continue;
+            int r = rng_.chance(0.5) ? placeAlongWall(item, 6) : placeCentre(item, 0.8, 6);
+            if (r >= 0) --count;
+        }
+    }
+    void chairAtDesk(int d) {
+        if (d < 0) return;
+        const Placed p = placed_[size_t(d)];
+        int item = pickItem(rng_.chance(0.2) ? Role::Armchair : Role::Chair, 0.8, 0.8, 1.3);
+        if (item < 0) return;
+        const FurnitureItem& pf = lib_.items[size_t(p.item)];
+        const FurnitureItem& cf = lib_.items[size_t(item)];
+        Vec3 front(std::sin(p.yaw), -std::cos(p.yaw), 0);
+        Vec3 pos = p.pos + front * (pf.depth / 2 + cf.depth * 0.5 - rng_.uniform(0.0, 0.2));
+        pos[2] = 0;
+        placeAt(item, pos, p.yaw + CV_PI + rng_.uniform(-0.5, 0.5), d, 0.0);
+    }
+    void addOpenings(int doors, int windows);
+    void furnish(const std::string& type);
+    void shell();
+    void lights();
+};
+
+void Builder::addOpenings(int doors, int windows) {
+    auto tryOpening = [&](int item, bool door) {
+        if (item < 0) return;
+        const FurnitureItem& f = lib_.items[size_t(item)];
+        double scale = 1.0;
+        if (!door && f.tags.find("Adjustable") != std::string::npos) scale = rng_.uniform(1.0, 1.8);
+        double w = f.width * scale;
+        for (int t = 0; t < 20; ++t) {
+            int wi = rng_.randint(4);
+            const WallDef& wd = walls_[size_t(wi)];
+            if (wd.len < w + 0.6) continue;
+            double s = rng_.uniform(0.3 + w / 2, wd.len - 0.3 - w / 2);
+            double z0 = door ? 0.0 : (f.elevation > 0.2 ? f.elevation : rng_.uniform(0.75, 1.0));
+            double z1 = std::min(z0 + f.height, H_ - 0.08);
+            bool clash = false;
+            for (const Opening& o : openings_)
+                clash = clash || (o.wall == wi && s - w / 2 < o.s1 + 0.3 && s + w / 2 > o.s0 - 0.3);
+            if (clash) continue;
+            openings_.push_back({wi, s - w / 2, s + w / 2, z0, z1, door});
+            double yaw = std::atan2(wd.n[0], -wd.n[1]);
+            Vec3 pos = wd.start + wd.dir * s - wd.n * (T_ / 2) + Vec3(0, 0, z0);
+            Instance in;
+            in.mesh = lib_.mesh(item);
+            in.model = placeMatrix(pos, yaw, scale, 1, (z1 - z0) / f.height);
+            in.id = nextId_++;
+            in.label = door ? "door" : "window";
+            in.item = item;
+            in.center = pos;
+            in.size = Vec3(w, f.depth, z1 - z0);
+            in.yaw = yaw;
+            sc_.instances.push_back(in);
+            if (door) {  // keep the floor in front of the door free
+                Vec3 c = wd.start + wd.dir * s + wd.n * 0.45;
+                reserved_.push_back(footprint(c, yaw, w + 0.1, 0.9, 0, 2.2));
+            }
+            return;
+        }
+    };
+    for (int i = 0; i < doors; ++i) tryOpening(pickItem(Role::Door, 1.2, 0.4, 2.3), true);
+    for (int i = 0; i < windows; ++i) tryOpening(pickItem(Role::Window, 1.6, 0.4, std::max(0.5, H_ - 1.0)), false);
+}
+
+void Builder::furnish(const std::string& type) {
+    const std::vector<Role> decor = {Role::Small, Role::Small, Role::Small, Role::TableLamp};
+    auto wall = [&](Role r, double p, double maxW = 3.0, double maxH = 2.4) {
+        if (!rng_.chance(p)) return -1;
+        return placeAlongWall(pickItem(r, maxW, 1.0, std::min(maxH, H_ - 0.1)));
+    };
+    if (type == "living_room") {
+        int sofa = wall(Role::Sofa, 0.95);
+        if (rng_.chance(0.45)) {
+            int rug = pickItem(Role::Rug, W_ - 1.0, L_ - 1.0);
+            if (rug >= 0) {
+                const FurnitureItem& f = lib_.items[size_t(rug)];
+                Instance in;
+                in.mesh = lib_.mesh(rug);
+                Vec3 pos(W_ / 2 + rng_.uniform(-0.3, 0.3), L_ / 2 + rng_.uniform(-0.3, 0.3), 0.002);
+                double yaw = rng_.randint(2) * CV_PI / 2;
+                if (in.mesh && f.width < W_ - 0.4 && f.depth < L_ - 0.4) {
+                    in.model = placeMatrix(pos, yaw); in.id = nextId_++; in.label = "rug"; in.item = rug;
+                    in.center = pos; in.size = Vec3(f.width, f.depth, f.height); in.yaw = yaw;
+                    sc_.instances.push_back(in);
+                }
+            }
+        }
+        int table = inFrontOf(sofa, Role::CoffeeTable, rng_.uniform(0.35, 0.6));
+        onTop(table, decor, rng_.randint(4));
+        for (int i = 0; i < rng_.randint(3); ++i) placeCentre(pickItem(Role::Armchair), 0.5);
+        int tv = wall(Role::TvUnit, 0.5);
+        if (tv < 0) { int cab = wall(Role::Cabinet, 0.7, 2.0, 1.2); onTop(cab, {Role::Tv, Role::Small, Role::Small}, 1 + rng_.randint(3)); }
+        else onTop(tv, decor, rng_.randint(3));
+        for (int i = 0; i < 1 + rng_.randint(3); ++i) wall(Role::Bookcase, 0.6);
+        wall(Role::Shelves, 0.4);
+        wall(Role::Dresser, 0.3);
+        wall(Role::Piano, 0.08);
+        for (int i = 0; i < rng_.randint(3); ++i) wall(Role::Plant, 0.7);
+        wall(Role::FloorLamp, 0.5);
+        wall(Role::Radiator, 0.3);
+        if (rng_.chance(0.4)) chairsAround(placeCentre(pickItem(Role::DiningTable, 1.8, 1.2)), 4);
+    } else if (type == "bedroom" || type == "kids_room") {
+        bool kids = type == "kids_room";
+        int bed = -1;
+        for (int t = 0; t < 3 && bed < 0; ++t) bed = placeAlongWall(pickItem(kids && rng_.chance(0.4) ? Role::BabyBed : Role::Bed, kids ? 1.6 : 2.2), 25);
+        besides(bed, Role::Nightstand, kids ? 1 : 2);
+        for (size_t i = 0, n0 = placed_.size(); i < n0; ++i)
+            if (placed_[i].role == Role::Nightstand) onTop(int(i), {Role::TableLamp, Role::Small}, 1 + rng_.randint(2));
+        onTop(bed, {Role::Small}, rng_.randint(2));
+        wall(Role::Wardrobe, 0.75);
+        int dr = wall(Role::Dresser, 0.5);
+        onTop(dr, decor, rng_.randint(4));
+        if (rng_.chance(0.35)) { int d = wall(Role::Desk, 1.0, 1.6); onTop(d, decor, rng_.randint(4)); chairAtDesk(d); }
+        wall(Role::Chair, 0.3);
+        wall(Role::Bookcase, kids ? 0.6 : 0.3);
+        wall(Role::Shelves, 0.3);
+        wall(Role::Plant, 0.3);
+        wall(Role::Radiator, 0.3);
+        if (kids) floorClutter({Role::Toy, Role::Toy, Role::Small, Role::Box}, 2 + rng_.randint(4));
+        else floorClutter({Role::Box, Role::Small}, rng_.randint(3));
+    } else if (type == "kitchen") {
+        // A run of low units along one or two walls, upper cabinets above, fridge at an end.
+        int w0 = rng_.randint(4);
+        for (int run = 0; run < (rng_.chance(0.5) ? 2 : 1); ++run) {
+            int w = (w0 + run) % 4;
+            double len = walls_[size_t(w)].len;
+            double s = 0.02;
+            if (rng_.chance(0.6)) {
+                int fr = pickItem(Role::Fridge, 1.0, 0.9, H_ - 0.1);
+                if (fr >= 0) { double fw = lib_.items[size_t(fr)].width; if (tryWall(fr, w, s + fw / 2) >= 0) s += fw + 0.01; }
+            }
+            int lowItem = pickItem(Role::KitchenLow, 1.3, 0.8);
+            int upItem = rng_.chance(0.7) ? pickItem(Role::KitchenUpper, 1.3, 0.6) : -1;
+            for (int k = 0; k < 10 && lowItem >= 0; ++k) {
+                if (rng_.chance(0.3)) { int other = pickItem(Role::KitchenLow, 1.3, 0.8); if (other >= 0) lowItem = other; }
+                const FurnitureItem& lf = lib_.items[size_t(lowItem)];
+                if (s + lf.width > len - 0.02) break;
+                int r = tryWall(lowItem, w, s + lf.width / 2);
+                if (r >= 0) {
+                    onTop(r, {Role::Small, Role::Small}, rng_.randint(3));
+                    if (upItem >= 0) {
+                        const FurnitureItem& uf = lib_.items[size_t(upItem)];
+                        double z = uf.elevation > 1.2 ? uf.elevation : 1.45;
+                        if (z + uf.height < H_ - 0.02) tryWall(upItem, w, s + lf.width / 2, 0.02, true, z);
+                    }
+                    s += lf.width + 0.005;
+                } else s += 0.3;
+            }
+        }
+        wall(Role::KitchenHigh, 0.3);
+        int table = placeCentre(pickItem(Role::DiningTable, 1.8, 1.2), 0.1);
+        chairsAround(table, 2 + rng_.randint(3));
+        onTop(table, {Role::Small}, 1 + rng_.randint(4));
+        wall(Role::Plant, 0.2);
+        wall(Role::Radiator, 0.2);
+        floorClutter({Role::Small, Role::Box}, rng_.randint(2));
+    } else if (type == "bathroom") {
+        wall(Role::Bathtub, 0.75);
+        wall(Role::Toilet, 0.9);
+        int wb = wall(Role::Washbasin, 0.95);
+        onTop(wb, {Role::Small}, rng_.randint(3));
+        wall(Role::Shower, 0.35);
+        wall(Role::Radiator, 0.4);
+        wall(Role::Cabinet, 0.4, 1.0);
+        wall(Role::Plant, 0.15);
+        floorClutter({Role::Small}, rng_.randint(2));
+    } else if (type == "office") {
+        for (int i = 0; i < 1 + rng_.randint(3); ++i) {
+            int d = wall(Role::Desk, 1.0, 2.4);
+            onTop(d, {Role::Electronics, Role::Small, Role::Small, Role::TableLamp}, 1 + rng_.randint(4));
+            chairAtDesk(d);
+        }
+        for (int i = 0; i < 1 + rng_.randint(3); ++i) wall(Role::Bookcase, 0.8);
+        int cab = wall(Role::Cabinet, 0.5, 1.5);
+        onTop(cab, decor, rng_.randint(3));
+        wall(Role::Shelves, 0.4);
+        wall(Role::Plant, 0.5);
+        wall(Role::Radiator, 0.3);
+        floorClutter({Role::Box, Role::Small}, rng_.randint(3));
+    } else {  // dining_room
+        int table = placeCentre(pickItem(Role::DiningTable, 2.4, 1.3), 0.05);
+        chairsAround(table, 4 + rng_.randint(3));
+        onTop(table, {Role::Small, Role::Small}, 2 + rng_.randint(4));
+        int dr = wall(Role::Dresser, 0.7);
+        onTop(dr, decor, rng_.randint(4));
+        wall(Role::Cabinet, 0.5);
+        wall(Role::Bookcase, 0.4);
+        for (int i = 0; i < rng_.randint(3); ++i) wall(Role::Plant, 0.6);
+        wall(Role::Radiator, 0.3);
+    }
+}
+
+void Builder::shell() {
+    uint64_t texSeed = rng_.next();
+    auto paint = [&](double amp, double blur) {
+        static const cv::Vec3d palette[] = {{215, 228, 238}, {200, 222, 236}, {185, 205, 225}, {225, 232, 235}, {230, 230, 228},
+                                            {170, 200, 215}, {205, 210, 190}, {210, 205, 200}, {160, 190, 220}, {220, 225, 215},
+                                            {175, 190, 200}, {140, 175, 210}, {200, 190, 175}, {180, 215, 230}};
+        cv::Vec3d c = palette[rng_.randint(int(sizeof(palette) / sizeof(palette[0])))];
+        double shade = rng_.uniform(0.85, 1.05);
+        return paintTexture(c * shade, amp, blur, texSeed++);
+    };
+    Surface wallS, floorS, ceilS;
+    if (!lib_.wallTextures.empty() && rng_.chance(0.3)) {
+        const TextureItem& t = rng_.pick(lib_.wallTextures);
+        wallS.texture = lib_.texture(t); wallS.tw = t.width; wallS.th = t.height; wallS.name = t.name;
+    }
+    if (wallS.texture.empty()) { wallS.texture = paint(0.025, 6); wallS.tw = wallS.th = 1.3; wallS.name = "paint"; }
+    if (!lib_.floorTextures.empty() && rng_.chance(0.65)) {
+        const TextureItem& t = rng_.pick(lib_.floorTextures);
+        floorS.texture = lib_.texture(t); floorS.tw = t.width; floorS.th = t.height; floorS.name = t.name;
+    }
+    if (floorS.texture.empty()) {  // carpet
+        static const cv::Vec3d carpets[] = {{150, 165, 175}, {120, 130, 140}, {110, 120, 125}, {90, 100, 120}, {160, 170, 170}, {100, 90, 80}};
+        floorS.texture = paintTexture(carpets[rng_.randint(6)] * rng_.uniform(0.8, 1.1), 0.08, 1.2, texSeed++);
+        floorS.tw = floorS.th = 0.6; floorS.name = "carpet";
+    }
+    ceilS.texture = paintTexture(cv::Vec3d(232, 236, 238), 0.015, 5, texSeed++);
+    ceilS.tw = ceilS.th = 1.5;
+    ceilS.name = "ceiling";
+
+    auto addSurface = [&](std::shared_ptr<Mesh> m, const std::string& label, uint32_t id) {
+        Instance in;
+        in.mesh = std::move(m);
+        in.id = id;
+        in.label = label;
+        in.size = Vec3(W_, L_, H_);
+        in.center = Vec3(W_ / 2, L_ / 2, H_ / 2);
+        sc_.instances.push_back(in);
+    };
+    addSurface(planeMesh(floorS, W_, L_, 0.0, true), "floor", 1);
+    addSurface(planeMesh(ceilS, W_, L_, H_, false), "ceiling", 2);
+    Surface board;
+    board.texture = paintTexture(rng_.chance(0.6) ? cv::Vec3d(235, 238, 240) : cv::Vec3d(60, 90, 120), 0.02, 2, texSeed++, 64);
+    for (int w = 0; w < 4; ++w) {
+        std::vector<Opening> ops;
+        for (const Opening& o : openings_) if (o.wall == w) ops.push_back(o);
+        addSurface(wallMesh(wallS, walls_[size_t(w)], H_, ops, T_), "wall", uint32_t(3 + w));
+        // Baseboard segments between door openings.
+        const WallDef& wd = walls_[size_t(w)];
+        std::vector<std::pair<double, double>> segs = {{0, wd.len}};
+        for (const Opening& o : ops) {
+            if (!o.door) continue;
+            std::vector<std::pair<double, double>> next;
+            for (auto& sg : segs) {
+                if (o.s1 <= sg.first || o.s0 >= sg.second) { next.push_back(sg); continue; }
+                if (o.s0 > sg.first) next.push_back({sg.first, o.s0});
+                if (o.s1 < sg.second) next.push_back({o.s1, sg.second});
+            }
+            segs = next;
+        }
+        for (auto& sg : segs) {
+            if (sg.second - sg.first < 0.05) continue;
+            Vec3 a = wd.start + wd.dir * sg.first, b = wd.start + wd.dir * sg.second + wd.n * 0.015;
+            Vec3 lo(std::min(a[0], b[0]), std::min(a[1], b[1]), 0), hi(std::max(a[0], b[0]), std::max(a[1], b[1]), 0.08);
+            addSurface(boxMesh(board, lo, hi), "baseboard", 7);
+        }
+    }
+    // Dark backing behind door openings (a corridor wall).
+    Surface back;
+    back.texture = paintTexture(cv::Vec3d(120, 130, 140), 0.02, 3, texSeed++, 64);
+    for (const Opening& o : openings_) {
+        if (!o.door) continue;
+        const WallDef& wd = walls_[size_t(o.wall)];
+        Vec3 a = wd.start + wd.dir * (o.s0 - 0.2) - wd.n * (T_ + 0.6), b = wd.start + wd.dir * (o.s1 + 0.2) - wd.n * (T_ + 0.62);
+        Vec3 lo(std::min(a[0], b[0]), std::min(a[1], b[1]), 0), hi(std::max(a[0], b[0]), std::max(a[1], b[1]), o.z1 + 0.3);
+        addSurface(boxMesh(back, lo, hi), "corridor", 8);
+    }
+    sc_.openings.clear();
+    for (const Opening& o : openings_) sc_.openings.push_back(cv::Rect2d(o.s0, o.z0, o.s1 - o.s0, o.z1 - o.z0));
+}
+
+void Builder::lights() {
+    // Ceiling lamp(s): a model at the ceiling and a point light just below it.
+    int nCeil = (W_ * L_ > 16 && rng_.chance(0.4)) ? 2 : 1;
+    cv::Vec3f warm = rng_.chance(0.5) ? cv::Vec3f(1.0f, 0.86f, 0.68f) : cv::Vec3f(1.0f, 0.95f, 0.88f);
+    for (int i = 0; i < nCeil; ++i) {
+        Vec3 pos(nCeil == 1 ? W_ / 2 : (W_ > L_ ? W_ * (i + 0.5) / 2 : W_ / 2), nCeil == 1 ? L_ / 2 : (W_ > L_ ? L_ / 2 : L_ * (i + 0.5) / 2), 0);
+        pos[0] += rng_.uniform(-0.3, 0.3);
+        pos[1] += rng_.uniform(-0.3, 0.3);
+        int item = rng_.chance(0.85) ? pickItem(Role::CeilingLamp, 1.2, 1.2, std::min(0.9, H_ - 1.9)) : -1;
+        double bottom = H_ - 0.05;
+        if (item >= 0) {
+            const FurnitureItem& f = lib_.items[size_t(item)];
+            Instance in;
+            in.mesh = lib_.mesh(item);
+            bottom = H_ - f.height;
+            Vec3 p(pos[0], pos[1], bottom);
+            in.model = placeMatrix(p, rng_.uniform(0, CV_PI));
+            in.id = nextId_++;
+            in.label = "ceiling_lamp";
+            in.item = item;
+            in.center = p;
+            in.size = Vec3(f.width, f.depth, f.height);
+            in.castShadow = false;
+            sc_.instances.push_back(in);
+        }
+        Light L;
+        L.position = Vec3(pos[0], pos[1], std::max(1.7, bottom - 0.08));
+        L.color = warm;
+        L.intensity = float(rng_.uniform(5.0, 9.0) / nCeil);
+        sc_.lights.push_back(L);
+    }
+    // Daylight through a window, if any: a cool light just inside the opening.
+    for (const Opening& o : openings_) {
+        if (o.door || sc_.lights.size() >= 3) continue;
+        const WallDef& wd = walls_[size_t(o.wall)];
+        Light L;
+        L.position = wd.start + wd.dir * (0.5 * (o.s0 + o.s1)) + wd.n * 0.25 + Vec3(0, 0, 0.5 * (o.z0 + o.z1) + 0.2);
+        L.color = cv::Vec3f(0.85f, 0.93f, 1.05f);
+        L.intensity = float(rng_.uniform(2.0, 7.0));
+        sc_.lights.push_back(L);
+        break;
+    }
+    double amb = rng_.uniform(0.12, 0.3);
+    sc_.ambientSky = cv::Vec3f(float(amb * 1.0), float(amb * 1.0), float(amb * 1.05));
+    sc_.ambientGround = cv::Vec3f(float(amb * 0.55), float(amb * 0.5), float(amb * 0.45));
+}
+
+Scene Builder::build(const SceneOptions& opt) {
+    static const char* types[] = {"living_room", "bedroom", "kitchen", "bathroom", "office", "kids_room", "dining_room"};
+    static const double weights[] = {0.24, 0.24, 0.16, 0.1, 0.12, 0.07, 0.07};
+    std::string type = opt.roomType;
+    if (type.empty()) {
+        double u = rng_.uniform(), acc = 0;
+        type = types[0];
+        for (int i = 0; i < 7; ++i) { acc += weights[i]; if (u < acc) { type = types[i]; break; } }
+    }
+    sc_ = Scene();
+    sc_.roomType = type;
+    if (type == "bathroom") { W_ = rng_.uniform(1.8, 3.2); L_ = rng_.uniform(2.0, 3.5); }
+    else if (type == "kitchen") { W_ = rng_.uniform(2.6, 4.8); L_ = rng_.uniform(2.8, 5.0); }
+    else if (type == "living_room" || type == "dining_room") { W_ = rng_.uniform(3.4, 6.5); L_ = rng_.uniform(3.4, 6.5); }
+    else { W_ = rng_.uniform(2.8, 5.0); L_ = rng_.uniform(2.8, 5.0); }
+    H_ = rng_.uniform(2.4, 2.9);
+    sc_.roomW = W_; sc_.roomL = L_; sc_.roomH = H_;
+    walls_ = wallDefs(W_, L_);
+    addOpenings(1 + (rng_.chance(0.15) ? 1 : 0), type == "bathroom" ? rng_.randint(2) : 1 + rng_.randint(2) - (rng_.chance(0.15) ? 1 : 0));
+    furnish(type);
+    shell();
+    lights();
+    for (const Placed& p : placed_) {
+        const FurnitureItem& f = lib_.items[size_t(p.item)];
+        Instance in;
+        in.mesh = lib_.mesh(p.item);
+        if (!in.mesh) continue;
+        in.model = placeMatrix(p.pos, p.yaw);
+        in.id = nextId_++;
+        in.label = roleName(f.role);
+        in.item = p.item;
+        in.center = p.pos;
+        in.size = Vec3(f.width, f.depth, f.height);
+        in.yaw = p.yaw;
+        in.castShadow = !(f.role == Role::CeilingLamp);
+        sc_.instances.push_back(in);
+    }
+    if (lib_.hdriCount() > 0) {
+        sc_.hdri = rng_.randint(int(lib_.hdriCount()));
+        sc_.hdriYaw = rng_.uniform(0, 2 * CV_PI);
+    }
+    return sc_;
+}
+
+}  // namespace
+
+Scene buildScene(Library& lib, uint64_t seed, const SceneOptions& opt) {
+    Builder b(lib, seed);
+    return b.build(opt);
+}
+
+Scene emptyRoom(double w, double l, double h) {
+    Scene s;
+    s.roomType = "empty";
+    s.roomW = w; s.roomL = l; s.roomH = h;
+    Surface plain;
+    plain.texture = cv::Mat(4, 4, CV_8UC3, cv::Scalar(200, 200, 200));
+    auto add = [&](std::shared_ptr<Mesh> m, const std::string& label, uint32_t id) {
+        Instance in; in.mesh = std::move(m); in.id = id; in.label = label; s.instances.push_back(in);
+    };
+    add(planeMesh(plain, w, l, 0.0, true), "floor", 1);
+    add(planeMesh(plain, w, l, h, false), "ceiling", 2);
+    auto walls = wallDefs(w, l);
+    for (int i = 0; i < 4; ++i) add(wallMesh(plain, walls[size_t(i)], h, {}, 0.1), "wall", uint32_t(3 + i));
+    Light L;
+    L.position = Vec3(w / 2, l / 2, h - 0.1);
+    s.lights.push_back(L);
+    return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+Mat4 cameraPose(const Vec3& p, double yaw, double pitch, double roll) {
+    Vec3 f(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+    Vec3 x = f.cross(Vec3(0, 0, 1));
+    x /= cv::norm(x);
+    Vec3 y = f.cross(x);
+    double c = std::cos(roll), s = std::sin(roll);
+    Vec3 xr = x * c + y * s, yr = -x * s + y * c;
+    return Mat4(xr[0], yr[0], f[0], p[0], xr[1], yr[1], f[1], p[1], xr[2], yr[2], f[2], p[2], 0, 0, 0, 1);
+}
+
+Mat4 sampleCameraPose(const Scene& s, Rng& rng) {
+    for (int t = 0; t < 100; ++t) {
+        const double m = 0.35;
+        Vec3 p(rng.uniform(m, s.roomW - m), rng.uniform(m, s.roomL - m), rng.uniform(0.9, 1.7));
+        bool inside = false;
+        for (const Instance& in : s.instances) {
+            if (in.item < 0 || in.label == "rug" || in.label == "door" || in.label == "window") continue;
+            double r = 0.5 * std::max(in.size[0], in.size[1]) + 0.25;
+            if (std::abs(p[0] - in.center[0]) < r && std::abs(p[1] - in.center[1]) < r && in.center[2] < p[2] + 0.3 &&
+                in.center[2] + in.size[2] > p[2] - 1.2)
+                inside = true;
+        }
+        if (inside) continue;
+        // Look towards a point in the far part of the room (NYU: standing at a side, looking in).
+        Vec3 target(rng.uniform(0.2, s.roomW - 0.2), rng.uniform(0.2, s.roomL - 0.2), rng.uniform(0.2, 1.1));
+        Vec3 d = target - p;
+        double horiz = std::hypot(d[0], d[1]);
+        if (horiz < 1.5) continue;
+        double yaw = std::atan2(d[1], d[0]) + rng.uniform(-0.15, 0.15);
+        double pitch = std::atan2(d[2], horiz) + rng.uniform(-0.08, 0.08);
+        pitch = std::clamp(pitch, -0.6, 0.05);
+        double roll = rng.normal() * 0.035;
+        return cameraPose(p, yaw, pitch, roll);
+    }
+    return cameraPose(Vec3(0.4, 0.4, 1.3), std::atan2(s.roomL, s.roomW), -0.2, 0);
+}
+
+}  // namespace synth
