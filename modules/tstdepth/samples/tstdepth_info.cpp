@@ -7,6 +7,7 @@
 //   tstdepth_info --model=models/tst.onnx --size=240x320,480x640,192x640,384x1280
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/dnn.hpp>
 #include <opencv2/tstdepth.hpp>
 
@@ -62,6 +63,7 @@ int main(int argc, char** argv)
     try
     {
         const std::vector<cv::Size> sizes = parseSizes(sizeText);
+        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);  // a warning per custom node
         cv::tstdepth::registerLayers();
         cv::dnn::Net net = cv::dnn::readNetFromONNX(modelPath);
         std::cout << "model: " << modelPath << "\n";
@@ -82,7 +84,6 @@ int main(int argc, char** argv)
             std::cout << cv::format("gmacs: %.3f\n", c.macs / 1e9);
             std::cout << cv::format("attention_gmacs: %.4f\n", c.attentionMacs / 1e9);
             std::cout << cv::format("output_resize_gmacs: %.4f\n", c.outputResizeMacs / 1e9);
-            std::cout << cv::format("cvdnn_gflops: %.3f\n", c.flops / 1e9);
         }
     }
     catch (const cv::Exception& e)

@@ -34,18 +34,19 @@ Mat toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, const
                                           typeToString(image.type()).c_str()));
     }
 
-    Mat rgb;
-    if (cn == 1) cvtColor(image, rgb, COLOR_GRAY2RGB);
-    else if (cn == 3) cvtColor(image, rgb, COLOR_BGR2RGB);
-    else cvtColor(image, rgb, COLOR_BGRA2RGB);
+    // Convert to float first: resizing 8-bit pixels would round them, and then 8-bit, 16-bit and
+    // float versions of one picture would not give the same depth.
+    Mat scaled, rgb;
+    image.convertTo(scaled, CV_32F, scale);
+    if (cn == 1) cvtColor(scaled, rgb, COLOR_GRAY2RGB);
+    else if (cn == 3) cvtColor(scaled, rgb, COLOR_BGR2RGB);
+    else cvtColor(scaled, rgb, COLOR_BGRA2RGB);
 
     // Shrinking averages (INTER_AREA) so small textures do not alias; enlarging interpolates.
-    Mat resized;
-    const bool shrinking = size.width < rgb.cols || size.height < rgb.rows;
-    resize(rgb, resized, size, 0, 0, shrinking ? INTER_AREA : INTER_LINEAR);
-
     Mat out;
-    resized.convertTo(out, CV_32F, scale);
+    const bool shrinking = size.width < rgb.cols || size.height < rgb.rows;
+    resize(rgb, out, size, 0, 0, shrinking ? INTER_AREA : INTER_LINEAR);
+
     // `out` is RGB now, the order mean and std are given in.
     subtract(out, Scalar(mean[0], mean[1], mean[2]), out);
     divide(out, Scalar(std[0], std[1], std[2]), out);

@@ -57,7 +57,16 @@ ModelComplexity computeComplexity(const dnn::Net& net, const Size& inputSize, in
                                           "positive", inputSize.width, inputSize.height, batch));
     const dnn::MatShape input = dnn::shape(batch, 3, inputSize.height, inputSize.width);
 
+    // The final upsampling of the depth to the input size: the resize that feeds an output of the
+    // net, possibly through the Identity layers OpenCV's importer inserts for graph outputs.
     std::vector<int> outputIds = net.getUnconnectedOutLayers();
+    for (size_t i = 0; i < outputIds.size(); i++)
+    {
+        Ptr<dnn::Layer> layer = net.getLayer(outputIds[i]);
+        std::vector<Ptr<dnn::Layer>> inputs = net.getLayerInputs(outputIds[i]);
+        if (layer->type == "Identity" && inputs.size() == 1)
+            outputIds.push_back(net.getLayerId(inputs[0]->name));
+    }
     ModelComplexity result;
     for (const String& name : net.getLayerNames())
     {
@@ -83,7 +92,6 @@ ModelComplexity computeComplexity(const dnn::Net& net, const Size& inputSize, in
         (isOutputResize ? result.outputResizeMacs : result.macs) += c.macs;
         result.attentionMacs += c.attentionMacs;
     }
-    result.flops = net.getFLOPS(input);
     return result;
 }
 

@@ -85,8 +85,9 @@ DepthSample readDepthSample(const String& imagePath, const String& depthPath, in
     s.depthPath = depthPath;
     s.name = detail::withoutExtension(imagePath);
     s.image = readColorImage(imagePath);
-    if (encoding == DEPTH_KITTI_VELODYNE ||
-        (encoding == DEPTH_AUTO && detail::lowerExtension(depthPath) == ".bin"))
+    // No other encoding is stored as .bin, so a scan is recognised whatever the list's encoding
+    // (a KITTI list mixes official PNGs, read with DEPTH_KITTI_PNG, and raw scans).
+    if (encoding == DEPTH_KITTI_VELODYNE || detail::lowerExtension(depthPath) == ".bin")
     {
         const int camera = imagePath.find("image_03") != std::string::npos ? 3 : 2;
         s.depth = readKittiVelodyneDepth(depthPath, findKittiCalibration(depthPath), s.image.size(), camera);

@@ -17,9 +17,14 @@ void checkInputs4D(const std::vector<dnn::MatShape>& inputs, size_t count, const
     for (size_t i = 0; i < inputs.size(); i++)
     {
         const dnn::MatShape& s = inputs[i];
-        if (s.size() != 4 || dnn::total(s) <= 0)
-            CV_Error(Error::StsBadArg, format("%s: input %d must be a non-empty 4-D N x C x H x W "
-                                              "tensor, got shape %s", label.c_str(), (int)i,
+        // A 0 extent is legal here: OpenCV's ONNX importer infers shapes once at import time with
+        // the model's dynamic axes (batch, height, width) set to 0. forward() sees real sizes.
+        bool negative = false;
+        for (int d : s)
+            negative |= d < 0;
+        if (s.size() != 4 || negative)
+            CV_Error(Error::StsBadArg, format("%s: input %d must be a 4-D N x C x H x W tensor, got "
+                                              "shape %s", label.c_str(), (int)i,
                                               dnn::toString(s).c_str()));
     }
 }

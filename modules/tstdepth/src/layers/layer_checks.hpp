@@ -11,7 +11,7 @@ namespace cv { namespace tstdepth {
 //! "SharedTokenAttention 'conn.0.attn'": how every message of a layer starts.
 std::string layerLabel(const dnn::Layer& layer, const char* op);
 
-//! Throws unless there are exactly `count` inputs and each is 4-D (N x C x H x W) and non-empty.
+//! Throws unless there are exactly `count` inputs and each is 4-D (N x C x H x W); 0 = not known yet.
 void checkInputs4D(const std::vector<dnn::MatShape>& inputs, size_t count, const std::string& label);
 
 //! Reads a required positive integer attribute, with a message that names it when it is missing.

@@ -106,7 +106,8 @@ struct CV_EXPORTS_W_SIMPLE DepthSample
 h x w x 3 RGB, uint8 or float in [0, 1] (returned converted to 8-bit BGR). */
 CV_EXPORTS_W Mat readColorImage(const String& path);
 
-/** @brief Loads one frame. For a .bin depth (or DEPTH_KITTI_VELODYNE) the calibration is looked
+/** @brief Loads one frame. A .bin depth is a KITTI Velodyne scan whatever `encoding` says (no other
+encoding uses .bin); its calibration is looked
 up next to the scan: "<scan dir>/../calib/<stem>.txt" (object benchmark layout), else the first
 folder above the scan holding calib_cam_to_cam.txt (raw layout); camera 3 if the image path
 contains "image_03", else 2. */

@@ -28,7 +28,6 @@ struct CV_EXPORTS_W_SIMPLE ModelComplexity
     CV_PROP_RW double macs = 0;
     CV_PROP_RW double attentionMacs = 0;
     CV_PROP_RW double outputResizeMacs = 0;
-    CV_PROP_RW int64 flops = 0;  //!< cv::dnn's own FLOP estimate (Net::getFLOPS), for comparison
     //! Types of layers that hold weights this counter does not know; they are left out of both totals.
     CV_PROP_RW std::vector<String> uncountedLayerTypes;
 };

@@ -1,0 +1,209 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
+// tstdepth_estimate: metric depth for an image, a folder of images, a video or a camera.
+//   tstdepth_estimate --model=models/tst.onnx --input=room.jpg --output=depth.png --color=depth_color.png
+//   tstdepth_estimate --model=models/tst.onnx --input=frames/ --output=out/
+//   tstdepth_estimate --model=models/tst.onnx --input=0 --output=out/ --video=out/side_by_side.avi
+// Depth is written as 16-bit PNG in millimetres (0 = invalid) at the input's resolution.
+#include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/core/utils/filesystem.hpp>
+#include <opencv2/core/utils/logger.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <opencv2/tstdepth.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+using namespace cv;
+
+static const char* const kKeys =
+    "{help h usage ? |         | print this help }"
+    "{model m        | <none>  | TST model (cv::dnn form ONNX), e.g. models/tst.onnx }"
+    "{input i        | <none>  | image file, folder of images, video file, or camera index }"
+    "{output o       | <none>  | depth PNG path (single image) or output folder }"
+    "{color c        |         | colorized depth PNG path (single image); in folder mode *_color.png are written }"
+    "{video          |         | side-by-side (input | colorized depth) video to write, for video/camera input }"
+    "{ply            |         | point cloud PLY path (single image; needs --fx --fy, --cx --cy default to the centre) }"
+    "{fx             | 0       | focal length x in pixels, for --ply }"
+    "{fy             | 0       | focal length y in pixels, for --ply }"
+    "{cx             | -1      | principal point x, for --ply (default: image centre) }"
+    "{cy             | -1      | principal point y, for --ply (default: image centre) }"
+    "{size s         |         | network input size HxW (default: the model's, e.g. 480x640) }"
+    "{frames         | 0       | stop after this many video/camera frames (0 = all) }";
+
+static Size parseSize(const std::string& text)
+{
+    int h = 0, w = 0;
+    char x = 0, rest = 0;
+    if (std::sscanf(text.c_str(), "%d%c%d%c", &h, &x, &w, &rest) != 3 || (x != 'x' && x != 'X') || h <= 0 || w <= 0)
+        CV_Error(Error::StsBadArg, "--size: expected HxW with positive integers (e.g. 480x640), got '" + text + "'");
+    return Size(w, h);
+}
+
+static void writeOrThrow(const std::string& path, const Mat& image)
+{
+    bool ok = false;
+    try { ok = imwrite(path, image); } catch (const cv::Exception&) { ok = false; }
+    if (!ok)
+        CV_Error(Error::StsError, "cannot write '" + path + "' (does the folder exist and is it writable?)");
+}
+
+static Mat toMillimetres(const Mat& depth)
+{
+    Mat mm;
+    depth.convertTo(mm, CV_16U, 1000.0);  // saturates at 65.535 m; NaN -> 0
+    return mm;
+}
+
+static bool isImageFile(const std::string& path)
+{
+    std::string ext = path.substr(path.find_last_of('.') + 1);
+    for (char& ch : ext) ch = (char)std::tolower(ch);
+    return ext == "png" || ext == "jpg" || ext == "jpeg" || ext == "bmp" || ext == "tif" ||
+           ext == "tiff" || ext == "ppm" || ext == "pgm" || ext == "webp";
+}
+
+static std::string stem(const std::string& path)
+{
+    const size_t slash = path.find_last_of('/');
+    std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+    return name.substr(0, name.find_last_of('.'));
+}
+
+int main(int argc, char** argv)
+{
+    CommandLineParser parser(argc, argv, kKeys);
+    parser.about("Estimates metric depth with a Token-Sharing Transformer (TST) model.");
+    if (parser.has("help"))
+    {
+        parser.printMessage();
+        return 0;
+    }
+    const std::string modelPath = parser.get<std::string>("model");
+    const std::string input = parser.get<std::string>("input");
+    const std::string output = parser.get<std::string>("output");
+    const std::string colorPath = parser.get<std::string>("color");
+    const std::string videoPath = parser.get<std::string>("video");
+    const std::string plyPath = parser.get<std::string>("ply");
+    const std::string sizeText = parser.get<std::string>("size");
+    const double fx = parser.get<double>("fx"), fy = parser.get<double>("fy");
+    const double cxArg = parser.get<double>("cx"), cyArg = parser.get<double>("cy");
+    const int maxFrames = parser.get<int>("frames");
+    if (!parser.check())
+    {
+        parser.printErrors();
+        return 2;
+    }
+    utils::logging::setLogLevel(utils::logging::LOG_LEVEL_ERROR);  // the importer warns per custom node
+
+    try
+    {
+        tstdepth::DepthEstimator::Params params;
+        if (!sizeText.empty())
+            params.inputSize = parseSize(sizeText);
+        Ptr<tstdepth::DepthEstimator> estimator = tstdepth::DepthEstimator::create(modelPath, params);
+        const Size netSize = estimator->getParams().inputSize;
+        std::cout << "model: " << modelPath << " (" << estimator->getMetadata("tstdepth.variant")
+                  << "), network input " << netSize.height << "x" << netSize.width << "\n";
+
+        Mat depth, color;  // of the last processed image
+        auto process = [&](const Mat& image, const std::string& depthOut, const std::string& colorOut,
+                           const std::string& label)
+        {
+            estimator->estimate(image, depth);
+            double forwardMs, totalMs;
+            estimator->getLastTimings(forwardMs, totalMs);
+            if (!depthOut.empty())
+                writeOrThrow(depthOut, toMillimetres(depth));
+            tstdepth::colorizeDepth(depth, color);
+            if (!colorOut.empty())
+                writeOrThrow(colorOut, color);
+            double lo, hi;
+            minMaxLoc(depth, &lo, &hi);
+            std::printf("%s: %dx%d, depth %.2f-%.2f m, %.1f ms (network %.1f ms)\n", label.c_str(),
+                        image.cols, image.rows, lo, hi, totalMs, forwardMs);
+        };
+
+        if (utils::fs::isDirectory(input))
+        {
+            std::vector<String> files;
+            glob(input, files, false);
+            std::vector<String> images;
+            for (const String& f : files)
+                if (isImageFile(f)) images.push_back(f);
+            if (images.empty())
+                CV_Error(Error::StsObjectNotFound, "no images in folder '" + input + "'");
+            utils::fs::createDirectories(output);
+            for (const String& f : images)
+            {
+                const Mat image = imread(f, IMREAD_UNCHANGED);
+                if (image.empty())
+                    CV_Error(Error::StsError, "cannot read image '" + f + "'");
+                process(image, output + "/" + stem(f) + "_depth.png", output + "/" + stem(f) + "_color.png", f);
+            }
+            std::cout << "wrote " << images.size() << " depth maps to " << output << "\n";
+            return 0;
+        }
+
+        if (isImageFile(input))
+        {
+            const Mat image = imread(input, IMREAD_UNCHANGED);
+            if (image.empty())
+                CV_Error(Error::StsError, "cannot read image '" + input + "' (missing or not an image)");
+            process(image, output, colorPath, input);
+            std::cout << "depth (16-bit PNG, millimetres): " << output << "\n";
+            if (!colorPath.empty())
+                std::cout << "colorized depth: " << colorPath << "\n";
+            if (!plyPath.empty())
+            {
+                if (!(fx > 0) || !(fy > 0))
+                    CV_Error(Error::StsBadArg, "--ply needs the camera's focal lengths: --fx and --fy (pixels)");
+                const Matx33d K(fx, 0, cxArg >= 0 ? cxArg : image.cols / 2.0,
+                                0, fy, cyArg >= 0 ? cyArg : image.rows / 2.0, 0, 0, 1);
+                Mat xyz, bgr;
+                tstdepth::depthToPointCloud(depth, K, xyz);
+                if (image.type() == CV_8UC3) bgr = image;
+                tstdepth::writePointCloudPLY(plyPath, xyz, bgr);
+                std::cout << "point cloud: " << plyPath << "\n";
+            }
+            return 0;
+        }
+
+        // A video file or a camera index.
+        VideoCapture capture;
+        const bool isCamera = !input.empty() && input.find_first_not_of("0123456789") == std::string::npos;
+        if (isCamera) capture.open(std::stoi(input));
+        else capture.open(input);
+        if (!capture.isOpened())
+            CV_Error(Error::StsError, "cannot open '" + input + "' as an image, folder, video or camera index");
+        utils::fs::createDirectories(output);
+        VideoWriter writer;
+        Mat frame;
+        int count = 0;
+        while ((maxFrames <= 0 || count < maxFrames) && capture.read(frame) && !frame.empty())
+        {
+            const std::string base = format("%s/frame_%06d", output.c_str(), count);
+            process(frame, base + "_depth.png", "", format("frame %d", count));
+            if (!videoPath.empty())
+            {
+                Mat side;
+                hconcat(frame.channels() == 3 ? frame : color, color, side);
+                if (!writer.isOpened() &&
+                    !writer.open(videoPath, VideoWriter::fourcc('M', 'J', 'P', 'G'), 15, side.size()))
+                    CV_Error(Error::StsError, "cannot write video '" + videoPath + "'");
+                writer << side;
+            }
+            count++;
+        }
+        std::cout << "processed " << count << " frames into " << output << "\n";
+    }
+    catch (const cv::Exception& e)
+    {
+        std::cerr << "tstdepth_estimate: error: " << e.what() << std::endl;
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,271 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
+// DepthEstimator's pre- and postprocessing, with a stand-in network whose "depth" is a known
+// function of the pixels: a 1x1 convolution that passes the normalised red channel through.
+// With mean 0 and std 1 the expected depth of a pixel is exactly R / 255.
+#include "test_precomp.hpp"
+
+#include <opencv2/imgproc.hpp>
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+namespace opencv_test { namespace {
+
+static dnn::Net redChannelNet()
+{
+    dnn::LayerParams conv;
+    conv.set("kernel_size", 1);
+    conv.set("num_output", 1);
+    conv.set("bias_term", false);
+    Mat W(std::vector<int>{1, 3, 1, 1}, CV_32F, Scalar(0));
+    W.ptr<float>()[0] = 1.f;  // the input is RGB: channel 0 is red
+    conv.blobs.push_back(W);
+    dnn::Net net;
+    net.addLayerToPrev("red", "Convolution", conv);
+    return net;
+}
+
+static tstdepth::DepthEstimator::Params identityParams(Size netSize = Size(64, 48))
+{
+    tstdepth::DepthEstimator::Params p;
+    p.inputSize = netSize;
+    p.mean = Scalar::all(0);
+    p.std = Scalar::all(1);
+    return p;
+}
+
+// A BGR image whose red channel is a horizontal ramp 0..255 and the others noise.
+static Mat redRamp(Size size)
+{
+    Mat bgr(size, CV_8UC3);
+    RNG rng(1);
+    for (int y = 0; y < size.height; y++)
+        for (int x = 0; x < size.width; x++)
+            bgr.at<Vec3b>(y, x) = Vec3b((uchar)rng.uniform(0, 256), (uchar)rng.uniform(0, 256),
+                                        saturate_cast<uchar>(255.0 * x / (size.width - 1)));
+    return bgr;
+}
+
+TEST(DepthEstimator, output_is_float_depth_at_the_image_size)
+{
+    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(redChannelNet(), identityParams());
+    for (const Size& s : {Size(517, 333), Size(2, 2), Size(64, 48), Size(1000, 17)})
+    {
+        Mat depth;
+        est->estimate(redRamp(s), depth);
+        EXPECT_EQ(depth.type(), CV_32FC1);
+        EXPECT_EQ(depth.size(), s);
+    }
+}
+
+TEST(DepthEstimator, resizing_does_not_shift_the_depth)
+{
+    // A linear ramp survives linear resampling in both directions; a shift of even one network
+    // pixel (64 across 517 image pixels) would move the values by ~8 / 255.
+    const Size imageSize(517, 333);
+    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(redChannelNet(), identityParams());
+    Mat depth;
+    est->estimate(redRamp(imageSize), depth);
+    double worst = 0;
+    for (int y = 0; y < imageSize.height; y++)
+        for (int x = 20; x < imageSize.width - 20; x++)  // borders clamp: not a linear region
+            worst = std::max(worst, std::abs(depth.at<float>(y, x) - (double)x / (imageSize.width - 1)));
+    EXPECT_LT(worst, 1.5 / 255);
+}
+
+TEST(DepthEstimator, gray_bgra_16bit_and_float_inputs_are_converted)
+{
+    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(redChannelNet(), identityParams());
+    const Mat bgr = redRamp(Size(80, 60));
+    Mat reference;
+    est->estimate(bgr, reference);
+
+    Mat bgra, bgr16, bgrFloat, gray, depth;
+    cvtColor(bgr, bgra, COLOR_BGR2BGRA);
+    est->estimate(bgra, depth);
+    EXPECT_LE(cv::norm(depth, reference, NORM_INF), 1e-6);
+
+    bgr.convertTo(bgr16, CV_16U, 257.0);  // 255 * 257 = 65535
+    est->estimate(bgr16, depth);
+    EXPECT_LE(cv::norm(depth, reference, NORM_INF), 1e-5);
+
+    bgr.convertTo(bgrFloat, CV_32F, 1.0 / 255);
+    est->estimate(bgrFloat, depth);
+    EXPECT_LE(cv::norm(depth, reference, NORM_INF), 1e-5);
+
+    extractChannel(bgr, gray, 2);  // gray = the red ramp: every channel of the RGB input is it
+    est->estimate(gray, depth);
+    EXPECT_LE(cv::norm(depth, reference, NORM_INF), 1e-6);
+}
+
+TEST(DepthEstimator, normalisation_uses_mean_and_std)
+{
+    tstdepth::DepthEstimator::Params p = identityParams(Size(8, 8));
+    p.mean = Scalar(0.25, 0, 0);
+    p.std = Scalar(0.5, 1, 1);
+    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(redChannelNet(), p);
+    Mat depth;
+    est->estimate(Mat(8, 8, CV_8UC3, Scalar(0, 0, 255)), depth);  // red = 1.0
+    EXPECT_NEAR(depth.at<float>(3, 3), (1.0 - 0.25) / 0.5, 1e-6);
+}
+
+TEST(DepthEstimator, clamps_to_the_requested_range)
+{
+    tstdepth::DepthEstimator::Params p = identityParams(Size(32, 8));
+    p.minDepth = 0.2;
+    p.maxDepth = 0.7;
+    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(redChannelNet(), p);
+    Mat depth;
+    est->estimate(redRamp(Size(32, 8)), depth);
+    double lo, hi;
+    minMaxLoc(depth, &lo, &hi);
+    EXPECT_NEAR(lo, 0.2, 1e-6);
+    EXPECT_NEAR(hi, 0.7, 1e-6);
+}
+
+TEST(DepthEstimator, batch_equals_a_loop_of_single_images)
+{
+    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(redChannelNet(), identityParams());
+    std::vector<Mat> images = { redRamp(Size(100, 50)), redRamp(Size(33, 71)), Mat(20, 20, CV_8UC3, Scalar(9, 9, 200)) };
+    std::vector<Mat> batch;
+    est->estimateBatch(images, batch);
+    ASSERT_EQ(batch.size(), images.size());
+    for (size_t i = 0; i < images.size(); i++)
+    {
+        Mat single;
+        est->estimate(images[i], single);
+        ASSERT_EQ(batch[i].size(), images[i].size());
+        EXPECT_LE(cv::norm(batch[i], single, NORM_INF), 1e-6) << i;
+    }
+}
+
+TEST(DepthEstimator, two_estimators_on_two_threads_agree_with_one_thread)
+{
+    const Mat a = redRamp(Size(320, 240)), b = redRamp(Size(200, 90));
+    Ptr<tstdepth::DepthEstimator> e1 = tstdepth::DepthEstimator::create(redChannelNet(), identityParams());
+    Ptr<tstdepth::DepthEstimator> e2 = tstdepth::DepthEstimator::create(redChannelNet(), identityParams());
+    Mat refA, refB;
+    e1->estimate(a, refA);
+    e1->estimate(b, refB);
+    std::vector<double> errA(20), errB(20);
+    std::thread t1([&] { for (int i = 0; i < 20; i++) { Mat d; e1->estimate(a, d); errA[i] = cv::norm(d, refA, NORM_INF); } });
+    std::thread t2([&] { for (int i = 0; i < 20; i++) { Mat d; e2->estimate(b, d); errB[i] = cv::norm(d, refB, NORM_INF); } });
+    t1.join();
+    t2.join();
+    for (int i = 0; i < 20; i++)
+    {
+        EXPECT_EQ(errA[i], 0.0);
+        EXPECT_EQ(errB[i], 0.0);
+    }
+}
+
+TEST(DepthEstimator, bad_images_are_exceptions)
+{
+    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(redChannelNet(), identityParams());
+    Mat depth;
+    EXPECT_THROW(est->estimate(Mat(), depth), cv::Exception);
+    EXPECT_THROW(est->estimate(Mat(1, 1, CV_8UC3, Scalar::all(1)), depth), cv::Exception);
+    EXPECT_THROW(est->estimate(Mat(1, 40, CV_8UC3, Scalar::all(1)), depth), cv::Exception);
+    EXPECT_THROW(est->estimate(Mat(10, 10, CV_8UC2, Scalar::all(1)), depth), cv::Exception);
+    EXPECT_THROW(est->estimate(Mat(10, 10, CV_64FC3, Scalar::all(0.5)), depth), cv::Exception);
+    EXPECT_THROW(est->estimate(Mat(10, 10, CV_8SC3, Scalar::all(1)), depth), cv::Exception);
+    Mat withNan(10, 10, CV_32FC3, Scalar::all(0.5));
+    withNan.at<Vec3f>(4, 4)[1] = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_THROW(est->estimate(withNan, depth), cv::Exception);
+    Mat withInf(10, 10, CV_32FC1, Scalar::all(0.5));
+    withInf.at<float>(0, 9) = std::numeric_limits<float>::infinity();
+    EXPECT_THROW(est->estimate(withInf, depth), cv::Exception);
+    std::vector<Mat> none, out;
+    EXPECT_THROW(est->estimateBatch(none, out), cv::Exception);
+}
+
+TEST(DepthEstimator, bad_params_are_exceptions)
+{
+    tstdepth::DepthEstimator::Params p = identityParams();
+    p.inputSize = Size(0, 480);
+    EXPECT_THROW(tstdepth::DepthEstimator::create(redChannelNet(), p), cv::Exception);
+    p = identityParams();
+    p.std = Scalar(0.2, 0, 0.2);
+    EXPECT_THROW(tstdepth::DepthEstimator::create(redChannelNet(), p), cv::Exception);
+    p = identityParams();
+    p.interpolation = INTER_CUBIC;
+    EXPECT_THROW(tstdepth::DepthEstimator::create(redChannelNet(), p), cv::Exception);
+    EXPECT_THROW(tstdepth::DepthEstimator::create(dnn::Net(), identityParams()), cv::Exception);
+}
+
+TEST(DepthEstimator, a_network_that_is_not_a_depth_model_is_rejected)
+{
+    dnn::LayerParams conv;
+    conv.set("kernel_size", 1);
+    conv.set("num_output", 2);  // two output channels: not a depth map
+    conv.set("bias_term", false);
+    conv.blobs.push_back(Mat(std::vector<int>{2, 3, 1, 1}, CV_32F, Scalar(1)));
+    dnn::Net net;
+    net.addLayerToPrev("two", "Convolution", conv);
+    EXPECT_THROW(tstdepth::DepthEstimator::create(net, identityParams()), cv::Exception);
+}
+
+// ---- model files ---------------------------------------------------------------------------------
+
+static std::string tempPath(const std::string& name)
+{
+    return cv::tempfile(name.c_str());
+}
+
+static void writeBytes(const std::string& path, const std::string& bytes)
+{
+    std::ofstream(path, std::ios::binary) << bytes;
+}
+
+static std::string readBytes(const std::string& path)
+{
+    std::ifstream f(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+static void expectCreateError(const std::string& path, const std::string& fragment)
+{
+    try
+    {
+        tstdepth::DepthEstimator::create(path);
+        ADD_FAILURE() << "no exception for " << path;
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(e.msg.find(fragment), std::string::npos) << "message: " << e.msg;
+    }
+}
+
+TEST(DepthEstimatorModelFile, missing_directory_empty_truncated_random_are_clear_errors)
+{
+    expectCreateError("/nonexistent/tst.onnx", "does not exist");
+    expectCreateError("", "no model path");
+    expectCreateError(cvtest::findDataDirectory("layers"), "not a regular file");
+
+    const std::string empty = tempPath(".onnx");
+    writeBytes(empty, "");
+    expectCreateError(empty, "empty");
+
+    const std::string valid = readBytes(cvtest::findDataFile("layers/ffn.onnx"));
+    ASSERT_GT(valid.size(), 100u);
+    const std::string truncated = tempPath(".onnx");
+    writeBytes(truncated, valid.substr(0, valid.size() / 2));
+    expectCreateError(truncated, "not a valid ONNX model");
+
+    RNG rng(99);
+    std::string noise(4096, '\0');
+    for (char& c : noise) c = (char)rng.uniform(0, 256);
+    const std::string random = tempPath(".onnx");
+    writeBytes(random, noise);
+    expectCreateError(random, "ONNX");
+    for (const std::string& p : {empty, truncated, random}) std::remove(p.c_str());
+}
+
+TEST(DepthEstimatorModelFile, an_onnx_model_of_another_network_is_rejected)
+{
+    // A valid ONNX file with the module's ops, but its input is a token, not an N x 3 x H x W image.
+    expectCreateError(cvtest::findDataFile("layers/ffn.onnx"), "TST depth model");
+}
+
+}} // namespace
