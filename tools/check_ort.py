@@ -2,7 +2,7 @@
 """Runs the standard-form ONNX files through ONNX Runtime (tools/ort/run_ort.js) and compares
 the depth with PyTorch.
 
-  /usr/bin/python3 tools/check_ort.py [--dir DIR] [--tol 1e-3] [--mean-tol 2e-5]
+  /usr/bin/python3 tools/check_ort.py [--dir DIR] [--tol 1e-4] [--mean-tol 2e-5]
 
 DIR is a tools/make_roundtrip_fixtures.py output (manifest_standard.txt); without --dir the
 fixtures are generated into a temporary directory first. The reference is the float64 PyTorch
@@ -30,7 +30,7 @@ RUN_ORT = os.path.join(HERE, "ort", "run_ort.js")
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--dir")
-    ap.add_argument("--tol", type=float, default=1e-3, help="max abs error [m]")
+    ap.add_argument("--tol", type=float, default=1e-4, help="max abs error [m]")
     ap.add_argument("--mean-tol", type=float, default=2e-5, help="mean abs error [m]")
     ap.add_argument("--threads", type=int, default=2)
     args = ap.parse_args(argv)
@@ -72,10 +72,14 @@ def main(argv=None):
                 failed += 1
                 continue
             err = np.abs(y.astype(np.float64) - yref)
-            ok = err.max() <= args.tol and err.mean() <= args.mean_tol
+            # Same bound as the C++ round trip: --tol (1e-4 m), or 1.5x PyTorch's own float32 error
+            # against the float64 reference where that is larger (no float32 engine does better).
+            f32 = os.path.join(d, ref.replace(".npy", "_f32.npy"))
+            torch_err = np.abs(np.load(f32).astype(np.float64) - yref).max() if os.path.exists(f32) else 0.0
+            ok = err.max() <= max(args.tol, 1.5 * torch_err) and err.mean() <= args.mean_tol
             failed += not ok
-            print("%s %-5s %-8s max abs err %.2e m, mean %.2e m   (%s)"
-                  % ("ok  " if ok else "FAIL", variant, size, err.max(), err.mean(), r.stdout.strip()))
+            print("%s %-5s %-8s max abs err %.2e m (torch32 %.2e m), mean %.2e m   (%s)"
+                  % ("ok  " if ok else "FAIL", variant, size, err.max(), torch_err, err.mean(), r.stdout.strip()))
     finally:
         if tmp:
             shutil.rmtree(tmp, ignore_errors=True)

@@ -30,15 +30,19 @@ from tstdepth.export import build_model, export_model  # noqa: E402
 from tstdepth.random_init import image_like  # noqa: E402
 
 VARIANTS = (("TST", "tst", 1), ("TST-S", "tst_s", 2))      # (variant, file prefix, seed)
+# The paper's ablations (Table III): "TST w/ self-attn." and "TST w/o Trans.", exported the same way.
+ABLATIONS = (("TST", "tst_self", 3, "self"), ("TST", "tst_none", 4, "none"), ("TST-S", "tst_s_self", 5, "self"))
+ABLATION_SIZES = ((240, 320), (192, 640))
 SIZES = ((240, 320), (480, 640), (192, 640), (384, 1280))
 
 
-def make(out, standard=True, sizes=SIZES, variants=VARIANTS, log=print):
+def make(out, standard=True, sizes=SIZES, variants=VARIANTS, log=print, manifest="manifest.txt"):
     os.makedirs(out, exist_ok=True)
     man, man_std = [], []
-    for variant, prefix, seed in variants:
+    for variant, prefix, seed, *attention in variants:
         t0 = time.time()
-        model = build_model(variant, seed=seed, random_bn_stats=True)
+        attention = attention[0] if attention else "cross"
+        model = build_model(variant, attention=attention, seed=seed, random_bn_stats=True)
         model64 = copy.deepcopy(model).double()
         dnn_name = "%s_dnn.onnx" % prefix
         export_model(model, os.path.join(out, dnn_name), "dnn", size=(480, 640))
@@ -52,7 +56,8 @@ def make(out, standard=True, sizes=SIZES, variants=VARIANTS, log=print):
             np.save(os.path.join(out, base + ".output.npy"), np.ascontiguousarray(y64))
             np.save(os.path.join(out, base + ".output_f32.npy"), np.ascontiguousarray(y32))
             size = "%dx%d" % (h, w)
-            man.append("%s %s %s %s %s" % (variant, size, dnn_name, base + ".input.npy", base + ".output.npy"))
+            label = variant if attention == "cross" else "%s/%s" % (variant, attention)
+            man.append("%s %s %s %s %s" % (label, size, dnn_name, base + ".input.npy", base + ".output.npy"))
             if standard:
                 std_name = base + ".standard.onnx"
                 export_model(model, os.path.join(out, std_name), "standard", size=(h, w))
@@ -61,7 +66,7 @@ def make(out, standard=True, sizes=SIZES, variants=VARIANTS, log=print):
             log("%s %s: depth mean %.2f std %.2f m, |f32 - f64| max %.2e m"
                 % (variant, size, y64.mean(), y64.std(), np.abs(y32 - y64).max()))
         log("%s done in %.1f s" % (variant, time.time() - t0))
-    with open(os.path.join(out, "manifest.txt"), "w") as f:
+    with open(os.path.join(out, manifest), "w") as f:
         f.write("\n".join(man) + "\n")
     if standard:
         with open(os.path.join(out, "manifest_standard.txt"), "w") as f:
@@ -78,6 +83,7 @@ def main(argv=None):
     import warnings
     warnings.filterwarnings("ignore")
     make(args.out, standard=not args.no_standard)
+    make(args.out, standard=False, sizes=ABLATION_SIZES, variants=ABLATIONS, manifest="manifest_ablation.txt")
     return 0
 
 

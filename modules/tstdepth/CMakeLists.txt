@@ -46,7 +46,33 @@ if(TSTDEPTH_BUILD_TESTS)
   target_include_directories(opencv_test_tstdepth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
   target_compile_definitions(opencv_test_tstdepth PRIVATE
     TSTDEPTH_TEST_DATA_DIR="${TSTDEPTH_TESTDATA_DIR}")
-  add_test(NAME opencv_test_tstdepth COMMAND opencv_test_tstdepth)
+  # Whole-model tests read fixtures that the PyTorch reference writes at test time (tens of MB,
+  # not committed): python3-torch makes them, then the C++ round trip and ONNX Runtime read them.
+  set(TSTDEPTH_FIXTURE_DIR ${CMAKE_BINARY_DIR}/tstdepth_fixtures)
+  target_compile_definitions(opencv_test_tstdepth PRIVATE TSTDEPTH_ROUNDTRIP_DIR="${TSTDEPTH_FIXTURE_DIR}")
+  add_test(NAME opencv_test_tstdepth COMMAND opencv_test_tstdepth --gtest_filter=-TstRoundtrip.*)
+
+  find_program(TSTDEPTH_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(TSTDEPTH_PYTHON)
+    add_test(NAME python_reference_model
+             COMMAND ${TSTDEPTH_PYTHON} -m unittest discover -s tools/tests
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    add_test(NAME roundtrip_fixtures
+             COMMAND ${TSTDEPTH_PYTHON} tools/make_roundtrip_fixtures.py --out ${TSTDEPTH_FIXTURE_DIR}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(roundtrip_fixtures PROPERTIES FIXTURES_SETUP tstdepth_models)
+    add_test(NAME opencv_test_tstdepth_roundtrip
+             COMMAND opencv_test_tstdepth --gtest_filter=TstRoundtrip.*)
+    add_test(NAME onnxruntime_standard_form
+             COMMAND ${TSTDEPTH_PYTHON} tools/check_ort.py --dir ${TSTDEPTH_FIXTURE_DIR}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(opencv_test_tstdepth_roundtrip onnxruntime_standard_form PROPERTIES
+                         FIXTURES_REQUIRED tstdepth_models)
+    # check_ort.py says SKIP (and exits 0) only where Node.js or onnxruntime-node is missing.
+    set_tests_properties(onnxruntime_standard_form PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP")
+  else()
+    message(WARNING "/usr/bin/python3 not found: the PyTorch reference and round-trip tests are not registered")
+  endif()
 
   file(GLOB perf_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/perf/*.cpp)
   add_executable(opencv_perf_tstdepth ${perf_sources})
