@@ -192,7 +192,7 @@ const char* roleName(Role r) {
         "desk", "wardrobe", "bookcase", "shelves", "cabinet", "dresser", "nightstand", "tv_unit", "tv",
         "piano", "kitchen_low", "kitchen_high", "kitchen_upper", "fridge", "oven", "bathtub", "shower",
         "toilet", "washbasin", "plant", "floor_lamp", "table_lamp", "ceiling_lamp", "wall_lamp", "small",
-        "toy", "door", "window", "rug", "radiator", "electronics", "box"};
+        "toy", "door", "window", "rug", "radiator", "electronics", "box", "curtain"};
     static_assert(sizeof(names) / sizeof(names[0]) == size_t(Role::Count), "role names");
     return names[int(r)];
 }
@@ -225,7 +225,8 @@ Role classifyFurniture(const FurnitureItem& f) {
         if (has("candle") || has("flashlight") || has("lantern") || has("camping")) return Role::Small;
         return f.height > 1.0 ? Role::FloorLamp : Role::TableLamp;
     }
-    if (has("window blind") || has("shutter")) return Role::Other;
+    if (has("window blind") || (has("curtain") && !has("shower"))) return Role::Curtain;
+    if (has("shutter")) return Role::Other;
     if (has("baby bed") || has("crib") || has("cradle")) return Role::BabyBed;
     if ((has("bed") && !has("bedside") && !has("bench") && !has("bedspread") && !has("hospital")) || has("futon bed"))
         return f.width > 0.8 && f.depth > 1.5 ? Role::Bed : Role::Other;

@@ -218,13 +218,12 @@ bool acceptView(const RenderOutput& o, const Scene& s, int objectsInScene) {
             if (((x | y) & 3) == 0 && d[x] > 0) zs.push_back(d[x]);
         }
     }
-    (void)s;
     if (valid < 0.85 * N || nearPx > 0.04 * N || zs.empty()) return false;
     std::nth_element(zs.begin(), zs.begin() + long(zs.size() / 2), zs.end());
-    if (zs[zs.size() / 2] < 1.3f) return false;
+    if (zs[zs.size() / 2] < (s.roomType == "bathroom" ? 1.0f : 1.2f)) return false;
     int objects = 0;
     for (auto& kv : counts) if (kv.second > N * 0.004) ++objects;
-    if (objects < std::min(3, objectsInScene)) return false;
+    if (objects < std::min(2, objectsInScene)) return false;
     if (objectsInScene > 2 && shell > 0.8 * N) return false;
     return true;
 }

@@ -213,12 +213,12 @@ void main() {
   oColor = vec4(c * uSkyScale, 1.0);
 })";
 
-const char* kMainFS = R"(#version 450 core
+const char* kMainFS = R"(
 in vec3 vWorld; in vec3 vNrm; in vec2 vUV; in vec3 vView;
 uniform vec3 uKd; uniform vec3 uKs; uniform vec3 uKe; uniform float uNs; uniform float uOpacity;
 uniform bool uHasTex; uniform bool uAlphaTest; uniform sampler2D uTex;
 uniform int uNumLights; uniform vec3 uLightPos[3]; uniform vec3 uLightCol[3]; uniform mat4 uLightVP[3];
-uniform sampler2DShadow uShadow0; uniform sampler2DShadow uShadow1; uniform sampler2DShadow uShadow2;
+uniform sampler2DArrayShadow uShadow;
 uniform int uLightShadow[3]; uniform vec3 uAmbSky; uniform vec3 uAmbGround;
 uniform sampler2D uAO; uniform bool uUseAO; uniform vec3 uCamPos; uniform float uShadowTexel;
 out vec4 oColor;
@@ -228,16 +228,15 @@ float shadowAt(int i, vec3 w, vec3 n) {
   p.xyz /= p.w;
   vec2 t = p.xy * 0.5 + 0.5;
   if (t.x < 0.0 || t.y < 0.0 || t.x > 1.0 || t.y > 1.0 || p.z > 1.0) return 1.0;
-  float s = 0.0;
-  for (int y = -1; y <= 1; ++y) for (int x = -1; x <= 1; ++x) {
-    vec3 c = vec3(t + vec2(x, y) * uShadowTexel * 1.5, p.z - 0.0005);
-    if (i == 0) s += texture(uShadow0, c); else if (i == 1) s += texture(uShadow1, c); else s += texture(uShadow2, c);
-  }
-  return s / 9.0;
+  float o = uShadowTexel * 0.75, z = p.z - 0.0005;
+  return 0.25 * (texture(uShadow, vec4(t + vec2(-o, -o), float(i), z)) + texture(uShadow, vec4(t + vec2(o, -o), float(i), z)) +
+                 texture(uShadow, vec4(t + vec2(-o, o), float(i), z)) + texture(uShadow, vec4(t + vec2(o, o), float(i), z)));
 }
 void main() {
   vec4 tex = uHasTex ? texture(uTex, vUV) : vec4(1.0);
+#ifdef ALPHA_TEST
   if (uAlphaTest && tex.a < 0.5) discard;
+#endif
   vec3 albedo = uHasTex ? tex.rgb : pow(max(uKd, vec3(0.0)), vec3(2.2));
   vec3 N = normalize(vNrm);
   vec3 V = normalize(uCamPos - vWorld);
@@ -274,7 +273,9 @@ struct Renderer::Impl {
     EGLContext ctx = EGL_NO_CONTEXT;
     RenderSettings rs;
     int W = 0, H = 0;
-    Program geom, shadow, ssao, blur, sky, main;
+    Program geom, shadow, ssao, blur, sky, main, mainAlpha;
+    std::vector<size_t> order;  // draw order (front to back, room shell last)
+    GLuint shadowArr = 0;
     GLuint emptyVao = 0;
     // geometry pass
     GLuint gFbo = 0, gDepthTex = 0, gIdTex = 0, gNrmTex = 0, gZ = 0;
@@ -284,7 +285,6 @@ struct Renderer::Impl {
     GLuint mFbo = 0, mColor = 0, mZ = 0, rFbo = 0, rColor = 0;
     // shadows
     GLuint sFbo = 0;
-    std::vector<GLuint> shadowTex;
     std::vector<Mat4> lightVP;
     GLuint whiteTex = 0, hdriTex = 0;
     int hdriLoaded = -2;
@@ -339,9 +339,26 @@ struct Renderer::Impl {
         glDeleteBuffers(1, &g.ebo);
         if (!g.textures.empty()) glDeleteTextures(GLsizei(g.textures.size()), g.textures.data());
     }
-    // mode 0: geometry, 1: shadow, 2: main opaque, 3: main transparent
+    void sortFor(const Mat4& pose) {
+        const Vec3 c(pose(0, 3), pose(1, 3), pose(2, 3));
+        std::vector<std::pair<double, size_t>> k;
+        for (size_t i = 0; i < scene->instances.size(); ++i) {
+            const Instance& in = scene->instances[i];
+            double d = in.item < 0 ? 1e6 + double(i) : cv::norm(in.center - c);
+            k.push_back({d, i});
+        }
+        std::sort(k.begin(), k.end());
+        order.clear();
+        for (auto& x : k) order.push_back(x.second);
+    }
+    // mode 0: geometry, 1: shadow, 2: main opaque, 3: main transparent, 4: main alpha-tested
     void drawScene(Program& p, int mode) {
-        for (const Instance& in : scene->instances) {
+        if (order.size() != scene->instances.size()) {
+            order.resize(scene->instances.size());
+            for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+        }
+        for (size_t oi : order) {
+            const Instance& in = scene->instances[oi];
             if (!in.mesh || (mode == 1 && !in.castShadow)) continue;
             GpuMesh& g = gpu.at(in.mesh.get());
             setMat4(p.u("uModel"), in.model);
@@ -355,7 +372,10 @@ struct Renderer::Impl {
             for (const MeshGroup& grp : in.mesh->groups) {
                 const Material& mat = in.mesh->materials[size_t(grp.material)];
                 bool transparent = mat.opacity < 0.95f;
-                if (mode == 2 && transparent) continue;
+                bool hasTex0 = mat.texture >= 0 && size_t(mat.texture) < g.textures.size();
+                bool cut = hasTex0 && mat.alphaTest;
+                if (mode == 2 && (transparent || cut)) continue;
+                if (mode == 4 && (transparent || !cut)) continue;
                 if (mode == 3 && !transparent) continue;
                 if ((mode == 0 || mode == 1) && mat.opacity < 0.5f) continue;
                 bool hasTex = mat.texture >= 0 && size_t(mat.texture) < g.textures.size();
@@ -422,7 +442,8 @@ Renderer::Renderer(const Intrinsics& K, const RenderSettings& rs) : K_(K), impl_
     I.ssao.build(kQuadVS, kSsaoFS);
     I.blur.build(kQuadVS, kBlurFS);
     I.sky.build(kQuadVS, kSkyFS);
-    I.main.build(kVS, kMainFS);
+    I.main.build(kVS, std::string("#version 450 core\n") + kMainFS);
+    I.mainAlpha.build(kVS, std::string("#version 450 core\n#define ALPHA_TEST 1\n") + kMainFS);
     glGenVertexArrays(1, &I.emptyVao);
     glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
     glDisable(GL_CULL_FACE);
@@ -477,12 +498,15 @@ Renderer::Renderer(const Intrinsics& K, const RenderSettings& rs) : K_(K), impl_
     checkFbo("resolve");
     // Shadow maps.
     glGenFramebuffers(1, &I.sFbo);
-    for (int i = 0; i < 3; ++i) {
-        GLuint t = makeTex(GL_DEPTH_COMPONENT32F, rs.shadowSize, rs.shadowSize, GL_LINEAR);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
-        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-        I.shadowTex.push_back(t);
-    }
+    glGenTextures(1, &I.shadowArr);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, I.shadowArr);
+    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_DEPTH_COMPONENT32F, rs.shadowSize, rs.shadowSize, 3);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
     I.lightVP.assign(3, Mat4::eye());
     const uint8_t white[4] = {255, 255, 255, 255};
     glGenTextures(1, &I.whiteTex);
@@ -538,6 +562,7 @@ void Renderer::setScene(const Scene& scene, Library* lib) {
     I.makeCurrent();
     I.sceneCopy = scene;
     I.scene = &I.sceneCopy;
+    I.order.clear();
     for (auto& kv : I.gpu) kv.second.used = false;
     for (const Instance& in : I.scene->instances)
         if (in.mesh) I.upload(in.mesh).used = true;
@@ -582,7 +607,7 @@ void Renderer::setScene(const Scene& scene, Library* lib) {
         Vec3 fwd = centre - L.position;
         if (L.position[2] > scene.roomH - 0.6) fwd = Vec3(0.001, 0.0007, -1);
         I.lightVP[i] = lightViewProj(L.position, fwd, 125.0, 0.05, 20.0);
-        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, I.shadowTex[i], 0);
+        glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, I.shadowArr, 0, GLint(i));
         glDrawBuffer(GL_NONE);
         glClearDepth(1.0);
         glClear(GL_DEPTH_BUFFER_BIT);
@@ -607,6 +632,7 @@ void Renderer::renderGeometry(const Mat4& pose, RenderOutput& out) {
     if (!I.scene) throw std::runtime_error("Renderer: setScene first");
     I.makeCurrent();
     const Mat4 view = viewFromPose(pose);
+    I.sortFor(pose);
     glBindFramebuffer(GL_FRAMEBUFFER, I.gFbo);
     glViewport(0, 0, I.W, I.H);
     glEnable(GL_DEPTH_TEST);
@@ -689,28 +715,25 @@ void Renderer::renderColor(const Mat4& pose, RenderOutput& out) {
     glDepthMask(GL_TRUE);
     glClearDepth(0.0);
     glClear(GL_DEPTH_BUFFER_BIT);
-    Program& P = I.main;
+    I.sortFor(pose);
+    auto setup = [&](Program& P) {
     glUseProgram(P.id);
     setMat4(P.u("uView"), view);
     setMat4(P.u("uProj"), I.proj);
     glUniform3f(P.u("uCamPos"), float(pose(0, 3)), float(pose(1, 3)), float(pose(2, 3)));
     const int nl = int(std::min<size_t>(3, S.lights.size()));
     glUniform1i(P.u("uNumLights"), nl);
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < nl; ++i) {
         const std::string s = "[" + std::to_string(i) + "]";
-        if (i < nl) {
-            const Light& L = S.lights[size_t(i)];
-            glUniform3f(P.u("uLightPos" + s), float(L.position[0]), float(L.position[1]), float(L.position[2]));
-            glUniform3f(P.u("uLightCol" + s), L.color[0] * L.intensity, L.color[1] * L.intensity, L.color[2] * L.intensity);
-            glUniform1i(P.u("uLightShadow" + s), (L.shadow && I.rs.shadows) ? 1 : 0);
-            setMat4(P.u("uLightVP" + s), I.lightVP[size_t(i)]);
-        }
-        glActiveTexture(GLenum(GL_TEXTURE2 + i));
-        glBindTexture(GL_TEXTURE_2D, I.shadowTex[size_t(i)]);
+        const Light& L = S.lights[size_t(i)];
+        glUniform3f(P.u("uLightPos" + s), float(L.position[0]), float(L.position[1]), float(L.position[2]));
+        glUniform3f(P.u("uLightCol" + s), L.color[0] * L.intensity, L.color[1] * L.intensity, L.color[2] * L.intensity);
+        glUniform1i(P.u("uLightShadow" + s), (L.shadow && I.rs.shadows) ? 1 : 0);
+        setMat4(P.u("uLightVP" + s), I.lightVP[size_t(i)]);
     }
-    glUniform1i(P.u("uShadow0"), 2);
-    glUniform1i(P.u("uShadow1"), 3);
-    glUniform1i(P.u("uShadow2"), 4);
+    glActiveTexture(GL_TEXTURE2);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, I.shadowArr);
+    glUniform1i(P.u("uShadow"), 2);
     glUniform1f(P.u("uShadowTexel"), 1.f / float(I.rs.shadowSize));
     glUniform3f(P.u("uAmbSky"), S.ambientSky[0], S.ambientSky[1], S.ambientSky[2]);
     glUniform3f(P.u("uAmbGround"), S.ambientGround[0], S.ambientGround[1], S.ambientGround[2]);
@@ -719,7 +742,13 @@ void Renderer::renderColor(const Mat4& pose, RenderOutput& out) {
     glUniform1i(P.u("uAO"), 1);
     glUniform1i(P.u("uUseAO"), I.rs.ssao ? 1 : 0);
     glUniform1i(P.u("uTex"), 0);
-    I.drawScene(P, 2);
+    };
+    setup(I.main);
+    I.drawScene(I.main, 2);
+    setup(I.mainAlpha);
+    I.drawScene(I.mainAlpha, 4);
+    setup(I.main);
+    Program& P = I.main;
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     glDepthMask(GL_FALSE);

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <iostream>
+#include <set>
 
 namespace synth {
 
@@ -179,10 +180,17 @@ void addGrid(Mesh& m, const Vec3& origin, const Vec3& U, const Vec3& V, const st
         }
 }
 const double kCell = 0.25;
+const double kSeam = 0.01;  // surfaces overlap at the room's corners so no ray slips through a seam
+std::vector<double> seamBreaks(double len) {
+    std::vector<double> v = breaks(len, kCell);
+    v.insert(v.begin(), -kSeam);
+    v.push_back(len + kSeam);
+    return v;
+}
 
 std::shared_ptr<Mesh> planeMesh(const Surface& s, double W, double L, double z, bool up) {
     auto m = makeMesh(s);
-    addGrid(*m, Vec3(0, 0, z), Vec3(1, 0, 0), Vec3(0, 1, 0), breaks(W, kCell), breaks(L, kCell), Vec3(0, 0, up ? 1 : -1),
+    addGrid(*m, Vec3(0, 0, z), Vec3(1, 0, 0), Vec3(0, 1, 0), seamBreaks(W), seamBreaks(L), Vec3(0, 0, up ? 1 : -1),
             [](double, double) { return false; }, [&](double a, double b) { return cv::Vec2d(a / s.tw, (L - b) / s.th); });
     finish(*m);
     return m;
@@ -201,7 +209,9 @@ std::shared_ptr<Mesh> wallMesh(const Surface& s, const WallDef& w, double H, con
     auto m = makeMesh(s);
     std::vector<double> sx, zx;
     for (const Opening& o : ops) { sx.push_back(o.s0); sx.push_back(o.s1); zx.push_back(o.z0); zx.push_back(o.z1); }
-    const std::vector<double> us = breaks(w.len, kCell, sx), vs = breaks(H, kCell, zx);
+    std::vector<double> us = breaks(w.len, kCell, sx), vs = breaks(H, kCell, zx);
+    us.insert(us.begin(), -kSeam); us.push_back(w.len + kSeam);
+    vs.insert(vs.begin(), -kSeam); vs.push_back(H + kSeam);
     auto inside = [&](double a, double b) {
         for (const Opening& o : ops) if (a > o.s0 && a < o.s1 && b > o.z0 && b < o.z1) return true;
         return false;
@@ -464,6 +474,8 @@ private:
         placeAt(item, pos, p.yaw + CV_PI + rng_.uniform(-0.5, 0.5), d, 0.0);
     }
     void addOpenings(int doors, int windows);
+    void decorate(const std::string& type);
+    cv::Mat pictureImage();
     void furnish(const std::string& type);
     void shell();
     void lights();
@@ -540,14 +552,15 @@ void Builder::furnish(const std::string& type) {
         int tv = wall(Role::TvUnit, 0.5);
         if (tv < 0) { int cab = wall(Role::Cabinet, 0.7, 2.0, 1.2); onTop(cab, {Role::Tv, Role::Small, Role::Small}, 1 + rng_.randint(3)); }
         else onTop(tv, decor, rng_.randint(3));
-        for (int i = 0; i < 1 + rng_.randint(3); ++i) wall(Role::Bookcase, 0.6);
-        wall(Role::Shelves, 0.4);
+        for (int i = 0; i < 1 + rng_.randint(3); ++i) onTop(wall(Role::Bookcase, 0.6), decor, rng_.randint(3));
+        onTop(wall(Role::Shelves, 0.4), decor, rng_.randint(3));
         wall(Role::Dresser, 0.3);
         wall(Role::Piano, 0.08);
         for (int i = 0; i < rng_.randint(3); ++i) wall(Role::Plant, 0.7);
         wall(Role::FloorLamp, 0.5);
         wall(Role::Radiator, 0.3);
         if (rng_.chance(0.4)) chairsAround(placeCentre(pickItem(Role::DiningTable, 1.8, 1.2)), 4);
+        floorClutter({Role::Box, Role::Small, Role::Toy, Role::Plant}, rng_.randint(4));
     } else if (type == "bedroom" || type == "kids_room") {
         bool kids = type == "kids_room";
         int bed = -1;
@@ -578,16 +591,27 @@ void Builder::furnish(const std::string& type) {
                 int fr = pickItem(Role::Fridge, 1.0, 0.9, H_ - 0.1);
                 if (fr >= 0) { double fw = lib_.items[size_t(fr)].width; if (tryWall(fr, w, s + fw / 2) >= 0) s += fw + 0.01; }
             }
-            int lowItem = pickItem(Role::KitchenLow, 1.3, 0.8);
+            int mainItem = -1;
+            for (int t = 0; t < 12 && mainItem < 0; ++t) {
+                int c = pickItem(Role::KitchenLow, 1.3, 0.8);
+                if (c < 0) break;
+                const std::string& nm = lib_.items[size_t(c)].name;
+                if (nm.find("abinet") != std::string::npos || nm.find("rawer") != std::string::npos || nm.find("upboard") != std::string::npos) mainItem = c;
+            }
             int upItem = rng_.chance(0.7) ? pickItem(Role::KitchenUpper, 1.3, 0.6) : -1;
-            for (int k = 0; k < 10 && lowItem >= 0; ++k) {
-                if (rng_.chance(0.3)) { int other = pickItem(Role::KitchenLow, 1.3, 0.8); if (other >= 0) lowItem = other; }
+            std::set<int> specials;
+            for (int k = 0; k < 12 && mainItem >= 0; ++k) {
+                int lowItem = mainItem;
+                if (rng_.chance(0.3)) {
+                    int other = pickItem(Role::KitchenLow, 1.3, 0.8);
+                    if (other >= 0 && !specials.count(other)) { lowItem = other; specials.insert(other); }
+                }
                 const FurnitureItem& lf = lib_.items[size_t(lowItem)];
                 if (s + lf.width > len - 0.02) break;
                 int r = tryWall(lowItem, w, s + lf.width / 2);
                 if (r >= 0) {
                     onTop(r, {Role::Small, Role::Small}, rng_.randint(3));
-                    if (upItem >= 0) {
+                    if (upItem >= 0 && lf.height < 1.3) {
                         const FurnitureItem& uf = lib_.items[size_t(upItem)];
                         double z = uf.elevation > 1.2 ? uf.elevation : 1.45;
                         if (z + uf.height < H_ - 0.02) tryWall(upItem, w, s + lf.width / 2, 0.02, true, z);
@@ -636,6 +660,134 @@ void Builder::furnish(const std::string& type) {
         wall(Role::Bookcase, 0.4);
         for (int i = 0; i < rng_.randint(3); ++i) wall(Role::Plant, 0.6);
         wall(Role::Radiator, 0.3);
+    }
+}
+
+cv::Mat Builder::pictureImage() {
+    const int w = 256, h = 192;
+    cv::Mat img;
+    int kind = rng_.randint(3);
+    if (kind == 0 && lib_.hdriCount() > 0) {  // a "photo": crop of a (CC0) HDRI panorama
+        cv::Mat pano = lib_.hdri(rng_.randint(int(lib_.hdriCount())));
+        if (!pano.empty()) {
+            int cw = int(pano.cols * rng_.uniform(0.12, 0.3)), ch = std::min(int(cw * 0.75), pano.rows / 3);
+            int x = rng_.randint(std::max(1, pano.cols - cw)), y = int(pano.rows * rng_.uniform(0.28, 0.5));
+            y = std::min(y, pano.rows - ch);
+            cv::Mat crop;
+            cv::resize(pano(cv::Rect(x, y, cw, ch)), crop, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+            cv::Scalar m = cv::mean(crop);
+            double e = 0.45 / std::max(1e-4, (m[0] + m[1] + m[2]) / 3);
+            crop.convertTo(crop, CV_32FC3, e);
+            cv::min(crop, 1.0, crop);
+            cv::pow(crop, 1.0 / 2.2, crop);
+            crop.convertTo(img, CV_8UC3, 255.0);
+            cv::cvtColor(img, img, cv::COLOR_RGB2BGR);
+        }
+    }
+    if (img.empty()) {  // abstract print
+        cv::RNG r(rng_.next());
+        img = cv::Mat(h, w, CV_8UC3, cv::Scalar(r.uniform(120, 250), r.uniform(120, 250), r.uniform(120, 250)));
+        int n = 3 + r.uniform(0, 8);
+        for (int i = 0; i < n; ++i) {
+            cv::Scalar c(r.uniform(0, 255), r.uniform(0, 255), r.uniform(0, 255));
+            cv::Point p(r.uniform(0, w), r.uniform(0, h));
+            if (r.uniform(0, 2) == 0) cv::circle(img, p, r.uniform(8, 70), c, -1, cv::LINE_AA);
+            else cv::rectangle(img, p, p + cv::Point(r.uniform(10, 120), r.uniform(10, 90)), c, -1, cv::LINE_AA);
+        }
+        cv::GaussianBlur(img, img, cv::Size(0, 0), 1.2);
+    }
+    return img;
+}
+
+void Builder::decorate(const std::string& type) {
+    // Framed pictures on free wall space (above low furniture).
+    int nPic = type == "bathroom" ? rng_.randint(2) : rng_.randint(4);
+    for (int k = 0; k < nPic; ++k) {
+        double pw = rng_.uniform(0.3, 1.0), ph = pw * rng_.uniform(0.6, 1.3), depth = 0.025;
+        for (int t = 0; t < 15; ++t) {
+            int wi = rng_.randint(4);
+            const WallDef& wd = walls_[size_t(wi)];
+            if (wd.len < pw + 0.4) continue;
+            double sPos = rng_.uniform(0.2 + pw / 2, wd.len - 0.2 - pw / 2);
+            double zc = rng_.uniform(1.3, 1.75), z0 = zc - ph / 2;
+            if (z0 + ph > H_ - 0.15) continue;
+            double yaw = std::atan2(wd.n[0], -wd.n[1]);
+            Vec3 pos = wd.start + wd.dir * sPos + wd.n * (depth / 2 + 0.003) + Vec3(0, 0, z0);
+            Box2 b = footprint(pos, yaw, pw, depth, z0, ph);
+            if (!freeAt(b, -1, 0.05)) continue;
+            bool clash = false;
+            for (const Opening& o : openings_)
+                clash = clash || (o.wall == wi && sPos + pw / 2 > o.s0 - 0.1 && sPos - pw / 2 < o.s1 + 0.1);
+            if (clash) continue;
+            reserved_.push_back(b);
+            Surface frame;
+            static const cv::Vec3d frames[] = {{30, 30, 30}, {235, 235, 235}, {40, 70, 110}, {60, 110, 160}, {170, 170, 170}};
+            frame.texture = paintTexture(frames[rng_.randint(5)], 0.03, 1.0, rng_.next(), 16);
+            auto m = boxMesh(frame, Vec3(-pw / 2, -depth / 2, 0), Vec3(pw / 2, depth / 2, ph));
+            // The print, inset in the frame, 1 mm in front of its face (front = -y).
+            const double border = std::min(pw, ph) * rng_.uniform(0.04, 0.15);
+            Material pm;
+            pm.texture = int(m->textures.size());
+            pm.ns = 30;
+            pm.ks = cv::Vec3f(0.08f, 0.08f, 0.08f);
+            m->textures.push_back(pictureImage());
+            m->materials.push_back(pm);
+            uint32_t first = uint32_t(m->indices.size());
+            const double y = -depth / 2 - 0.001;
+            addQuad(*m, {-pw / 2 + border, y, border}, {pw / 2 - border, y, border}, {pw / 2 - border, y, ph - border},
+                    {-pw / 2 + border, y, ph - border}, {0, -1, 0}, {0, 1}, {1, 1}, {1, 0}, {0, 0});
+            m->groups.clear();
+            m->groups.push_back({0, first, 0});
+            m->groups.push_back({first, uint32_t(m->indices.size()) - first, 1});
+            m->computeBounds();
+            Instance in;
+            in.mesh = m;
+            in.model = placeMatrix(pos, yaw);
+            in.id = nextId_++;
+            in.label = "picture";
+            in.center = pos;
+            in.size = Vec3(pw, depth, ph);
+            in.yaw = yaw;
+            sc_.instances.push_back(in);
+            break;
+        }
+    }
+    // Curtains or blinds at windows.
+    for (const Opening& o : openings_) {
+        if (o.door || !rng_.chance(type == "bathroom" || type == "kitchen" ? 0.25 : 0.6)) continue;
+        int item = pickItem(Role::Curtain);
+        if (item < 0) continue;
+        const FurnitureItem& f = lib_.items[size_t(item)];
+        const WallDef& wd = walls_[size_t(o.wall)];
+        const double yaw = std::atan2(wd.n[0], -wd.n[1]);
+        const bool blind = f.name.find("lind") != std::string::npos;
+        std::vector<std::pair<double, double>> pieces;  // (s centre, width)
+        double top = std::min(H_ - 0.03, o.z1 + 0.15), bottom;
+        if (blind) { pieces.push_back({0.5 * (o.s0 + o.s1), o.s1 - o.s0 + 0.05}); bottom = std::max(o.z0, top - rng_.uniform(0.3, 0.9) * (o.z1 - o.z0)); }
+        else {
+            double cw = rng_.uniform(0.35, 0.7);
+            pieces.push_back({o.s0 - cw / 2 + 0.12, cw});
+            pieces.push_back({o.s1 + cw / 2 - 0.12, cw});
+            bottom = rng_.chance(0.6) ? 0.01 : std::max(0.01, o.z0 - 0.15);
+        }
+        for (auto& pc : pieces) {
+            const double dz = 0.06 + f.depth / 2;
+            Vec3 pos = wd.start + wd.dir * pc.first + wd.n * dz + Vec3(0, 0, bottom);
+            Box2 b = footprint(pos, yaw, pc.second, f.depth, bottom, top - bottom);
+            if (!freeAt(b, -1, 0.0)) continue;
+            reserved_.push_back(b);
+            Instance in;
+            in.mesh = lib_.mesh(item);
+            if (!in.mesh) continue;
+            in.model = placeMatrix(pos, yaw, pc.second / f.width, 1.0, (top - bottom) / f.height);
+            in.id = nextId_++;
+            in.label = "curtain";
+            in.item = item;
+            in.center = pos;
+            in.size = Vec3(pc.second, f.depth, top - bottom);
+            in.yaw = yaw;
+            sc_.instances.push_back(in);
+        }
     }
 }
 
@@ -786,6 +938,7 @@ Scene Builder::build(const SceneOptions& opt) {
     walls_ = wallDefs(W_, L_);
     addOpenings(1 + (rng_.chance(0.15) ? 1 : 0), type == "bathroom" ? rng_.randint(2) : 1 + rng_.randint(2) - (rng_.chance(0.15) ? 1 : 0));
     furnish(type);
+    decorate(type);
     shell();
     lights();
     for (const Placed& p : placed_) {

@@ -85,7 +85,7 @@ enum class Role {
     Other, Bed, BabyBed, Sofa, Armchair, Chair, Stool, DiningTable, CoffeeTable, Desk, Wardrobe,
     Bookcase, Shelves, Cabinet, Dresser, Nightstand, TvUnit, Tv, Piano, KitchenLow, KitchenHigh,
     KitchenUpper, Fridge, Oven, Bathtub, Shower, Toilet, Washbasin, Plant, FloorLamp, TableLamp,
-    CeilingLamp, WallLamp, Small, Toy, Door, Window, Rug, Radiator, Electronics, Box,
+    CeilingLamp, WallLamp, Small, Toy, Door, Window, Rug, Radiator, Electronics, Box, Curtain,
     Count
 };
 const char* roleName(Role r);
