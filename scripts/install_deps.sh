@@ -3,6 +3,7 @@
 # the C++ toolchain and libraries, the Python tooling that defines and exports the model
 # (python3-torch, python3-onnx: PyPI is not needed), and Node.js for the ONNX Runtime peer check.
 set -euo pipefail
+cd "$(dirname "$0")/.."
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
@@ -12,6 +13,10 @@ packages=(
   libopencv-dev libopencv-contrib-dev libeigen3-dev libgtest-dev
   libopenblas0-pthread
   python3 python3-numpy python3-torch python3-onnx python3-opencv
+  # The synthetic RGB-D generator (apps/synth): real furniture models, mesh loading, headless
+  # OpenGL on Mesa's llvmpipe through EGL.
+  sweethome3d-furniture libassimp-dev libzip-dev
+  libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
 )
 # Node.js runs ONNX Runtime (npm onnxruntime-node) for the standard-op export check; keep a newer
 # node if the machine already has one.
@@ -28,3 +33,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 echo "install_deps: all packages present"
+
+# ONNX Runtime for Node.js (the peer engine the standard-op export is checked against). Its CPU
+# library ships inside the npm package; the postinstall download is skipped on purpose.
+if command -v npm >/dev/null 2>&1 && [ ! -d tools/ort/node_modules/onnxruntime-node ]; then
+  (cd tools/ort && ONNXRUNTIME_NODE_INSTALL=skip npm ci --no-audit --no-fund --loglevel=error) \
+    || echo "install_deps: npm could not install onnxruntime-node; the ONNX Runtime check will be skipped"
+fi
