@@ -228,25 +228,26 @@ float shadowAt(int i, vec3 w, vec3 n) {
   p.xyz /= p.w;
   vec2 t = p.xy * 0.5 + 0.5;
   if (t.x < 0.0 || t.y < 0.0 || t.x > 1.0 || t.y > 1.0 || p.z > 1.0) return 1.0;
-  float o = uShadowTexel * 0.75, z = p.z - 0.0005;
-  return 0.25 * (texture(uShadow, vec4(t + vec2(-o, -o), float(i), z)) + texture(uShadow, vec4(t + vec2(o, -o), float(i), z)) +
-                 texture(uShadow, vec4(t + vec2(-o, o), float(i), z)) + texture(uShadow, vec4(t + vec2(o, o), float(i), z)));
+  return texture(uShadow, vec4(t, float(i), p.z - 0.0005));  // hardware 2x2 PCF
 }
 void main() {
   vec4 tex = uHasTex ? texture(uTex, vUV) : vec4(1.0);
 #ifdef ALPHA_TEST
   if (uAlphaTest && tex.a < 0.5) discard;
 #endif
-  vec3 albedo = uHasTex ? tex.rgb : pow(max(uKd, vec3(0.0)), vec3(2.2));
+  vec3 albedo = uHasTex ? tex.rgb : uKd;
   vec3 N = normalize(vNrm);
   vec3 V = normalize(uCamPos - vWorld);
   if (dot(N, V) < 0.0) N = -N;
   vec3 col = vec3(0.0);
-  for (int i = 0; i < uNumLights; ++i) {
+  for (int i = 0; i < NUM_LIGHTS; ++i) {
     vec3 L = uLightPos[i] - vWorld; float d2 = dot(L, L); L *= inversesqrt(d2);
     float ndl = max(dot(N, L), 0.0);
-    if (ndl <= 0.0) continue;
-    float sh = uLightShadow[i] != 0 ? shadowAt(i, vWorld, N) : 1.0;
+#ifdef SHADOWS
+    float sh = shadowAt(i, vWorld, N);
+#else
+    float sh = 1.0;
+#endif
     vec3 H = normalize(L + V);
     float spec = pow(max(dot(N, H), 0.0), uNs) * (uNs + 8.0) / 25.0;
     vec3 ks = min(uKs, vec3(0.6));
@@ -273,7 +274,19 @@ struct Renderer::Impl {
     EGLContext ctx = EGL_NO_CONTEXT;
     RenderSettings rs;
     int W = 0, H = 0;
-    Program geom, shadow, ssao, blur, sky, main, mainAlpha;
+    Program geom, shadow, ssao, blur, sky;
+    std::map<int, Program> mains;  // key: lights * 4 + shadows * 2 + alpha
+    Program& mainProgram(int lights, bool shadows, bool alpha) {
+        int key = lights * 4 + (shadows ? 2 : 0) + (alpha ? 1 : 0);
+        auto it = mains.find(key);
+        if (it != mains.end()) return it->second;
+        std::string defs = "#version 450 core\n#define NUM_LIGHTS " + std::to_string(lights) + "\n";
+        if (shadows) defs += "#define SHADOWS 1\n";
+        if (alpha) defs += "#define ALPHA_TEST 1\n";
+        Program& p = mains[key];
+        p.build(kVS, defs + kMainFS);
+        return p;
+    }
     std::vector<size_t> order;  // draw order (front to back, room shell last)
     GLuint shadowArr = 0;
     GLuint emptyVao = 0;
@@ -324,7 +337,7 @@ struct Renderer::Impl {
             glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
             glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, rgba.cols, rgba.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba.ptr());
             glGenerateMipmap(GL_TEXTURE_2D);
-            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
@@ -384,7 +397,8 @@ struct Renderer::Impl {
                 glUniform1i(p.u("uAlphaTest"), hasTex && mat.alphaTest ? 1 : 0);
                 if (mode >= 2) {
                     glUniform1i(p.u("uHasTex"), hasTex ? 1 : 0);
-                    glUniform3f(p.u("uKd"), mat.kd[0], mat.kd[1], mat.kd[2]);
+                    glUniform3f(p.u("uKd"), std::pow(std::max(mat.kd[0], 0.f), 2.2f), std::pow(std::max(mat.kd[1], 0.f), 2.2f),
+                                std::pow(std::max(mat.kd[2], 0.f), 2.2f));
                     glUniform3f(p.u("uKs"), mat.ks[0], mat.ks[1], mat.ks[2]);
                     glUniform3f(p.u("uKe"), mat.ke[0], mat.ke[1], mat.ke[2]);
                     glUniform1f(p.u("uNs"), mat.ns);
@@ -442,8 +456,7 @@ Renderer::Renderer(const Intrinsics& K, const RenderSettings& rs) : K_(K), impl_
     I.ssao.build(kQuadVS, kSsaoFS);
     I.blur.build(kQuadVS, kBlurFS);
     I.sky.build(kQuadVS, kSkyFS);
-    I.main.build(kVS, std::string("#version 450 core\n") + kMainFS);
-    I.mainAlpha.build(kVS, std::string("#version 450 core\n#define ALPHA_TEST 1\n") + kMainFS);
+    I.mainProgram(1, rs.shadows, false);
     glGenVertexArrays(1, &I.emptyVao);
     glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
     glDisable(GL_CULL_FACE);
@@ -743,12 +756,14 @@ void Renderer::renderColor(const Mat4& pose, RenderOutput& out) {
     glUniform1i(P.u("uUseAO"), I.rs.ssao ? 1 : 0);
     glUniform1i(P.u("uTex"), 0);
     };
-    setup(I.main);
-    I.drawScene(I.main, 2);
-    setup(I.mainAlpha);
-    I.drawScene(I.mainAlpha, 4);
-    setup(I.main);
-    Program& P = I.main;
+    const int nLights = int(std::min<size_t>(3, S.lights.size()));
+    Program& P = I.mainProgram(std::max(1, nLights), I.rs.shadows, false);
+    Program& PA = I.mainProgram(std::max(1, nLights), I.rs.shadows, true);
+    setup(P);
+    I.drawScene(P, 2);
+    setup(PA);
+    I.drawScene(PA, 4);
+    setup(P);
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     glDepthMask(GL_FALSE);

@@ -27,6 +27,9 @@ Library::Library(const AssetPaths& paths) : paths_(paths) {
     for (size_t i = 0; i < items.size(); ++i) byRole[size_t(items[i].role)].push_back(int(i));
     if (!paths.jar.empty()) {
         for (const TextureItem& t : loadTextureCatalog(paths.jar)) {
+            // Outdoor textures (grass, pebbles, paving, hedges, rough stone) do not belong in NYU-like rooms.
+            const std::string& n = t.name;
+            if (n == "Grass" || n == "Pebbles" || n == "Paving stone" || n == "Box tree" || n == "Stone") continue;
             if (t.category == "Floor") floorTextures.push_back(t);
             else if (t.category == "Wall") wallTextures.push_back(t);
         }
@@ -913,7 +916,7 @@ void Builder::lights() {
         sc_.lights.push_back(L);
         break;
     }
-    double amb = rng_.uniform(0.12, 0.3);
+    double amb = rng_.uniform(0.18, 0.35);
     sc_.ambientSky = cv::Vec3f(float(amb * 1.0), float(amb * 1.0), float(amb * 1.05));
     sc_.ambientGround = cv::Vec3f(float(amb * 0.55), float(amb * 0.5), float(amb * 0.45));
 }
