@@ -1,0 +1,83 @@
+#!/usr/bin/python3
+"""Train TST / TST-S with the paper's recipe; see doc/training.md.
+
+  /usr/bin/python3 tools/train.py --dataset synth --train-list data/synth/train/list.txt \
+      --val-list data/synth/val/list.txt --train-size 240x320 --output runs/tst_synth
+  /usr/bin/python3 tools/train.py ... --resume auto             # continue an interrupted run
+  /usr/bin/python3 -m torch.distributed.run --standalone --nproc_per_node=2 tools/train.py ...   # DDP
+  /usr/bin/python3 tools/train.py --benchmark 10 --train-size 240x320 --batch-size 8 --threads 2
+"""
+
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import cv2  # noqa: E402
+import torch  # noqa: E402
+
+from tstdepth.train import distributed as ddp  # noqa: E402
+from tstdepth.train.config import parse  # noqa: E402
+from tstdepth.train.trainer import Trainer, parse_hw  # noqa: E402
+
+
+def benchmark(args, info):
+    """Training steps on random tensors: the model + loss + Adam cost alone, no data loading."""
+    from tstdepth.model import TST
+    from tstdepth.train.loss import make_loss
+    h, w = parse_hw(args.train_size) or (240, 320)
+    torch.manual_seed(args.seed)
+    model = TST(args.variant, max_depth=args.max_depth).to(info.device).train()
+    opt = torch.optim.Adam(model.parameters(), lr=args.lr, betas=(args.beta1, args.beta2))
+    crit = make_loss(args.loss)
+    x = torch.randn(args.batch_size, 3, h, w, device=info.device)
+    d = torch.rand(args.batch_size, 1, h, w, device=info.device) * (args.max_depth - 0.5) + 0.5
+    times = []
+    for i in range(args.benchmark + 2):         # 2 warm-up steps
+        t = time.time()
+        loss = crit(model(x), d)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        if info.device.type == "cuda":
+            torch.cuda.synchronize()
+        times.append(time.time() - t)
+    times = sorted(times[2:])
+    med = times[len(times) // 2]
+    print("benchmark %s %dx%d batch %d threads %d: median step %.3f s -> %.2f images/s "
+          "(min %.3f s, max %.3f s over %d steps)" % (args.variant, h, w, args.batch_size, torch.get_num_threads(),
+                                                      med, args.batch_size / med, times[0], times[-1], len(times)))
+    return 0
+
+
+def main(argv=None):
+    args = parse(argv)
+    info = ddp.setup(args.device)
+    threads = args.threads or max(1, (os.cpu_count() or 1) // info.world)
+    torch.set_num_threads(threads)
+    cv2.setNumThreads(1)
+    try:
+        if args.benchmark:
+            return benchmark(args, info)
+        if not args.train_list:
+            raise SystemExit("--train-list is required")
+        t = Trainer(args, info)
+        if info.main:
+            print("training %s on %d frames (%d process(es) x batch %d, %d batches/epoch, %d threads each), "
+                  "output %s" % (args.variant, len(t.train_set), info.world, args.batch_size,
+                                 t.sampler.batches_per_epoch(), threads, args.output), flush=True)
+        if args.resume:
+            t.resume(args.resume)
+        budget = args.time_budget_minutes * 60.0 if args.time_budget_minutes else None
+        status = t.train(max_steps=args.max_steps, time_budget_s=budget)
+        if status == "done" and not args.no_export:
+            t.export()
+        ddp.barrier(info)
+        return 0
+    finally:
+        ddp.cleanup(info)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,178 @@
+"""Training augmentations (TST paper §IV-A: h-flip, brightness, contrast, gamma, hue, saturation,
+value, each with p 0.5; vertical CutDepth with p 0.25), random crops and resizing.
+
+Geometric operations act on the image and the depth identically; photometric ones act on the
+image only, pixel by pixel. Every random draw comes from the ``rng`` (numpy Generator) passed in.
+Images are float32 RGB in [0, 1] after ``to_float``; depth is float32 metres, 0 = invalid.
+See doc/training.md for the ranges and why they were chosen.
+"""
+
+import cv2
+import numpy as np
+
+
+def to_float(rgb):
+    if rgb.dtype == np.uint8:
+        return rgb.astype(np.float32) / 255.0
+    return rgb.astype(np.float32)
+
+
+def resize_image(rgb, size):
+    """Float RGB to ``size`` (H, W) as the C++ estimator does: INTER_AREA when shrinking, else
+    INTER_LINEAR (modules/tstdepth/src/image_preprocessing.cpp)."""
+    h, w = size
+    if rgb.shape[:2] == (h, w):
+        return rgb
+    shrinking = w < rgb.shape[1] or h < rgb.shape[0]
+    return cv2.resize(to_float(rgb), (w, h), interpolation=cv2.INTER_AREA if shrinking else cv2.INTER_LINEAR)
+
+
+def resize_depth(depth, size):
+    """Nearest neighbour with pixel-centre sampling (source index floor((i + 0.5) * src / dst)):
+    never mixes valid and invalid pixels or depths across an edge, works for sparse KITTI depth."""
+    h, w = size
+    sh, sw = depth.shape
+    if (sh, sw) == (h, w):
+        return depth
+    rows = np.minimum(((np.arange(h) + 0.5) * sh / h).astype(np.int64), sh - 1)
+    cols = np.minimum(((np.arange(w) + 0.5) * sw / w).astype(np.int64), sw - 1)
+    return np.ascontiguousarray(depth[rows[:, None], cols[None, :]])
+
+
+def random_crop(rgb, depth, size, rng):
+    h, w = size
+    H, W = depth.shape
+    if h > H or w > W:
+        raise ValueError("crop %dx%d larger than the frame %dx%d" % (h, w, H, W))
+    y = int(rng.integers(0, H - h + 1))
+    x = int(rng.integers(0, W - w + 1))
+    return rgb[y:y + h, x:x + w], depth[y:y + h, x:x + w]
+
+
+def hflip(rgb, depth):
+    return np.ascontiguousarray(rgb[:, ::-1]), np.ascontiguousarray(depth[:, ::-1])
+
+
+def cut_depth(rgb, depth, rng, max_depth, p_width=0.75):
+    """Vertical CutDepth (GLPDepth): a full-height strip of columns [l, l + w) of the image is
+    replaced by the depth map shown as grey depth / max_depth (invalid = 0 = black).
+    l = int(a W), w = max(int((W - a W) b p_width), 1), a, b ~ U[0, 1)."""
+    H, W = depth.shape
+    a, b = rng.random(), rng.random()
+    l = int(a * W)
+    w = int(max((W - a * W) * b * p_width, 1))
+    out = to_float(rgb).copy()
+    strip = np.clip(depth[:, l:l + w] / float(max_depth), 0.0, 1.0)
+    out[:, l:l + w, :] = strip[:, :, None]
+    return out
+
+
+def brightness(rgb, delta):
+    """Additive brightness: rgb + delta (delta in units of the full range)."""
+    return rgb + delta
+
+
+def contrast(rgb, factor):
+    """Contrast around the image's mean grey level."""
+    mean = float(rgb.mean())
+    return (rgb - mean) * factor + mean
+
+
+def gamma(rgb, g):
+    return np.power(np.clip(rgb, 0.0, 1.0), g)
+
+
+def _hsv_shift(rgb, dh=0.0, ds=0.0, dv=0.0):
+    hsv = cv2.cvtColor(np.clip(rgb, 0.0, 1.0).astype(np.float32), cv2.COLOR_RGB2HSV)  # H in [0, 360)
+    if dh:
+        hsv[..., 0] = np.mod(hsv[..., 0] + dh, 360.0)
+    if ds:
+        hsv[..., 1] = np.clip(hsv[..., 1] + ds, 0.0, 1.0)
+    if dv:
+        hsv[..., 2] = np.clip(hsv[..., 2] + dv, 0.0, 1.0)
+    return cv2.cvtColor(hsv, cv2.COLOR_HSV2RGB)
+
+
+def hue(rgb, degrees):
+    return _hsv_shift(rgb, dh=degrees)
+
+
+def saturation(rgb, delta):
+    return _hsv_shift(rgb, ds=delta)
+
+
+def value(rgb, delta):
+    return _hsv_shift(rgb, dv=delta)
+
+
+class AugmentConfig:
+    """Probabilities and ranges. Ranges follow the albumentations defaults GLPDepth trains with
+    (RandomBrightnessContrast 0.2 / 0.2, RandomGamma 80..120, HueSaturationValue 20 / 30 / 20 on
+    OpenCV's 8-bit HSV scale, i.e. hue +-40 degrees, saturation +-30/255, value +-20/255)."""
+
+    def __init__(self, p_flip=0.5, p_brightness=0.5, p_contrast=0.5, p_gamma=0.5, p_hue=0.5,
+                 p_saturation=0.5, p_value=0.5, p_cutdepth=0.25, brightness=0.2, contrast=0.2,
+                 gamma=(0.8, 1.2), hue=40.0, saturation=30.0 / 255, value=20.0 / 255, cutdepth_width=0.75):
+        self.__dict__.update(locals())
+        del self.__dict__["self"]
+
+    @classmethod
+    def none(cls):
+        return cls(p_flip=0, p_brightness=0, p_contrast=0, p_gamma=0, p_hue=0, p_saturation=0, p_value=0,
+                   p_cutdepth=0)
+
+
+class TrainTransform:
+    """resize (optional, whole frame) -> random crop (optional) -> h-flip -> CutDepth ->
+    brightness -> contrast -> gamma -> hue -> saturation -> value -> resize to train_size (optional).
+    Returns float32 RGB in [0, 1] and float32 depth (metres)."""
+
+    def __init__(self, max_depth, crop=None, resize=None, train_size=None, config=None):
+        self.max_depth = float(max_depth)
+        self.crop, self.resize, self.train_size = crop, resize, train_size
+        self.cfg = config or AugmentConfig()
+
+    def __call__(self, rgb, depth, rng):
+        c = self.cfg
+        # Draw every random number in a fixed order whatever is applied (stable streams).
+        u = rng.random(8)
+        if self.resize:
+            rgb, depth = resize_image(rgb, self.resize), resize_depth(depth, self.resize)
+        if self.crop:
+            rgb, depth = random_crop(rgb, depth, self.crop, rng)
+        rgb = to_float(rgb)
+        if u[0] < c.p_flip:
+            rgb, depth = hflip(rgb, depth)
+        if u[1] < c.p_cutdepth:
+            rgb = cut_depth(rgb, depth, rng, self.max_depth, c.cutdepth_width)
+        if u[2] < c.p_brightness:
+            rgb = brightness(rgb, rng.uniform(-c.brightness, c.brightness))
+        if u[3] < c.p_contrast:
+            rgb = contrast(rgb, rng.uniform(1 - c.contrast, 1 + c.contrast))
+        if u[4] < c.p_gamma:
+            rgb = gamma(rgb, rng.uniform(*c.gamma))
+        if u[5] < c.p_hue:
+            rgb = hue(rgb, rng.uniform(-c.hue, c.hue))
+        if u[6] < c.p_saturation:
+            rgb = saturation(rgb, rng.uniform(-c.saturation, c.saturation))
+        if u[7] < c.p_value:
+            rgb = value(rgb, rng.uniform(-c.value, c.value))
+        rgb = np.clip(rgb, 0.0, 1.0)
+        if self.train_size:
+            rgb, depth = resize_image(rgb, self.train_size), resize_depth(depth, self.train_size)
+        return np.ascontiguousarray(rgb, dtype=np.float32), np.ascontiguousarray(depth, dtype=np.float32)
+
+
+class EvalTransform:
+    """Validation: the image is resized to ``size`` (the network input; None keeps the frame's
+    size), the depth stays at its own resolution: the prediction is upsampled to it, as the
+    evaluation protocol does (doc/evaluation.md)."""
+
+    def __init__(self, size=None):
+        self.size = size
+
+    def __call__(self, rgb, depth, rng=None):
+        rgb = to_float(rgb)
+        if self.size:
+            rgb = resize_image(rgb, self.size)
+        return np.ascontiguousarray(rgb, dtype=np.float32), np.ascontiguousarray(depth, dtype=np.float32)

@@ -1,0 +1,119 @@
+"""Command-line options of tools/train.py and the per-dataset defaults they fall back to."""
+
+import argparse
+import os
+
+from .datasets import PRESETS
+from .metrics import PROTOCOLS
+
+
+def _hw(s):
+    if s is None or s.lower() in ("", "none", "off"):
+        return "none"
+    try:
+        h, w = s.lower().split("x")
+        int(h), int(w)
+    except ValueError:
+        raise argparse.ArgumentTypeError("expected HxW, e.g. 240x320 (or 'none')")
+    return s.lower()
+
+
+def build_parser():
+    ap = argparse.ArgumentParser(
+        prog="tools/train.py", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        description="Train TST / TST-S with the paper's recipe (doc/training.md). "
+                    "Multi-process: torchrun --nproc_per_node=N tools/train.py ...")
+    g = ap.add_argument_group("data")
+    g.add_argument("--dataset", choices=sorted(PRESETS), default="synth",
+                   help="sets the defaults of --depth-encoding --max-depth --crop --resize --eval-protocol")
+    g.add_argument("--train-list", help="list.txt ('rgb depth [focal]' lines) or NYU labeled .mat")
+    g.add_argument("--val-list", help="validation list or .mat")
+    g.add_argument("--data-root", help="root of the RGB paths (default: the list's folder)")
+    g.add_argument("--gt-root", help="root of the depth paths (default: --data-root)")
+    g.add_argument("--val-data-root")
+    g.add_argument("--val-gt-root")
+    g.add_argument("--train-indices", help="1-based frame indices file, for a .mat")
+    g.add_argument("--val-indices", help="1-based frame indices file, for a .mat (e.g. the 654 Eigen test frames)")
+    g.add_argument("--depth-encoding", choices=["mm", "kitti"], help="16-bit depth / 1000 or / 256")
+    g.add_argument("--resize", type=_hw, help="resize the whole frame (and depth) to HxW first (KITTI: 384x1280)")
+    g.add_argument("--crop", type=_hw, help="random crop HxW (NYU style 448x576)")
+    g.add_argument("--train-size", type=_hw, help="resize the crop to this network input size, e.g. 240x320")
+    g.add_argument("--val-size", type=_hw, help="network input size for validation (default: train size, else the frame)")
+    g.add_argument("--no-augment", action="store_true", help="no flip / colour / CutDepth (crops stay)")
+    g.add_argument("--cutdepth-p", type=float, default=0.25)
+    g.add_argument("--workers", type=int, default=2, help="DataLoader worker processes per training process")
+
+    g = ap.add_argument_group("model")
+    g.add_argument("--variant", choices=["TST", "TST-S"], default="TST")
+    g.add_argument("--max-depth", type=float, help="output range (sigmoid * max depth); 10 NYU, 80 KITTI")
+    g.add_argument("--attention", choices=["cross", "self", "none"], default="cross")
+    g.add_argument("--attn-scale", type=float, default=None)
+    g.add_argument("--init-weights", help="start from these weights (a checkpoint or state_dict)")
+
+    g = ap.add_argument_group("optimisation (paper: Adam 0.9/0.99, lr 3e-4, T0 10, T_mult 2, gamma 0.5)")
+    g.add_argument("--epochs", type=int, default=200, help="total epochs (constant phase + scheduled phase)")
+    g.add_argument("--constant-epochs", type=int, default=100, help="epochs at the constant lr before the schedule")
+    g.add_argument("--batch-size", type=int, default=8, help="per process")
+    g.add_argument("--lr", type=float, default=3e-4)
+    g.add_argument("--beta1", type=float, default=0.9)
+    g.add_argument("--beta2", type=float, default=0.99)
+    g.add_argument("--adam-eps", type=float, default=1e-8)
+    g.add_argument("--weight-decay", type=float, default=0.0)
+    g.add_argument("--t0", type=float, default=10)
+    g.add_argument("--t-mult", type=float, default=2)
+    g.add_argument("--gamma", type=float, default=0.5, help="peak lr factor at each restart")
+    g.add_argument("--min-lr", type=float, default=0.0)
+    g.add_argument("--warmup-epochs", type=float, default=0.0, help="linear warm-up at the start of each cycle")
+    g.add_argument("--lr-step", choices=["iter", "epoch"], default="iter")
+    g.add_argument("--loss", choices=["glpdepth", "bts"], default="glpdepth",
+                   help="SILog preset: glpdepth lambda 0.5 scale 1; bts lambda 0.85 scale 10")
+    g.add_argument("--loss-lambda", type=float)
+    g.add_argument("--loss-scale", type=float)
+    g.add_argument("--loss-min-depth", type=float, default=0.0, help="valid training pixels: gt > this")
+    g.add_argument("--clip-grad", type=float, default=0.0, help="gradient-norm clipping (0 = off)")
+
+    g = ap.add_argument_group("validation")
+    g.add_argument("--eval-protocol", choices=PROTOCOLS, help="crop: range (none), nyu (Eigen), kitti_garg, kitti_eigen")
+    g.add_argument("--eval-min-depth", type=float, default=1e-3)
+    g.add_argument("--eval-max-depth", type=float, help="default --max-depth")
+    g.add_argument("--val-every", type=int, default=1, help="validate every N epochs (and after the last)")
+    g.add_argument("--val-batch-size", type=int, default=4)
+
+    g = ap.add_argument_group("run")
+    g.add_argument("--output", default="runs/train", help="checkpoints, history.json, curves.png, exports")
+    g.add_argument("--resume", help="checkpoint to continue from; 'auto' = OUTPUT/last.pt if it exists")
+    g.add_argument("--seed", type=int, default=0)
+    g.add_argument("--threads", type=int, help="torch threads per process (default: cores / processes)")
+    g.add_argument("--device", choices=["auto", "cpu", "cuda"], default="auto")
+    g.add_argument("--time-budget-minutes", type=float, help="stop cleanly (checkpoint) after this much time")
+    g.add_argument("--max-steps", type=int, help="stop (checkpoint) after this many steps in this invocation")
+    g.add_argument("--keep-every", type=int, default=0, help="also keep epoch_NNNN.pt every N epochs")
+    g.add_argument("--no-export", action="store_true", help="no ONNX export at the end")
+    g.add_argument("--export-name", help="file stem of the exports (default: tst / tst-s)")
+    g.add_argument("--export-size", type=_hw, help="HxW of the standard-form export (default: val/train size)")
+    g.add_argument("--no-progress", dest="progress", action="store_false")
+    g.add_argument("--benchmark", type=int, metavar="STEPS",
+                   help="time STEPS training steps on random tensors of --train-size (no data) and exit")
+    return ap
+
+
+def finalize(args):
+    """Fills the dataset defaults and normalises 'none' sizes to None."""
+    p = PRESETS[args.dataset]
+    for key in ("depth_encoding", "max_depth", "crop", "resize", "train_size", "eval_protocol"):
+        if getattr(args, key) is None:
+            v = p[key]
+            setattr(args, key, "%dx%d" % v if isinstance(v, tuple) else v)
+    for key in ("crop", "resize", "train_size", "val_size", "export_size"):
+        if getattr(args, key) == "none":
+            setattr(args, key, None)
+    if args.epochs < 0 or args.constant_epochs < 0:
+        raise SystemExit("epochs must be >= 0")
+    if args.resume == "auto":
+        path = os.path.join(args.output, "last.pt")
+        args.resume = path if os.path.exists(path) else None
+    return args
+
+
+def parse(argv=None):
+    return finalize(build_parser().parse_args(argv))
