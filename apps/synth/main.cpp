@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
     }
     if (!sheetOut.empty()) {  // --contact-sheet=PNG --output=DIR: montage of an existing folder
         cv::Mat sheet = synth::contactSheet(o.output, sheetFrames, 2);
-        if (sheet.empty() || !cv::imwrite(sheetOut, sheet)) { std::cerr << "cannot make a contact sheet of " << o.output << "\n"; return 1; }
+        if (sheet.empty() || !cv::imwrite(sheetOut, sheet, {cv::IMWRITE_PNG_COMPRESSION, 9})) { std::cerr << "cannot make a contact sheet of " << o.output << "\n"; return 1; }
         return 0;
     }
     if (o.output.empty() || o.count <= 0 || o.width < 16 || o.height < 16) { usage(); return 2; }
