@@ -79,7 +79,7 @@ if(TSTDEPTH_BUILD_TESTS)
   target_link_libraries(opencv_perf_tstdepth PRIVATE opencv_tstdepth tstdepth_ts)
   target_include_directories(opencv_perf_tstdepth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/perf)
   target_compile_definitions(opencv_perf_tstdepth PRIVATE
-    TSTDEPTH_TEST_DATA_DIR="${TSTDEPTH_TESTDATA_DIR}")
+    TSTDEPTH_TEST_DATA_DIR="${TSTDEPTH_TESTDATA_DIR}" TSTDEPTH_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
   # A smoke run so a broken perf binary is caught by ctest; timings are read from the binary itself.
   add_test(NAME opencv_perf_tstdepth_smoke
            COMMAND opencv_perf_tstdepth --perf_min_samples=1 --perf_time_limit=0.01 --perf_warmup=0)

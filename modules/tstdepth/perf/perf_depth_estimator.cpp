@@ -1,0 +1,65 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
+// TST and TST-S end to end (DepthEstimator::estimate: preprocessing, network, resize back) and the
+// bare network forward, at the four resolutions of the paper. Uses the bundled models in models/
+// (their weights do not change the cost).
+#include "perf_precomp.hpp"
+
+#include <opencv2/core/utils/logger.hpp>
+#include <map>
+
+namespace opencv_test { namespace {
+
+static std::string modelPath(const std::string& variant)
+{
+    return std::string(TSTDEPTH_MODELS_DIR) + (variant == "TST" ? "/tst.onnx" : "/tst-s.onnx");
+}
+
+// Height x width as the paper writes them: NYU 240x320 / 480x640, KITTI 192x640 / 384x1280.
+static const Size kPaperSizes[] = { Size(320, 240), Size(640, 480), Size(640, 192), Size(1280, 384) };
+
+typedef perf::TestBaseWithParam<std::tuple<std::string, int>> TstModel_Size;
+
+PERF_TEST_P(TstModel_Size, estimate, testing::Combine(testing::Values("TST", "TST-S"),
+                                                      testing::Values(0, 1, 2, 3)))
+{
+    utils::logging::setLogLevel(utils::logging::LOG_LEVEL_ERROR);
+    const Size size = kPaperSizes[std::get<1>(GetParam())];
+    tstdepth::DepthEstimator::Params params;
+    params.inputSize = size;
+    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(modelPath(std::get<0>(GetParam())), params);
+    Mat image(size, CV_8UC3), depth;
+    declare.in(image, WARMUP_RNG);
+    est->estimate(image, depth);  // first forward allocates and fuses: not a steady-state sample
+    TEST_CYCLE() est->estimate(image, depth);
+    SANITY_CHECK_NOTHING();
+}
+
+PERF_TEST_P(TstModel_Size, network_forward, testing::Combine(testing::Values("TST", "TST-S"),
+                                                             testing::Values(0, 1, 2, 3)))
+{
+    utils::logging::setLogLevel(utils::logging::LOG_LEVEL_ERROR);
+    const Size size = kPaperSizes[std::get<1>(GetParam())];
+    dnn::Net net = dnn::readNetFromONNX(modelPath(std::get<0>(GetParam())));
+    Mat blob(std::vector<int>{1, 3, size.height, size.width}, CV_32F);
+    declare.in(blob, WARMUP_RNG);
+    net.setInput(blob);
+    net.forward();
+    TEST_CYCLE() net.forward();
+    // The per-layer-type breakdown: `--perf_layer_profile` is not an OpenCV flag, so print it
+    // from cv::dnn's own profile whenever the test runs.
+    std::vector<double> timings;
+    const double totalMs = net.getPerfProfile(timings) * 1000.0 / getTickFrequency();
+    std::map<std::string, double> byType;
+    std::vector<String> names = net.getLayerNames();
+    for (size_t i = 0; i < names.size() && i < timings.size(); i++)  // both in layer-id order
+        byType[net.getLayer(net.getLayerId(names[i]))->type] += timings[i] * 1000.0 / getTickFrequency();
+    std::cout << "[ PROFILE  ] last forward " << totalMs << " ms:";
+    for (const auto& kv : byType)
+        if (kv.second > 0.05 * totalMs)
+            std::cout << " " << kv.first << " " << cv::format("%.1f", kv.second) << " ms";
+    std::cout << std::endl;
+    SANITY_CHECK_NOTHING();
+}
+
+}} // namespace
