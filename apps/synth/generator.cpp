@@ -51,6 +51,7 @@ cv::Mat toneMap(const cv::Mat& lin, Rng& rng, double sensorNoise, bool blur) {
         const cv::Vec3f* p = lin.ptr<cv::Vec3f>(y);
         for (int x = 0; x < lin.cols; x += 2) {
             double Y = 0.2126 * p[x][0] + 0.7152 * p[x][1] + 0.0722 * p[x][2];
+            if (!(Y >= 0)) Y = 0;  // NaN / negative from degenerate model normals
             sumLog += std::log(1e-4 + std::min(Y, 50.0));
             ++n;
         }
@@ -76,7 +77,9 @@ cv::Mat toneMap(const cv::Mat& lin, Rng& rng, double sensorNoise, bool blur) {
             double dx = x - cxn, dy = y - cyn;
             double v = exposure * (1.0 - vign * (dx * dx + dy * dy) / rmax2);
             for (int c = 0; c < 3; ++c) {
-                double val = std::clamp(double(p[x][c]) * v * cast[c], 0.0, 16.0) / 16.0 * 4096.0;
+                double in = double(p[x][c]) * v * cast[c];
+                if (!(in >= 0)) in = 0;  // also catches NaN
+                double val = std::min(in, 16.0) / 16.0 * 4096.0;
                 int i0 = int(val);
                 double t = val - i0;
                 o[x][2 - c] = i0 >= 4096 ? lut[4096] : float(lut[size_t(i0)] * (1 - t) + lut[size_t(i0) + 1] * t);  // RGB -> BGR

@@ -133,7 +133,9 @@ void main() {
   if (uAlphaTest && texture(uTex, vUV).a < 0.5) discard;
   oDepth = vView.z;
   oId = uId;
-  vec3 n = normalize(mat3(uView) * vNrm);
+  vec3 n = mat3(uView) * vNrm;
+  float nl = dot(n, n);
+  n = nl > 1e-20 ? n * inversesqrt(nl) : -normalize(vView);
   if (dot(n, vView) > 0.0) n = -n;
   oNrm = vec4(n, 1.0);
 })";
@@ -236,7 +238,8 @@ void main() {
   if (uAlphaTest && tex.a < 0.5) discard;
 #endif
   vec3 albedo = uHasTex ? tex.rgb : uKd;
-  vec3 N = normalize(vNrm);
+  float nl = dot(vNrm, vNrm);
+  vec3 N = nl > 1e-20 ? vNrm * inversesqrt(nl) : vec3(0.0, 0.0, 1.0);
   vec3 V = normalize(uCamPos - vWorld);
   if (dot(N, V) < 0.0) N = -N;
   vec3 col = vec3(0.0);
@@ -249,7 +252,7 @@ void main() {
     float sh = 1.0;
 #endif
     vec3 H = normalize(L + V);
-    float spec = pow(max(dot(N, H), 0.0), uNs) * (uNs + 8.0) / 25.0;
+    float spec = pow(max(dot(N, H), 1e-6), uNs) * (uNs + 8.0) / 25.0;
     vec3 ks = min(uKs, vec3(0.6));
     col += uLightCol[i] * (sh * ndl / (d2 + 0.25)) * (albedo * (1.0 - ks) + ks * spec);
   }
