@@ -52,6 +52,11 @@ if(TSTDEPTH_BUILD_TESTS)
   target_compile_definitions(opencv_test_tstdepth PRIVATE TSTDEPTH_ROUNDTRIP_DIR="${TSTDEPTH_FIXTURE_DIR}")
   add_test(NAME opencv_test_tstdepth COMMAND opencv_test_tstdepth --gtest_filter=-TstRoundtrip.*)
 
+  if(TSTDEPTH_BUILD_SAMPLES)
+    add_test(NAME sample_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_tests.sh
+             ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+  endif()
+
   find_program(TSTDEPTH_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
   if(TSTDEPTH_PYTHON)
     add_test(NAME python_reference_model

@@ -262,6 +262,16 @@ TEST(DepthEstimatorModelFile, missing_directory_empty_truncated_random_are_clear
     for (const std::string& p : {empty, truncated, random}) std::remove(p.c_str());
 }
 
+TEST(DepthEstimatorModelFile, unregistered_custom_ops_are_an_import_error_and_create_registers_them)
+{
+    const std::string model = cvtest::findDataFile("layers/ffn.onnx");
+    dnn::LayerFactory::unregisterLayer(tstdepth::TokenFFNLayer::kType);
+    ASSERT_FALSE(dnn::LayerFactory::isLayerRegistered(tstdepth::TokenFFNLayer::kType));
+    EXPECT_THROW(dnn::readNetFromONNX(model), cv::Exception);  // plain cv::dnn: a clear error
+    tstdepth::registerLayers();
+    EXPECT_NO_THROW(dnn::readNetFromONNX(model));
+}
+
 TEST(DepthEstimatorModelFile, an_onnx_model_of_another_network_is_rejected)
 {
     // A valid ONNX file with the module's ops, but its input is a token, not an N x 3 x H x W image.

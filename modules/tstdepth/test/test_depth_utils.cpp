@@ -1,0 +1,118 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
+// depthToPointCloud, writePointCloudPLY and colorizeDepth against hand-computed values.
+#include "test_precomp.hpp"
+
+#include <opencv2/imgproc.hpp>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace opencv_test { namespace {
+
+TEST(DepthToPointCloud, hand_computed_points)
+{
+    // fx 500, fy 400, cx 2, cy 1: pixel (u, v) at depth z is ((u-2) z / 500, (v-1) z / 400, z).
+    Mat depth = (Mat_<float>(2, 3) << 1.0f, 2.0f, 0.0f,
+                                      4.0f, std::numeric_limits<float>::quiet_NaN(), 10.0f);
+    const Matx33d K(500, 0, 2, 0, 400, 1, 0, 0, 1);
+    Mat xyz;
+    tstdepth::depthToPointCloud(depth, K, xyz);
+    ASSERT_EQ(xyz.type(), CV_32FC3);
+    ASSERT_EQ(xyz.size(), depth.size());
+    const Vec3f p00 = xyz.at<Vec3f>(0, 0), p01 = xyz.at<Vec3f>(0, 1), p10 = xyz.at<Vec3f>(1, 0);
+    const Vec3f p12 = xyz.at<Vec3f>(1, 2);
+    EXPECT_FLOAT_EQ(p00[0], -2.0f * 1 / 500); EXPECT_FLOAT_EQ(p00[1], -1.0f * 1 / 400); EXPECT_FLOAT_EQ(p00[2], 1.f);
+    EXPECT_FLOAT_EQ(p01[0], -1.0f * 2 / 500); EXPECT_FLOAT_EQ(p01[1], -1.0f * 2 / 400); EXPECT_FLOAT_EQ(p01[2], 2.f);
+    EXPECT_FLOAT_EQ(p10[0], -2.0f * 4 / 500); EXPECT_FLOAT_EQ(p10[1], 0.f);              EXPECT_FLOAT_EQ(p10[2], 4.f);
+    EXPECT_FLOAT_EQ(p12[0], 0.f);             EXPECT_FLOAT_EQ(p12[1], 0.f);              EXPECT_FLOAT_EQ(p12[2], 10.f);
+    EXPECT_TRUE(std::isnan(xyz.at<Vec3f>(0, 2)[2]));  // depth 0: invalid
+    EXPECT_TRUE(std::isnan(xyz.at<Vec3f>(1, 1)[0]));  // NaN depth: invalid
+}
+
+TEST(DepthToPointCloud, projects_back_to_its_pixel)
+{
+    RNG rng(4);
+    Mat depth(48, 64, CV_32F);
+    rng.fill(depth, RNG::UNIFORM, 0.5, 8.0);
+    const Matx33d K(518.86, 0, 325.58, 0, 519.47, 253.74, 0, 0, 1);  // NYU's intrinsics
+    Mat xyz;
+    tstdepth::depthToPointCloud(depth, K, xyz);
+    for (int v = 0; v < depth.rows; v += 7)
+        for (int u = 0; u < depth.cols; u += 5)
+        {
+            const Vec3f p = xyz.at<Vec3f>(v, u);
+            EXPECT_NEAR(K(0, 0) * p[0] / p[2] + K(0, 2), u, 1e-3);
+            EXPECT_NEAR(K(1, 1) * p[1] / p[2] + K(1, 2), v, 1e-3);
+        }
+}
+
+TEST(DepthToPointCloud, bad_input_is_an_exception)
+{
+    Mat xyz;
+    const Matx33d K(500, 0, 2, 0, 400, 1, 0, 0, 1);
+    EXPECT_THROW(tstdepth::depthToPointCloud(Mat(), K, xyz), cv::Exception);
+    EXPECT_THROW(tstdepth::depthToPointCloud(Mat(2, 2, CV_64F, Scalar(1)), K, xyz), cv::Exception);
+    EXPECT_THROW(tstdepth::depthToPointCloud(Mat(2, 2, CV_32F, Scalar(1)), Mat::eye(2, 2, CV_64F), xyz), cv::Exception);
+    EXPECT_THROW(tstdepth::depthToPointCloud(Mat(2, 2, CV_32F, Scalar(1)), Matx33d(0, 0, 1, 0, 1, 1, 0, 0, 1), xyz), cv::Exception);
+}
+
+TEST(WritePointCloudPLY, written_and_read_back)
+{
+    Mat depth = (Mat_<float>(1, 3) << 1.5f, 0.f, 3.f);
+    Mat bgr(1, 3, CV_8UC3);
+    bgr.at<Vec3b>(0, 0) = Vec3b(10, 20, 30);
+    bgr.at<Vec3b>(0, 2) = Vec3b(40, 50, 60);
+    Mat xyz;
+    tstdepth::depthToPointCloud(depth, Matx33d(100, 0, 1, 0, 100, 0, 0, 0, 1), xyz);
+    const std::string path = cv::tempfile(".ply");
+    tstdepth::writePointCloudPLY(path, xyz, bgr);
+
+    std::ifstream f(path);
+    std::string line, header;
+    int vertices = -1;
+    while (std::getline(f, line) && line != "end_header")
+    {
+        header += line + "\n";
+        std::sscanf(line.c_str(), "element vertex %d", &vertices);
+    }
+    EXPECT_EQ(vertices, 2) << "the invalid pixel is left out";
+    EXPECT_NE(header.find("property uchar red"), std::string::npos);
+    float x, y, z;
+    int r, g, b;
+    ASSERT_TRUE(bool(f >> x >> y >> z >> r >> g >> b));
+    EXPECT_NEAR(x, -1.5f / 100, 1e-6); EXPECT_NEAR(y, 0, 1e-6); EXPECT_NEAR(z, 1.5f, 1e-6);
+    EXPECT_EQ(r, 30); EXPECT_EQ(g, 20); EXPECT_EQ(b, 10);  // PLY stores RGB
+    ASSERT_TRUE(bool(f >> x >> y >> z >> r >> g >> b));
+    EXPECT_NEAR(x, 1 * 3.f / 100, 1e-6); EXPECT_NEAR(z, 3.f, 1e-6);
+    EXPECT_EQ(r, 60);
+    std::remove(path.c_str());
+}
+
+TEST(WritePointCloudPLY, unwritable_path_and_bad_input_are_exceptions)
+{
+    Mat xyz(2, 2, CV_32FC3, Scalar::all(1));
+    EXPECT_THROW(tstdepth::writePointCloudPLY("/nonexistent/dir/cloud.ply", xyz), cv::Exception);
+    EXPECT_THROW(tstdepth::writePointCloudPLY(cv::tempfile(".ply"), Mat(2, 2, CV_32FC1, Scalar(1))), cv::Exception);
+    EXPECT_THROW(tstdepth::writePointCloudPLY(cv::tempfile(".ply"), xyz, Mat(3, 3, CV_8UC3)), cv::Exception);
+}
+
+TEST(ColorizeDepth, near_is_warm_and_invalid_is_black)
+{
+    Mat depth = (Mat_<float>(1, 4) << 1.f, 5.f, 0.f, std::numeric_limits<float>::quiet_NaN());
+    Mat bgr;
+    tstdepth::colorizeDepth(depth, bgr, 1.0, 5.0, COLORMAP_TURBO);
+    ASSERT_EQ(bgr.type(), CV_8UC3);
+    Mat lut(1, 2, CV_8U), lutColors;
+    lut.at<uchar>(0) = 255;  // nearest -> top of the colormap (TURBO: dark red)
+    lut.at<uchar>(1) = 0;    // farthest -> bottom (TURBO: dark blue)
+    applyColorMap(lut, lutColors, COLORMAP_TURBO);
+    EXPECT_EQ(bgr.at<Vec3b>(0, 0), lutColors.at<Vec3b>(0, 0));
+    EXPECT_EQ(bgr.at<Vec3b>(0, 1), lutColors.at<Vec3b>(0, 1));
+    EXPECT_EQ(bgr.at<Vec3b>(0, 2), Vec3b(0, 0, 0));
+    EXPECT_EQ(bgr.at<Vec3b>(0, 3), Vec3b(0, 0, 0));
+    EXPECT_THROW(tstdepth::colorizeDepth(Mat(), bgr), cv::Exception);
+    EXPECT_THROW(tstdepth::colorizeDepth(Mat(2, 2, CV_16U), bgr), cv::Exception);
+}
+
+}} // namespace
