@@ -15,7 +15,7 @@ packages=(
   python3 python3-numpy python3-torch python3-onnx python3-opencv
   # The synthetic RGB-D generator (apps/synth): real furniture models, mesh loading, headless
   # OpenGL on Mesa's llvmpipe through EGL.
-  sweethome3d-furniture libassimp-dev libzip-dev
+  sweethome3d-furniture sweethome3d blender-data libassimp-dev libzip-dev
   libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
 )
 # Node.js runs ONNX Runtime (npm onnxruntime-node) for the standard-op export check; keep a newer
