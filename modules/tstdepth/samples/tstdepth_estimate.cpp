@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <opencv2/tstdepth.hpp>
+#include "sample_utils.hpp"
 
 #include <cstdio>
 #include <iostream>
@@ -33,15 +34,6 @@ static const char* const kKeys =
     "{cy             | -1      | principal point y, for --ply (default: image centre) }"
     "{size s         |         | network input size HxW (default: the model's, e.g. 480x640) }"
     "{frames         | 0       | stop after this many video/camera frames (0 = all) }";
-
-static Size parseSize(const std::string& text)
-{
-    int h = 0, w = 0;
-    char x = 0, rest = 0;
-    if (std::sscanf(text.c_str(), "%d%c%d%c", &h, &x, &w, &rest) != 3 || (x != 'x' && x != 'X') || h <= 0 || w <= 0)
-        CV_Error(Error::StsBadArg, "--size: expected HxW with positive integers (e.g. 480x640), got '" + text + "'");
-    return Size(w, h);
-}
 
 static void writeOrThrow(const std::string& path, const Mat& image)
 {
@@ -103,7 +95,7 @@ int main(int argc, char** argv)
     {
         tstdepth::DepthEstimator::Params params;
         if (!sizeText.empty())
-            params.inputSize = parseSize(sizeText);
+            params.inputSize = tstdepth_samples::parseSizeHxW(sizeText);
         Ptr<tstdepth::DepthEstimator> estimator = tstdepth::DepthEstimator::create(modelPath, params);
         const Size netSize = estimator->getParams().inputSize;
         std::cout << "model: " << modelPath << " (" << estimator->getMetadata("tstdepth.variant")

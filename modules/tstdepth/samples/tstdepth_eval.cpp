@@ -9,6 +9,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/core/utils/filesystem.hpp>
 #include <opencv2/tstdepth.hpp>
+#include "sample_utils.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -62,15 +63,6 @@ static int parseEncoding(const std::string& s, td::EvalProtocol protocol)
     if (it == m.end())
         CV_Error(cv::Error::StsBadArg, "--depth-encoding: unknown encoding '" + s + "'");
     return it->second;
-}
-
-static cv::Size parseSize(const std::string& text)
-{
-    int h = 0, w = 0;
-    char x = 0, rest = 0;
-    if (std::sscanf(text.c_str(), "%d%c%d%c", &h, &x, &w, &rest) != 3 || (x != 'x' && x != 'X') || h <= 0 || w <= 0)
-        CV_Error(cv::Error::StsBadArg, "--size: expected HxW with positive integers (e.g. 480x640), got '" + text + "'");
-    return cv::Size(w, h);
 }
 
 static cv::Mat readPrediction(const std::string& dir, const std::string& name)
@@ -189,7 +181,7 @@ int main(int argc, char** argv)
         {
             td::DepthEstimator::Params params;
             if (!sizeText.empty())
-                params.inputSize = parseSize(sizeText);
+                params.inputSize = tstdepth_samples::parseSizeHxW(sizeText);
             estimator = td::DepthEstimator::create(modelPath, params);
         }
 

@@ -10,6 +10,7 @@
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/dnn.hpp>
 #include <opencv2/tstdepth.hpp>
+#include "sample_utils.hpp"
 
 #include <cstdio>
 #include <iostream>
@@ -28,15 +29,7 @@ static std::vector<cv::Size> parseSizes(std::string text)
     std::stringstream list(text);
     std::string item;
     while (std::getline(list, item, ','))
-    {
-        int h = 0, w = 0;
-        char x = 0, rest = 0;
-        if (std::sscanf(item.c_str(), "%d%c%d%c", &h, &x, &w, &rest) != 3 || (x != 'x' && x != 'X') ||
-            h <= 0 || w <= 0)
-            CV_Error(cv::Error::StsBadArg, "--size: expected HxW with positive integers (e.g. "
-                                           "480x640), got '" + item + "'");
-        sizes.emplace_back(w, h);
-    }
+        sizes.push_back(tstdepth_samples::parseSizeHxW(item));
     if (sizes.empty())
         CV_Error(cv::Error::StsBadArg, "--size: no size given");
     return sizes;

@@ -5,8 +5,7 @@
 // exported file pool the 1/8 and 1/16 features to the global token at every input size.
 // Contract: doc/custom_ops.md §3.
 #include "../precomp.hpp"
-#include "layer_checks.hpp"
-#include "layer_cost.hpp"
+#include "resample_like_layer.hpp"
 #include "../kernels/resample.hpp"
 
 namespace cv { namespace tstdepth {
@@ -15,31 +14,11 @@ const char* const AdaptiveAvgPoolLikeLayer::kType = "tstdepth.AdaptiveAvgPoolLik
 
 namespace {
 
-class AdaptiveAvgPoolLikeLayerImpl CV_FINAL : public AdaptiveAvgPoolLikeLayer, public LayerCostReporter
+class AdaptiveAvgPoolLikeLayerImpl CV_FINAL : public ResampleLikeLayer<AdaptiveAvgPoolLikeLayer>
 {
 public:
-    explicit AdaptiveAvgPoolLikeLayerImpl(const dnn::LayerParams& params) { setParamsFrom(params); }
-
-    bool getMemoryShapes(const std::vector<dnn::MatShape>& inputs, const int,
-                         std::vector<dnn::MatShape>& outputs,
-                         std::vector<dnn::MatShape>&) const CV_OVERRIDE
-    {
-        outputs.assign(1, shapeLikeReference(inputs, layerLabel(*this, "AdaptiveAvgPoolLike")));
-        return false;
-    }
-
-    void forward(InputArrayOfArrays inputsArr, OutputArrayOfArrays outputsArr,
-                 OutputArrayOfArrays) CV_OVERRIDE
-    {
-        std::vector<Mat> inputs, outputs;
-        inputsArr.getMatVector(inputs);
-        outputsArr.getMatVector(outputs);
-        const Mat& x = inputs[0];
-        Mat& y = outputs[0];
-        CV_Assert(x.type() == CV_32F && x.isContinuous() && y.isContinuous());
-        kernels::adaptiveAvgPool(x.ptr<float>(), y.ptr<float>(), x.size[0] * x.size[1],
-                                 x.size[2], x.size[3], y.size[2], y.size[3]);
-    }
+    explicit AdaptiveAvgPoolLikeLayerImpl(const dnn::LayerParams& params)
+        : ResampleLikeLayer(params, "AdaptiveAvgPoolLike", kernels::adaptiveAvgPool) {}
 
     int64 getFLOPS(const std::vector<dnn::MatShape>& inputs,
                    const std::vector<dnn::MatShape>& outputs) const CV_OVERRIDE

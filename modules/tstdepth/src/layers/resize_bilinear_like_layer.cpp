@@ -5,8 +5,7 @@
 // to the input size; this op does both without baking any size into the exported file.
 // Contract: doc/custom_ops.md §4.
 #include "../precomp.hpp"
-#include "layer_checks.hpp"
-#include "layer_cost.hpp"
+#include "resample_like_layer.hpp"
 #include "../kernels/resample.hpp"
 
 namespace cv { namespace tstdepth {
@@ -15,31 +14,11 @@ const char* const ResizeBilinearLikeLayer::kType = "tstdepth.ResizeBilinearLike"
 
 namespace {
 
-class ResizeBilinearLikeLayerImpl CV_FINAL : public ResizeBilinearLikeLayer, public LayerCostReporter
+class ResizeBilinearLikeLayerImpl CV_FINAL : public ResampleLikeLayer<ResizeBilinearLikeLayer>
 {
 public:
-    explicit ResizeBilinearLikeLayerImpl(const dnn::LayerParams& params) { setParamsFrom(params); }
-
-    bool getMemoryShapes(const std::vector<dnn::MatShape>& inputs, const int,
-                         std::vector<dnn::MatShape>& outputs,
-                         std::vector<dnn::MatShape>&) const CV_OVERRIDE
-    {
-        outputs.assign(1, shapeLikeReference(inputs, layerLabel(*this, "ResizeBilinearLike")));
-        return false;
-    }
-
-    void forward(InputArrayOfArrays inputsArr, OutputArrayOfArrays outputsArr,
-                 OutputArrayOfArrays) CV_OVERRIDE
-    {
-        std::vector<Mat> inputs, outputs;
-        inputsArr.getMatVector(inputs);
-        outputsArr.getMatVector(outputs);
-        const Mat& x = inputs[0];
-        Mat& y = outputs[0];
-        CV_Assert(x.type() == CV_32F && x.isContinuous() && y.isContinuous());
-        kernels::resizeBilinear(x.ptr<float>(), y.ptr<float>(), x.size[0] * x.size[1],
-                                x.size[2], x.size[3], y.size[2], y.size[3]);
-    }
+    explicit ResizeBilinearLikeLayerImpl(const dnn::LayerParams& params)
+        : ResampleLikeLayer(params, "ResizeBilinearLike", kernels::resizeBilinear) {}
 
     int64 getFLOPS(const std::vector<dnn::MatShape>&,
                    const std::vector<dnn::MatShape>& outputs) const CV_OVERRIDE
@@ -50,10 +29,8 @@ public:
     LayerCost cost(const std::vector<dnn::MatShape>& inputs) const CV_OVERRIDE
     {
         // thop <= 0.0.31 counts an nn.Upsample(bilinear) module as 11 ops per output element.
-        std::vector<dnn::MatShape> outputs, internals;
-        getMemoryShapes(inputs, 1, outputs, internals);
         LayerCost c;
-        c.macs = 11.0 * dnn::total(outputs[0]);
+        c.macs = 11.0 * dnn::total(outputShape(inputs));
         return c;
     }
 };

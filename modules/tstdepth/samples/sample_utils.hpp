@@ -1,0 +1,28 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
+// Command-line helpers shared by the sample binaries.
+#ifndef OPENCV_TSTDEPTH_SAMPLE_UTILS_HPP
+#define OPENCV_TSTDEPTH_SAMPLE_UTILS_HPP
+
+#include <opencv2/core.hpp>
+#include <cstdio>
+#include <string>
+
+namespace tstdepth_samples {
+
+/** Parses "HxW" (height first, as the paper writes sizes: 480x640) into cv::Size(W, H).
+ *  Throws a cv::Exception that names the option for anything else. */
+inline cv::Size parseSizeHxW(const std::string& text, const char* option = "--size")
+{
+    int h = 0, w = 0;
+    char x = 0, rest = 0;
+    if (std::sscanf(text.c_str(), "%d%c%d%c", &h, &x, &w, &rest) != 3 || (x != 'x' && x != 'X') ||
+        h <= 0 || w <= 0)
+        CV_Error(cv::Error::StsBadArg, std::string(option) + ": expected HxW with positive integers "
+                                       "(e.g. 480x640), got '" + text + "'");
+    return cv::Size(w, h);
+}
+
+} // namespace tstdepth_samples
+
+#endif
