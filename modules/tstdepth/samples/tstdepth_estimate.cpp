@@ -102,6 +102,7 @@ int main(int argc, char** argv)
                   << "), network input " << netSize.height << "x" << netSize.width << "\n";
 
         Mat depth, color;  // of the last processed image
+        int frames = 0;
         auto process = [&](const Mat& image, const std::string& depthOut, const std::string& colorOut,
                            const std::string& label)
         {
@@ -115,8 +116,9 @@ int main(int argc, char** argv)
                 writeOrThrow(colorOut, color);
             double lo, hi;
             minMaxLoc(depth, &lo, &hi);
-            std::printf("%s: %dx%d, depth %.2f-%.2f m, %.1f ms (network %.1f ms)\n", label.c_str(),
-                        image.cols, image.rows, lo, hi, totalMs, forwardMs);
+            std::printf("%s: %dx%d, depth %.2f-%.2f m, %.1f ms (network %.1f ms)%s\n", label.c_str(),
+                        image.cols, image.rows, lo, hi, totalMs, forwardMs,
+                        frames++ == 0 ? " - the first frame includes cv::dnn's one-time setup" : "");
         };
 
         if (utils::fs::isDirectory(input))
