@@ -5,6 +5,9 @@
   /usr/bin/python3 tools/export_onnx.py --variant TST-S --form standard --size 480x640 --output s.onnx
 
 --form dnn       tstdepth custom ops (doc/custom_ops.md), dynamic N/H/W: one file for every size.
+                 --fused-ops (default) also writes the encoder blocks, SFFs and the depth head as
+                 the fused ops of doc/custom_ops.md §5-7 (fast in cv::dnn); --no-fused-ops keeps
+                 them as plain Conv/BatchNormalization/Relu/... nodes.
 --form standard  standard ONNX ops only (ONNX Runtime), fixed 1 x 3 x H x W given by --size.
 Without --checkpoint the weights are random (--seed); --random-bn-stats additionally randomises
 BN statistics/affines and spreads the output over (0, max_depth) (used by all test fixtures).
@@ -44,12 +47,16 @@ def main(argv=None):
     ap.add_argument("--random-bn-stats", action="store_true")
     ap.add_argument("--max-depth", type=float, default=10.0)
     ap.add_argument("--opset", type=int, default=11, choices=[11, 13])
+    ap.add_argument("--fused-ops", dest="fused", action="store_true", default=True,
+                    help="dnn form: fused InvertedResidual / SelectiveFeatureFusion / DepthHead ops (default)")
+    ap.add_argument("--no-fused-ops", dest="fused", action="store_false",
+                    help="dnn form: plain ops for the encoder blocks, SFFs and head")
     args = ap.parse_args(argv)
     torch.set_num_threads(2)
 
     model = build_model(args.variant, args.attention, args.max_depth, args.attn_scale, args.checkpoint,
                         args.seed, args.random_bn_stats)
-    m = export_model(model, args.output, args.form, args.size, args.opset)
+    m = export_model(model, args.output, args.form, args.size, args.opset, fused=args.fused)
     print("wrote %s (%s, form %s, attention %s, opset %d, %d initializers)"
           % (args.output, args.variant, args.form, args.attention, args.opset, len(m.graph.initializer)))
     print("ops: " + ", ".join("%s x%d" % kv for kv in op_histogram(m).items()))

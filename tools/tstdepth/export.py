@@ -83,12 +83,13 @@ def constants_to_initializers(m):
     return moved
 
 
-def set_metadata(m, model, form, input_size=TRAIN_SIZE):
+def set_metadata(m, model, form, input_size=TRAIN_SIZE, fused=False):
     props = {
         "tstdepth.variant": model.variant,
         "tstdepth.attention": model.attention,
         "tstdepth.attn_scale": repr(model.attn_scale),
         "tstdepth.form": form,
+        "tstdepth.fused_ops": "1" if form == "dnn" and fused else "0",
         "tstdepth.max_depth": repr(model.max_depth),
         "tstdepth.mean": ",".join(str(v) for v in IMAGENET_MEAN),
         "tstdepth.std": ",".join(str(v) for v in IMAGENET_STD),
@@ -113,15 +114,17 @@ def check_bn_unfolded(m):
 
 
 def export_model(model, path, form="dnn", size=TRAIN_SIZE, opset=DEFAULT_OPSET, batch=1,
-                 train_size=TRAIN_SIZE):
+                 train_size=TRAIN_SIZE, fused=False):
     """Exports ``model`` (a TST) to ``path``; returns the onnx.ModelProto.
 
-    form "dnn": custom tstdepth ops, dynamic N/H/W (``size`` is only the tracing size).
+    form "dnn": custom tstdepth ops, dynamic N/H/W (``size`` is only the tracing size); with
+    ``fused`` (tools/export_onnx.py's default) the encoder blocks, SFFs and the head are the fused ops of
+    doc/custom_ops.md §5-7, without it they are plain Conv/BatchNormalization/Relu/... nodes.
     form "standard": standard ops only, fixed N x 3 x size."""
     if form not in ("dnn", "standard"):
         raise ValueError("form must be dnn or standard")
     model.eval()
-    model.set_form(form)
+    model.set_form(form, fused=fused)
     try:
         x = torch.zeros(batch, 3, size[0], size[1])
         m = _export_graph(model, x, opset, dynamic=(form == "dnn"))
@@ -130,7 +133,7 @@ def export_model(model, path, form="dnn", size=TRAIN_SIZE, opset=DEFAULT_OPSET, 
     replace_identity_initializers(m)
     constants_to_initializers(m)
     replace_identity_initializers(m)
-    set_metadata(m, model, form, train_size)
+    set_metadata(m, model, form, train_size, fused)
     out_dims = m.graph.output[0].type.tensor_type.shape.dim
     if len(out_dims) == 4 and not out_dims[1].dim_value:
         out_dims[1].Clear()

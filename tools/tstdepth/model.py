@@ -8,6 +8,9 @@ The same module tree can be run in three "forms" (``TST.set_form``):
 * ``"torch"``    - plain PyTorch ops (reference; used for training, MAC counting and fixtures);
 * ``"dnn"``      - the connection blocks, adaptive pooling and every bilinear resize are emitted as
                    the ``tstdepth`` custom ops of doc/custom_ops.md (one ONNX file for all sizes);
+                   with ``fused=True`` (``set_form("dnn", fused=True)``) also the
+                   encoder's inverted-residual blocks, the SFF blocks and the depth head, which
+                   cv::dnn 4.6 runs slowly as plain ops (doc/custom_ops.md §5-7);
 * ``"standard"`` - standard ONNX ops only, for a fixed input size (constant pooling matrices,
                    MatMul/Softmax attention, Resize with constant sizes).
 
@@ -56,6 +59,11 @@ class _FormMixin:
     """Modules whose traced graph depends on the export form."""
 
     form = "torch"
+    fused = False       # dnn form: emit the fused tstdepth ops (InvertedResidual, SFF, DepthHead)
+
+    @property
+    def dnn_fused(self):
+        return self.form == "dnn" and self.fused
 
 
 def relu6(x, form):
@@ -81,7 +89,7 @@ class ConvBN(nn.Sequential):
         return [self.conv.weight, self.bn.weight, self.bn.bias, self.bn.running_mean, self.bn.running_var]
 
 
-class InvertedResidual(nn.Module):
+class InvertedResidual(_FormMixin, nn.Module):
     def __init__(self, cin, cout, k, t, s):
         super().__init__()
         hidden = int(round(cin * t))
@@ -91,8 +99,15 @@ class InvertedResidual(nn.Module):
         layers += [ConvBN(hidden, hidden, k, s, groups=hidden), nn.ReLU(), ConvBN(hidden, cout, 1)]
         self.conv = nn.Sequential(*layers)
         self.use_res = s == 1 and cin == cout
+        self.stride = s
+
+    def unfolded_blobs(self):
+        """[expand W, BN..., ] depthwise W, BN..., project W, BN... (doc/custom_ops.md §5)."""
+        return [b for m in self.conv if isinstance(m, ConvBN) for b in m.unfolded_blobs()]
 
     def forward(self, x):
+        if self.dnn_fused:
+            return onnx_ops.InvertedResidualFn.apply(x, self.stride, self.use_res, BN_EPS, *self.unfolded_blobs())
         y = self.conv(x)
         return x + y if self.use_res else y
 
@@ -262,7 +277,17 @@ class SelectiveFeatureFusion(_FormMixin, nn.Module):
         self.sigmoid = nn.Sigmoid()
         self.c = c
 
+    def unfolded_blobs(self):
+        """conv1 W, b, BN (4); conv2 W, b, BN (4); conv3 W, b (doc/custom_ops.md §6)."""
+        blobs = []
+        for seq in (self.conv1, self.conv2):
+            conv, bn = seq[0], seq[1]
+            blobs += [conv.weight, conv.bias, bn.weight, bn.bias, bn.running_mean, bn.running_var]
+        return blobs + [self.conv3.weight, self.conv3.bias]
+
     def forward(self, x_local, x_global):
+        if self.dnn_fused:
+            return onnx_ops.SelectiveFeatureFusionFn.apply(x_local, x_global, BN_EPS, *self.unfolded_blobs())
         x = torch.cat([x_local, x_global], dim=1)
         a = self.sigmoid(self.conv3(self.conv2(self.conv1(x))))
         a0, a1 = a[:, 0:1], a[:, 1:2]
@@ -332,12 +357,15 @@ class TST(nn.Module):
         self.head_act = nn.Sigmoid()
         self.final_up = ResizeBilinearLike(counted=False)
 
-    def set_form(self, form):
+    def set_form(self, form, fused=False):
+        """fused: in the dnn form, also emit InvertedResidual / SelectiveFeatureFusion / DepthHead."""
         if form not in FORMS:
             raise ValueError("form must be one of %s" % (FORMS,))
         for m in self.modules():
             if isinstance(m, _FormMixin):
                 m.form = form
+                m.fused = bool(fused)
+        self.head_fused = form == "dnn" and bool(fused)
         return self
 
     def forward(self, x):
@@ -347,7 +375,11 @@ class TST(nn.Module):
         if self.connection is not None:
             feats = [blk(f, g) for blk, f in zip(self.connection, feats)]
         out = self.decoder(quarter, feats[0], feats[1], feats[2], g)
-        d = self.head_act(self.head(out)) * self.max_depth
+        if getattr(self, "head_fused", False):
+            d = onnx_ops.DepthHeadFn.apply(out, self.max_depth, self.head[0].weight, self.head[0].bias,
+                                           self.head[2].weight, self.head[2].bias)
+        else:
+            d = self.head_act(self.head(out)) * self.max_depth
         return self.final_up(d, x)
 
 

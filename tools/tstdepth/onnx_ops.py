@@ -99,6 +99,47 @@ def resize_ref(x, ref):
     return torch.einsum("ih,nchw,jw->ncij", rh, x, rw)
 
 
+def inverted_residual_ref(x, stride, residual, eps, *blobs):
+    """tstdepth.InvertedResidual: [x +] BN(1x1(ReLU(BN(DWkxk_s(ReLU(BN(1x1(x)))))))); 15 blobs, or
+    10 without the expand conv (TopFormer rows with expand ratio 1)."""
+    if len(blobs) not in (10, 15):
+        raise ValueError("InvertedResidual expects 15 or 10 unfolded blobs, got %d" % len(blobs))
+    y = x
+    if len(blobs) == 15:
+        y = torch.relu(_conv_bn(y, *blobs[0:5], eps))
+        blobs = blobs[5:]
+    wdw = blobs[0]
+    k = int(wdw.shape[-1])
+    y = F.conv2d(y, wdw, stride=int(stride), padding=k // 2, groups=int(wdw.shape[0]))
+    inv = blobs[1] / torch.sqrt(blobs[4] + eps)
+    y = torch.relu(y * inv.view(1, -1, 1, 1) + (blobs[2] - blobs[3] * inv).view(1, -1, 1, 1))
+    y = _conv_bn(y, *blobs[5:10], eps)
+    return x + y if residual else y
+
+
+def _conv_bias_bn(x, w, b, gamma, beta, mean, var, eps):
+    y = F.conv2d(x, w, b, padding=int(w.shape[-1]) // 2)
+    inv = gamma / torch.sqrt(var + eps)
+    return y * inv.view(1, -1, 1, 1) + (beta - mean * inv).view(1, -1, 1, 1)
+
+
+def sff_ref(x_local, x_global, eps, *blobs):
+    """tstdepth.SelectiveFeatureFusion (GLPDepth): 14 blobs (conv1, conv2: W, b, BN; conv3: W, b)."""
+    if len(blobs) != 14:
+        raise ValueError("SelectiveFeatureFusion expects 14 blobs, got %d" % len(blobs))
+    x = torch.cat([x_local, x_global], dim=1)
+    x = torch.relu(_conv_bias_bn(x, *blobs[0:6], eps))
+    x = torch.relu(_conv_bias_bn(x, *blobs[6:12], eps))
+    a = torch.sigmoid(F.conv2d(x, blobs[12], blobs[13], padding=1))
+    return x_local * a[:, 0:1] + x_global * a[:, 1:2]
+
+
+def depth_head_ref(x, max_depth, w1, b1, w2, b2):
+    """tstdepth.DepthHead: sigmoid(Conv3x3(ReLU(Conv3x3(x)))) * max_depth."""
+    y = torch.relu(F.conv2d(x, w1, b1, padding=1))
+    return torch.sigmoid(F.conv2d(y, w2, b2, padding=1)) * max_depth
+
+
 # --------------------------------------------------------------------------------------------
 # Autograd Functions with ONNX symbolics (the "dnn" export form)
 # --------------------------------------------------------------------------------------------
@@ -148,6 +189,39 @@ class ResizeBilinearLikeFn(torch.autograd.Function):
     @staticmethod
     def symbolic(gr, x, ref):
         return gr.op(DOMAIN + "::ResizeBilinearLike", x, ref)
+
+
+class InvertedResidualFn(torch.autograd.Function):
+    @staticmethod
+    def forward(ctx, x, stride, residual, eps, *blobs):
+        return inverted_residual_ref(x, stride, residual, eps, *blobs)
+
+    @staticmethod
+    def symbolic(gr, x, stride, residual, eps, *blobs):
+        return gr.op(DOMAIN + "::InvertedResidual", x, *blobs, stride_i=int(stride),
+                     residual_i=int(bool(residual)), eps_f=float(eps))
+
+
+class SelectiveFeatureFusionFn(torch.autograd.Function):
+    @staticmethod
+    def forward(ctx, x_local, x_global, eps, *blobs):
+        return sff_ref(x_local, x_global, eps, *blobs)
+
+    @staticmethod
+    def symbolic(gr, x_local, x_global, eps, *blobs):
+        out = gr.op(DOMAIN + "::SelectiveFeatureFusion", x_local, x_global, *blobs, eps_f=float(eps))
+        out.setType(x_local.type())
+        return out
+
+
+class DepthHeadFn(torch.autograd.Function):
+    @staticmethod
+    def forward(ctx, x, max_depth, w1, b1, w2, b2):
+        return depth_head_ref(x, max_depth, w1, b1, w2, b2)
+
+    @staticmethod
+    def symbolic(gr, x, max_depth, w1, b1, w2, b2):
+        return gr.op(DOMAIN + "::DepthHead", x, w1, b1, w2, b2, max_depth_f=float(max_depth))
 
 
 class ResizeConstFn(torch.autograd.Function):

@@ -23,6 +23,9 @@ void registerLayers()
     registerOnce<TokenFFNLayer>();
     registerOnce<AdaptiveAvgPoolLikeLayer>();
     registerOnce<ResizeBilinearLikeLayer>();
+    registerOnce<InvertedResidualLayer>();
+    registerOnce<SelectiveFeatureFusionLayer>();
+    registerOnce<DepthHeadLayer>();
 }
 
 namespace {

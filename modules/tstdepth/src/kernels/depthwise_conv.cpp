@@ -1,8 +1,10 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 #include "depthwise_conv.hpp"
 
+#include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
 #include <algorithm>
+#include <cstring>
 
 namespace cv { namespace tstdepth { namespace kernels {
 
@@ -47,6 +49,93 @@ void depthwiseConv3x3(const float* in, const float* W, const float* bias, float*
         run(Range(0, channels));
     else
         parallel_for_(Range(0, channels), run);
+}
+
+// The padded rows of one channel: (rows) x (rowStep) floats. Stride 1: the row with k/2 zeros on
+// both sides. Stride 2: the padded row split into its even and odd columns, so that both taps
+// of a pair read consecutive floats (the loops below then vectorise like the stride-1 ones).
+static inline int paddedWidth(int width, int k) { return width + 2 * (k / 2); }
+static inline int rowStep(int width, int k, int stride)
+{
+    const int wp = paddedWidth(width, k);
+    return stride == 1 ? wp : 2 * ((wp + 1) / 2);
+}
+
+size_t depthwiseScratchSize(int width, int k, int stride, int y0, int y1)
+{
+    const int rows = (y1 - y0 - 1) * stride + k;
+    return (size_t)rows * rowStep(width, k, stride) + (size_t)convOutputExtent(width, k, stride);
+}
+
+void depthwiseConvRows(const float* src, size_t srcChannelStride, int srcRow0, int height, int width,
+                       const float* W, const float* bias, int k, int stride, int channels,
+                       int y0, int y1, float* dst, size_t dstChannelStride, Activation act,
+                       float* scratch)
+{
+    CV_Assert(k % 2 == 1 && (stride == 1 || stride == 2) && y1 > y0);
+    const int p = k / 2, wp = paddedWidth(width, k), step = rowStep(width, k, stride);
+    const int outW = convOutputExtent(width, k, stride);
+    const int rows = (y1 - y0 - 1) * stride + k, firstRow = y0 * stride - p;
+    const int half = step / 2;
+    float* padded = scratch;
+    float* acc = scratch + (size_t)rows * step;
+    for (int c = 0; c < channels; c++)
+    {
+        const float* s = src + c * srcChannelStride;
+        for (int r = 0; r < rows; r++)
+        {
+            float* d = padded + (size_t)r * step;
+            const int y = firstRow + r;
+            if (y < 0 || y >= height)
+            {
+                std::fill(d, d + step, 0.f);
+                continue;
+            }
+            const float* row = s + (ptrdiff_t)(y - srcRow0) * width;
+            if (stride == 1)
+            {
+                std::fill(d, d + p, 0.f);
+                std::memcpy(d + p, row, sizeof(float) * width);
+                std::fill(d + p + width, d + wp, 0.f);
+            }
+            else
+            {
+                // padded column j = row[j - p] (0 outside): even j to d[j / 2], odd j to d[half + j / 2]
+                std::fill(d, d + step, 0.f);
+                for (int x = 0; x < width; x++)
+                {
+                    const int j = x + p;
+                    d[(j & 1) * half + (j >> 1)] = row[x];
+                }
+            }
+        }
+        const float* w = W + (size_t)c * k * k;
+        const float b = bias ? bias[c] : 0.f;
+        for (int y = y0; y < y1; y++)
+        {
+            std::fill(acc, acc + outW, b);
+            const float* base = padded + (size_t)(y - y0) * stride * step;
+            for (int ky = 0; ky < k; ky++)
+            {
+                const float* pr = base + (size_t)ky * step;
+                for (int kx = 0; kx < k; kx++)
+                {
+                    const float wv = w[ky * k + kx];
+                    // stride 1: padded[x + kx]; stride 2: padded column 2x + kx
+                    const float* q = stride == 1 ? pr + kx : pr + (kx & 1) * half + (kx >> 1);
+                    for (int x = 0; x < outW; x++)
+                        acc[x] += wv * q[x];
+                }
+            }
+            float* d = dst + c * dstChannelStride + (size_t)(y - y0) * outW;
+            if (act == Activation::ReLU)
+                for (int x = 0; x < outW; x++) d[x] = std::max(acc[x], 0.f);
+            else if (act == Activation::ReLU6)
+                for (int x = 0; x < outW; x++) d[x] = std::min(std::max(acc[x], 0.f), 6.f);
+            else
+                std::memcpy(d, acc, sizeof(float) * outW);
+        }
+    }
 }
 
 }}} // namespace cv::tstdepth::kernels

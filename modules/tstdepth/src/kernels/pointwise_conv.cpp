@@ -10,20 +10,38 @@ namespace cv { namespace tstdepth { namespace kernels {
 using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using Stride = Eigen::OuterStride<>;
 
+void pointwiseConvBlock(const float* W, const float* bias, const float* in, size_t inStride,
+                        const float* residual, size_t residualStride, float* out, size_t outStride,
+                        int cout, int cin, int columns, Activation act)
+{
+    Eigen::Map<const RowMajor> w(W, cout, cin);
+    Eigen::Map<const RowMajor, 0, Stride> x(in, cin, columns, Stride((Eigen::Index)inStride));
+    Eigen::Map<RowMajor, 0, Stride> y(out, cout, columns, Stride((Eigen::Index)outStride));
+    y.noalias() = w * x;
+    // One pass over the result for bias, residual and activation (it is still in cache).
+    for (int o = 0; o < cout; o++)
+    {
+        float* d = out + o * outStride;
+        const float b = bias ? bias[o] : 0.f;
+        const float* r = residual ? residual + o * residualStride : nullptr;
+        if (r)
+            for (int i = 0; i < columns; i++) d[i] += b + r[i];
+        else
+            for (int i = 0; i < columns; i++) d[i] += b;
+        if (act == Activation::ReLU)
+            for (int i = 0; i < columns; i++) d[i] = std::max(d[i], 0.f);
+        else if (act == Activation::ReLU6)
+            for (int i = 0; i < columns; i++) d[i] = std::min(std::max(d[i], 0.f), 6.f);
+    }
+}
+
 void pointwiseConv(const float* W, const float* bias, const float* in, const float* residual,
                    float* out, int cout, int cin, int positions)
 {
-    Eigen::Map<const RowMajor> w(W, cout, cin);
     auto block = [&](int p0, int p1)
     {
-        const int n = p1 - p0;
-        Eigen::Map<const RowMajor, 0, Stride> x(in + p0, cin, n, Stride(positions));
-        Eigen::Map<RowMajor, 0, Stride> y(out + p0, cout, n, Stride(positions));
-        y.noalias() = w * x;
-        if (bias)
-            y.colwise() += Eigen::Map<const Eigen::VectorXf>(bias, cout);
-        if (residual)
-            y += Eigen::Map<const RowMajor, 0, Stride>(residual + p0, cout, n, Stride(positions));
+        pointwiseConvBlock(W, bias, in + p0, positions, residual ? residual + p0 : nullptr,
+                           positions, out + p0, positions, cout, cin, p1 - p0);
     };
 
     // Below ~1 MMAC a second thread costs more than it saves (the tokens of TST are 300 positions).

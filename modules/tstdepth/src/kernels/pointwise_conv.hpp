@@ -2,7 +2,12 @@
 #ifndef OPENCV_TSTDEPTH_KERNELS_POINTWISE_CONV_HPP
 #define OPENCV_TSTDEPTH_KERNELS_POINTWISE_CONV_HPP
 
+#include <cstddef>
+
 namespace cv { namespace tstdepth { namespace kernels {
+
+//! The activation a kernel applies to its output (after bias and residual).
+enum class Activation { None, ReLU, ReLU6 };
 
 /** out = W * in + bias (+ residual), the 1x1 convolution of one sample as a GEMM.
  *  W: cout x cin row-major; in, out, residual: channel-major planes (cin x positions,
@@ -11,6 +16,14 @@ namespace cv { namespace tstdepth { namespace kernels {
  *  blocks with cv::parallel_for_ when the product is large enough to pay for the threads. */
 void pointwiseConv(const float* W, const float* bias, const float* in, const float* residual,
                    float* out, int cout, int cin, int positions);
+
+/** The single-threaded block behind pointwiseConv, on strided operands: row c of `in` (cin rows
+ *  of `columns` values) starts at in + c * inStride, row o of out at out + o * outStride (same for
+ *  residual). out = act(W * in + bias + residual); bias and residual may be null. Used inside the
+ *  tiles of the fused layers, which bring their own threads. */
+void pointwiseConvBlock(const float* W, const float* bias, const float* in, size_t inStride,
+                        const float* residual, size_t residualStride, float* out, size_t outStride,
+                        int cout, int cin, int columns, Activation act = Activation::None);
 
 }}} // namespace cv::tstdepth::kernels
 

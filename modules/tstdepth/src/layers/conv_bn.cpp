@@ -8,13 +8,13 @@ namespace cv { namespace tstdepth {
 
 int64 FoldedConv::learnableParams() const
 {
-    return (int64)weights.total() + (fromBatchNorm ? 2 : 1) * (int64)outChannels;
+    return (int64)weights.total() + ((fromBatchNorm ? 2 : 1) + (convBias ? 1 : 0)) * (int64)outChannels;
 }
 
 double FoldedConv::macs(double positions) const
 {
     const double outElems = positions * outChannels;
-    return outElems * inChannels * kernelArea + (fromBatchNorm ? 2.0 : 1.0) * outElems;
+    return outElems * inChannels * kernelArea + ((fromBatchNorm ? 2.0 : 1.0) + (convBias ? 1.0 : 0.0)) * outElems;
 }
 
 static Mat vectorBlob(const std::vector<Mat>& blobs, size_t idx, int expected,
@@ -79,6 +79,31 @@ FoldedConv readConv(const std::vector<Mat>& blobs, size_t first, bool batchNorm,
             w[c] = (float)(w[c] * s);
         conv.bias.at<float>(o) = (float)(beta.at<float>(o) - mean.at<float>(o) * s);
     }
+    return conv;
+}
+
+FoldedConv readConvBiasBN(const std::vector<Mat>& blobs, size_t first, float eps, int kernelArea,
+                          const std::string& what)
+{
+    if (blobs.size() < first + 6)
+        CV_Error(Error::StsBadArg, format("%s: expected 6 weight blobs (weight, bias, BatchNorm "
+                                          "gamma, beta, mean, var) starting at blob %d, the layer "
+                                          "has %d", what.c_str(), (int)first, (int)blobs.size()));
+    // Read W and the BatchNorm as a bias-free conv + BN, then add the conv bias through the fold.
+    std::vector<Mat> convBN = { blobs[first], blobs[first + 2], blobs[first + 3], blobs[first + 4],
+                                blobs[first + 5] };
+    FoldedConv conv = readConv(convBN, 0, true, eps, kernelArea, what);
+    const Mat b = vectorBlob(blobs, first + 1, conv.outChannels, what, "bias");
+    const Mat gamma = blobs[first + 2].reshape(1, conv.outChannels);
+    const Mat beta = blobs[first + 3].reshape(1, conv.outChannels);
+    const Mat mean = blobs[first + 4].reshape(1, conv.outChannels);
+    const Mat var = blobs[first + 5].reshape(1, conv.outChannels);
+    for (int o = 0; o < conv.outChannels; o++)
+    {
+        const double s = gamma.at<float>(o) / std::sqrt((double)var.at<float>(o) + eps);
+        conv.bias.at<float>(o) = (float)(beta.at<float>(o) + ((double)b.at<float>(o) - mean.at<float>(o)) * s);
+    }
+    conv.convBias = true;
     return conv;
 }
 

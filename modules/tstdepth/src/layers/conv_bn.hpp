@@ -19,6 +19,7 @@ struct FoldedConv
     int inChannels = 0;  //!< per group
     int kernelArea = 1;
     bool fromBatchNorm = false;  //!< stored as conv (no bias) + BatchNorm(gamma, beta, mean, var)
+    bool convBias = false;       //!< with fromBatchNorm: the conv has its own bias too (GLPDepth)
 
     //! Learnable parameters as stored in the file: W + (gamma, beta) or W + b.
     int64 learnableParams() const;
@@ -31,6 +32,11 @@ struct FoldedConv
  *  `what` names the convolution in error messages ("SharedTokenAttention 'name': q projection"). */
 FoldedConv readConv(const std::vector<Mat>& blobs, size_t first, bool batchNorm, float eps,
                     int kernelArea, const std::string& what);
+
+/** Reads a convolution with bias followed by BatchNorm: 6 blobs (W, b, gamma, beta, mean, var)
+ *  from blobs[first], folded in double: b' = beta + (b - mean) * gamma / sqrt(var + eps). */
+FoldedConv readConvBiasBN(const std::vector<Mat>& blobs, size_t first, float eps, int kernelArea,
+                          const std::string& what);
 
 //! Throws a cv::Exception naming `what` unless conv.outChannels == outC and conv.inChannels == inC.
 void checkConvShape(const FoldedConv& conv, int outC, int inC, const std::string& what);

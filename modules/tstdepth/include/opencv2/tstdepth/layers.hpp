@@ -72,6 +72,41 @@ public:
     static Ptr<ResizeBilinearLikeLayer> create(const dnn::LayerParams& params);
 };
 
+/** @brief One inverted-residual (MobileNetV2) block of the encoder, computed in cache-sized row
+tiles: `[x +] BN3(Conv1x1(ReLU(BN2(DWConvKxK_s(ReLU(BN1(Conv1x1(x))))))))`.
+Parameters: `stride` (1 or 2, required), `residual` (0/1, default 0), `eps` (default 1e-5).
+Blobs: expand W,gamma,beta,mean,var (omitted when the block has no expansion), depthwise
+W (hidden x 1 x k x k),gamma,beta,mean,var, project W,gamma,beta,mean,var (15 or 10).
+*/
+class CV_EXPORTS InvertedResidualLayer : public dnn::Layer
+{
+public:
+    static const char* const kType;  //!< "tstdepth.InvertedResidual"
+    static Ptr<InvertedResidualLayer> create(const dnn::LayerParams& params);
+};
+
+/** @brief GLPDepth's selective feature fusion of a local and a global feature map (same shape):
+`a = sigmoid(Conv3x3(CBR3x3(CBR3x3(cat(l, g)))))`, output `l * a[0] + g * a[1]`.
+Parameters: `eps` (default 1e-5). Blobs: conv1 W,b,gamma,beta,mean,var; conv2 W,b,gamma,beta,
+mean,var; conv3 W,b (14).
+*/
+class CV_EXPORTS SelectiveFeatureFusionLayer : public dnn::Layer
+{
+public:
+    static const char* const kType;  //!< "tstdepth.SelectiveFeatureFusion"
+    static Ptr<SelectiveFeatureFusionLayer> create(const dnn::LayerParams& params);
+};
+
+/** @brief The depth head: `sigmoid(Conv3x3(C->1)(ReLU(Conv3x3(C->C)(x)))) * max_depth`.
+Parameters: `max_depth` (required, > 0). Blobs: W1, b1, W2, b2.
+*/
+class CV_EXPORTS DepthHeadLayer : public dnn::Layer
+{
+public:
+    static const char* const kType;  //!< "tstdepth.DepthHead"
+    static Ptr<DepthHeadLayer> create(const dnn::LayerParams& params);
+};
+
 //! @}
 
 }} // namespace cv::tstdepth

@@ -1,0 +1,77 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#include "conv_gemm.hpp"
+#include "depthwise_conv.hpp"
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
+#include <algorithm>
+#include <cstring>
+#include <vector>
+
+namespace cv { namespace tstdepth { namespace kernels {
+
+// Unfolds output rows [y0, y1) into col: row (c*k + ky)*k + kx, column (y - y0)*outW + x holds
+// input(c, y*stride + ky - p, x*stride + kx - p), 0 outside the image.
+static void im2colRows(const float* const* planes, int cin, int height, int width, int k, int stride,
+                       int y0, int y1, int outW, float* col)
+{
+    const int p = k / 2, cols = (y1 - y0) * outW;
+    for (int c = 0; c < cin; c++)
+        for (int ky = 0; ky < k; ky++)
+            for (int kx = 0; kx < k; kx++)
+            {
+                float* d = col + (size_t)((c * k + ky) * k + kx) * cols;
+                // output columns whose input column x*stride + kx - p lies in [0, width)
+                const int off = kx - p;
+                const int xa = std::max(0, (-off + stride - 1) / stride);
+                const int xb = width - 1 - off < 0 ? 0 : std::min(outW, (width - 1 - off) / stride + 1);
+                for (int y = y0; y < y1; y++, d += outW)
+                {
+                    const int sy = y * stride + ky - p;
+                    if (sy < 0 || sy >= height || xb <= xa)
+                    {
+                        std::fill(d, d + outW, 0.f);
+                        continue;
+                    }
+                    const float* s = planes[c] + (size_t)sy * width + off;
+                    std::fill(d, d + xa, 0.f);
+                    if (stride == 1)
+                        std::memcpy(d + xa, s + xa, sizeof(float) * (xb - xa));
+                    else
+                        for (int x = xa; x < xb; x++)
+                            d[x] = s[x * stride];
+                    std::fill(d + xb, d + outW, 0.f);
+                }
+            }
+}
+
+void convKxK(const float* const* planes, int cin, int height, int width, int k, int stride,
+             const float* W, const float* bias, int cout, float* out, Activation act)
+{
+    CV_Assert(k % 2 == 1 && (stride == 1 || stride == 2) && cin > 0 && cout > 0);
+    const int outH = convOutputExtent(height, k, stride), outW = convOutputExtent(width, k, stride);
+    const int K = cin * k * k;
+    const size_t outPlane = (size_t)outH * outW;
+    // Tiles of whole output rows: at least ~256 GEMM columns, the unfolded tile within ~512 KB.
+    const int budgetCols = std::max(outW, (int)((512 << 10) / (sizeof(float) * K)));
+    const int rowsPerTile = std::max(1, std::min(outH, std::max((256 + outW - 1) / outW, budgetCols / outW)));
+    const int tiles = (outH + rowsPerTile - 1) / rowsPerTile;
+    auto run = [&](const Range& r)
+    {
+        std::vector<float> col((size_t)K * rowsPerTile * outW);
+        for (int t = r.start; t < r.end; t++)
+        {
+            const int y0 = t * rowsPerTile, y1 = std::min(outH, y0 + rowsPerTile);
+            const int cols = (y1 - y0) * outW;
+            im2colRows(planes, cin, height, width, k, stride, y0, y1, outW, col.data());
+            pointwiseConvBlock(W, bias, col.data(), cols, nullptr, 0, out + (size_t)y0 * outW,
+                               outPlane, cout, K, cols, act);
+        }
+    };
+    if ((double)cout * K * outPlane < 2e6 || tiles < 2)
+        run(Range(0, tiles));
+    else
+        parallel_for_(Range(0, tiles), run, tiles);
+}
+
+}}} // namespace cv::tstdepth::kernels

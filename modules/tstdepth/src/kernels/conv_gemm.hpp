@@ -1,0 +1,20 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#ifndef OPENCV_TSTDEPTH_KERNELS_CONV_GEMM_HPP
+#define OPENCV_TSTDEPTH_KERNELS_CONV_GEMM_HPP
+
+#include "pointwise_conv.hpp"
+
+namespace cv { namespace tstdepth { namespace kernels {
+
+/** Dense k x k convolution (k odd, zero padding k/2, stride 1 or 2) + bias + activation of one
+ *  sample as a blocked GEMM: output row tiles are unfolded (im2col) into a cache-sized buffer and
+ *  multiplied by W with pointwiseConvBlock (Eigen), tiles spread over cv::parallel_for_.
+ *  planes[c] is input channel c (height x width, contiguous): the input may be a concatenation
+ *  of several tensors without copying them. W: cout x (cin*k*k) row-major (Cout x Cin x kh x kw);
+ *  bias may be null. out: cout contiguous planes of outH x outW (convOutputExtent). */
+void convKxK(const float* const* planes, int cin, int height, int width, int k, int stride,
+             const float* W, const float* bias, int cout, float* out, Activation act);
+
+}}} // namespace cv::tstdepth::kernels
+
+#endif

@@ -1,0 +1,218 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
+// One MobileNetV2 inverted-residual block of TopFormer's TokenPyramidModule (the TST encoder rows):
+// expand 1x1 + BN + ReLU -> depthwise k x k stride s + BN + ReLU -> project 1x1 + BN (+ input).
+// It is computed in bands of output rows, each band in cache-sized tiles: the expanded rows a tile
+// needs are made by one GEMM (rows shared with the previous tile are kept, not recomputed), the
+// depthwise conv reads them from cache, and the projection GEMM writes the output rows. No
+// full-size expanded or depthwise tensor exists. Contract: doc/custom_ops.md §5.
+#include "../precomp.hpp"
+#include "conv_bn.hpp"
+#include "layer_checks.hpp"
+#include "layer_cost.hpp"
+#include "../kernels/depthwise_conv.hpp"
+#include "../kernels/pointwise_conv.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+namespace cv { namespace tstdepth {
+
+const char* const InvertedResidualLayer::kType = "tstdepth.InvertedResidual";
+
+namespace {
+
+using kernels::Activation;
+
+class InvertedResidualLayerImpl CV_FINAL : public InvertedResidualLayer, public LayerCostReporter
+{
+public:
+    explicit InvertedResidualLayerImpl(const dnn::LayerParams& params)
+    {
+        setParamsFrom(params);
+        const std::string label = layerLabel(*this, "InvertedResidual");
+        const float eps = params.get<float>("eps", 1e-5f);
+        stride_ = requiredPositiveInt(params, "stride", label);
+        if (stride_ > 2)
+            CV_Error(Error::StsBadArg, format("%s: attribute 'stride' must be 1 or 2, got %d",
+                                              label.c_str(), stride_));
+        residual_ = params.get<int>("residual", 0) != 0;
+        if (blobs.size() == 15)
+            expand_ = true;
+        else if (blobs.size() == 10)
+            expand_ = false;
+        else
+            CV_Error(Error::StsBadArg, format("%s: expects 15 weight blobs (expand, depthwise, "
+                "project: conv weight + BatchNorm gamma, beta, mean, var) or 10 (no expand conv), "
+                "got %d", label.c_str(), (int)blobs.size()));
+        size_t next = 0;
+        if (expand_)
+        {
+            expandConv_ = readConv(blobs, 0, true, eps, 1, label + ": expand conv");
+            next = 5;
+        }
+        const Mat& Wdw = blobs[next];
+        if (Wdw.dims != 4 || Wdw.size[1] != 1 || Wdw.size[2] != Wdw.size[3] || Wdw.size[2] % 2 != 1)
+            CV_Error(Error::StsUnmatchedSizes, format("%s: depthwise weight (blob %d) must be "
+                "hidden x 1 x k x k with k odd, got %s", label.c_str(), (int)next,
+                dnn::toString(dnn::shape(Wdw)).c_str()));
+        kernel_ = Wdw.size[2];
+        dwConv_ = readConv(blobs, next, true, eps, kernel_ * kernel_, label + ": depthwise conv");
+        projectConv_ = readConv(blobs, next + 5, true, eps, 1, label + ": project conv");
+        hidden_ = dwConv_.outChannels;
+        inChannels_ = expand_ ? expandConv_.inChannels : hidden_;
+        outChannels_ = projectConv_.outChannels;
+        if (expand_)
+            checkConvShape(expandConv_, hidden_, inChannels_, label + ": expand conv (hidden = depthwise channels)");
+        checkConvShape(projectConv_, outChannels_, hidden_, label + ": project conv");
+        if (residual_ && (stride_ != 1 || inChannels_ != outChannels_))
+            CV_Error(Error::StsBadArg, format("%s: residual = 1 needs stride 1 and as many output "
+                "as input channels, got stride %d, %d -> %d channels", label.c_str(), stride_,
+                inChannels_, outChannels_));
+    }
+
+    bool getMemoryShapes(const std::vector<dnn::MatShape>& inputs, const int,
+                         std::vector<dnn::MatShape>& outputs,
+                         std::vector<dnn::MatShape>&) const CV_OVERRIDE
+    {
+        const std::string label = layerLabel(*this, "InvertedResidual");
+        checkInputs4D(inputs, 1, label);
+        if (inputs[0][1] != inChannels_)
+            CV_Error(Error::StsUnmatchedSizes, format("%s: the weights expect %d input channels, "
+                "the input has %d", label.c_str(), inChannels_, inputs[0][1]));
+        outputs.assign(1, outputShape(inputs[0]));
+        return false;
+    }
+
+    void forward(InputArrayOfArrays inputsArr, OutputArrayOfArrays outputsArr,
+                 OutputArrayOfArrays) CV_OVERRIDE
+    {
+        std::vector<Mat> inputs, outputs;
+        inputsArr.getMatVector(inputs);
+        outputsArr.getMatVector(outputs);
+        const Mat& x = inputs[0];
+        CV_Assert(x.type() == CV_32F && x.isContinuous());
+        const int n = x.size[0], h = x.size[2], w = x.size[3];
+        const int outH = kernels::convOutputExtent(h, kernel_, stride_);
+        const int outW = kernels::convOutputExtent(w, kernel_, stride_);
+        for (int b = 0; b < n; b++)
+            forwardSample(x.ptr<float>(b), outputs[0].ptr<float>(b), h, w, outH, outW);
+    }
+
+    int64 getFLOPS(const std::vector<dnn::MatShape>& inputs,
+                   const std::vector<dnn::MatShape>&) const CV_OVERRIDE
+    {
+        return (int64)(2.0 * cost(inputs).macs);
+    }
+
+    LayerCost cost(const std::vector<dnn::MatShape>& inputs) const CV_OVERRIDE
+    {
+        const dnn::MatShape out = outputShape(inputs[0]);
+        const double inPositions = (double)inputs[0][0] * inputs[0][2] * inputs[0][3];
+        const double outPositions = (double)out[0] * out[2] * out[3];
+        LayerCost c;
+        c.learnableParams = dwConv_.learnableParams() + projectConv_.learnableParams();
+        c.macs = dwConv_.macs(outPositions) + projectConv_.macs(outPositions);
+        if (expand_)
+        {
+            c.learnableParams += expandConv_.learnableParams();
+            c.macs += expandConv_.macs(inPositions);
+        }
+        return c;
+    }
+
+private:
+    dnn::MatShape outputShape(const dnn::MatShape& in) const
+    {
+        return dnn::shape(in[0], outChannels_, kernels::convOutputExtent(in[2], kernel_, stride_),
+                          kernels::convOutputExtent(in[3], kernel_, stride_));
+    }
+
+    void forwardSample(const float* x, float* y, int h, int w, int outH, int outW) const
+    {
+        const int k = kernel_, s = stride_, p = k / 2;
+        const size_t inPlane = (size_t)h * w, outPlane = (size_t)outH * outW;
+        // Tile height: the expanded rows of a tile (hidden x rows x w) within ~512 KB, the
+        // depthwise output of a tile likewise.
+        const size_t budget = (512 << 10) / sizeof(float);
+        const int capRows = std::max(k, (int)(budget / ((size_t)hidden_ * w)));
+        const int tileRows = std::max(1, std::min({ outH, (capRows - k) / s + 1,
+                                                    (int)(budget / ((size_t)hidden_ * outW)) }));
+        const int cap = (tileRows - 1) * s + k;
+        // Bands of output rows run in parallel; more bands than threads so a busy core does not
+        // hold the others up. Each band recomputes only its first k - s expanded rows.
+        const double work = (double)hidden_ * (inChannels_ + outChannels_ + k * k) * outPlane;
+        const int bands = std::max(1, std::min({ outH / std::max(1, tileRows), 4 * getNumThreads(),
+                                                 (int)(work / 1e6) }));
+        auto run = [&](const Range& r)
+        {
+            std::vector<float> expanded(expand_ ? (size_t)hidden_ * cap * w : 0);
+            std::vector<float> dw((size_t)hidden_ * tileRows * outW);
+            std::vector<float> scratch(kernels::depthwiseScratchSize(w, k, s, 0, tileRows));
+            for (int band = r.start; band < r.end; band++)
+            {
+                const int oy0 = (int)((int64)band * outH / bands), oy1 = (int)((int64)(band + 1) * outH / bands);
+                int e0 = 0, e1 = 0;  // image rows [e0, e1) held in `expanded`
+                for (int ty0 = oy0; ty0 < oy1; ty0 += tileRows)
+                {
+                    const int ty1 = std::min(oy1, ty0 + tileRows);
+                    const int r0 = std::max(0, ty0 * s - p), r1 = std::min(h, (ty1 - 1) * s - p + k);
+                    const float* src = x;
+                    size_t srcStride = inPlane;
+                    int srcRow0 = 0;
+                    if (expand_)
+                    {
+                        int from = r0;
+                        if (e1 > r0 && e0 <= r0)
+                        {
+                            // keep rows [r0, e1) from the previous tile: move them to the front
+                            const size_t keep = (size_t)(e1 - r0) * w;
+                            if (r0 > e0)
+                                for (int c = 0; c < hidden_; c++)
+                                {
+                                    float* base = expanded.data() + (size_t)c * cap * w;
+                                    std::memmove(base, base + (size_t)(r0 - e0) * w, sizeof(float) * keep);
+                                }
+                            from = e1;
+                        }
+                        if (r1 > from)
+                            kernels::pointwiseConvBlock(expandConv_.weights.ptr<float>(),
+                                expandConv_.bias.ptr<float>(), x + (size_t)from * w, inPlane, nullptr, 0,
+                                expanded.data() + (size_t)(from - r0) * w, (size_t)cap * w, hidden_,
+                                inChannels_, (r1 - from) * w, Activation::ReLU);
+                        e0 = r0;
+                        e1 = r1;
+                        src = expanded.data();
+                        srcStride = (size_t)cap * w;
+                        srcRow0 = r0;
+                    }
+                    const size_t dwStride = (size_t)(ty1 - ty0) * outW;
+                    kernels::depthwiseConvRows(src, srcStride, srcRow0, h, w, dwConv_.weights.ptr<float>(),
+                                               dwConv_.bias.ptr<float>(), k, s, hidden_, ty0, ty1,
+                                               dw.data(), dwStride, Activation::ReLU, scratch.data());
+                    kernels::pointwiseConvBlock(projectConv_.weights.ptr<float>(),
+                        projectConv_.bias.ptr<float>(), dw.data(), dwStride,
+                        residual_ ? x + (size_t)ty0 * outW : nullptr, inPlane,
+                        y + (size_t)ty0 * outW, outPlane, outChannels_, hidden_, (int)dwStride);
+                }
+            }
+        };
+        if (bands < 2)
+            run(Range(0, 1));
+        else
+            parallel_for_(Range(0, bands), run, bands);
+    }
+
+    bool expand_ = false, residual_ = false;
+    int stride_ = 1, kernel_ = 3, inChannels_ = 0, hidden_ = 0, outChannels_ = 0;
+    FoldedConv expandConv_, dwConv_, projectConv_;
+};
+
+} // namespace
+
+Ptr<InvertedResidualLayer> InvertedResidualLayer::create(const dnn::LayerParams& params)
+{
+    return makePtr<InvertedResidualLayerImpl>(params);
+}
+
+}} // namespace cv::tstdepth

@@ -1,0 +1,284 @@
+#!/usr/bin/python3
+"""Times the same TST / TST-S weights in cv::tstdepth and its peers, in one run, interleaved.
+
+  /usr/bin/python3 perf/compare_peers.py [--build build] [--out build/peers] [--rounds 7] [--iters 3]
+                                        [--variants TST,TST-S] [--sizes 240x320,480x640,...]
+
+Engines (each a timing server process that loads its models once; see the protocol in
+modules/tstdepth/samples/tstdepth_bench.cpp):
+  tstdepth        cv::tstdepth DepthEstimator::estimate (8-bit image in, depth at image size out)
+  tstdepth_fwd    the bare cv::dnn forward of the dnn-form model (the module's custom layers)
+  ort             ONNX Runtime (onnxruntime-node, CPU EP) on the standard-op export
+  cvdnn_std       plain OpenCV cv::dnn on the same standard-op export
+  torch           PyTorch eager (tools/tstdepth/model.py, torch form)
+  torchscript     torch.jit.trace + torch.jit.freeze of the same module
+All with --threads intra-op threads (default 2). One round runs every engine --iters times at
+every size, one engine after the other (never two at once); the rounds repeat --rounds times, so
+load from other processes hits all engines alike. Reported: the median over all samples.
+
+Weights: TST / TST-S with random weights (seed 0, tools/tstdepth/export.py build_model), saved as
+a state_dict and exported to both ONNX forms, so every engine runs the same numbers.
+Writes into --out: peers.md (the table), peers.json (all samples), peers_fps.png (FPS vs
+resolution, like the paper's Fig. 1), complexity.txt (tstdepth_info: params, GMACs).
+"""
+
+import argparse
+import datetime
+import json
+import os
+import platform
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+
+ENGINES = ("tstdepth", "tstdepth_fwd", "ort", "cvdnn_std", "torch", "torchscript")
+LABELS = {"tstdepth": "cv::tstdepth estimate()", "tstdepth_fwd": "cv::tstdepth forward",
+          "ort": "ONNX Runtime 1.31", "cvdnn_std": "plain cv::dnn (std export)",
+          "torch": "PyTorch eager", "torchscript": "TorchScript (frozen)"}
+PREFIX = {"TST": "tst", "TST-S": "tst_s"}
+
+
+class Server:
+    """One engine process speaking the line protocol."""
+
+    def __init__(self, name, argv):
+        self.name = name
+        self.p = subprocess.Popen(argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1)
+
+    def ask(self, line):
+        self.p.stdin.write(line + "\n")
+        self.p.stdin.flush()
+        ans = self.p.stdout.readline().strip()
+        if not ans:
+            raise RuntimeError("%s: server exited (asked %r)" % (self.name, line))
+        if ans.startswith("error"):
+            raise RuntimeError("%s: %s (asked %r)" % (self.name, ans, line))
+        return ans
+
+    def close(self):
+        try:
+            self.p.stdin.write("quit\n")
+            self.p.stdin.close()
+            self.p.wait(timeout=30)
+        except Exception:
+            self.p.kill()
+
+
+def export_models(out, variants, sizes, log):
+    import warnings
+    warnings.filterwarnings("ignore")
+    import torch
+    torch.set_num_threads(2)
+    from tstdepth.export import build_model, export_model
+    files = {}
+    for v in variants:
+        p = PREFIX[v]
+        pth, dnn = os.path.join(out, p + ".pth"), os.path.join(out, p + "_dnn.onnx")
+        model = build_model(v, seed=0)
+        if not os.path.exists(pth):
+            torch.save(model.state_dict(), pth)
+        if not os.path.exists(dnn):
+            export_model(model, dnn, "dnn")
+        files[v] = {"pth": pth, "dnn": dnn}
+        for (h, w) in sizes:
+            std = os.path.join(out, "%s_%dx%d.standard.onnx" % (p, h, w))
+            if not os.path.exists(std):
+                export_model(model, std, "standard", size=(h, w))
+            files[v][(h, w)] = std
+        log("exported %s (dnn form + standard form at %d sizes) into %s" % (v, len(sizes), out))
+    return files
+
+
+def plot_png(path, results, variants, sizes, engines):
+    """FPS vs input pixels, one line per engine and variant (cv2 drawing: no matplotlib here)."""
+    import cv2
+    import numpy as np
+    W, H, L, R, T, B = 1100, 640, 90, 290, 50, 80
+    img = np.full((H, W, 3), 255, np.uint8)
+    px = [h * w for h, w in sizes]
+    order = sorted(range(len(sizes)), key=lambda i: px[i])
+    fps_max = max(r["fps"] for r in results.values()) * 1.1
+    x0, x1 = min(px), max(px)
+
+    def xy(p, f):
+        return (int(L + (p - x0) / (x1 - x0 or 1) * (W - L - R)), int(H - B - f / fps_max * (H - T - B)))
+
+    cv2.rectangle(img, (L, T), (W - R, H - B), (0, 0, 0), 1)
+    for k in range(6):
+        f = fps_max * k / 5
+        y = xy(x0, f)[1]
+        cv2.line(img, (L - 5, y), (W - R, y), (225, 225, 225), 1)
+        cv2.putText(img, "%.0f" % f, (L - 55, y + 5), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
+    for i in order:
+        x = xy(px[i], 0)[0]
+        cv2.line(img, (x, H - B), (x, H - B + 5), (0, 0, 0), 1)
+        cv2.putText(img, "%dx%d" % sizes[i], (x - 35, H - B + 22), cv2.FONT_HERSHEY_SIMPLEX, 0.45,
+                    (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.putText(img, "input size (H x W), by pixel count", (L + 200, H - 25), cv2.FONT_HERSHEY_SIMPLEX,
+                0.55, (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.putText(img, "FPS", (20, T + 10), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.putText(img, "FPS vs resolution, %s, %d threads" % (platform.processor() or platform.machine(), 2),
+                (L, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 0), 1, cv2.LINE_AA)
+    colors = {"tstdepth": (0, 0, 220), "tstdepth_fwd": (0, 120, 255), "ort": (200, 0, 0),
+              "cvdnn_std": (120, 120, 120), "torch": (0, 160, 0), "torchscript": (160, 0, 160)}
+    ly = T + 10
+    for v in variants:
+        for e in engines:
+            pts = [xy(px[i], results[(v, sizes[i], e)]["fps"]) for i in order if (v, sizes[i], e) in results]
+            if not pts:
+                continue
+            c = colors[e]
+            thick = 2 if v == "TST" else 1
+            for a, b in zip(pts, pts[1:]):
+                if v == "TST":
+                    cv2.line(img, a, b, c, thick, cv2.LINE_AA)
+                else:  # dashed for TST-S
+                    n = max(1, int(np.hypot(b[0] - a[0], b[1] - a[1]) / 8))
+                    for k in range(0, n, 2):
+                        p0 = (int(a[0] + (b[0] - a[0]) * k / n), int(a[1] + (b[1] - a[1]) * k / n))
+                        p1 = (int(a[0] + (b[0] - a[0]) * (k + 1) / n), int(a[1] + (b[1] - a[1]) * (k + 1) / n))
+                        cv2.line(img, p0, p1, c, thick, cv2.LINE_AA)
+            for p in pts:
+                cv2.circle(img, p, 3, c, -1, cv2.LINE_AA)
+            cv2.line(img, (W - R + 15, ly), (W - R + 45, ly), c, thick, cv2.LINE_AA)
+            cv2.putText(img, "%s %s" % (v, LABELS[e]), (W - R + 50, ly + 4), cv2.FONT_HERSHEY_SIMPLEX,
+                        0.4, (0, 0, 0), 1, cv2.LINE_AA)
+            ly += 18
+    cv2.imwrite(path, img)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"), help="build dir with bin/tstdepth_bench")
+    ap.add_argument("--out", default=None, help="work/output dir (default BUILD/peers)")
+    ap.add_argument("--variants", default="TST,TST-S")
+    ap.add_argument("--sizes", default="240x320,480x640,192x640,384x1280")
+    ap.add_argument("--engines", default=",".join(ENGINES))
+    ap.add_argument("--rounds", type=int, default=7)
+    ap.add_argument("--iters", type=int, default=3)
+    ap.add_argument("--threads", type=int, default=2)
+    args = ap.parse_args(argv)
+    out = args.out or os.path.join(args.build, "peers")
+    os.makedirs(out, exist_ok=True)
+    variants = args.variants.split(",")
+    sizes = [tuple(int(v) for v in s.split("x")) for s in args.sizes.split(",")]
+    engines = [e for e in args.engines.split(",") if e]
+    bench = os.path.join(args.build, "bin", "tstdepth_bench")
+    info = os.path.join(args.build, "bin", "tstdepth_info")
+    node = shutil.which("node")
+    ort_dir = os.path.join(ROOT, "tools", "ort", "node_modules", "onnxruntime-node")
+    if "ort" in engines and (node is None or not os.path.isdir(ort_dir)):
+        print("compare_peers: node / onnxruntime-node missing (scripts/install_deps.sh installs them): "
+              "ONNX Runtime is left out", file=sys.stderr)
+        engines.remove("ort")
+    if not os.access(bench, os.X_OK):
+        sys.exit("compare_peers: %s not found: build first (README: bash scripts/demo.sh)" % bench)
+    log = lambda s: print(s, flush=True)  # noqa: E731
+
+    files = export_models(out, variants, sizes, log)
+    with open(os.path.join(out, "complexity.txt"), "w") as f:
+        for v in variants:
+            r = subprocess.run([info, "--model=" + files[v]["dnn"], "--size=" + args.sizes],
+                               capture_output=True, text=True)
+            f.write("## %s\n%s\n" % (v, r.stdout + r.stderr))
+    complexity = open(os.path.join(out, "complexity.txt")).read()
+
+    th = str(args.threads)
+    servers = {}
+    cv_server = Server("tstdepth_bench", [bench, "--threads=" + th])
+    if "ort" in engines:
+        servers["ort"] = Server("ort", [node, os.path.join(ROOT, "tools", "ort", "bench_ort.js"), "--threads", th])
+    torch_server = None
+    if "torch" in engines or "torchscript" in engines:
+        torch_server = Server("torch", [sys.executable, os.path.join(HERE, "bench_torch.py"), "--threads", th])
+    for e in engines:
+        servers.setdefault(e, torch_server if e in ("torch", "torchscript") else cv_server)
+
+    samples = {}
+    load_before = os.getloadavg()[0]
+    t_start = time.time()
+    try:
+        for (h, w) in sizes:
+            cases = []
+            for v in variants:
+                for e in engines:
+                    key = "%s_%dx%d_%s" % (PREFIX[v], h, w, e)
+                    if e == "tstdepth":
+                        cmd = "load %s estimate %s %d %d" % (key, files[v]["dnn"], h, w)
+                    elif e == "tstdepth_fwd":
+                        cmd = "load %s net %s %d %d" % (key, files[v]["dnn"], h, w)
+                    elif e == "cvdnn_std":
+                        cmd = "load %s net %s %d %d" % (key, files[v][(h, w)], h, w)
+                    elif e == "ort":
+                        cmd = "load %s %s %d %d" % (key, files[v][(h, w)], h, w)
+                    else:
+                        cmd = "load %s %s %s %s %d %d" % (key, "eager" if e == "torch" else "script",
+                                                          files[v]["pth"], v, h, w)
+                    servers[e].ask(cmd)
+                    servers[e].ask("run %s 1" % key)   # one more warm-up
+                    cases.append(((v, (h, w), e), key))
+            for r in range(args.rounds):
+                # rotate the order every round so no engine always follows the same one
+                k = r % len(cases)
+                for (case, key) in cases[k:] + cases[:k]:
+                    ans = servers[case[2]].ask("run %s %d" % (key, args.iters))
+                    samples.setdefault(case, []).extend(float(t) for t in ans.split()[1:])
+            log("%dx%d done (%.0f s)" % (h, w, time.time() - t_start))
+    finally:
+        for s in {id(s): s for s in servers.values()}.values():
+            s.close()
+
+    results = {}
+    for case, ts in samples.items():
+        med = statistics.median(ts)
+        results[case] = {"median_ms": med, "fps": 1000.0 / med, "min_ms": min(ts), "n": len(ts)}
+    cpu = "?"
+    try:
+        for ln in open("/proc/cpuinfo"):
+            if ln.startswith("model name"):
+                cpu = ln.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    load = os.getloadavg()
+    when = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")
+    lines = ["Measured %s on %s, %d logical CPUs, %d threads per engine; load average before/after "
+             "%.1f / %.1f; %d rounds x %d iterations, interleaved; median ms (FPS) and time / ONNX Runtime's."
+             % (when, cpu, os.cpu_count(), args.threads, load_before, load[0], args.rounds, args.iters), ""]
+    for v in variants:
+        hdr = "| %s | " % v + " | ".join("%dx%d" % s for s in sizes) + " |"
+        lines += [hdr, "|---" * (len(sizes) + 1) + "|"]
+        for e in engines:
+            cells = []
+            for s in sizes:
+                r = results.get((v, s, e))
+                o = results.get((v, s, "ort"))
+                if r is None:
+                    cells.append("-")
+                    continue
+                ratio = " %.2fx" % (r["median_ms"] / o["median_ms"]) if o else ""
+                cells.append("%.1f ms (%.0f)%s" % (r["median_ms"], r["fps"], ratio))
+            lines.append("| %s | " % LABELS[e] + " | ".join(cells) + " |")
+        lines.append("")
+    table = "\n".join(lines)
+    print(table)
+    with open(os.path.join(out, "peers.md"), "w") as f:
+        f.write(table + "\n\n```\n" + complexity + "```\n")
+    with open(os.path.join(out, "peers.json"), "w") as f:
+        json.dump({"cpu": cpu, "when": when, "threads": args.threads, "rounds": args.rounds,
+                   "iters": args.iters,
+                   "results": [{"variant": c[0], "size": "%dx%d" % c[1], "engine": c[2], **results[c],
+                                "samples_ms": samples[c]} for c in results]}, f, indent=1)
+    plot_png(os.path.join(out, "peers_fps.png"), results, variants, sizes, engines)
+    log("wrote %s/peers.md, peers.json, peers_fps.png, complexity.txt" % out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
