@@ -29,12 +29,36 @@ add_compile_definitions($<$<BOOL:${OpenCV_hdf_FOUND}>:TSTDEPTH_HAVE_HDF>)  # NYU
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
+# ---- Reliability builds (issue 9, doc/reliability.md) -------------------------------------------
+# TSTDEPTH_SANITIZE: library, tests and samples with AddressSanitizer + UndefinedBehaviorSanitizer
+#   (any UB aborts). Use a separate build dir, e.g. build-asan.
+# TSTDEPTH_FUZZ: the libFuzzer targets in fuzz/ (clang only; the library gets fuzzer coverage
+#   instrumentation + ASan/UBSan). Use a separate build dir, e.g. build-fuzz.
+option(TSTDEPTH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(TSTDEPTH_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(TSTDEPTH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TSTDEPTH_FUZZ=ON needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  set(TSTDEPTH_SANITIZE ON)
+endif()
+if(TSTDEPTH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(TSTDEPTH_SANITIZED_BUILD=1)
+endif()
+# --------------------------------------------------------------------------------------------------
+
 enable_testing()
 if(TSTDEPTH_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(ts)
 endif()
 add_subdirectory(modules/tstdepth)
+if(TSTDEPTH_FUZZ)  # reliability (issue 9)
+  add_subdirectory(fuzz)
+endif()
 
 option(TSTDEPTH_BUILD_SYNTH "Build the synthetic RGB-D generator (needs EGL, assimp, libzip)" ON)
 if(TSTDEPTH_BUILD_SYNTH)

@@ -13,6 +13,8 @@ packages=(
   libopencv-dev libopencv-contrib-dev libeigen3-dev libgtest-dev
   libopenblas0-pthread
   python3 python3-numpy python3-torch python3-onnx python3-opencv
+  # Reliability (doc/reliability.md): clang + compiler-rt for the libFuzzer targets.
+  clang libclang-rt-14-dev
   # The synthetic RGB-D generator (apps/synth): real furniture models, mesh loading, headless
   # OpenGL on Mesa's llvmpipe through EGL.
   sweethome3d-furniture sweethome3d blender-data libassimp-dev libzip-dev

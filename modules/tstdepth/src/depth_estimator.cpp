@@ -6,6 +6,8 @@
 #include "image_preprocessing.hpp"
 
 #include <opencv2/imgproc.hpp>
+#include <functional>
+#include <mutex>
 #include <sys/stat.h>
 
 namespace cv { namespace tstdepth {
@@ -56,6 +58,11 @@ public:
                 "a TST model exported by tools/export_onnx.py --form dnn?): %s", modelPath.c_str(),
                 e.what()));
         }
+        catch (const std::exception& e)  // e.g. std::bad_alloc / length_error from the protobuf parser
+        {
+            CV_Error(Error::StsParseError, format("DepthEstimator: cv::dnn could not import '%s': %s",
+                                                  modelPath.c_str(), e.what()));
+        }
         if (net_.empty())
             CV_Error(Error::StsParseError, format("DepthEstimator: '%s' holds no network", modelPath.c_str()));
         init(requested);
@@ -70,18 +77,21 @@ public:
 
     void estimate(InputArray image, OutputArray depth) CV_OVERRIDE
     {
-        std::vector<Mat> depths;
-        run(std::vector<Mat>{ image.getMat() }, depths);
-        depths[0].copyTo(depth);
+        const Mat img = image.getMat();
+        std::lock_guard<std::mutex> lock(mutex_);
+        // The depth is resized straight into the caller's Mat: no full-size temporary.
+        run(std::vector<Mat>{ img }, [&](size_t, const Mat& netDepth) { finish(netDepth, img.size(), depth); });
     }
 
     void estimateBatch(InputArrayOfArrays images, OutputArrayOfArrays depths) CV_OVERRIDE
     {
-        std::vector<Mat> in, out;
+        std::vector<Mat> in;
         images.getMatVector(in);
         if (in.empty())
             CV_Error(Error::StsBadArg, "DepthEstimator::estimateBatch: no images given");
-        run(in, out);
+        std::lock_guard<std::mutex> lock(mutex_);
+        std::vector<Mat> out(in.size());
+        run(in, [&](size_t i, const Mat& netDepth) { finish(netDepth, in[i].size(), out[i]); });
         depths.create((int)out.size(), 1, CV_32F);
         for (size_t i = 0; i < out.size(); i++)
         {
@@ -99,6 +109,7 @@ public:
     }
     void getLastTimings(double& forwardMs, double& totalMs) const CV_OVERRIDE
     {
+        std::lock_guard<std::mutex> lock(mutex_);
         forwardMs = lastForwardMs_;
         totalMs = lastTotalMs_;
     }
@@ -161,7 +172,20 @@ private:
                      out.empty() ? "nothing" : dnn::toString(out[0]).c_str(), s.height, s.width));
     }
 
-    void run(const std::vector<Mat>& images, std::vector<Mat>& depths)
+    // The network's depth of one image (netSize) -> the image's size, clamped, in place in `dst`.
+    void finish(const Mat& netDepth, const Size& imageSize, OutputArray dst) const
+    {
+        resize(netDepth, dst, imageSize, 0, 0, params_.interpolation);
+        if (params_.maxDepth > 0 || params_.minDepth > 0)
+        {
+            Mat d = dst.getMat();
+            if (params_.maxDepth > 0)
+                cv::min(d, params_.maxDepth, d);
+            cv::max(d, params_.minDepth, d);
+        }
+    }
+
+    void run(const std::vector<Mat>& images, const std::function<void(size_t, const Mat&)>& sink)
     {
         const int64 t0 = getTickCount();
         std::vector<Mat> planes;  // normalised RGB at the network size, one per image
@@ -175,19 +199,17 @@ private:
         const Mat out = net_.forward();  // a view that the next forward overwrites: copied below
         lastForwardMs_ = (getTickCount() - t1) * 1000.0 / getTickFrequency();
 
-        depths.resize(images.size());
+        if (out.dims != 4 || out.size[0] != (int)images.size() || out.size[1] != 1 || out.type() != CV_32F)
+            CV_Error(Error::StsInternal, format("DepthEstimator: the network returned %s (type %d) "
+                     "for %d images; expected N x 1 x H x W float", dnn::toString(dnn::shape(out)).c_str(),
+                     out.type(), (int)images.size()));
         const Size netSize(out.size[3], out.size[2]);
         for (size_t i = 0; i < images.size(); i++)
-        {
-            const Mat d(netSize, CV_32F, (void*)out.ptr<float>((int)i));
-            resize(d, depths[i], images[i].size(), 0, 0, params_.interpolation);
-            if (params_.maxDepth > 0 || params_.minDepth > 0)
-                depths[i] = max(min(depths[i], params_.maxDepth > 0 ? params_.maxDepth : DBL_MAX),
-                                params_.minDepth);
-        }
+            sink(i, Mat(netSize, CV_32F, (void*)out.ptr<float>((int)i)));
         lastTotalMs_ = (getTickCount() - t0) * 1000.0 / getTickFrequency();
     }
 
+    mutable std::mutex mutex_;  // estimate() / estimateBatch() may be called from several threads
     dnn::Net net_;
     Params params_;
     std::map<std::string, std::string> metadata_;

@@ -6,6 +6,38 @@
 
 namespace cv { namespace tstdepth {
 
+namespace {
+
+// Rows of float pixels converted at a time on the shrinking path (~16 MB of CV_32FC3/4).
+const size_t kStripFloats = (size_t)4 << 20;
+
+/** Shrinks `image` (no axis enlarged) to `size` by area averaging, in float, without a full-size
+ *  float copy: strips of rows are converted to float and area-averaged horizontally into a
+ *  rows x size.width buffer, which is then area-averaged vertically. Area averaging is separable
+ *  (OpenCV's INTER_AREA weights are products of a row and a column weight), so this is
+ *  INTER_AREA on the float image up to float rounding. */
+Mat shrinkByArea(const Mat& image, const Size& size, double scale)
+{
+    const int cn = image.channels();
+    Mat horizontal(image.rows, size.width, CV_32FC(cn));
+    const int stripRows = (int)std::max<size_t>(1, kStripFloats / ((size_t)image.cols * cn));
+    Mat strip;
+    for (int y0 = 0; y0 < image.rows; y0 += stripRows)
+    {
+        const int y1 = std::min(image.rows, y0 + stripRows);
+        image.rowRange(y0, y1).convertTo(strip, CV_32F, scale);
+        Mat dst = horizontal.rowRange(y0, y1);  // resize() writes into this view (same size/type)
+        resize(strip, dst, Size(size.width, y1 - y0), 0, 0, INTER_AREA);
+        CV_Assert(dst.data == horizontal.ptr(y0));
+    }
+    strip.release();
+    Mat out;
+    resize(horizontal, out, size, 0, 0, INTER_AREA);
+    return out;
+}
+
+} // namespace
+
 Mat toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, const Scalar& std,
                    const std::string& what)
 {
@@ -14,6 +46,11 @@ Mat toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, const
     if (image.dims != 2 || image.rows < 2 || image.cols < 2)
         CV_Error(Error::StsBadArg, format("%s must be a 2-D image of at least 2x2 pixels, got %dx%d "
                                           "(%d dims)", what.c_str(), image.cols, image.rows, image.dims));
+    if ((double)image.rows * image.cols > (double)kMaxImagePixels)
+        CV_Error(Error::StsOutOfRange, format("%s is %dx%d = %.0f megapixels; the limit is %.0f "
+                 "megapixels (downscale it first: the network sees %dx%d anyway)", what.c_str(),
+                 image.cols, image.rows, (double)image.rows * image.cols / 1e6,
+                 (double)kMaxImagePixels / 1e6, size.width, size.height));
     const int depth = image.depth(), cn = image.channels();
     if (cn != 1 && cn != 3 && cn != 4)
         CV_Error(Error::StsBadArg, format("%s has %d channels; use gray (1), BGR (3) or BGRA (4)",
@@ -24,28 +61,42 @@ Mat toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, const
     case CV_8U: scale = 1.0 / 255; break;
     case CV_16U: scale = 1.0 / 65535; break;
     case CV_32F:
+    {
         if (!checkRange(image, /*quiet=*/true))
             CV_Error(Error::StsBadArg, what + " contains NaN or Inf values");
+        double lo, hi;
+        minMaxLoc(image.reshape(1), &lo, &hi);
+        if (lo < -kFloatRangeTolerance || hi > 1 + kFloatRangeTolerance)
+            CV_Error(Error::StsOutOfRange, format("%s is float with values in [%g, %g]; float "
+                     "images must be in [0, 1] (divide 0-255 values by 255)", what.c_str(), lo, hi));
         scale = 1.0;
         break;
+    }
     default:
         CV_Error(Error::StsBadArg, format("%s has element type %s; use 8-bit, 16-bit unsigned or "
                                           "32-bit float (values in [0, 1]) pixels", what.c_str(),
                                           typeToString(image.type()).c_str()));
     }
 
-    // Convert to float first: resizing 8-bit pixels would round them, and then 8-bit, 16-bit and
-    // float versions of one picture would not give the same depth.
-    Mat scaled, rgb;
-    image.convertTo(scaled, CV_32F, scale);
-    if (cn == 1) cvtColor(scaled, rgb, COLOR_GRAY2RGB);
-    else if (cn == 3) cvtColor(scaled, rgb, COLOR_BGR2RGB);
-    else cvtColor(scaled, rgb, COLOR_BGRA2RGB);
-
-    // Shrinking averages (INTER_AREA) so small textures do not alias; enlarging interpolates.
+    // Resize in float: resizing 8-bit pixels would round them, and then 8-bit, 16-bit and float
+    // versions of one picture would not give the same depth. Shrinking averages (INTER_AREA) so
+    // small textures do not alias; enlarging interpolates. Channels are resampled independently,
+    // so the colour conversion comes after the resize, at the network size.
+    Mat resized;
+    const bool shrinkAny = size.width < image.cols || size.height < image.rows;
+    const bool enlargeAny = size.width > image.cols || size.height > image.rows;
+    if (shrinkAny && !enlargeAny)
+        resized = shrinkByArea(image, size, scale);  // bounded memory for huge images
+    else
+    {
+        Mat scaled;
+        image.convertTo(scaled, CV_32F, scale);
+        resize(scaled, resized, size, 0, 0, shrinkAny ? INTER_AREA : INTER_LINEAR);
+    }
     Mat out;
-    const bool shrinking = size.width < rgb.cols || size.height < rgb.rows;
-    resize(rgb, out, size, 0, 0, shrinking ? INTER_AREA : INTER_LINEAR);
+    if (cn == 1) cvtColor(resized, out, COLOR_GRAY2RGB);
+    else if (cn == 3) cvtColor(resized, out, COLOR_BGR2RGB);
+    else cvtColor(resized, out, COLOR_BGRA2RGB);
 
     // `out` is RGB now, the order mean and std are given in.
     subtract(out, Scalar(mean[0], mean[1], mean[2]), out);

@@ -7,10 +7,18 @@
 
 namespace cv { namespace tstdepth {
 
+//! Largest image estimate() accepts: 2^27 pixels (134 MP, e.g. 11585 x 11585); see doc/reliability.md.
+const size_t kMaxImagePixels = (size_t)1 << 27;
+//! Float images must lie in [-tol, 1 + tol]: 0-255 values in a float Mat are a mistake, not an image.
+const double kFloatRangeTolerance = 0.01;
+
 /** Converts a user image to the network's input: CV_32FC3 RGB of `size`, (x - mean) / std with x
  *  in [0, 1]. Accepts 8-bit (/255), 16-bit (/65535) and float ([0, 1]) images with 1 (gray), 3
  *  (BGR) or 4 (BGRA) channels, of at least 2x2 pixels. Empty images, other types, and float images
- *  holding NaN or Inf get a cv::Exception whose message starts with `what` ("image 0"). */
+ *  holding NaN or Inf or values outside [0, 1] (+- kFloatRangeTolerance), and images of more than
+ *  kMaxImagePixels get a cv::Exception whose message starts with `what` ("image 0"). Shrinking
+ *  works in strips: the working memory is about rows x size.width floats, not a float copy of
+ *  the whole image. */
 Mat toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, const Scalar& std,
                    const std::string& what);
 

@@ -48,5 +48,38 @@ expect info_counts 0 "params: 1795847" -- "$bin/tstdepth_info" --model="$model" 
 expect info_missing_model 1 "error" -- "$bin/tstdepth_info" --model="$tmp/none.onnx"
 expect info_bad_size 1 "HxW" -- "$bin/tstdepth_info" --model="$model" --size=big
 
+# ---- reliability (issue 9, doc/reliability.md): bad models, odd images, bad datasets ----
+bad=$repo/testdata/bad
+: > "$tmp/empty.onnx"
+head -c 4096 /dev/urandom > "$tmp/random.onnx"
+expect estimate_empty_model 1 "is empty" -- "$bin/tstdepth_estimate" --model="$tmp/empty.onnx" --input="$image" --output="$tmp/x.png"
+expect estimate_random_model 1 "ONNX" -- "$bin/tstdepth_estimate" --model="$tmp/random.onnx" --input="$image" --output="$tmp/x.png"
+expect estimate_other_network 1 "TST depth model" -- "$bin/tstdepth_estimate" --model="$bad/classifier.onnx" --input="$image" --output="$tmp/x.png" --size=64x64
+expect estimate_bad_attribute 1 "key_dim" -- "$bin/tstdepth_estimate" --model="$bad/attn_zero_key_dim.onnx" --input="$image" --output="$tmp/x.png" --size=64x64
+expect estimate_bad_weight_shape 1 "k*k = 9" -- "$bin/tstdepth_estimate" --model="$bad/ffn_5x5_depthwise.onnx" --input="$image" --output="$tmp/x.png" --size=64x64
+/usr/bin/python3 - "$tmp" <<'PY'
+import sys, numpy as np, cv2
+t = sys.argv[1]
+img = np.zeros((30, 40, 3), np.uint8); img[:, :, 2] = np.arange(40, dtype=np.uint8)[None, :] * 6
+cv2.imwrite(t + "/one.png", img[:1, :1])
+cv2.imwrite(t + "/two.png", img[:2, :2])
+cv2.imwrite(t + "/img16.png", img.astype(np.uint16) * 257)
+cv2.imwrite(t + "/gray.png", img[:, :, 2])
+cv2.imwrite(t + "/bgra.png", cv2.cvtColor(img, cv2.COLOR_BGR2BGRA))
+cv2.imwrite(t + "/gt_zero.png", np.zeros((30, 40), np.uint16))
+open(t + "/list_zero_gt.txt", "w").write("two_rows.png gt_zero.png\n")
+cv2.imwrite(t + "/two_rows.png", img)
+open(t + "/list_missing.txt", "w").write("two_rows.png gt_zero.png\nno_such_image.png no_such_depth.png\n")
+PY
+expect estimate_1x1_image 1 "at least 2x2" -- "$bin/tstdepth_estimate" --model="$model" --input="$tmp/one.png" --output="$tmp/x.png" --size=64x64
+expect estimate_2x2_image 0 "depth (16-bit PNG" -- "$bin/tstdepth_estimate" --model="$model" --input="$tmp/two.png" --output="$tmp/x2.png" --size=64x64
+expect estimate_16bit_image 0 "depth (16-bit PNG" -- "$bin/tstdepth_estimate" --model="$model" --input="$tmp/img16.png" --output="$tmp/x16.png" --size=64x64
+expect estimate_gray_image 0 "depth (16-bit PNG" -- "$bin/tstdepth_estimate" --model="$model" --input="$tmp/gray.png" --output="$tmp/xg.png" --size=64x64
+expect estimate_bgra_image 0 "depth (16-bit PNG" -- "$bin/tstdepth_estimate" --model="$model" --input="$tmp/bgra.png" --output="$tmp/xa.png" --size=64x64
+expect estimate_unwritable_color 1 "cannot write" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/ok.png" --color=/proc/no/c.png --size=64x64
+expect estimate_output_is_a_dir 1 "cannot write" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp" --size=64x64
+expect eval_list_missing_files 1 "no_such_image.png" -- "$bin/tstdepth_eval" --model="$model" --list="$tmp/list_missing.txt" --size=64x64 --progress=false
+expect eval_gt_without_valid_pixels 1 "valid" -- "$bin/tstdepth_eval" --model="$model" --list="$tmp/list_zero_gt.txt" --depth-encoding=mm --size=64x64 --progress=false
+
 echo "$passed passed, $failures failed"
 [ $failures -eq 0 ]

@@ -19,8 +19,15 @@ Shaped like dnn_superres: create it from a model file, then call estimate() on i
 Preprocessing (conversion to 8-bit RGB, resize to the network size, ImageNet normalisation) and
 postprocessing (bilinear resize of the depth back to the image size) happen inside.
 
-Thread safety: one estimator must not be used from two threads at once (cv::dnn::Net keeps
-per-forward state); give each thread its own estimator. Estimators are independent of each other.
+Thread safety: estimate(), estimateBatch() and getLastTimings() may be called on one estimator
+from several threads at once: an internal mutex serialises them (cv::dnn::Net keeps per-forward
+state), so a shared estimator gives the same results as one thread but no speed-up. For parallel
+throughput give each thread its own estimator; estimators are independent of each other. The
+create(const dnn::Net&) variant uses the caller's network: do not run that network elsewhere.
+
+Limits (doc/reliability.md): images of at most 2^27 pixels (134 MP); shrinking to the network
+size works in strips, so the working memory is the depth map itself plus about
+rows x inputSize.width floats, not a float copy of the image.
 */
 class CV_EXPORTS_W DepthEstimator
 {
@@ -57,8 +64,9 @@ public:
     virtual ~DepthEstimator();
 
     /** @brief Estimates metric depth.
-    @param image 8-bit or 16-bit, 1 (gray), 3 (BGR) or 4 (BGRA) channels, or 32-bit float BGR in
-           [0, 1]; any size >= 2x2.
+    @param image 8-bit or 16-bit, 1 (gray), 3 (BGR) or 4 (BGRA) channels, or 32-bit float in
+           [0, 1] (values outside [-0.01, 1.01], NaN or Inf are rejected); 2x2 up to 2^27 pixels.
+           Anything else throws cv::Exception.
     @param depth CV_32FC1 depth in metres, the size of the image.
     */
     CV_WRAP virtual void estimate(InputArray image, OutputArray depth) = 0;

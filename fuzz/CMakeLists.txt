@@ -1,0 +1,11 @@
+# libFuzzer targets (issue 9, doc/reliability.md). Configured by the top-level TSTDEPTH_FUZZ=ON:
+#   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+#         -DTSTDEPTH_FUZZ=ON -DTSTDEPTH_BUILD_TESTS=OFF -DTSTDEPTH_BUILD_SAMPLES=OFF -DTSTDEPTH_BUILD_SYNTH=OFF
+#   cmake --build build-fuzz -j2 && bash fuzz/run.sh build-fuzz 30      # 30 s per target
+foreach(target fuzz_model_loading fuzz_layer_params)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE opencv_tstdepth)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/modules/tstdepth/src)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()

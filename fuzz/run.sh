@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Runs each libFuzzer target for SECONDS (one in-process job, i.e. -jobs=1) on a scratch copy of
+# its committed seed corpus
+# (fuzz/corpus/<target>/), one at a time, at nice 10. Fails on any finding
+# (crash-*, leak-*, timeout-*, oom-* files are left in the scratch folder, printed below).
+#   bash fuzz/run.sh BUILD_DIR SECONDS [target...]
+set -euo pipefail
+build=$1; seconds=$2; shift 2
+targets=("$@"); [ ${#targets[@]} -gt 0 ] || targets=(model_loading layer_params)
+repo=$(cd "$(dirname "$0")/.." && pwd)
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$repo/fuzz/lsan.supp}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+for t in "${targets[@]}"; do
+  work=$(mktemp -d "/tmp/tstdepth_fuzz_${t}.XXXXXX")
+  cp -r "$repo/fuzz/corpus/$t" "$work/corpus"
+  echo "fuzz_$t: ${seconds} s, corpus $(ls "$work/corpus" | wc -l) files, artifacts in $work"
+  (cd "$work" && nice -n 10 "$repo/$build/bin/fuzz_$t" -max_total_time="$seconds" \
+      -rss_limit_mb=2048 -timeout=10 -max_len=65536 -print_final_stats=1 -artifact_prefix="$work/" \
+      corpus 2>&1 | tail -n 25)
+  if ls "$work" | grep -qE '^(crash|leak|timeout|oom|slow-unit)-'; then
+    echo "fuzz_$t: FINDINGS in $work"; exit 1
+  fi
+  rm -rf "$work"
+done
