@@ -33,9 +33,9 @@ def benchmark(args, info):
     crit = make_loss(args.loss)
     x = torch.randn(args.batch_size, 3, h, w, device=info.device)
     d = torch.rand(args.batch_size, 1, h, w, device=info.device) * (args.max_depth - 0.5) + 0.5
-    times = []
+    times, cpu = [], []
     for i in range(args.benchmark + 2):         # 2 warm-up steps
-        t = time.time()
+        t, c = time.time(), time.process_time()
         loss = crit(model(x), d)
         opt.zero_grad()
         loss.backward()
@@ -43,11 +43,16 @@ def benchmark(args, info):
         if info.device.type == "cuda":
             torch.cuda.synchronize()
         times.append(time.time() - t)
-    times = sorted(times[2:])
-    med = times[len(times) // 2]
-    print("benchmark %s %dx%d batch %d threads %d: median step %.3f s -> %.2f images/s "
-          "(min %.3f s, max %.3f s over %d steps)" % (args.variant, h, w, args.batch_size, torch.get_num_threads(),
-                                                      med, args.batch_size / med, times[0], times[-1], len(times)))
+        cpu.append(time.process_time() - c)
+    times, cpu = sorted(times[2:]), sorted(cpu[2:])
+    med, cmed = times[len(times) // 2], cpu[len(cpu) // 2]
+    nt = torch.get_num_threads()
+    # CPU seconds per step (all threads) next to the wall time: on a shared machine the wall time
+    # also counts the other processes' turns
+    print("benchmark %s %dx%d batch %d threads %d: median step %.3f s wall -> %.2f images/s; best %.3f s -> "
+          "%.2f images/s; median CPU %.3f s/step (%d steps)"
+          % (args.variant, h, w, args.batch_size, nt, med, args.batch_size / med, times[0],
+             args.batch_size / times[0], cmed, len(times)))
     return 0
 
 
