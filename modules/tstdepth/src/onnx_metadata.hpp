@@ -10,8 +10,10 @@ namespace cv { namespace tstdepth {
 /** Reads ModelProto.metadata_props (the key/value strings tools/export_onnx.py writes:
  *  tstdepth.variant, tstdepth.max_depth, tstdepth.mean, ...) from an ONNX file.
  *  cv::dnn does not expose them, and the estimator needs the model's normalisation and depth range.
- *  Walks the top level of the protobuf wire format only, skipping the graph by its length, so it
- *  also detects a truncated file early. Throws cv::Exception naming the file if it is not ONNX. */
+ *  Walks the protobuf wire format with bounds checks, so it also detects a truncated file early,
+ *  and checks that every initializer / Constant tensor holds as much data as its dims declare
+ *  (OpenCV 4.6's importer does not, and reads past the buffer). Throws cv::Exception naming the
+ *  file if it is not a well-formed ONNX model. */
 std::map<std::string, std::string> readOnnxMetadata(const std::string& path);
 
 }} // namespace cv::tstdepth

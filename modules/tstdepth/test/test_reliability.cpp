@@ -275,7 +275,10 @@ INSTANTIATE_TEST_CASE_P(/**/, Reliability_BadModel, testing::Values(
     BadModel("attn_3x3_projection", "k*k = 1"),
     BadModel("ffn_5x5_depthwise", "k*k = 9"),
     BadModel("ffn_fc2_wrong_hidden", "fc2"),
-    BadModel("ffn_fc1_wrong_channels", "channels")),
+    BadModel("ffn_fc1_wrong_channels", "channels"),
+    // Found by fuzz/fuzz_model_loading: an initializer whose raw_data is shorter than its dims
+    // declare made OpenCV 4.6's importer read past a heap buffer (ASan report); now rejected.
+    BadModel("fuzz_tensor_shorter_than_dims", "bytes of raw data")),
     [](const testing::TestParamInfo<BadModel>& info) { return info.param.first; });
 
 // ---- threads -------------------------------------------------------------------------------------
