@@ -11,7 +11,9 @@ import copy
 import json
 import math
 import os
+import signal
 import sys
+import threading
 import time
 
 import cv2
@@ -62,6 +64,7 @@ class EpochSampler(torch.utils.data.Sampler):
 
 
 def _worker_init(_):
+    signal.signal(signal.SIGINT, signal.SIG_IGN)    # Ctrl-C: the main process stops cleanly
     torch.set_num_threads(1)
     cv2.setNumThreads(1)
 
@@ -223,8 +226,23 @@ class Trainer:
 
     # ------------------------------------------------------------------ loop
     def train(self, max_steps=None, time_budget_s=None):
-        """Runs until cfg.epochs are done, ``max_steps`` steps were made in this call or the time
-        budget is spent (then a checkpoint is written and "stopped" is returned)."""
+        """Runs until cfg.epochs are done, ``max_steps`` steps were made in this call, the time
+        budget is spent or SIGINT / SIGTERM arrives (then a checkpoint is written after the current
+        step and "stopped" is returned)."""
+        self._signalled = False
+        old = {}
+        if threading.current_thread() is threading.main_thread():
+            def handler(signum, frame):
+                self._signalled = True
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                old[sig] = signal.signal(sig, handler)
+        try:
+            return self._train(max_steps, time_budget_s)
+        finally:
+            for sig, h in old.items():
+                signal.signal(sig, h)
+
+    def _train(self, max_steps, time_budget_s):
         c, st = self.cfg, self.state
         if self.train_loader is None:
             raise ValueError("no training list")
@@ -252,7 +270,7 @@ class Trainer:
                 rate = imgs / max(1e-9, time.time() - t_epoch)
                 prog.update(st["batch"], loss=st["loss_sum"] / st["loss_n"], lr="%.2e" % lr, img_s=rate)
                 over_time = time_budget_s is not None and time.time() - t_start > time_budget_s
-                over_steps = max_steps is not None and steps_here >= max_steps
+                over_steps = max_steps is not None and steps_here >= max_steps or self._signalled
                 if ddp.any_flag(self.dist, over_time or over_steps) and st["batch"] < nb:
                     stop = True
                     break
@@ -265,7 +283,7 @@ class Trainer:
                 return "stopped"
             self._end_epoch(epoch, imgs, time.time() - t_epoch)
             over_time = time_budget_s is not None and time.time() - t_start > time_budget_s
-            over_steps = max_steps is not None and steps_here >= max_steps
+            over_steps = max_steps is not None and steps_here >= max_steps or self._signalled
             if ddp.any_flag(self.dist, over_time or over_steps) and st["epoch"] < c.epochs:
                 self.log("stopped after epoch %d; continue with --resume %s"
                          % (epoch + 1, os.path.join(self.out, "last.pt")))
