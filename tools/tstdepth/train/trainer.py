@@ -19,7 +19,6 @@ import time
 import cv2
 import numpy as np
 import torch
-import torch.distributed as dist
 
 from .. import model as tst_model
 from . import checkpoint as ckpt
