@@ -4,7 +4,10 @@
   /usr/bin/python3 tools/make_roundtrip_fixtures.py --out build/tstdepth_fixtures
 
 For TST and TST-S (random weights + random BN statistics, fixed seeds) writes into DIR:
-  <v>_dnn.onnx                         dnn form (custom ops), one file for every size
+  <v>_dnn.onnx                         dnn form (custom ops, fused encoder/SFF/head ops), one file
+                                       for every size
+  <v>_plain_dnn.onnx                   the same without the fused ops (--no-fused-ops), for the
+                                       sizes in manifest_plain.txt
   <v>_<H>x<W>.input.npy                1 x 3 x H x W normalised image-like input (float32)
   <v>_<H>x<W>.output.npy               1 x 1 x H x W depth from PyTorch, computed in float64
                                        (the float32 PyTorch model itself is ~1e-4 m away from it)
@@ -12,6 +15,7 @@ For TST and TST-S (random weights + random BN statistics, fixed seeds) writes in
   <v>_<H>x<W>.standard.onnx            standard form at that size (ONNX Runtime), unless --no-standard
   manifest.txt                         one line per case: variant size onnx input output   (dnn form)
   manifest_standard.txt                same for the standard-form files
+  manifest_plain.txt                   TST / TST-S plain dnn form at 240x320 and 192x640
 with <v> = tst / tst_s and sizes 240x320, 480x640, 192x640, 384x1280. Paths are relative to DIR.
 """
 
@@ -36,16 +40,23 @@ ABLATION_SIZES = ((240, 320), (192, 640))
 SIZES = ((240, 320), (480, 640), (192, 640), (384, 1280))
 
 
-def make(out, standard=True, sizes=SIZES, variants=VARIANTS, log=print, manifest="manifest.txt"):
+PLAIN_SIZES = ((240, 320), (192, 640))
+
+
+def make(out, standard=True, sizes=SIZES, variants=VARIANTS, log=print, manifest="manifest.txt",
+         fused=True, plain_sizes=()):
     os.makedirs(out, exist_ok=True)
-    man, man_std = [], []
+    man, man_std, man_plain = [], [], []
     for variant, prefix, seed, *attention in variants:
         t0 = time.time()
         attention = attention[0] if attention else "cross"
         model = build_model(variant, attention=attention, seed=seed, random_bn_stats=True)
         model64 = copy.deepcopy(model).double()
         dnn_name = "%s_dnn.onnx" % prefix
-        export_model(model, os.path.join(out, dnn_name), "dnn", size=(480, 640))
+        export_model(model, os.path.join(out, dnn_name), "dnn", size=(480, 640), fused=fused)
+        plain_name = "%s_plain_dnn.onnx" % prefix
+        if plain_sizes:
+            export_model(model, os.path.join(out, plain_name), "dnn", size=(480, 640), fused=False)
         for i, (h, w) in enumerate(sizes):
             base = "%s_%dx%d" % (prefix, h, w)
             x = image_like((1, 3, h, w), 100 * seed + i)
@@ -58,6 +69,9 @@ def make(out, standard=True, sizes=SIZES, variants=VARIANTS, log=print, manifest
             size = "%dx%d" % (h, w)
             label = variant if attention == "cross" else "%s/%s" % (variant, attention)
             man.append("%s %s %s %s %s" % (label, size, dnn_name, base + ".input.npy", base + ".output.npy"))
+            if (h, w) in plain_sizes:
+                man_plain.append("%s/plain %s %s %s %s" % (label, size, plain_name, base + ".input.npy",
+                                                          base + ".output.npy"))
             if standard:
                 std_name = base + ".standard.onnx"
                 export_model(model, os.path.join(out, std_name), "standard", size=(h, w))
@@ -71,6 +85,9 @@ def make(out, standard=True, sizes=SIZES, variants=VARIANTS, log=print, manifest
     if standard:
         with open(os.path.join(out, "manifest_standard.txt"), "w") as f:
             f.write("\n".join(man_std) + "\n")
+    if plain_sizes:
+        with open(os.path.join(out, "manifest_plain.txt"), "w") as f:
+            f.write("\n".join(man_plain) + "\n")
     return man, man_std
 
 
@@ -82,7 +99,7 @@ def main(argv=None):
     torch.set_num_threads(2)
     import warnings
     warnings.filterwarnings("ignore")
-    make(args.out, standard=not args.no_standard)
+    make(args.out, standard=not args.no_standard, plain_sizes=PLAIN_SIZES)
     make(args.out, standard=False, sizes=ABLATION_SIZES, variants=ABLATIONS, manifest="manifest_ablation.txt")
     return 0
 

@@ -38,6 +38,14 @@ elseif(TSTDEPTH_CPU_BASELINE STREQUAL "NATIVE")
   target_compile_options(opencv_tstdepth PRIVATE -march=native)
 endif()
 
+# The GEMM kernel is also built for AVX-512 and chosen at run time (cpuid), whatever the baseline.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag("-mavx512f -mavx512bw -mavx512vl -mavx512dq" TSTDEPTH_HAVE_AVX512_FLAGS)
+if(TSTDEPTH_HAVE_AVX512_FLAGS AND NOT TSTDEPTH_CPU_BASELINE STREQUAL "NONE")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/gemm_avx512.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mfma;-Wno-maybe-uninitialized")
+endif()
+
 if(TSTDEPTH_BUILD_TESTS)
   set(TSTDEPTH_TESTDATA_DIR ${PROJECT_SOURCE_DIR}/testdata)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*.cpp)

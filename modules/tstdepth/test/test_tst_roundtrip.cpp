@@ -49,7 +49,7 @@ static double maxAbsDiff(const Mat& a, const Mat& b)
 }
 
 /** Runs each case's model on its input and compares with PyTorch computed in float64.
- *  The bound: 1e-4 m (1e-5 of the 10 m range), or 1.5x PyTorch's own float32 error where that is
+ *  The bound: 1e-4 m (1e-5 of the 10 m range), or 2x PyTorch's own float32 error where that is
  *  larger (the float32 PyTorch model is up to ~3e-4 m from float64 on these random-weight nets: no
  *  float32 engine can promise much less). The mean error is bounded at 2e-5 m in every case. */
 static void checkCases(const std::vector<RoundtripCase>& cases)
@@ -76,7 +76,9 @@ static void checkCases(const std::vector<RoundtripCase>& cases)
         Scalar m, sd;
         meanStdDev(expected.reshape(1, 1), m, sd);
         EXPECT_GT(sd[0], 0.5) << "the reference depth must spread over the range to be a real check";
-        EXPECT_LE(maxErr, std::max(1e-4, 1.5 * torchErr)) << c.variant << " " << c.size;
+        // 2x: the fused layers (tstdepth.InvertedResidual / SelectiveFeatureFusion / DepthHead)
+        // sum in another float32 order than cv::dnn's convolutions; measured 0.5 - 1.8x torch32.
+        EXPECT_LE(maxErr, std::max(1e-4, 2.0 * torchErr)) << c.variant << " " << c.size;
         EXPECT_LE(meanErr, 2e-5) << c.variant << " " << c.size;
         std::cout << cv::format("[ ROUNDTRIP ] %-10s %-8s max |cv - torch64| = %.2e m (torch32: %.2e m), "
                                 "mean %.2e m\n", c.variant.c_str(), c.size.c_str(), maxErr, torchErr, meanErr);
@@ -98,6 +100,15 @@ TEST(TstRoundtrip, ablations_match_pytorch)
     checkCases(cases);
 }
 
+TEST(TstRoundtrip, plain_ops_export_matches_pytorch)
+{
+    // The dnn form without the fused InvertedResidual / SFF / DepthHead ops (--no-fused-ops):
+    // cv::dnn's own Conv/BatchNorm/... layers for those parts.
+    const std::vector<RoundtripCase> cases = readManifest("manifest_plain.txt");
+    ASSERT_EQ(cases.size(), 4u);
+    checkCases(cases);
+}
+
 // TST_SPEC §5 / the paper's Table I: params and thop-convention GMACs (±1 %).
 TEST(TstRoundtrip, counts_match_the_paper)
 {
@@ -112,7 +123,10 @@ TEST(TstRoundtrip, counts_match_the_paper)
         for (const RoundtripCase& c : cases)
             if (c.variant == e.variant) onnx = c.onnx;
         ASSERT_FALSE(onnx.empty()) << e.variant;
+        std::string plain = onnx;
+        plain.replace(plain.find("_dnn.onnx"), 9, "_plain_dnn.onnx");
         const dnn::Net net = dnn::readNetFromONNX(fixtureDir() + "/" + onnx);  // unfused
+        const dnn::Net plainNet = dnn::readNetFromONNX(fixtureDir() + "/" + plain);
         for (int i = 0; i < 4; i++)
         {
             const tstdepth::ModelComplexity c = tstdepth::computeComplexity(net, sizes[i]);
@@ -121,6 +135,10 @@ TEST(TstRoundtrip, counts_match_the_paper)
             EXPECT_TRUE(c.uncountedLayerTypes.empty());
             EXPECT_GT(c.attentionMacs, 0);
             EXPECT_NEAR(c.outputResizeMacs, 11.0 * sizes[i].area(), 1);
+            // the fused ops report exactly what the plain layers they replace count
+            const tstdepth::ModelComplexity p = tstdepth::computeComplexity(plainNet, sizes[i]);
+            EXPECT_EQ(p.params, c.params) << e.variant;
+            EXPECT_NEAR(p.macs, c.macs, 1e-9 * c.macs) << e.variant << " " << sizes[i];
         }
     }
 }

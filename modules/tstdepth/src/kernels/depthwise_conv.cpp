@@ -51,6 +51,12 @@ void depthwiseConv3x3(const float* in, const float* W, const float* bias, float*
         parallel_for_(Range(0, channels), run);
 }
 
+// 8 floats in one AVX register (GCC/Clang vector extension; the element-wise operators compile to
+// vector instructions, 2 x SSE without AVX); loads and stores through memcpy are unaligned.
+typedef float v8f __attribute__((vector_size(32)));
+static inline v8f load8(const float* p) { v8f v; std::memcpy(&v, p, sizeof(v)); return v; }
+static inline void store8(float* p, v8f v) { std::memcpy(p, &v, sizeof(v)); }
+
 // The padded rows of one channel: (rows) x (rowStep) floats. Stride 1: the row with k/2 zeros on
 // both sides. Stride 2: the padded row split into its even and odd columns, so that both taps
 // of a pair read consecutive floats (the loops below then vectorise like the stride-1 ones).
@@ -101,11 +107,18 @@ void depthwiseConvRows(const float* src, size_t srcChannelStride, int srcRow0, i
             else
             {
                 // padded column j = row[j - p] (0 outside): even j to d[j / 2], odd j to d[half + j / 2]
-                std::fill(d, d + step, 0.f);
-                for (int x = 0; x < width; x++)
+                // even padded columns 2i read row[2i - p], odd ones row[2i + 1 - p]
+                for (int parity = 0; parity < 2; parity++)
                 {
-                    const int j = x + p;
-                    d[(j & 1) * half + (j >> 1)] = row[x];
+                    float* e = d + parity * half;
+                    const int off = parity - p;  // x = 2i + off
+                    const int ia = std::min(half, std::max(0, (-off + 1) / 2));
+                    const int ib = std::max(ia, std::min(half, (width - off + 1) / 2));
+                    std::fill(e, e + ia, 0.f);
+                    const float* r = row + off;
+                    for (int i = ia; i < ib; i++)
+                        e[i] = r[2 * i];
+                    std::fill(e + ib, e + half, 0.f);
                 }
             }
         }
@@ -113,8 +126,47 @@ void depthwiseConvRows(const float* src, size_t srcChannelStride, int srcRow0, i
         const float b = bias ? bias[c] : 0.f;
         for (int y = y0; y < y1; y++)
         {
-            std::fill(acc, acc + outW, b);
             const float* base = padded + (size_t)(y - y0) * stride * step;
+            // Blocks of 16 outputs accumulate all k*k taps in registers (the fixed-length inner
+            // loops vectorise), then are stored once; the remainder goes through `acc`.
+            float* d = dst + c * dstChannelStride + (size_t)(y - y0) * outW;
+            // Rows of >= 16 outputs: blocks of 16, the last one moved back to end at outW
+            // (it recomputes a few outputs instead of a scalar remainder).
+            int x0 = 0;
+            for (int next = 0; outW >= 16 && next < outW; next += 16)
+            {
+                x0 = std::min(next, outW - 16);
+                v8f s0 = v8f{} + b, s1 = v8f{} + b;
+                for (int ky = 0; ky < k; ky++)
+                {
+                    const float* pr = base + (size_t)ky * step;
+                    for (int kx = 0; kx < k; kx++)
+                    {
+                        const float wv = w[ky * k + kx];
+                        const float* q = (stride == 1 ? pr + kx : pr + (kx & 1) * half + (kx >> 1)) + x0;
+                        s0 += wv * load8(q);
+                        s1 += wv * load8(q + 8);
+                    }
+                }
+                if (act != Activation::None)
+                {
+                    const v8f zero = v8f{}, six = v8f{} + 6.f;
+                    s0 = s0 > zero ? s0 : zero;
+                    s1 = s1 > zero ? s1 : zero;
+                    if (act == Activation::ReLU6)
+                    {
+                        s0 = s0 < six ? s0 : six;
+                        s1 = s1 < six ? s1 : six;
+                    }
+                }
+                store8(d + x0, s0);
+                store8(d + x0 + 8, s1);
+                x0 = outW;
+            }
+            if (x0 == outW)
+                continue;
+            const int rest = outW - x0;
+            std::fill(acc, acc + rest, b);
             for (int ky = 0; ky < k; ky++)
             {
                 const float* pr = base + (size_t)ky * step;
@@ -122,18 +174,17 @@ void depthwiseConvRows(const float* src, size_t srcChannelStride, int srcRow0, i
                 {
                     const float wv = w[ky * k + kx];
                     // stride 1: padded[x + kx]; stride 2: padded column 2x + kx
-                    const float* q = stride == 1 ? pr + kx : pr + (kx & 1) * half + (kx >> 1);
-                    for (int x = 0; x < outW; x++)
+                    const float* q = (stride == 1 ? pr + kx : pr + (kx & 1) * half + (kx >> 1)) + x0;
+                    for (int x = 0; x < rest; x++)
                         acc[x] += wv * q[x];
                 }
             }
-            float* d = dst + c * dstChannelStride + (size_t)(y - y0) * outW;
             if (act == Activation::ReLU)
-                for (int x = 0; x < outW; x++) d[x] = std::max(acc[x], 0.f);
+                for (int x = 0; x < rest; x++) d[x0 + x] = std::max(acc[x], 0.f);
             else if (act == Activation::ReLU6)
-                for (int x = 0; x < outW; x++) d[x] = std::min(std::max(acc[x], 0.f), 6.f);
+                for (int x = 0; x < rest; x++) d[x0 + x] = std::min(std::max(acc[x], 0.f), 6.f);
             else
-                std::memcpy(d, acc, sizeof(float) * outW);
+                std::memcpy(d + x0, acc, sizeof(float) * rest);
         }
     }
 }

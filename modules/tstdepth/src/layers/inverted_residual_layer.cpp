@@ -124,8 +124,9 @@ public:
 private:
     dnn::MatShape outputShape(const dnn::MatShape& in) const
     {
-        return dnn::shape(in[0], outChannels_, kernels::convOutputExtent(in[2], kernel_, stride_),
-                          kernels::convOutputExtent(in[3], kernel_, stride_));
+        // 0 = an extent not known yet (the importer's shape pass over dynamic axes): keep it 0.
+        auto extent = [&](int e) { return e == 0 ? 0 : kernels::convOutputExtent(e, kernel_, stride_); };
+        return dnn::shape(in[0], outChannels_, extent(in[2]), extent(in[3]));
     }
 
     void forwardSample(const float* x, float* y, int h, int w, int outH, int outW) const
