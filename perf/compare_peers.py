@@ -8,6 +8,8 @@ Engines (each a timing server process that loads its models once; see the protoc
 modules/tstdepth/samples/tstdepth_bench.cpp):
   tstdepth        cv::tstdepth DepthEstimator::estimate (8-bit image in, depth at image size out)
   tstdepth_fwd    the bare cv::dnn forward of the dnn-form model (the module's custom layers)
+  tstdepth_plain  the same for the dnn form without the fused ops (--no-fused-ops: the state
+                  before the fused InvertedResidual / SFF / DepthHead layers)
   ort             ONNX Runtime (onnxruntime-node, CPU EP) on the standard-op export
   cvdnn_std       plain OpenCV cv::dnn on the same standard-op export
   torch           PyTorch eager (tools/tstdepth/model.py, torch form)
@@ -37,8 +39,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 
-ENGINES = ("tstdepth", "tstdepth_fwd", "ort", "cvdnn_std", "torch", "torchscript")
+ENGINES = ("tstdepth", "tstdepth_fwd", "tstdepth_plain", "ort", "cvdnn_std", "torch", "torchscript")
 LABELS = {"tstdepth": "cv::tstdepth estimate()", "tstdepth_fwd": "cv::tstdepth forward",
+          "tstdepth_plain": "cv::tstdepth forward, --no-fused-ops",
           "ort": "ONNX Runtime 1.31", "cvdnn_std": "plain cv::dnn (std export)",
           "torch": "PyTorch eager", "torchscript": "TorchScript (frozen)"}
 PREFIX = {"TST": "tst", "TST-S": "tst_s"}
@@ -80,12 +83,15 @@ def export_models(out, variants, sizes, log):
     for v in variants:
         p = PREFIX[v]
         pth, dnn = os.path.join(out, p + ".pth"), os.path.join(out, p + "_dnn.onnx")
+        plain = os.path.join(out, p + "_plain_dnn.onnx")
         model = build_model(v, seed=0)
         if not os.path.exists(pth):
             torch.save(model.state_dict(), pth)
         if not os.path.exists(dnn):
-            export_model(model, dnn, "dnn")
-        files[v] = {"pth": pth, "dnn": dnn}
+            export_model(model, dnn, "dnn", fused=True)
+        if not os.path.exists(plain):
+            export_model(model, plain, "dnn", fused=False)
+        files[v] = {"pth": pth, "dnn": dnn, "plain": plain}
         for (h, w) in sizes:
             std = os.path.join(out, "%s_%dx%d.standard.onnx" % (p, h, w))
             if not os.path.exists(std):
@@ -125,7 +131,7 @@ def plot_png(path, results, variants, sizes, engines):
     cv2.putText(img, "FPS", (20, T + 10), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 0), 1, cv2.LINE_AA)
     cv2.putText(img, "FPS vs resolution, %s, %d threads" % (platform.processor() or platform.machine(), 2),
                 (L, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 0), 1, cv2.LINE_AA)
-    colors = {"tstdepth": (0, 0, 220), "tstdepth_fwd": (0, 120, 255), "ort": (200, 0, 0),
+    colors = {"tstdepth": (0, 0, 220), "tstdepth_fwd": (0, 120, 255), "tstdepth_plain": (0, 200, 255), "ort": (200, 0, 0),
               "cvdnn_std": (120, 120, 120), "torch": (0, 160, 0), "torchscript": (160, 0, 160)}
     ly = T + 10
     for v in variants:
@@ -213,6 +219,8 @@ def main(argv=None):
                         cmd = "load %s estimate %s %d %d" % (key, files[v]["dnn"], h, w)
                     elif e == "tstdepth_fwd":
                         cmd = "load %s net %s %d %d" % (key, files[v]["dnn"], h, w)
+                    elif e == "tstdepth_plain":
+                        cmd = "load %s net %s %d %d" % (key, files[v]["plain"], h, w)
                     elif e == "cvdnn_std":
                         cmd = "load %s net %s %d %d" % (key, files[v][(h, w)], h, w)
                     elif e == "ort":

@@ -6,13 +6,17 @@
 #include "perf_precomp.hpp"
 
 #include <opencv2/core/utils/logger.hpp>
+#include <cstdlib>
 #include <map>
 
 namespace opencv_test { namespace {
 
+// TSTDEPTH_PERF_MODELS_DIR=DIR times DIR/tst.onnx and DIR/tst-s.onnx instead (e.g. exports with
+// or without --fused-ops: perf/compare_peers.py writes both forms of the same weights).
 static std::string modelPath(const std::string& variant)
 {
-    return std::string(TSTDEPTH_MODELS_DIR) + (variant == "TST" ? "/tst.onnx" : "/tst-s.onnx");
+    const char* dir = std::getenv("TSTDEPTH_PERF_MODELS_DIR");
+    return std::string(dir && *dir ? dir : TSTDEPTH_MODELS_DIR) + (variant == "TST" ? "/tst.onnx" : "/tst-s.onnx");
 }
 
 // Height x width as the paper writes them: NYU 240x320 / 480x640, KITTI 192x640 / 384x1280.

@@ -105,3 +105,66 @@ PERF_TEST_P(TstConnectionLevel, ResizeBilinearLike, testing::Values(0, 1))
 }
 
 }} // namespace
+
+// The fused ops at TST's 480x640 shapes (doc/custom_ops.md §5-7).
+namespace opencv_test { namespace {
+
+struct IRRow { int cin, t, cout, k, s, h, w; };
+// encoder rows 1 (16 -> 64 -> 32, s2 at 240x320), 4 (64 -> 192 -> 64, k5 at 60x80) and 8 (160 -> 960 -> 160 at 15x20)
+static const IRRow kRows[] = { {16, 4, 32, 3, 2, 240, 320}, {64, 3, 64, 5, 1, 60, 80}, {160, 6, 160, 5, 1, 15, 20} };
+
+typedef perf::TestBaseWithParam<int> TstEncoderRow;
+
+PERF_TEST_P(TstEncoderRow, InvertedResidual, testing::Values(0, 1, 2))
+{
+    const IRRow& r = kRows[GetParam()];
+    const int hidden = r.cin * r.t;
+    dnn::LayerParams lp;
+    lp.set("stride", r.s);
+    lp.set("residual", r.s == 1 && r.cin == r.cout ? 1 : 0);
+    appendConvBN(lp, {hidden, r.cin, 1, 1});
+    appendConvBN(lp, {hidden, 1, r.k, r.k});
+    appendConvBN(lp, {r.cout, hidden, 1, 1});
+    Mat x = tensor({1, r.cin, r.h, r.w});
+    declare.in(x);
+    dnn::Net net = singleLayerNet(cv::tstdepth::InvertedResidualLayer::kType, lp, {x});
+    TEST_CYCLE() net.forward();
+    SANITY_CHECK_NOTHING();
+}
+
+typedef perf::TestBaseWithParam<int> TstDecoderLevel;
+
+// SFF at 1/32, 1/16, 1/8 of 480x640
+PERF_TEST_P(TstDecoderLevel, SelectiveFeatureFusion, testing::Values(0, 1, 2))
+{
+    const int h = 15 << GetParam(), w = 20 << GetParam();
+    dnn::LayerParams lp;
+    for (int i = 0; i < 2; i++)
+    {
+        const int co = i == 0 ? 64 : 32, ci = i == 0 ? 128 : 64;
+        lp.blobs.push_back(tensor({co, ci, 3, 3}));
+        lp.blobs.push_back(tensor({co}));
+        for (const Mat& m : batchNorm(co)) lp.blobs.push_back(m);
+    }
+    lp.blobs.push_back(tensor({2, 32, 3, 3}));
+    lp.blobs.push_back(tensor({2}));
+    Mat l = tensor({1, 64, h, w}), g = tensor({1, 64, h, w});
+    declare.in(l, g);
+    dnn::Net net = singleLayerNet(cv::tstdepth::SelectiveFeatureFusionLayer::kType, lp, {l, g});
+    TEST_CYCLE() net.forward();
+    SANITY_CHECK_NOTHING();
+}
+
+PERF_TEST(TstHead, DepthHead_120x160)
+{
+    dnn::LayerParams lp;
+    lp.set("max_depth", 10.0);
+    lp.blobs = { tensor({64, 64, 3, 3}), tensor({64}), tensor({1, 64, 3, 3}), tensor({1}) };
+    Mat x = tensor({1, 64, 120, 160});
+    declare.in(x);
+    dnn::Net net = singleLayerNet(cv::tstdepth::DepthHeadLayer::kType, lp, {x});
+    TEST_CYCLE() net.forward();
+    SANITY_CHECK_NOTHING();
+}
+
+}} // namespace
