@@ -15,10 +15,16 @@ for t in "${targets[@]}"; do
   work=$(mktemp -d "/tmp/tstdepth_fuzz_${t}.XXXXXX")
   cp -r "$repo/fuzz/corpus/$t" "$work/corpus"
   echo "fuzz_$t: ${seconds} s, corpus $(ls "$work/corpus" | wc -l) files, artifacts in $work"
+  rc=0
   (cd "$work" && nice -n 10 "$repo/$build/bin/fuzz_$t" -max_total_time="$seconds" \
       -rss_limit_mb=2048 -timeout=10 -max_len=65536 -print_final_stats=1 -artifact_prefix="$work/" \
-      corpus 2>&1 | tail -n 25)
-  if ls "$work" | grep -qE '^(crash|leak|timeout|oom|slow-unit)-'; then
+      corpus > "$work/fuzz.log" 2>&1) || rc=$?
+  # The INITED / DONE lines carry the coverage (cov: edges, ft: features), stat:: the executions.
+  grep -vE '# Uses:|dictionary' "$work/fuzz.log" |
+    grep -E '^INFO: (Seed|Loaded)|^#[0-9]+ +(INITED|DONE)|^stat::|ERROR|SUMMARY|==[0-9]+==|^ +#[0-9]+ ' |
+    tail -n 60 || true
+  echo "fuzz_$t: exit $rc, final corpus $(ls "$work/corpus" | wc -l) files"
+  if [ $rc -ne 0 ] || ls "$work" | grep -qE '^(crash|leak|timeout|oom|slow-unit)-'; then
     echo "fuzz_$t: FINDINGS in $work"; exit 1
   fi
   rm -rf "$work"

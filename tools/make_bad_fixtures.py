@@ -200,6 +200,11 @@ def main():
     bad[0] = ("ffn.fc1.w", w(16, 5, 1, 1))
     tiny_depth(out, cases, "ffn_fc1_wrong_channels", ffn_inits_=bad,
                doc="TokenFFN fc1 weight 16x5 for an 8-channel token", check=False)
+    bad = ffn_inits("ffn", 8, 16)
+    bad[5] = ("ffn.dw.w", w(16, 1, 1, 9))
+    tiny_depth(out, cases, "ffn_1x9_depthwise", ffn_inits_=bad,
+               doc="TokenFFN depthwise weight 16x1x1x9 (k*k = 9 but not 3x3; KNOWN: still accepted, "
+                   "see doc/reliability.md)", check=False)
 
     # Not generated: fuzz_tensor_shorter_than_dims.onnx is the crash input found by
     # fuzz/fuzz_model_loading (tiny_depth.onnx with one varint changed), kept as a regression case.

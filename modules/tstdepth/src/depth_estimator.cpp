@@ -9,6 +9,7 @@
 #include <functional>
 #include <mutex>
 #include <sys/stat.h>
+#include <unistd.h>
 
 namespace cv { namespace tstdepth {
 
@@ -131,6 +132,13 @@ private:
             CV_Error(Error::StsBadArg, format("DepthEstimator::Params::inputSize must be positive, "
                      "got %dx%d (width x height); leave it empty for the model's own size",
                      params_.inputSize.width, params_.inputSize.height));
+        // cv::dnn counts a blob's elements in int: TST's attention maps (tokens^2 per head) pass
+        // 2^31 a little above 4096x4096, where the count may wrap instead of failing. Stay below.
+        if ((double)params_.inputSize.width * params_.inputSize.height > 4096.0 * 4096.0)
+            CV_Error(Error::StsOutOfRange, format("DepthEstimator::Params::inputSize %dx%d (WxH) is "
+                     "larger than 4096x4096 pixels, the most cv::dnn can size safely; the network "
+                     "is trained at 640x480 (any image size is still accepted by estimate())",
+                     params_.inputSize.width, params_.inputSize.height));
         if (params_.mean[0] < 0)
             params_.mean = parseTriple(getMetadata("tstdepth.mean"), Scalar(0.485, 0.456, 0.406), "tstdepth.mean");
         if (params_.std[0] < 0)
@@ -164,12 +172,41 @@ private:
         catch (const cv::Exception& e)
         {
             CV_Error(Error::StsBadArg, format("DepthEstimator: the model does not accept a 1x3x%dx%d "
-                     "image tensor; is it a TST depth model? (%s)", s.height, s.width, e.what()));
+                     "image tensor; is it a TST depth model, and is the input size sane? (%s)",
+                     s.height, s.width, e.what()));
         }
         if (out.size() != 1 || out[0] != dnn::shape(1, 1, s.height, s.width))
             CV_Error(Error::StsBadArg, format("DepthEstimator: the model maps a 1x3x%dx%d image to %s, "
                      "not to a 1x1x%dx%d depth map; is it a TST depth model?", s.height, s.width,
                      out.empty() ? "nothing" : dnn::toString(out[0]).c_str(), s.height, s.width));
+        checkMemoryFits();
+    }
+
+    // The network's buffers grow with Params::inputSize (the attention maps quadratically in the
+    // token count): refuse a size whose buffers cannot fit in this machine's RAM, rather than
+    // letting the first estimate() be killed by the OOM killer. cv::dnn's estimate sums every
+    // blob without reuse, so it is an upper bound (about 2x the real peak at 480x640).
+    void checkMemoryFits()
+    {
+        const Size s = params_.inputSize;
+        size_t weights = 0, blobs = 0;
+        try
+        {
+            net_.getMemoryConsumption(dnn::shape(1, 3, s.height, s.width), weights, blobs);
+        }
+        catch (const cv::Exception& e)
+        {
+            CV_Error(Error::StsOutOfRange, format("DepthEstimator: network input size %dx%d (WxH) is "
+                     "too large for cv::dnn to size its buffers (%s); use a smaller Params::inputSize",
+                     s.width, s.height, e.what()));
+        }
+        const double physical = (double)sysconf(_SC_PHYS_PAGES) * (double)sysconf(_SC_PAGESIZE);
+        const double need = (double)weights + (double)blobs;
+        if (physical > 0 && need > physical)
+            CV_Error(Error::StsNoMem, format("DepthEstimator: at network input size %dx%d (WxH) the "
+                     "network's buffers need up to %.1f GB (cv::dnn's estimate), more than this "
+                     "machine's %.1f GB of RAM; use a smaller Params::inputSize (e.g. 640x480)",
+                     s.width, s.height, need / 1e9, physical / 1e9));
     }
 
     // The network's depth of one image (netSize) -> the image's size, clamped, in place in `dst`.

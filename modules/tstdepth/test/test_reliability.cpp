@@ -221,6 +221,37 @@ TEST(Reliability_Image, more_than_2_pow_27_pixels_is_a_clear_error)
     EXPECT_TRUE(depth.empty());
 }
 
+TEST(Reliability_Params, a_network_size_whose_buffers_cannot_fit_is_a_clear_error)
+{
+    // 8000x8000 as the *network* size: the attention map of one head alone would be
+    // 62 500 x 62 500 floats (cv::dnn's int element count overflows): refused up front.
+    tstdepth::DepthEstimator::Params p;
+    p.inputSize = Size(8000, 8000);
+    try
+    {
+        tstdepth::DepthEstimator::create(bundledModel(), p);
+        ADD_FAILURE() << "no exception";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(e.msg.find("larger than 4096x4096"), std::string::npos) << e.msg;
+    }
+    // 4096x4096: allowed by the size rule, but cv::dnn's buffers would need ~18.7 GB.
+    const double ramGB = (double)sysconf(_SC_PHYS_PAGES) * (double)sysconf(_SC_PAGESIZE) / 1e9;
+    if (ramGB > 18)
+        GTEST_SKIP() << "this machine has " << ramGB << " GB of RAM";
+    p.inputSize = Size(4096, 4096);
+    try
+    {
+        tstdepth::DepthEstimator::create(bundledModel(), p);
+        ADD_FAILURE() << "no exception";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(e.msg.find("more than this machine's"), std::string::npos) << e.msg;
+    }
+}
+
 // ---- models that parse but are wrong (testdata/bad/, tools/make_bad_fixtures.py) -----------------
 
 static std::string createError(const std::string& path)
@@ -280,6 +311,14 @@ INSTANTIATE_TEST_CASE_P(/**/, Reliability_BadModel, testing::Values(
     // declare made OpenCV 4.6's importer read past a heap buffer (ASan report); now rejected.
     BadModel("fuzz_tensor_shorter_than_dims", "bytes of raw data")),
     [](const testing::TestParamInfo<BadModel>& info) { return info.param.first; });
+
+// KNOWN, reported (src/layers/ is owned elsewhere): readConv() checks W.size[2] * W.size[3] == 9,
+// so a 1x9 (or 9x1) depthwise kernel is accepted and silently used as 3x3. Enable once fixed.
+TEST(Reliability_Model, DISABLED_a_1x9_depthwise_kernel_is_rejected)
+{
+    const std::string msg = createError(cvtest::findDataFile("bad/ffn_1x9_depthwise.onnx"));
+    EXPECT_FALSE(msg.empty()) << "ffn_1x9_depthwise.onnx loaded: its 1x9 kernel runs as 3x3";
+}
 
 // ---- threads -------------------------------------------------------------------------------------
 
