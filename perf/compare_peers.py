@@ -105,7 +105,7 @@ def plot_png(path, results, variants, sizes, engines):
     """FPS vs input pixels, one line per engine and variant (cv2 drawing: no matplotlib here)."""
     import cv2
     import numpy as np
-    W, H, L, R, T, B = 1100, 640, 90, 290, 50, 80
+    W, H, L, R, T, B = 1200, 640, 90, 360, 60, 80
     img = np.full((H, W, 3), 255, np.uint8)
     px = [h * w for h, w in sizes]
     order = sorted(range(len(sizes)), key=lambda i: px[i])
@@ -128,7 +128,7 @@ def plot_png(path, results, variants, sizes, engines):
                     (0, 0, 0), 1, cv2.LINE_AA)
     cv2.putText(img, "input size (H x W), by pixel count", (L + 200, H - 25), cv2.FONT_HERSHEY_SIMPLEX,
                 0.55, (0, 0, 0), 1, cv2.LINE_AA)
-    cv2.putText(img, "FPS", (20, T + 10), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.putText(img, "FPS", (20, T - 12), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 0), 1, cv2.LINE_AA)
     cv2.putText(img, "FPS vs resolution, %s, %d threads" % (platform.processor() or platform.machine(), 2),
                 (L, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 0), 1, cv2.LINE_AA)
     colors = {"tstdepth": (0, 0, 220), "tstdepth_fwd": (0, 120, 255), "tstdepth_plain": (0, 200, 255), "ort": (200, 0, 0),
@@ -152,8 +152,8 @@ def plot_png(path, results, variants, sizes, engines):
                         cv2.line(img, p0, p1, c, thick, cv2.LINE_AA)
             for p in pts:
                 cv2.circle(img, p, 3, c, -1, cv2.LINE_AA)
-            cv2.line(img, (W - R + 15, ly), (W - R + 45, ly), c, thick, cv2.LINE_AA)
-            cv2.putText(img, "%s %s" % (v, LABELS[e]), (W - R + 50, ly + 4), cv2.FONT_HERSHEY_SIMPLEX,
+            cv2.line(img, (W - R + 10, ly), (W - R + 35, ly), c, thick, cv2.LINE_AA)
+            cv2.putText(img, "%s %s" % (v, LABELS[e]), (W - R + 40, ly + 4), cv2.FONT_HERSHEY_SIMPLEX,
                         0.4, (0, 0, 0), 1, cv2.LINE_AA)
             ly += 18
     cv2.imwrite(path, img)
