@@ -38,7 +38,8 @@ FoldedConv readConv(const std::vector<Mat>& blobs, size_t first, bool batchNorm,
                                           "the layer has %d", what.c_str(), (int)need, (int)first,
                                           (int)blobs.size()));
     const Mat& W = blobs[first];
-    const bool spatialOk = (W.dims == 4 && W.size[2] * W.size[3] == kernelArea) ||
+    // square kernels only: a 1x9 weight must not pass for 3x3
+    const bool spatialOk = (W.dims == 4 && W.size[2] == W.size[3] && W.size[2] * W.size[3] == kernelArea) ||
                            (W.dims == 2 && kernelArea == 1);
     if (W.type() != CV_32F || !spatialOk)
         CV_Error(Error::StsUnmatchedSizes,
