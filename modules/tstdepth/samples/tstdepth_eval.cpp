@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/core/utils/filesystem.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/tstdepth.hpp>
 #include "sample_utils.hpp"
 
@@ -119,6 +120,7 @@ static void writeJson(const std::string& path, const td::DepthMetrics& m, int im
 
 int main(int argc, char** argv)
 {
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);  // a warning per custom node
     cv::CommandLineParser parser(argc, argv, kKeys);
     parser.about("Evaluates TST depth over a dataset with the paper's protocol (BTS / GLPDepth metrics, "
                  "per-image averages; see doc/evaluation.md) and prints d1 d2 d3 AbsRel SqRel RMSE.");
