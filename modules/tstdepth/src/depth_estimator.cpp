@@ -41,31 +41,41 @@ void checkModelFile(const std::string& path)
                                           "(a directory?)", path.c_str()));
 }
 
+// readModel(), also returning the metadata it read on the way.
+dnn::Net loadModel(const String& modelPath, std::map<std::string, std::string>* metadata)
+{
+    checkModelFile(modelPath);
+    std::map<std::string, std::string> meta = readOnnxMetadata(modelPath);  // also validates
+    registerLayers();
+    dnn::Net net;
+    try
+    {
+        net = dnn::readNetFromONNX(modelPath);
+    }
+    catch (const cv::Exception& e)
+    {
+        CV_Error(Error::StsParseError, format("DepthEstimator: cv::dnn could not import '%s' (is it "
+            "a TST model exported by tools/export_onnx.py --form dnn?): %s", modelPath.c_str(),
+            e.what()));
+    }
+    catch (const std::exception& e)  // e.g. std::bad_alloc / length_error from the protobuf parser
+    {
+        CV_Error(Error::StsParseError, format("DepthEstimator: cv::dnn could not import '%s': %s",
+                                              modelPath.c_str(), e.what()));
+    }
+    if (net.empty())
+        CV_Error(Error::StsParseError, format("DepthEstimator: '%s' holds no network", modelPath.c_str()));
+    if (metadata)
+        *metadata = std::move(meta);
+    return net;
+}
+
 class DepthEstimatorImpl CV_FINAL : public DepthEstimator
 {
 public:
     DepthEstimatorImpl(const String& modelPath, const Params& requested)
     {
-        checkModelFile(modelPath);
-        metadata_ = readOnnxMetadata(modelPath);
-        registerLayers();
-        try
-        {
-            net_ = dnn::readNetFromONNX(modelPath);
-        }
-        catch (const cv::Exception& e)
-        {
-            CV_Error(Error::StsParseError, format("DepthEstimator: cv::dnn could not import '%s' (is it "
-                "a TST model exported by tools/export_onnx.py --form dnn?): %s", modelPath.c_str(),
-                e.what()));
-        }
-        catch (const std::exception& e)  // e.g. std::bad_alloc / length_error from the protobuf parser
-        {
-            CV_Error(Error::StsParseError, format("DepthEstimator: cv::dnn could not import '%s': %s",
-                                                  modelPath.c_str(), e.what()));
-        }
-        if (net_.empty())
-            CV_Error(Error::StsParseError, format("DepthEstimator: '%s' holds no network", modelPath.c_str()));
+        net_ = loadModel(modelPath, &metadata_);
         init(requested);
     }
 
@@ -255,6 +265,11 @@ private:
 };
 
 } // namespace
+
+dnn::Net readModel(const String& modelPath)
+{
+    return loadModel(modelPath, nullptr);
+}
 
 Ptr<DepthEstimator> DepthEstimator::create(const String& modelPath, const Params& params)
 {

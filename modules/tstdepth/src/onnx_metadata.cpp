@@ -3,6 +3,7 @@
 #include "onnx_metadata.hpp"
 
 #include <fstream>
+#include <set>
 
 namespace cv { namespace tstdepth {
 
@@ -120,7 +121,7 @@ int elementBytes(int64 dataType)
  *  copies prod(dims) elements out of raw_data / float_data / ... without checking their length,
  *  so a file whose tensor claims more elements than it stores makes cv::dnn read past a heap
  *  buffer (found by fuzz/fuzz_model_loading). Reject such files here, before cv::dnn sees them. */
-void checkTensor(WireReader tensor)
+std::string checkTensor(WireReader tensor)  // returns the tensor's name
 {
     std::string name;
     int64 dataType = 0;
@@ -169,7 +170,7 @@ void checkTensor(WireReader tensor)
         tensor.fail(format("tensor '%s' declares %s = %.0f elements", name.c_str(), shape.c_str(), elements));
     const int bytes = elementBytes(dataType);
     if (bytes == 0)
-        return;  // strings and unknown types: cv::dnn rejects them itself
+        return name;  // strings and unknown types: cv::dnn rejects them itself
     const uint64 n = (uint64)elements;
     // int32_data also carries the 8- and 16-bit types and float16, one element per entry.
     if (hasRaw ? rawBytes != n * (uint64)bytes : (hasTyped ? typedCount != n : n != 0))
@@ -177,25 +178,50 @@ void checkTensor(WireReader tensor)
                            name.c_str(), shape.c_str(), (unsigned long long)n, bytes,
                            (unsigned long long)(hasRaw ? rawBytes : typedCount),
                            hasRaw ? "bytes of raw data" : "typed values"));
+    return name;
 }
 
-// Checks every initializer and every tensor-valued node attribute (Constant's "value") of a graph.
+/** Checks every initializer and every tensor-valued node attribute (Constant's "value") of a
+ *  graph, and that every node input names a graph input, an initializer or an earlier node's
+ *  output (ONNX's topological-order rule). OpenCV 4.6's importer dereferences a null pointer on
+ *  a Conv whose weight and bias name nothing (found by fuzz/fuzz_model_loading). */
 void checkGraph(WireReader graph)
 {
-    enum { kGraphNode = 1, kGraphInitializer = 5, kNodeAttribute = 5, kAttrTensor = 5, kAttrTensors = 10 };
+    enum { kGraphNode = 1, kGraphInitializer = 5, kGraphInput = 11, kNodeInput = 1, kNodeOutput = 2,
+           kNodeOpType = 4, kNodeAttribute = 5, kAttrTensor = 5, kAttrTensors = 10, kValueInfoName = 1 };
+    struct Node { std::vector<std::string> inputs, outputs; std::string opType; };
+    std::vector<Node> nodes;
+    std::set<std::string> known;  // graph inputs and initializers
     while (!graph.atEnd())
     {
         const uint64 tag = graph.varint();
         const int field = (int)(tag >> 3), wt = (int)(tag & 7);
         if (field == kGraphInitializer && wt == 2)
-            checkTensor(graph.submessage());
+            known.insert(checkTensor(graph.submessage()));
+        else if (field == kGraphInput && wt == 2)
+        {
+            WireReader info = graph.submessage();
+            while (!info.atEnd())
+            {
+                const uint64 t = info.varint();
+                if ((t >> 3) == kValueInfoName && (t & 7) == 2) known.insert(info.bytes());
+                else info.skip((int)(t & 7));
+            }
+        }
         else if (field == kGraphNode && wt == 2)
         {
             WireReader node = graph.submessage();
+            nodes.emplace_back();
             while (!node.atEnd())
             {
                 const uint64 t = node.varint();
-                if ((t >> 3) == kNodeAttribute && (t & 7) == 2)
+                if ((t >> 3) == kNodeInput && (t & 7) == 2)
+                    nodes.back().inputs.push_back(node.bytes());
+                else if ((t >> 3) == kNodeOutput && (t & 7) == 2)
+                    nodes.back().outputs.push_back(node.bytes());
+                else if ((t >> 3) == kNodeOpType && (t & 7) == 2)
+                    nodes.back().opType = node.bytes();
+                else if ((t >> 3) == kNodeAttribute && (t & 7) == 2)
                 {
                     WireReader attr = node.submessage();
                     while (!attr.atEnd())
@@ -213,6 +239,14 @@ void checkGraph(WireReader graph)
         }
         else
             graph.skip(wt);
+    }
+    for (size_t i = 0; i < nodes.size(); i++)
+    {
+        for (const std::string& in : nodes[i].inputs)
+            if (!in.empty() && !known.count(in))  // "" = an omitted optional input
+                graph.fail(format("node %d (%s) reads '%s', which is no graph input, initializer or "
+                                  "earlier node's output", (int)i, nodes[i].opType.c_str(), in.c_str()));
+        known.insert(nodes[i].outputs.begin(), nodes[i].outputs.end());
     }
 }
 

@@ -309,8 +309,22 @@ INSTANTIATE_TEST_CASE_P(/**/, Reliability_BadModel, testing::Values(
     BadModel("ffn_fc1_wrong_channels", "channels"),
     // Found by fuzz/fuzz_model_loading: an initializer whose raw_data is shorter than its dims
     // declare made OpenCV 4.6's importer read past a heap buffer (ASan report); now rejected.
-    BadModel("fuzz_tensor_shorter_than_dims", "bytes of raw data")),
+    BadModel("fuzz_tensor_shorter_than_dims", "bytes of raw data"),
+    // Found by fuzz/fuzz_model_loading: a Conv whose weight and bias inputs name no tensor made
+    // OpenCV 4.6's importer dereference a null pointer (SIGSEGV); now rejected.
+    BadModel("fuzz_conv_inputs_name_nothing", "which is no graph input, initializer or earlier node's output")),
     [](const testing::TestParamInfo<BadModel>& info) { return info.param.first; });
+
+TEST(Reliability_Model, readModel_checks_what_readNetFromONNX_does_not)
+{
+    // The two fuzz findings crash (or read out of bounds in) plain cv::dnn::readNetFromONNX;
+    // readModel() rejects them first, and loads good files like readNetFromONNX.
+    for (const char* bad : {"bad/fuzz_conv_inputs_name_nothing.onnx", "bad/fuzz_tensor_shorter_than_dims.onnx"})
+        EXPECT_THROW(tstdepth::readModel(cvtest::findDataFile(bad)), cv::Exception) << bad;
+    EXPECT_THROW(tstdepth::readModel("/nonexistent.onnx"), cv::Exception);
+    dnn::Net net = tstdepth::readModel(cvtest::findDataFile("bad/tiny_depth.onnx"));
+    EXPECT_FALSE(net.empty());
+}
 
 // KNOWN, reported (src/layers/ is owned elsewhere): readConv() checks W.size[2] * W.size[3] == 9,
 // so a 1x9 (or 9x1) depthwise kernel is accepted and silently used as 3x3. Enable once fixed.

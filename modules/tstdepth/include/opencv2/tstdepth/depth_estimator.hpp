@@ -84,6 +84,14 @@ public:
     CV_WRAP virtual void getLastTimings(CV_OUT double& forwardMs, CV_OUT double& totalMs) const = 0;
 };
 
+/** @brief Reads a model file into a cv::dnn::Net, safely: checks that the file exists, is a
+well-formed ONNX model (protobuf bounds, every tensor holding the data its dims declare, every node
+input defined) before cv::dnn's importer sees it (OpenCV 4.6's importer can read past a buffer or
+dereference null on malformed files), and registers the custom layers. Use it instead of
+cv::dnn::readNetFromONNX() for files you did not export yourself. Throws cv::Exception naming the
+file. DepthEstimator::create(path) goes through it. */
+CV_EXPORTS_W dnn::Net readModel(const String& modelPath);
+
 /** @brief Colour-codes a depth map for display (near = warm with COLORMAP_TURBO).
 @param depth CV_32FC1 depth in metres; 0, negative and non-finite values are invalid (black).
 @param bgr CV_8UC3 result.
