@@ -203,8 +203,8 @@ def main():
     bad = ffn_inits("ffn", 8, 16)
     bad[5] = ("ffn.dw.w", w(16, 1, 1, 9))
     tiny_depth(out, cases, "ffn_1x9_depthwise", ffn_inits_=bad,
-               doc="TokenFFN depthwise weight 16x1x1x9 (k*k = 9 but not 3x3; KNOWN: still accepted, "
-                   "see doc/reliability.md)", check=False)
+               doc="TokenFFN depthwise weight 16x1x1x9 (k*k = 9 but not 3x3; was accepted and run as 3x3 "
+                   "until readConv required square kernels)", check=False)
 
     # Not generated: fuzz_tensor_shorter_than_dims.onnx is the crash input found by
     # fuzz/fuzz_model_loading (tiny_depth.onnx with one varint changed), kept as a regression case.

@@ -326,12 +326,13 @@ TEST(Reliability_Model, readModel_checks_what_readNetFromONNX_does_not)
     EXPECT_FALSE(net.empty());
 }
 
-// KNOWN, reported (src/layers/ is owned elsewhere): readConv() checks W.size[2] * W.size[3] == 9,
-// so a 1x9 (or 9x1) depthwise kernel is accepted and silently used as 3x3. Enable once fixed.
-TEST(Reliability_Model, DISABLED_a_1x9_depthwise_kernel_is_rejected)
+// Was silently wrong until readConv() required square kernels: W.size[2] * W.size[3] == 9 let a
+// 1x9 (or 9x1) depthwise kernel through, to be run as 3x3.
+TEST(Reliability_Model, a_1x9_depthwise_kernel_is_rejected)
 {
     const std::string msg = createError(cvtest::findDataFile("bad/ffn_1x9_depthwise.onnx"));
-    EXPECT_FALSE(msg.empty()) << "ffn_1x9_depthwise.onnx loaded: its 1x9 kernel runs as 3x3";
+    ASSERT_FALSE(msg.empty()) << "ffn_1x9_depthwise.onnx loaded: its 1x9 kernel would run as 3x3";
+    EXPECT_NE(msg.find("3x3 depthwise conv"), std::string::npos) << msg;
 }
 
 // ---- threads -------------------------------------------------------------------------------------
