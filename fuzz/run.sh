@@ -21,7 +21,7 @@ for t in "${targets[@]}"; do
       corpus > "$work/fuzz.log" 2>&1) || rc=$?
   # The INITED / DONE lines carry the coverage (cov: edges, ft: features), stat:: the executions.
   grep -vE '# Uses:|dictionary' "$work/fuzz.log" |
-    grep -E '^INFO: (Seed|Loaded)|^#[0-9]+ +(INITED|DONE)|^stat::|ERROR|SUMMARY|==[0-9]+==|^ +#[0-9]+ ' |
+    grep -E '^INFO: (Seed|Loaded)|^#[0-9]+[[:space:]]+(INITED|DONE)|^stat::|ERROR|SUMMARY|==[0-9]+==|^ +#[0-9]+ ' |
     tail -n 60 || true
   echo "fuzz_$t: exit $rc, final corpus $(ls "$work/corpus" | wc -l) files"
   if [ $rc -ne 0 ] || ls "$work" | grep -qE '^(crash|leak|timeout|oom|slow-unit)-'; then
