@@ -47,10 +47,10 @@ Mat toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, const
         CV_Error(Error::StsBadArg, format("%s must be a 2-D image of at least 2x2 pixels, got %dx%d "
                                           "(%d dims)", what.c_str(), image.cols, image.rows, image.dims));
     if ((double)image.rows * image.cols > (double)kMaxImagePixels)
-        CV_Error(Error::StsOutOfRange, format("%s is %dx%d = %.0f megapixels; the limit is %.0f "
-                 "megapixels (downscale it first: the network sees %dx%d anyway)", what.c_str(),
-                 image.cols, image.rows, (double)image.rows * image.cols / 1e6,
-                 (double)kMaxImagePixels / 1e6, size.width, size.height));
+        CV_Error(Error::StsOutOfRange, format("%s is %dx%d = %.0f pixels, more than the limit of %.0f "
+                 "(2^27, 134 megapixels); downscale it first: the network sees %dx%d anyway",
+                 what.c_str(), image.cols, image.rows, (double)image.rows * image.cols,
+                 (double)kMaxImagePixels, size.width, size.height));
     const int depth = image.depth(), cn = image.channels();
     if (cn != 1 && cn != 3 && cn != 4)
         CV_Error(Error::StsBadArg, format("%s has %d channels; use gray (1), BGR (3) or BGRA (4)",
