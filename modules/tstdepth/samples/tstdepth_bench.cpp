@@ -87,7 +87,7 @@ int main(int argc, char** argv)
                 }
                 else
                 {
-                    e.net = cv::dnn::readNetFromONNX(model);
+                    e.net = cv::tstdepth::readModel(model);
                     e.blob.create(std::vector<int>{1, 3, h, w}, CV_32F);
                     rng.fill(e.blob, cv::RNG::UNIFORM, -2, 2);
                 }

@@ -58,7 +58,7 @@ int main(int argc, char** argv)
         const std::vector<cv::Size> sizes = parseSizes(sizeText);
         cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);  // a warning per custom node
         cv::tstdepth::registerLayers();
-        cv::dnn::Net net = cv::dnn::readNetFromONNX(modelPath);
+        cv::dnn::Net net = cv::tstdepth::readModel(modelPath);  // validated before cv::dnn parses it
         std::cout << "model: " << modelPath << "\n";
         std::cout << "layers: " << net.getLayerNames().size() << "\n";
         bool first = true;

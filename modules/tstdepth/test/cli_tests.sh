@@ -47,6 +47,7 @@ expect estimate_ply_without_focal 1 "fx" -- "$bin/tstdepth_estimate" --model="$m
 expect info_counts 0 "params: 1795847" -- "$bin/tstdepth_info" --model="$model" --size=480x640
 expect info_missing_model 1 "error" -- "$bin/tstdepth_info" --model="$tmp/none.onnx"
 expect info_bad_size 1 "HxW" -- "$bin/tstdepth_info" --model="$model" --size=big
+expect info_crashing_importer_input 1 "no graph input, initializer" -- "$bin/tstdepth_info" --model="$repo/testdata/bad/fuzz_conv_inputs_name_nothing.onnx"
 
 # ---- reliability (issue 9, doc/reliability.md): bad models, odd images, bad datasets ----
 bad=$repo/testdata/bad

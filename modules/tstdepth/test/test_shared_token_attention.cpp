@@ -289,3 +289,30 @@ TEST_F(SharedTokenAttentionErrors, message_names_the_layer_and_the_fix)
 }
 
 }} // namespace
+
+namespace opencv_test { namespace {
+using namespace tstdepth_helpers;
+
+TEST(SharedTokenAttention, attention_maps_larger_than_a_dnn_blob_are_an_error)
+{
+    // 1 x 2 heads x 40000 x 40000 weights > INT_MAX elements: checked from the shapes alone.
+    RNG rng(8);
+    dnn::LayerParams lp;
+    lp.set("num_heads", 2);
+    lp.set("key_dim", 2);
+    lp.set("value_dim", 2);
+    const int shapes[4][2] = { {4, 3}, {4, 3}, {4, 3}, {3, 4} };
+    for (const auto& s : shapes)
+    {
+        lp.blobs.push_back(randomTensor(rng, {s[0], s[1], 1, 1}));
+        lp.blobs.push_back(randomTensor(rng, {s[0]}));
+    }
+    Ptr<dnn::Layer> layer = cv::tstdepth::SharedTokenAttentionLayer::create(lp);
+    std::vector<dnn::MatShape> outs, internals;
+    const dnn::MatShape big = dnn::shape(1, 3, 200, 200);
+    EXPECT_THROW(layer->getMemoryShapes({big, big}, 1, outs, internals), cv::Exception);
+    const dnn::MatShape ok = dnn::shape(1, 3, 20, 20);
+    EXPECT_NO_THROW(layer->getMemoryShapes({ok, ok}, 1, outs, internals));
+}
+
+}} // namespace

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <climits>
 
 namespace cv { namespace tstdepth {
 
@@ -77,6 +78,11 @@ public:
             CV_Error(Error::StsUnmatchedSizes, format("%s: local and global tokens must have the "
                 "same batch size, got %d and %d", label.c_str(), t[0], g[0]));
         const int n = t[0], local = t[2] * t[3], global = g[2] * g[3];
+        // cv::dnn sizes blobs with int: refuse token grids whose attention maps would overflow it.
+        if ((int64)n * numHeads_ * local * global > INT_MAX)
+            CV_Error(Error::StsOutOfRange, format("%s: %d x %d heads x %d x %d attention weights "
+                "exceed cv::dnn's blob size limit; use a smaller input size", label.c_str(), n,
+                numHeads_, local, global));
         outputs.assign(1, t);
         internals.clear();
         internals.push_back(dnn::shape(n, numHeads_ * keyDim_, local));     // q
