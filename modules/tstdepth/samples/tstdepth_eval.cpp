@@ -37,6 +37,7 @@ static const char* const kKeys =
     "{json             |        | write the dataset's metrics as JSON to this path }"
     "{csv              |        | write per-image metrics as CSV to this path }"
     "{save-predictions |        | with --model: write each prediction as <DIR>/<name>.npy (reusable with --predictions) }"
+    "{save-ground-truth |       | write each decoded ground truth as <DIR>/<name>.npy (float32 m, 0 = invalid; for figures) }"
     "{progress         | true   | show a progress bar on stderr }";
 
 static td::EvalProtocol parseProtocol(const std::string& s)
@@ -79,6 +80,14 @@ static cv::Mat readPrediction(const std::string& dir, const std::string& name)
     }
     CV_Error(cv::Error::StsObjectNotFound, "No prediction for frame '" + name + "' in '" + dir +
              "' (looked for " + name + ".npy/.tiff/.tif/.exr/.pfm/.png)");
+}
+
+// DIR/<name>.npy, creating the sub-folders a frame name carries (names keep the list's layout).
+static void saveFrameNpy(const std::string& dir, const std::string& name, const cv::Mat& m)
+{
+    const std::string out = dir + "/" + name + ".npy";
+    cv::utils::fs::createDirectories(cv::utils::fs::getParent(out));
+    td::saveNpy(out, m);
 }
 
 static void printProgress(int done, int total, double secondsPerImage)
@@ -142,6 +151,7 @@ int main(int argc, char** argv)
     const std::string jsonPath = parser.get<std::string>("json");
     const std::string csvPath = parser.get<std::string>("csv");
     const std::string saveDir = parser.get<std::string>("save-predictions");
+    const std::string saveGtDir = parser.get<std::string>("save-ground-truth");
     const bool progress = parser.get<bool>("progress");
     if (!parser.check())
     {
@@ -221,14 +231,12 @@ int main(int argc, char** argv)
                         pred = 0.5 * (pred + predFlip);
                     }
                     if (!saveDir.empty())
-                    {
-                        const std::string out = saveDir + "/" + s.name + ".npy";
-                        cv::utils::fs::createDirectories(cv::utils::fs::getParent(out));
-                        td::saveNpy(out, pred);
-                    }
+                        saveFrameNpy(saveDir, s.name, pred);
                 }
                 else
                     pred = readPrediction(predDir, s.name);
+                if (!saveGtDir.empty())
+                    saveFrameNpy(saveGtDir, s.name, s.depth);
                 m = acc.evaluate(pred, s.depth);
             }
             catch (const cv::Exception& e)

@@ -70,6 +70,8 @@ cv2.imwrite(t + "/bgra.png", cv2.cvtColor(img, cv2.COLOR_BGR2BGRA))
 cv2.imwrite(t + "/gt_zero.png", np.zeros((30, 40), np.uint16))
 open(t + "/list_zero_gt.txt", "w").write("two_rows.png gt_zero.png\n")
 cv2.imwrite(t + "/two_rows.png", img)
+cv2.imwrite(t + "/gt_ramp.png", (np.arange(30 * 40, dtype=np.uint16).reshape(30, 40) + 500))
+open(t + "/list_ramp.txt", "w").write("two_rows.png gt_ramp.png\n")
 open(t + "/list_missing.txt", "w").write("two_rows.png gt_zero.png\nno_such_image.png no_such_depth.png\n")
 PY
 expect estimate_1x1_image 1 "at least 2x2" -- "$bin/tstdepth_estimate" --model="$model" --input="$tmp/one.png" --output="$tmp/x.png" --size=64x64
@@ -81,6 +83,17 @@ expect estimate_unwritable_color 1 "cannot write" -- "$bin/tstdepth_estimate" --
 expect estimate_output_is_a_dir 1 "cannot write" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp" --size=64x64
 expect eval_list_missing_files 1 "no_such_image.png" -- "$bin/tstdepth_eval" --model="$model" --list="$tmp/list_missing.txt" --size=64x64 --progress=false
 expect eval_gt_without_valid_pixels 1 "valid" -- "$bin/tstdepth_eval" --model="$model" --list="$tmp/list_zero_gt.txt" --depth-encoding=mm --size=64x64 --progress=false
+expect eval_saves_prediction_and_gt 0 "images: 1" -- "$bin/tstdepth_eval" --model="$model" --list="$tmp/list_ramp.txt" \
+  --depth-encoding=mm --size=64x64 --progress=false --save-predictions="$tmp/pred" --save-ground-truth="$tmp/gt"
+/usr/bin/python3 - "$tmp" <<'PY' && passed=$((passed+1)) || { echo "FAIL saved prediction / ground truth"; failures=$((failures+1)); }
+import sys, numpy as np, cv2
+t = sys.argv[1]
+gt, pred = np.load(t + "/gt/two_rows.npy"), np.load(t + "/pred/two_rows.npy")
+want = cv2.imread(t + "/gt_ramp.png", cv2.IMREAD_UNCHANGED).astype(np.float64) / 1000
+assert gt.dtype == np.float32 and np.abs(gt - want).max() < 1e-6, "ground truth is not the decoded mm PNG"
+assert pred.shape == (30, 40) and pred.dtype == np.float32 and (pred > 0).all(), (pred.shape, pred.dtype)
+print("ok   saved: decoded ground truth and prediction at the frame size")
+PY
 
 echo "$passed passed, $failures failed"
 [ $failures -eq 0 ]

@@ -331,7 +331,7 @@ class Trainer:
         size = parse_hw(c.export_size) or parse_hw(c.val_size) or parse_hw(c.train_size) \
             or parse_hw(c.resize) or parse_hw(c.crop) or tst_model.TRAIN_SIZE
         dnn_path = os.path.join(self.out, name + ".onnx")
-        export_model(m, dnn_path, "dnn", size=size, train_size=size)
+        export_model(m, dnn_path, "dnn", size=size, train_size=size, fused=True)
         std_path = os.path.join(self.out, "%s_standard_%dx%d.onnx" % (name, size[0], size[1]))
         export_model(m, std_path, "standard", size=size, train_size=size)
         paths += [dnn_path, std_path]
