@@ -1,7 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// libFuzzer target: the custom layers' attribute and weight parsing. The bytes choose a layer
-// type, its attributes (present or not, any int / float / string value), its weight blobs (count,
+// libFuzzer target: the custom layers' attribute and weight parsing, all seven of them (the four
+// token / resampling layers and the three fused ones). The bytes choose a layer type, its attributes (present or not, any int / float / string value), its weight blobs (count,
 // dims, extents 0-9, element type, values including NaN/Inf) and the input shapes; then
 // create() -> getMemoryShapes() -> (if that accepts the shapes) forward() on tensors of those
 // shapes. Each step must succeed or throw cv::Exception. Extents are kept small so one input
@@ -10,6 +10,8 @@
 #include <opencv2/tstdepth.hpp>
 
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -61,8 +63,14 @@ private:
     size_t n_, i_ = 0;
 };
 
+// Indices are part of the corpus format (fuzz/make_seeds.py): append, never reorder.
 const char* const kTypes[] = {"tstdepth.SharedTokenAttention", "tstdepth.TokenFFN",
-                              "tstdepth.AdaptiveAvgPoolLike", "tstdepth.ResizeBilinearLike"};
+                              "tstdepth.AdaptiveAvgPoolLike", "tstdepth.ResizeBilinearLike",
+                              "tstdepth.InvertedResidual", "tstdepth.SelectiveFeatureFusion",
+                              "tstdepth.DepthHead"};
+const int kNumTypes = (int)(sizeof(kTypes) / sizeof(kTypes[0]));
+// Attribute mask bits 0-3: these int keys; bits 4-5: "scale", "eps"; bit 6: "stride" and
+// "residual" (the fused InvertedResidual's); bit 7: "max_depth" (DepthHead's).
 const char* const kIntKeys[] = {"num_heads", "key_dim", "value_dim", "act_after_fc1"};
 const char* const kFloatKeys[] = {"scale", "eps"};
 
@@ -81,6 +89,15 @@ cv::Mat blobFrom(Bytes& in)
     return m;
 }
 
+// TSTDEPTH_FUZZ_TRACE=1 prints how far each input got (and why it stopped): how the seeds of
+// fuzz/make_seeds.py are checked to reach forward().
+bool g_trace = false;
+void trace(const cv::dnn::LayerParams& lp, const char* stage, const char* why = "")
+{
+    if (g_trace)
+        std::fprintf(stderr, "fuzz_layer_params: %s reached %s %s\n", lp.type.c_str(), stage, why);
+}
+
 } // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***)
@@ -88,6 +105,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***)
     cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
     cv::tstdepth::registerLayers();
     cv::setNumThreads(1);
+    g_trace = std::getenv("TSTDEPTH_FUZZ_TRACE") != nullptr;
     return 0;
 }
 
@@ -96,17 +114,25 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     Bytes in(data, size);
     cv::dnn::LayerParams lp;
     lp.name = "fuzzed";
-    lp.type = kTypes[in.u8() % 4];
+    lp.type = kTypes[in.u8() % kNumTypes];
     const int attrMask = in.u8();
+    auto setInt = [&](const char* key) {
+        if (in.u8() % 16 == 0) lp.set(key, cv::String("not a number"));
+        else lp.set(key, in.intAttr());
+    };
     for (int k = 0; k < 4; k++)
         if (attrMask & (1 << k))
-        {
-            if (in.u8() % 16 == 0) lp.set(kIntKeys[k], cv::String("not a number"));
-            else lp.set(kIntKeys[k], in.intAttr());
-        }
+            setInt(kIntKeys[k]);
     for (int k = 0; k < 2; k++)
         if (attrMask & (1 << (4 + k)))
             lp.set(kFloatKeys[k], in.floatValue());
+    if (attrMask & (1 << 6))
+    {
+        setInt("stride");
+        setInt("residual");
+    }
+    if (attrMask & (1 << 7))
+        lp.set("max_depth", in.floatValue());
     const int nBlobs = in.range(0, 24);
     for (int b = 0; b < nBlobs; b++)
         lp.blobs.push_back(blobFrom(in));
@@ -126,7 +152,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         if (!layer)
             __builtin_trap();  // registered types must construct or throw
     }
-    catch (const cv::Exception&) { return 0; }
+    catch (const cv::Exception& e) { trace(lp, "create", e.what()); return 0; }
 
     std::vector<cv::dnn::MatShape> outShapes, internalShapes;
     try
@@ -134,7 +160,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         layer->getMemoryShapes(inShapes, 1, outShapes, internalShapes);
         layer->getFLOPS(inShapes, outShapes);
     }
-    catch (const cv::Exception&) { return 0; }
+    catch (const cv::Exception& e) { trace(lp, "getMemoryShapes", e.what()); return 0; }
 
     // Run forward only on shapes cv::dnn could allocate at run time (no 0 / negative extents) and
     // small enough to stay fast.
@@ -148,7 +174,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         return true;
     };
     if (!runnable(inShapes) || !runnable(outShapes) || !runnable(internalShapes))
+    {
+        trace(lp, "getMemoryShapes", "(shapes not runnable)");
         return 0;
+    }
     std::vector<cv::Mat> inputs, outputs, internals;
     for (const cv::dnn::MatShape& s : inShapes)
     {
@@ -161,7 +190,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     {
         layer->finalize(inputs, outputs);
         layer->forward(inputs, outputs, internals);
+        trace(lp, "the end of forward");
     }
-    catch (const cv::Exception&) {}
+    catch (const cv::Exception& e) { trace(lp, "forward", e.what()); }
     return 0;
 }

@@ -70,6 +70,38 @@ def ffn(c, hidden, t, act=0, folded=False):
     return bytes(b)
 
 
+def int_attr(v):             # setInt(): a byte that is not 0 mod 16, then intAttr()
+    return [1] + (small_int(v) if v >= 1 else [1, v + 2])   # selector 1 -> range(-2, 2)
+
+
+def inverted_residual(cin, hidden, cout, stride, residual, x, expand=True):
+    b = [4, 0x60] + fval(0.125) + int_attr(stride) + int_attr(residual)   # attrs eps, stride+residual
+    blobs = conv_bn(hidden, cin) if expand else []
+    blobs += [blob([hidden, 1, 3, 3]), blob([hidden]), blob([hidden]), blob([hidden]), blob([hidden], True)]
+    blobs += conv_bn(cout, hidden)
+    b += [len(blobs)] + sum(blobs, []) + shapes(x)
+    return bytes(b)
+
+
+def conv_bias_bn(cout, cin):
+    w, g, be, m, v = conv_bn(cout, cin, 3)
+    return [w, blob([cout]), g, be, m, v]
+
+
+def selective_feature_fusion(c, x):
+    b = [5, 0x20] + fval(0.125)                  # attr eps
+    blobs = conv_bias_bn(c, 2 * c) + conv_bias_bn(c // 2, c) + [blob([2, c // 2, 3, 3]), blob([2])]
+    b += [len(blobs)] + sum(blobs, []) + shapes(x, x)
+    return bytes(b)
+
+
+def depth_head(c, hidden, x):
+    b = [6, 0x80] + fval(4.0)                    # attr max_depth
+    blobs = [blob([hidden, c, 3, 3]), blob([hidden]), blob([1, hidden, 3, 3]), blob([1])]
+    b += [len(blobs)] + sum(blobs, []) + shapes(x)
+    return bytes(b)
+
+
 def resample(kind, x, ref):
     return bytes([kind, 0, 0] + shapes(x, ref))
 
@@ -81,6 +113,10 @@ seeds = {
     "ffn_act_folded": ffn(3, 2, (2, 3, 2, 4), act=1, folded=True),
     "pool": resample(2, (1, 2, 5, 4), (1, 1, 2, 3)),
     "resize": resample(3, (1, 2, 2, 3), (1, 1, 5, 4)),
+    "inverted_residual": inverted_residual(2, 4, 2, 1, 1, (1, 2, 5, 4)),
+    "inverted_residual_stride2_no_expand": inverted_residual(3, 3, 2, 2, 0, (2, 3, 5, 3), expand=False),
+    "selective_feature_fusion": selective_feature_fusion(2, (1, 2, 3, 4)),
+    "depth_head": depth_head(2, 3, (1, 2, 4, 5)),
 }
 os.makedirs(OUT, exist_ok=True)
 for name, data in seeds.items():

@@ -22,6 +22,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import torch  # noqa: E402
 
 from tstdepth.export import build_model, export_model, op_histogram  # noqa: E402
+from tstdepth.model import TRAIN_SIZE  # noqa: E402
 
 
 def parse_size(s):
@@ -40,6 +41,9 @@ def main(argv=None):
     ap.add_argument("--form", choices=["dnn", "standard"], default="dnn")
     ap.add_argument("--size", type=parse_size, default=(480, 640),
                     help="HxW: fixed input size of the standard form; tracing size of the dnn form")
+    ap.add_argument("--default-size", type=parse_size, default=None,
+                    help="HxW recorded as tstdepth.input_size, DepthEstimator's default input size "
+                         "(default: 480x640; use the training resolution)")
     ap.add_argument("--attention", choices=["cross", "self", "none"], default="cross")
     ap.add_argument("--attn-scale", type=float, default=None,
                     help="multiplier of q^T k (default 1.0 = TopFormer; 0.25 = 1/sqrt(key_dim))")
@@ -56,7 +60,8 @@ def main(argv=None):
 
     model = build_model(args.variant, args.attention, args.max_depth, args.attn_scale, args.checkpoint,
                         args.seed, args.random_bn_stats)
-    m = export_model(model, args.output, args.form, args.size, args.opset, fused=args.fused)
+    m = export_model(model, args.output, args.form, args.size, args.opset,
+                     train_size=args.default_size or TRAIN_SIZE, fused=args.fused)
     print("wrote %s (%s, form %s, attention %s, opset %d, %d initializers)"
           % (args.output, args.variant, args.form, args.attention, args.opset, len(m.graph.initializer)))
     print("ops: " + ", ".join("%s x%d" % kv for kv in op_histogram(m).items()))

@@ -3,7 +3,9 @@
   /usr/bin/python3 -m unittest discover -s tools/tests
 """
 
+import contextlib
 import copy
+import io
 import os
 import sys
 import tempfile
@@ -268,6 +270,17 @@ class TestExport(unittest.TestCase):
         self.assertEqual(dims, ["N", 3, "H", "W"])
         dims = [d.dim_value for d in self.std.graph.input[0].type.tensor_type.shape.dim]
         self.assertEqual(dims, [1, 3, 192, 640])
+
+    def test_cli_default_size_is_recorded(self):
+        # export_onnx.py --default-size: the estimator's default input size (the training one)
+        sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+        import export_onnx
+        path = os.path.join(self.tmp, "cli.onnx")
+        with contextlib.redirect_stdout(io.StringIO()):
+            self.assertEqual(export_onnx.main(["--variant", "TST-S", "--output", path, "--default-size", "240x320"]), 0)
+        meta = {p.key: p.value for p in self.onnx.load(path).metadata_props}
+        self.assertEqual(meta["tstdepth.input_size"], "240x320")
+        self.assertEqual(meta["tstdepth.fused_ops"], "1")
 
     def test_standard_form_ops(self):
         self.assertTrue(all(n.domain in ("", "ai.onnx") for n in self.std.graph.node))

@@ -7,6 +7,7 @@ import json
 import math
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -396,6 +397,31 @@ class TestTraining(unittest.TestCase):
         meta = {p.key: p.value for p in onnx.load(os.path.join(out, "tst-s.onnx")).metadata_props}
         self.assertEqual((meta["tstdepth.variant"], meta["tstdepth.form"]), ("TST-S", "dnn"))
         self.assertEqual(cv2.imread(os.path.join(out, "curves.png")).shape[2], 3)
+
+    def test_one_sigterm_stops_with_a_checkpoint(self):
+        # A single SIGTERM to the main process (what a scheduler sends) must finish the step, write
+        # last.pt and exit 0, with DataLoader workers running.
+        out = os.path.join(self.tmp, "sigterm")
+        cmd = [sys.executable, "-u", os.path.join(TOOLS, "train.py"), "--train-list", self.train_list,
+               "--output", out, "--crop", "none", "--batch-size", "2", "--workers", "1", "--threads", "1",
+               "--val-list", self.val_list, "--epochs", "100000", "--constant-epochs", "100000", "--no-progress",
+               "--variant", "TST-S"]
+        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)
+        try:
+            lines = []
+            for line in p.stdout:               # wait until a first epoch ended (training is running)
+                lines.append(line)
+                if line.startswith("epoch 1/"):
+                    break
+            p.send_signal(signal.SIGTERM)
+            rest, _ = p.communicate(timeout=120)
+        finally:
+            if p.poll() is None:
+                p.kill()
+        log = "".join(lines) + rest
+        self.assertEqual(p.returncode, 0, log[-3000:])
+        self.assertIn("continue with --resume", log)
+        self.assertTrue(os.path.exists(os.path.join(out, "last.pt")))
 
 
 @unittest.skipUnless(torch.distributed.is_available() and torch.distributed.is_gloo_available(),

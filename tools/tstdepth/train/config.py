@@ -84,6 +84,8 @@ def build_parser():
     g.add_argument("--resume", help="checkpoint to continue from; 'auto' = OUTPUT/last.pt if it exists")
     g.add_argument("--seed", type=int, default=0)
     g.add_argument("--threads", type=int, help="torch threads per process (default: cores / processes)")
+    g.add_argument("--no-channels-last", dest="channels_last", action="store_false",
+                   help="keep NCHW tensors (default: channels-last, ~20%% faster training on this CPU)")
     g.add_argument("--device", choices=["auto", "cpu", "cuda"], default="auto")
     g.add_argument("--time-budget-minutes", type=float, help="stop cleanly (checkpoint) after this much time")
     g.add_argument("--max-steps", type=int, help="stop (checkpoint) after this many steps in this invocation")

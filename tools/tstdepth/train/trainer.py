@@ -92,6 +92,9 @@ class Trainer:
 
         self.model = tst_model.TST(cfg.variant, max_depth=cfg.max_depth, attention=cfg.attention,
                                    attn_scale=cfg.attn_scale).to(self.dist.device)
+        # channels-last: oneDNN's convolutions run faster on NHWC here (same numbers)
+        self.memory_format = torch.channels_last if getattr(cfg, "channels_last", True) else torch.contiguous_format
+        self.model.to(memory_format=self.memory_format)
         if cfg.init_weights:
             sd = ckpt.load(cfg.init_weights)
             for key in ("model", "state_dict"):
@@ -194,7 +197,7 @@ class Trainer:
 
     # ------------------------------------------------------------------ steps
     def train_step(self, x, d, lr):
-        x = x.to(self.dist.device, non_blocking=True)
+        x = x.to(self.dist.device, non_blocking=True).contiguous(memory_format=self.memory_format)
         d = d.to(self.dist.device, non_blocking=True)
         self.net.train()
         pred = self.net(x)
@@ -214,7 +217,7 @@ class Trainer:
         acc = MetricsAccumulator()
         prog = Progress(len(self.val_loader), "  val", enabled=self.dist.main and self.cfg.progress)
         for x, depths, _ in self.val_loader:
-            pred = self.model(x.to(self.dist.device)).float().cpu()
+            pred = self.model(x.to(self.dist.device).contiguous(memory_format=self.memory_format)).float().cpu()
             for p, g in zip(pred, depths):
                 acc.add(image_metrics(p[0], g, self.cfg.eval_protocol, self.cfg.eval_min_depth,
                                       self.cfg.eval_max_depth or self.cfg.max_depth))
@@ -325,7 +328,7 @@ class Trainer:
         from ..export import export_model
         c = self.cfg
         name = c.export_name or c.variant.lower()
-        m = copy.deepcopy(self.model).cpu().eval()
+        m = copy.deepcopy(self.model).cpu().eval().to(memory_format=torch.contiguous_format)
         paths = [os.path.join(self.out, name + ".pt")]
         torch.save(m.state_dict(), paths[0])
         size = parse_hw(c.export_size) or parse_hw(c.val_size) or parse_hw(c.train_size) \

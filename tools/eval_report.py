@@ -1,0 +1,111 @@
+#!/usr/bin/python3
+"""Turns the output folder of scripts/evaluate_models.sh into OUT/report.md (markdown tables of
+d1 / AbsRel / RMSE, the README's accuracy section) and OUT/real_frames.png (one row per real frame:
+input | prediction | ground truth, in one colour scale per row).
+
+  /usr/bin/python3 tools/eval_report.py OUT [--models tst tst-s] [--figure-model tst]
+"""
+import argparse
+import json
+import os
+
+import cv2
+import numpy as np
+
+NAMES = {"nyu_fastdepth": "NYU Depth V2 (FastDepth's val. frame)", "nyu_raw": "NYU raw (Open3D; unregistered)",
+         "tum": "TUM RGB-D (Open3D)", "sun_open3d": "SUN RGB-D (Open3D)", "sun_esanet": "SUN RGB-D (ESANet)",
+         "kitti": "KITTI object (Velodyne)"}
+MODEL_NAMES = {"tst": "TST", "tst-s": "TST-S"}
+
+
+def load(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def row(m):
+    return "%.3f | %.3f | %.3f" % (m["delta1"], m["absRel"], m["rmse"])
+
+
+def real_sets(out):
+    sets = []
+    with open(os.path.join(out, "real_lists", "sets.txt")) as f:
+        for line in f:
+            name, protocol, size = line.split()
+            sets.append((name, protocol, size))
+    return sets
+
+
+def tables(out, models):
+    lines = ["### Held-out synthetic test split (tstdepth_synth seed 900002, 200 frames, rendered at each size)",
+             "", "| model | input | images | d1 | AbsRel | RMSE (m) |", "|---|---|---|---|---|---|"]
+    for m in models:
+        for size in ("240x320", "480x640"):
+            j = load(os.path.join(out, m, "synth_%s.json" % size))
+            lines.append("| %s | %s | %d | %s |" % (MODEL_NAMES[m], size, j["images"], row(j)))
+    lines += ["", "### Real frames (`../shared/data/real/`; a handful of frames, not a benchmark)", "",
+              "| frames | protocol | net input | model | d1 | AbsRel | RMSE (m) | median-scaled d1 | AbsRel | RMSE (m) | scale |",
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, protocol, size in real_sets(out):
+        for m in models:
+            a = load(os.path.join(out, m, "real_%s.json" % name))
+            b = load(os.path.join(out, m, "real_%s_median.json" % name))
+            lines.append("| %s (%d) | %s | %s | %s | %s | %s | %.2f |" % (
+                NAMES.get(name, name), a["images"], protocol, size, MODEL_NAMES[m], row(a), row(b), b["meanScale"]))
+    return "\n".join(lines) + "\n"
+
+
+def colorize(depth, lo, hi, valid=None):
+    t = np.clip((depth - lo) / max(hi - lo, 1e-6), 0, 1)
+    c = cv2.applyColorMap((255 * (1 - t)).astype(np.uint8), cv2.COLORMAP_TURBO)   # near = red
+    if valid is not None:
+        c[~valid] = 0
+    return c
+
+
+def fit(img, h):
+    return cv2.resize(img, (int(round(img.shape[1] * h / img.shape[0])), h), interpolation=cv2.INTER_NEAREST)
+
+
+def figure(out, model, path, height=200):
+    rows = []
+    for name, _, _ in real_sets(out):
+        lists = os.path.join(out, "real_lists", name)
+        first = open(os.path.join(lists, "list.txt")).readline().split()
+        frame = os.path.splitext(first[0])[0]
+        image = cv2.imread(os.path.join(lists, first[0]), cv2.IMREAD_COLOR)
+        pred = np.load(os.path.join(out, model, "pred_" + name, frame + ".npy"))
+        gt = np.load(os.path.join(out, "gt_" + name, frame + ".npy"))
+        valid = gt > 0
+        if name == "kitti":   # sparse LiDAR points: grow them so that they show at figure size
+            grown = cv2.dilate(gt, np.ones((5, 5), np.uint8))
+            valid, gt = grown > 0, grown
+        lo, hi = np.percentile(gt[valid], 2), np.percentile(gt[valid], 98)
+        tiles = [fit(image, height), fit(colorize(pred, lo, hi), height), fit(colorize(gt, lo, hi, valid), height)]
+        strip = np.concatenate([np.concatenate([t, np.full((height, 6, 3), 255, np.uint8)], 1) for t in tiles], 1)
+        label = "%s   colour range %.1f-%.1f m" % (NAMES.get(name, name), lo, hi)
+        band = np.full((22, strip.shape[1], 3), 255, np.uint8)
+        cv2.putText(band, label, (4, 16), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 1, cv2.LINE_AA)
+        rows.append(np.concatenate([band, strip], 0))
+    width = max(r.shape[1] for r in rows)
+    rows = [np.pad(r, ((0, 0), (0, width - r.shape[1]), (0, 0)), constant_values=255) for r in rows]
+    head = np.full((26, width, 3), 255, np.uint8)
+    cv2.putText(head, "input | %s prediction (trained on synthetic scenes only) | ground truth (black: none)"
+                % MODEL_NAMES[model], (4, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.imwrite(path, np.concatenate([head] + rows, 0))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("out")
+    ap.add_argument("--models", nargs="+", default=["tst", "tst-s"])
+    ap.add_argument("--figure-model", default="tst")
+    a = ap.parse_args()
+    with open(os.path.join(a.out, "report.md"), "w") as f:
+        f.write(tables(a.out, a.models))
+    figure(a.out, a.figure_model, os.path.join(a.out, "real_frames.png"))
+    print(open(os.path.join(a.out, "report.md")).read())
+
+
+if __name__ == "__main__":
+    main()
