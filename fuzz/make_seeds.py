@@ -59,7 +59,7 @@ def attention(nh, kd, vd, cn, cg, t, g, folded=False):
 
 
 def ffn(c, hidden, t, act=0, folded=False):
-    b = [1, 0x28 if not act else 0x29]          # type 1, attrs eps (+ act_after_fc1)
+    b = [1, 0x20 if not act else 0x28]          # type 1, attrs eps (bit 5) (+ act_after_fc1, bit 3)
     if act:
         b += [1] + small_int(1)
     b += fval(0.125)

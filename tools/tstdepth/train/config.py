@@ -84,8 +84,9 @@ def build_parser():
     g.add_argument("--resume", help="checkpoint to continue from; 'auto' = OUTPUT/last.pt if it exists")
     g.add_argument("--seed", type=int, default=0)
     g.add_argument("--threads", type=int, help="torch threads per process (default: cores / processes)")
-    g.add_argument("--no-channels-last", dest="channels_last", action="store_false",
-                   help="keep NCHW tensors (default: channels-last, ~20%% faster training on this CPU)")
+    g.add_argument("--channels-last", action="store_true",
+                   help="NHWC tensors for oneDNN's convolutions (same numbers; on this loaded 2-core machine "
+                        "A/B runs were within noise, so it is off by default)")
     g.add_argument("--device", choices=["auto", "cpu", "cuda"], default="auto")
     g.add_argument("--time-budget-minutes", type=float, help="stop cleanly (checkpoint) after this much time")
     g.add_argument("--max-steps", type=int, help="stop (checkpoint) after this many steps in this invocation")

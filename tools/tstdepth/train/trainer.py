@@ -92,8 +92,8 @@ class Trainer:
 
         self.model = tst_model.TST(cfg.variant, max_depth=cfg.max_depth, attention=cfg.attention,
                                    attn_scale=cfg.attn_scale).to(self.dist.device)
-        # channels-last: oneDNN's convolutions run faster on NHWC here (same numbers)
-        self.memory_format = torch.channels_last if getattr(cfg, "channels_last", True) else torch.contiguous_format
+        # --channels-last: NHWC for oneDNN's convolutions (same numbers, possibly faster)
+        self.memory_format = torch.channels_last if getattr(cfg, "channels_last", False) else torch.contiguous_format
         self.model.to(memory_format=self.memory_format)
         if cfg.init_weights:
             sd = ckpt.load(cfg.init_weights)
