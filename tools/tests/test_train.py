@@ -372,6 +372,12 @@ class TestTraining(unittest.TestCase):
                          {k: v for k, v in hb[0].items() if k not in ("images_per_s", "seconds")})
         self.assertIn("d1", ha[0])
         self.assertTrue(os.path.exists(os.path.join(out_a, "curves.png")))
+        # the schedule comes from the command line on resume, not from the checkpoint
+        longer = Trainer(tiny_args(self.tmp, self.train_list, self.val_list,
+                                   ["--output", out_b, "--epochs", "7", "--t0", "3"]), **quiet)
+        longer.resume(os.path.join(out_b, "last.pt"))
+        self.assertEqual((longer.schedule.t0, longer.cfg.epochs), (3, 7))
+        self.assertAlmostEqual(longer.schedule.lr_at(1.0), 3e-4 * (1 + math.cos(math.pi / 3)) / 2)
         # time budget: stops after one step with a checkpoint
         budget = Trainer(tiny_args(self.tmp, self.train_list, None, ["--output", os.path.join(self.tmp, "rc")]), **quiet)
         self.assertEqual(budget.train(time_budget_s=0.0), "stopped")

@@ -172,7 +172,12 @@ class Trainer:
     def load_state_dict(self, s):
         self.model.load_state_dict(s["model"])
         self.optimizer.load_state_dict(s["optimizer"])
-        self.schedule.load_state_dict(s["schedule"])
+        # The schedule is a pure function of (epoch, batch) and its options; the options come from
+        # the command line (a resumed run may extend or shorten the schedule), the checkpoint's
+        # copy is a record only.
+        if s.get("schedule") and s["schedule"] != self.schedule.state_dict():
+            self.log("note: schedule options differ from the checkpoint's %s; using the command line's %s"
+                     % (s["schedule"], self.schedule.state_dict()))
         self.state = copy.deepcopy(s["trainer"])
         ckpt.restore_rng(s["rng"])
         if s.get("world_size") != self.dist.world or s.get("batch_size") != self.cfg.batch_size:
