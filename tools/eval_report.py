@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Turns the output folder of scripts/evaluate_models.sh into OUT/report.md (markdown tables of
 d1 / AbsRel / RMSE, the README's accuracy section) and OUT/real_frames.png (one row per real frame:
-input | prediction | ground truth, in one colour scale per row).
+input | prediction | prediction x median(gt) / median(pred) | ground truth, one colour scale per row).
 
   /usr/bin/python3 tools/eval_report.py OUT [--models tst tst-s] [--figure-model tst]
 """
@@ -63,11 +63,11 @@ def colorize(depth, lo, hi, valid=None):
     return c
 
 
-def fit(img, h):
-    return cv2.resize(img, (int(round(img.shape[1] * h / img.shape[0])), h), interpolation=cv2.INTER_NEAREST)
+def fit(img, w):
+    return cv2.resize(img, (w, int(round(img.shape[0] * w / img.shape[1]))), interpolation=cv2.INTER_NEAREST)
 
 
-def figure(out, model, path, height=200):
+def figure(out, model, path, width=240):
     rows = []
     for name, _, _ in real_sets(out):
         lists = os.path.join(out, "real_lists", name)
@@ -81,17 +81,20 @@ def figure(out, model, path, height=200):
             grown = cv2.dilate(gt, np.ones((5, 5), np.uint8))
             valid, gt = grown > 0, grown
         lo, hi = np.percentile(gt[valid], 2), np.percentile(gt[valid], 98)
-        tiles = [fit(image, height), fit(colorize(pred, lo, hi), height), fit(colorize(gt, lo, hi, valid), height)]
-        strip = np.concatenate([np.concatenate([t, np.full((height, 6, 3), 255, np.uint8)], 1) for t in tiles], 1)
-        label = "%s   colour range %.1f-%.1f m" % (NAMES.get(name, name), lo, hi)
+        scale = np.median(gt[gt > 0]) / np.median(pred[gt > 0])
+        tiles = [fit(image, width), fit(colorize(pred, lo, hi), width), fit(colorize(pred * scale, lo, hi), width),
+                 fit(colorize(gt, lo, hi, valid), width)]
+        h = tiles[0].shape[0]
+        strip = np.concatenate([np.concatenate([t, np.full((h, 6, 3), 255, np.uint8)], 1) for t in tiles], 1)
+        label = "%s   colour range %.1f-%.1f m, median scale %.2f" % (NAMES.get(name, name), lo, hi, scale)
         band = np.full((22, strip.shape[1], 3), 255, np.uint8)
         cv2.putText(band, label, (4, 16), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 1, cv2.LINE_AA)
         rows.append(np.concatenate([band, strip], 0))
     width = max(r.shape[1] for r in rows)
     rows = [np.pad(r, ((0, 0), (0, width - r.shape[1]), (0, 0)), constant_values=255) for r in rows]
     head = np.full((26, width, 3), 255, np.uint8)
-    cv2.putText(head, "input | %s prediction (trained on synthetic scenes only) | ground truth (black: none)"
-                % MODEL_NAMES[model], (4, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.putText(head, "input | %s prediction (trained on synthetic scenes only) | x median scale | ground truth"
+                % MODEL_NAMES[model], (4, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
     cv2.imwrite(path, np.concatenate([head] + rows, 0))
 
 

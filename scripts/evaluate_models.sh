@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Measures the accuracy of the bundled models (the numbers in the README's "Accuracy" section):
+#  1. a held-out synthetic test split, rendered from its seed (900002: never a training or
+#     validation seed) at 240x320 and at 480x640 (the same scenes), evaluated at its own size;
+#  2. the real RGB-D frames of ../shared/data/real (NYU, TUM, SUN RGB-D, KITTI), with and without
+#     median scaling;
+# then tools/eval_report.py writes OUT/report.md (tables) and OUT/real_frames.png (input /
+# prediction / ground truth).
+#   bash scripts/evaluate_models.sh [BUILD_DIR=build] [OUT=BUILD_DIR/evaluation]
+# Environment: MODELS ("tst tst-s"), REAL_DIR (../shared/data/real), SYNTH_DIR (OUT/synth),
+# TEST_SEED (900002), TEST_COUNT (200).
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+build=$(cd "${1:-$repo/build}" && pwd)
+out=${2:-$build/evaluation}
+mkdir -p "$out"; out=$(cd "$out" && pwd)
+models=${MODELS:-tst tst-s}
+real=${REAL_DIR:-$repo/../shared/data/real}
+synth=${SYNTH_DIR:-$out/synth}
+seed=${TEST_SEED:-900002}
+count=${TEST_COUNT:-200}
+eval_bin=$build/bin/tstdepth_eval
+
+# 1. Held-out synthetic frames, rendered once (deterministic for the seed).
+for size in 240x320 480x640; do
+  split=$synth/test_${seed}_$size
+  if [ ! -f "$split/list.txt" ] || [ "$(wc -l < "$split/list.txt")" -ne "$count" ]; then
+    echo "rendering $count held-out frames (seed $seed) at $size into $split"
+    "$build/bin/tstdepth_synth" --output="$split" --count="$count" --seed="$seed" --size="$size" --quiet
+  fi
+done
+
+run_eval() {  # run_eval JSON_NAME MODEL LIST SIZE DATASET ENCODING [extra args...]
+  local json=$1 model=$2 list=$3 size=$4 dataset=$5 encoding=$6; shift 6
+  mkdir -p "$(dirname "$out/$json")"
+  "$eval_bin" --model="$repo/models/$model.onnx" --list="$list" --size="$size" --dataset="$dataset" \
+      --depth-encoding="$encoding" --json="$out/$json" --progress=false "$@" > "$out/${json%.json}.txt"
+  echo "$json: $(tail -n 1 "$out/${json%.json}.txt")"
+}
+
+for m in $models; do
+  for size in 240x320 480x640; do
+    run_eval "$m/synth_$size.json" "$m" "$synth/test_${seed}_$size/list.txt" "$size" none mm
+  done
+done
+
+# 2. Real frames: one list per encoding, over symlinks so frame names stay short and KITTI finds
+# calib/ next to velodyne/. Columns: name, folder, image, depth, encoding, protocol, network size.
+lists=$out/real_lists
+rm -rf "$lists"; mkdir -p "$lists"
+real_sets=(
+  "nyu_fastdepth    nyu_fastdepth        rgb.png                depth.npy           metres   none       224x224"
+  "nyu_raw          open3d_other_formats NYU_color.ppm          NYU_depth.pgm       nyu_raw  nyu        240x320"
+  "tum              open3d_other_formats TUM_color.png          TUM_depth.png       tum      none       240x320"
+  "sun_open3d       open3d_other_formats SUN_color.jpg          SUN_depth.png       sun      none       240x320"
+  "sun_esanet       sunrgbd_esanet       sample_rgb.png         sample_depth.png    tenth_mm none       256x320"
+  "kitti            kitti_object         image_2/%s.png         velodyne/%s.bin     velodyne kitti_garg 192x640"
+)
+for line in "${real_sets[@]}"; do
+  read -r name folder image depth encoding protocol size <<< "$line"
+  [ -d "$real/$folder" ] || { echo "missing $real/$folder (set REAL_DIR)"; exit 1; }
+  mkdir -p "$lists/$name"; ln -s "$real/$folder" "$lists/$name/data"
+  if [ "$name" = kitti ]; then
+    for f in "$real/$folder"/image_2/*.png; do
+      s=$(basename "$f" .png); printf "data/$image data/$depth\n" "$s" "$s"
+    done > "$lists/$name/list.txt"
+  else
+    echo "data/$image data/$depth" > "$lists/$name/list.txt"
+  fi
+  echo "$name $protocol $size" >> "$lists/sets.txt"
+  for m in $models; do
+    run_eval "$m/real_$name.json" "$m" "$lists/$name/list.txt" "$size" "$protocol" "$encoding" \
+        --save-predictions="$out/$m/pred_$name" --save-ground-truth="$out/gt_$name"
+    run_eval "$m/real_${name}_median.json" "$m" "$lists/$name/list.txt" "$size" "$protocol" "$encoding" \
+        --median-scaling
+  done
+done
+
+/usr/bin/python3 "$repo/tools/eval_report.py" "$out" --models $models
+echo "report: $out/report.md, figure: $out/real_frames.png"
