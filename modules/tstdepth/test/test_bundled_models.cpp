@@ -1,0 +1,101 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
+// The shipped default models (models/, trained on synthetic scenes only; issue 7, README
+// "Accuracy") keep what they were shipped for. testdata/heldout_synth/ holds 10 held-out frames:
+// every 20th frame of tstdepth_synth --seed=900002 --size=240x320, a seed never trained or
+// validated on. A constant depth equal to each frame's ground-truth median (an oracle no model
+// has) gets d1 = 0.47 on them; the trained models must be far above it. This catches untrained or
+// swapped weights, broken preprocessing (channel order, mean / std) and a wrong default size,
+// none of which the random-weight round-trip tests can see.
+#include "test_precomp.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <fstream>
+
+namespace opencv_test { namespace {
+
+struct HeldoutFrame
+{
+    std::string name;
+    Mat bgr;
+    Mat depth;   // CV_32F metres, 0 = no ground truth
+};
+
+static std::vector<HeldoutFrame> loadHeldoutFrames()
+{
+    const std::string list = cvtest::findDataFile("heldout_synth/list.txt");
+    const std::string dir = list.substr(0, list.find_last_of('/') + 1);
+    std::ifstream in(list);
+    std::vector<HeldoutFrame> frames;
+    std::string rgb, depth;
+    while (in >> rgb >> depth)
+    {
+        HeldoutFrame f;
+        f.name = rgb;
+        f.bgr = imread(dir + rgb, IMREAD_COLOR);
+        Mat mm = imread(dir + depth, IMREAD_UNCHANGED);
+        CV_Assert(!f.bgr.empty() && mm.type() == CV_16UC1);
+        mm.convertTo(f.depth, CV_32F, 1.0 / 1000);
+        frames.push_back(f);
+    }
+    return frames;
+}
+
+// Share of valid pixels with max(p/g, g/p) < 1.25, in double (the definition, written out).
+static double delta1(const Mat& pred, const Mat& gt)
+{
+    CV_Assert(pred.size() == gt.size() && pred.type() == CV_32F && gt.type() == CV_32F);
+    double hits = 0, n = 0;
+    for (int y = 0; y < gt.rows; y++)
+        for (int x = 0; x < gt.cols; x++)
+        {
+            const double g = gt.at<float>(y, x), p = pred.at<float>(y, x);
+            if (!(g > 0))
+                continue;
+            n++;
+            hits += std::max(p / g, g / p) < 1.25;
+        }
+    return n > 0 ? hits / n : 0;
+}
+
+static Mat medianConstant(const Mat& gt)
+{
+    std::vector<float> v;
+    for (int i = 0; i < (int)gt.total(); i++)
+        if (gt.ptr<float>()[i] > 0)
+            v.push_back(gt.ptr<float>()[i]);
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return Mat(gt.size(), CV_32F, Scalar(v[v.size() / 2]));
+}
+
+static void expectFollowsHeldoutScenes(const std::string& model, const std::string& variant, double minDelta1)
+{
+    Ptr<tstdepth::DepthEstimator> est =
+        tstdepth::DepthEstimator::create(cvtest::findDataFile("../models/" + model));
+    ASSERT_EQ(est->getMetadata("tstdepth.variant"), variant);
+    // The default input size is the training resolution: 480x640 frames of the same scenes score far
+    // lower (README), as the network ties depth to the apparent size of things.
+    EXPECT_EQ(est->getParams().inputSize, Size(320, 240));
+    const std::vector<HeldoutFrame> frames = loadHeldoutFrames();
+    ASSERT_EQ(frames.size(), 10u);
+    double model1 = 0, oracle1 = 0;
+    for (const HeldoutFrame& f : frames)
+    {
+        Mat pred;
+        est->estimate(f.bgr, pred);
+        const double d = delta1(pred, f.depth);
+        model1 += d / frames.size();
+        oracle1 += delta1(medianConstant(f.depth), f.depth) / frames.size();
+        std::cout << "    " << f.name << ": d1 " << d << "\n";
+    }
+    std::cout << model << ": mean d1 " << model1 << " (ground-truth-median constant: " << oracle1 << ")\n";
+    EXPECT_GE(model1, minDelta1);
+    EXPECT_GE(model1, oracle1 + 0.15);
+}
+
+TEST(Tstdepth_BundledModels, tst_follows_heldout_synthetic_scenes)
+{
+    expectFollowsHeldoutScenes("tst.onnx", "TST", 0.65);   // measured 0.724 when shipped
+}
+
+}} // namespace
