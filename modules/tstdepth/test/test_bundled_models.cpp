@@ -98,4 +98,9 @@ TEST(Tstdepth_BundledModels, tst_follows_heldout_synthetic_scenes)
     expectFollowsHeldoutScenes("tst.onnx", "TST", 0.65);   // measured 0.724 when shipped
 }
 
+TEST(Tstdepth_BundledModels, tst_s_follows_heldout_synthetic_scenes)
+{
+    expectFollowsHeldoutScenes("tst-s.onnx", "TST-S", 0.62);   // measured 0.683 when shipped
+}
+
 }} // namespace
