@@ -391,10 +391,10 @@ class TestTraining(unittest.TestCase):
         rc = train_cli.main(["--train-list", self.train_list, "--val-list", self.val_list, "--output", out,
                              "--crop", "48x48", "--train-size", "32x32", "--val-size", "32x32", "--batch-size", "3",
                              "--epochs", "1", "--constant-epochs", "1", "--workers", "1", "--threads", "2",
-                             "--no-progress", "--variant", "TST-S"])
+                             "--no-progress", "--variant", "TST-S", "--export-size", "64x64"])
         self.assertEqual(rc, 0)
         for f in ("last.pt", "best.pt", "history.json", "curves.png", "tst-s.pt", "tst-s.onnx",
-                  "tst-s_standard_32x32.onnx"):
+                  "tst-s_standard_64x64.onnx"):
             self.assertTrue(os.path.exists(os.path.join(out, f)), f)
         with open(os.path.join(out, "history.json")) as f:
             h = json.load(f)
@@ -402,6 +402,7 @@ class TestTraining(unittest.TestCase):
         self.assertIn("d1", h[0])
         meta = {p.key: p.value for p in onnx.load(os.path.join(out, "tst-s.onnx")).metadata_props}
         self.assertEqual((meta["tstdepth.variant"], meta["tstdepth.form"]), ("TST-S", "dnn"))
+        self.assertEqual((meta["tstdepth.input_size"], meta["tstdepth.fused_ops"]), ("32x32", "1"))   # the val size
         self.assertEqual(cv2.imread(os.path.join(out, "curves.png")).shape[2], 3)
 
     def test_one_sigterm_stops_with_a_checkpoint(self):

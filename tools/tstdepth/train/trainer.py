@@ -338,8 +338,11 @@ class Trainer:
         torch.save(m.state_dict(), paths[0])
         size = parse_hw(c.export_size) or parse_hw(c.val_size) or parse_hw(c.train_size) \
             or parse_hw(c.resize) or parse_hw(c.crop) or tst_model.TRAIN_SIZE
+        # the dnn form serves any size; its default (tstdepth.input_size) is the resolution the
+        # model was validated at: the network ties depth to the apparent size of things
+        default = parse_hw(c.val_size) or parse_hw(c.train_size) or size
         dnn_path = os.path.join(self.out, name + ".onnx")
-        export_model(m, dnn_path, "dnn", size=size, train_size=size, fused=True)
+        export_model(m, dnn_path, "dnn", size=size, train_size=default, fused=True)
         std_path = os.path.join(self.out, "%s_standard_%dx%d.onnx" % (name, size[0], size[1]))
         export_model(m, std_path, "standard", size=size, train_size=size)
         paths += [dnn_path, std_path]
