@@ -25,6 +25,7 @@ endif()
 add_executable(tstdepth_ts_selftest
   test_main.cpp
   test_data_path.cpp
+  test_cv_error.cpp
   test_mat_near.cpp
   test_npy.cpp
   test_options.cpp

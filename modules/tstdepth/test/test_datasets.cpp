@@ -132,15 +132,7 @@ TEST(Dataset_Encodings, errors)
     EXPECT_THROW(readDepth(evalData("kitti_object/velodyne/000000.bin")), cv::Exception);  // needs calib
     EXPECT_THROW(readDepth(evalData("list/kitti/depth.png"), DEPTH_NYU_RAW_DISPARITY), cv::Exception);
     EXPECT_THROW(loadNpy(evalData("open3d/TUM_depth.png")), cv::Exception);
-    try
-    {
-        readDepth(evalData("list/rgb/rgb_00046.png"));
-        FAIL();
-    }
-    catch (const cv::Exception& e)
-    {
-        EXPECT_NE(std::string::npos, e.err.find("rgb_00046.png")) << e.err;   // names the file
-    }
+    EXPECT_CV_ERROR(readDepth(evalData("list/rgb/rgb_00046.png")), "rgb_00046.png");   // names the file
 }
 
 TEST(Dataset_List, bts_layout)

@@ -82,15 +82,7 @@ TEST(Dataset_Kitti, errors)
         const float p[4] = {5, 0, 0, 1};
         f.write((const char*)p, sizeof(p));
     }
-    try
-    {
-        readDepthSample(cvtest::findDataFile("eval/list/rgb/rgb_00046.png"), bin);
-        ADD_FAILURE() << "no calibration: must throw";
-    }
-    catch (const cv::Exception& e)
-    {
-        EXPECT_NE(std::string::npos, e.err.find("No KITTI calibration")) << e.err;
-    }
+    EXPECT_CV_ERROR(readDepthSample(cvtest::findDataFile("eval/list/rgb/rgb_00046.png"), bin), "No KITTI calibration");
     std::remove(bin.c_str());
 }
 

@@ -226,15 +226,8 @@ static std::string readBytes(const std::string& path)
 
 static void expectCreateError(const std::string& path, const std::string& fragment)
 {
-    try
-    {
-        tstdepth::DepthEstimator::create(path);
-        ADD_FAILURE() << "no exception for " << path;
-    }
-    catch (const cv::Exception& e)
-    {
-        EXPECT_NE(e.msg.find(fragment), std::string::npos) << "message: " << e.msg;
-    }
+    SCOPED_TRACE(path);
+    EXPECT_CV_ERROR(tstdepth::DepthEstimator::create(path), fragment);
 }
 
 TEST(DepthEstimatorModelFile, missing_directory_empty_truncated_random_are_clear_errors)

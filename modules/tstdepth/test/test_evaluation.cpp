@@ -122,14 +122,7 @@ TEST(Eval_Metrics, errors)
     EXPECT_THROW(evaluateDepth(pred, filled(4, 4, 1.f), (EvalProtocol)7), cv::Exception);
     Mat inf = filled(4, 4, std::numeric_limits<float>::infinity());
     EXPECT_THROW(evaluateDepth(inf, filled(4, 4, 1.f)), cv::Exception);  // EVAL_NONE has no cap
-    try
-    {
-        evaluateDepth(pred, gt);
-    }
-    catch (const cv::Exception& e)
-    {
-        EXPECT_NE(std::string::npos, e.err.find("No valid ground-truth pixel")) << e.err;
-    }
+    EXPECT_CV_ERROR(evaluateDepth(pred, gt), "No valid ground-truth pixel");
 }
 
 TEST(Eval_Protocol, nyu_eigen_crop_bounds)

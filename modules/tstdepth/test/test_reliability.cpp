@@ -128,15 +128,7 @@ TEST(Reliability_Image, float_images_outside_0_1_are_rejected)
     Mat f255;
     scene(Size(40, 30)).convertTo(f255, CV_32F);  // 0-255 floats: a classic mistake
     Mat depth;
-    try
-    {
-        est->estimate(f255, depth);
-        ADD_FAILURE() << "0-255 float image accepted";
-    }
-    catch (const cv::Exception& e)
-    {
-        EXPECT_NE(e.msg.find("must be in [0, 1]"), std::string::npos) << e.msg;
-    }
+    EXPECT_CV_ERROR(est->estimate(f255, depth), "must be in [0, 1]");
     Mat slightly(30, 40, CV_32FC3, Scalar(1.005, 0.5, -0.005));  // within the tolerance: accepted
     EXPECT_NO_THROW(est->estimate(slightly, depth));
 }
@@ -209,15 +201,7 @@ TEST(Reliability_Image, more_than_2_pow_27_pixels_is_a_clear_error)
     Ptr<tstdepth::DepthEstimator> est = redChannelEstimator(Size(64, 48));
     Mat tooBig(2, (1 << 26) + 1, CV_8UC1, Scalar(0));  // 134 217 730 pixels
     Mat depth;
-    try
-    {
-        est->estimate(tooBig, depth);
-        ADD_FAILURE() << "no exception";
-    }
-    catch (const cv::Exception& e)
-    {
-        EXPECT_NE(e.msg.find("megapixels"), std::string::npos) << e.msg;
-    }
+    EXPECT_CV_ERROR(est->estimate(tooBig, depth), "megapixels");
     EXPECT_TRUE(depth.empty());
 }
 
@@ -227,29 +211,13 @@ TEST(Reliability_Params, a_network_size_whose_buffers_cannot_fit_is_a_clear_erro
     // 62 500 x 62 500 floats (cv::dnn's int element count overflows): refused up front.
     tstdepth::DepthEstimator::Params p;
     p.inputSize = Size(8000, 8000);
-    try
-    {
-        tstdepth::DepthEstimator::create(bundledModel(), p);
-        ADD_FAILURE() << "no exception";
-    }
-    catch (const cv::Exception& e)
-    {
-        EXPECT_NE(e.msg.find("larger than 4096x4096"), std::string::npos) << e.msg;
-    }
+    EXPECT_CV_ERROR(tstdepth::DepthEstimator::create(bundledModel(), p), "larger than 4096x4096");
     // 4096x4096: allowed by the size rule, but cv::dnn's buffers would need ~18.7 GB.
     const double ramGB = (double)sysconf(_SC_PHYS_PAGES) * (double)sysconf(_SC_PAGESIZE) / 1e9;
     if (ramGB > 18)
         GTEST_SKIP() << "this machine has " << ramGB << " GB of RAM";
     p.inputSize = Size(4096, 4096);
-    try
-    {
-        tstdepth::DepthEstimator::create(bundledModel(), p);
-        ADD_FAILURE() << "no exception";
-    }
-    catch (const cv::Exception& e)
-    {
-        EXPECT_NE(e.msg.find("more than this machine's"), std::string::npos) << e.msg;
-    }
+    EXPECT_CV_ERROR(tstdepth::DepthEstimator::create(bundledModel(), p), "more than this machine's");
 }
 
 // ---- models that parse but are wrong (testdata/bad/, tools/make_bad_fixtures.py) -----------------
