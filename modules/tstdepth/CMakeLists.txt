@@ -38,11 +38,13 @@ elseif(TSTDEPTH_CPU_BASELINE STREQUAL "NATIVE")
   target_compile_options(opencv_tstdepth PRIVATE -march=native)
 endif()
 
-# The GEMM kernel is also built for AVX-512 and chosen at run time (cpuid), whatever the baseline.
+# The GEMM and depthwise kernels are also built for AVX-512 and chosen at run time (cpuid),
+# whatever the baseline.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag("-mavx512f -mavx512bw -mavx512vl -mavx512dq" TSTDEPTH_HAVE_AVX512_FLAGS)
 if(TSTDEPTH_HAVE_AVX512_FLAGS AND NOT TSTDEPTH_CPU_BASELINE STREQUAL "NONE")
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/gemm_avx512.cpp PROPERTIES
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/gemm_avx512.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/depthwise_conv_avx512.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mfma;-Wno-maybe-uninitialized")
 endif()
 
@@ -51,7 +53,9 @@ if(TSTDEPTH_BUILD_TESTS)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*.cpp)
   add_executable(opencv_test_tstdepth ${test_sources})
   target_link_libraries(opencv_test_tstdepth PRIVATE opencv_tstdepth tstdepth_ts)
-  target_include_directories(opencv_test_tstdepth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  # src/ too: test_kernels.cpp tests the internal kernels directly
+  target_include_directories(opencv_test_tstdepth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test
+                                                          ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_definitions(opencv_test_tstdepth PRIVATE
     TSTDEPTH_TEST_DATA_DIR="${TSTDEPTH_TESTDATA_DIR}")
   # Whole-model tests read fixtures that the PyTorch reference writes at test time (tens of MB,
@@ -59,6 +63,11 @@ if(TSTDEPTH_BUILD_TESTS)
   set(TSTDEPTH_FIXTURE_DIR ${CMAKE_BINARY_DIR}/tstdepth_fixtures)
   target_compile_definitions(opencv_test_tstdepth PRIVATE TSTDEPTH_ROUNDTRIP_DIR="${TSTDEPTH_FIXTURE_DIR}")
   add_test(NAME opencv_test_tstdepth COMMAND opencv_test_tstdepth --gtest_filter=-TstRoundtrip.*)
+  # The kernels and fused layers again on the AVX2 / Eigen path (the run above takes the AVX-512
+  # kernels wherever the CPU has them).
+  add_test(NAME opencv_test_tstdepth_avx2_kernels
+           COMMAND opencv_test_tstdepth --gtest_filter=*Kernels_*:*InvertedResidual*:*SelectiveFeatureFusion*:*DepthHead*)
+  set_tests_properties(opencv_test_tstdepth_avx2_kernels PROPERTIES ENVIRONMENT TSTDEPTH_DISABLE_AVX512=1)
 
   if(TSTDEPTH_BUILD_SAMPLES)
     add_test(NAME sample_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_tests.sh

@@ -1,50 +1,27 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 #include "pointwise_conv.hpp"
-#include "gemm_avx512.hpp"
+#include "cpu_dispatch.hpp"
 
 #include <opencv2/core/utility.hpp>
 #include <Eigen/Core>
 #include <algorithm>
-#include <cstdlib>
 
 namespace cv { namespace tstdepth { namespace kernels {
 
 using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using Stride = Eigen::OuterStride<>;
 
-// AVX-512 for the GEMMs where the CPU has it (Zen 4/5, Skylake-SP and later): about 1.8x the AVX2
-// build's throughput on this project's machine. TSTDEPTH_DISABLE_AVX512=1 turns it off.
-static bool useAvx512()
-{
-    static const bool use = []
-    {
-        const char* off = std::getenv("TSTDEPTH_DISABLE_AVX512");
-        if ((off && *off && *off != '0') || !gemmAvx512Available())
-            return false;
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-        __builtin_cpu_init();
-        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-               __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
-#else
-        return false;
-#endif
-    }();
-    return use;
-}
-
 void pointwiseConvBlock(const float* W, const float* bias, const float* in, size_t inStride,
                         const float* residual, size_t residualStride, float* out, size_t outStride,
                         int cout, int cin, int columns, Activation act)
 {
-    if (useAvx512())
-        gemmAvx512(W, in, inStride, out, outStride, cout, cin, columns);
-    else
-    {
-        Eigen::Map<const RowMajor> w(W, cout, cin);
-        Eigen::Map<const RowMajor, 0, Stride> x(in, cin, columns, Stride((Eigen::Index)inStride));
-        Eigen::Map<RowMajor, 0, Stride> y(out, cout, columns, Stride((Eigen::Index)outStride));
-        y.noalias() = w * x;
-    }
+    if (useAvx512Kernels())
+        return gemmAvx512(W, in, inStride, out, outStride, cout, cin, columns, bias, residual,
+                          residualStride, act);
+    Eigen::Map<const RowMajor> w(W, cout, cin);
+    Eigen::Map<const RowMajor, 0, Stride> x(in, cin, columns, Stride((Eigen::Index)inStride));
+    Eigen::Map<RowMajor, 0, Stride> y(out, cout, columns, Stride((Eigen::Index)outStride));
+    y.noalias() = w * x;
     // One pass over the result for bias, residual and activation (it is still in cache).
     for (int o = 0; o < cout; o++)
     {

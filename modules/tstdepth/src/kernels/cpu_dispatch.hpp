@@ -1,0 +1,34 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#ifndef OPENCV_TSTDEPTH_KERNELS_CPU_DISPATCH_HPP
+#define OPENCV_TSTDEPTH_KERNELS_CPU_DISPATCH_HPP
+
+#include "pointwise_conv.hpp"
+
+#include <cstddef>
+
+namespace cv { namespace tstdepth { namespace kernels {
+
+/** Whether the kernels built for AVX-512 (the *_avx512.cpp files, compiled with -mavx512f/bw/vl/dq)
+ *  exist in this build and the CPU runs them; decided once by cpuid. TSTDEPTH_DISABLE_AVX512=1
+ *  in the environment turns them off (A/B timing, or a CPU that downclocks on 512-bit code). */
+bool useAvx512Kernels();
+
+//! Whether the AVX-512 files were compiled with AVX-512 enabled (says nothing of the CPU).
+bool avx512KernelsBuilt();
+
+//! pointwiseConvBlock (pointwise_conv.hpp) with AVX-512, epilogue included; call only when
+//! useAvx512Kernels().
+void gemmAvx512(const float* W, const float* in, size_t inStride, float* out, size_t outStride,
+                int cout, int cin, int columns, const float* bias, const float* residual,
+                size_t residualStride, Activation act);
+
+/** depthwiseConvRows (depthwise_conv.hpp) with 16-float vectors; call only when
+ *  useAvx512Kernels(). `step` is the padded row length depthwise_conv.cpp computes. */
+void depthwiseConvRowsAvx512(const float* src, size_t srcChannelStride, int srcRow0, int height,
+                             int width, const float* W, const float* bias, int k, int stride,
+                             int channels, int y0, int y1, float* dst, size_t dstChannelStride,
+                             Activation act, float* scratch, int step);
+
+}}} // namespace cv::tstdepth::kernels
+
+#endif

@@ -1,0 +1,263 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
+// The body of depthwiseConvRows (depthwise_conv.hpp) for one SIMD width. Included, inside an
+// anonymous namespace, by depthwise_conv.cpp (8 floats, AVX2 build) and depthwise_conv_avx512.cpp
+// (16 floats, built with -mavx512f): internal linkage keeps the two instantiations apart, so the
+// linker cannot hand the AVX-512 code to a CPU without it. The includer defines, before including:
+//   typedef float VF __attribute__((vector_size(...)));   the vector of V floats
+//   void deinterleave(const float* s, float* even, float* odd)   2V floats -> V even, V odd
+//
+// Why it is shaped like this (issue 8, perf/NOTES.md): a depthwise output costs k*k FMAs on data
+// already in cache, so the limits are the FMA latency chain and the loads. Each block of outputs
+// works on blocks of 4 output rows x 2 vectors (each input vector loaded once for all the rows it
+// reaches; 8 independent accumulators), the kernel size and stride are template parameters so
+// every tap loop unrolls, and the stride-2 column split runs on vector shuffles instead of a
+// scalar gather.
+
+constexpr int V = (int)(sizeof(VF) / sizeof(float));
+
+inline VF loadV(const float* p) { VF v; std::memcpy(&v, p, sizeof(v)); return v; }
+inline void storeV(float* p, VF v) { std::memcpy(p, &v, sizeof(v)); }
+inline VF splat(float x) { return VF{} + x; }
+
+inline VF activate(VF v, Activation act)
+{
+    if (act == Activation::None)
+        return v;
+    const VF zero = VF{};
+    v = v > zero ? v : zero;
+    if (act == Activation::ReLU6)
+    {
+        const VF six = splat(6.f);
+        v = v < six ? v : six;
+    }
+    return v;
+}
+
+// Outputs [x0, x0 + NV * V) of R consecutive output rows (row j at d + j * outW) from the padded
+// rows starting at `base` ((R - 1) * S + K rows of `step` floats; stride 2: even columns in the
+// first `half` floats, odd ones after). Each input vector is loaded once and used by every output
+// row it reaches: R = 4 output rows of k = 5 load 8 x 5 vectors for 100 FMAs, where row by row it
+// would be 100 loads, and loads (most of them unaligned, crossing cache lines) were the limit.
+// R = 1 keeps one accumulator per kernel row instead, so the FMAs still form k independent chains.
+template<int K, int S, int R, int NV>
+inline void depthwiseBlock(const float* base, int step, int half, const float* w, float b, float* d,
+                           int outW, int x0, Activation act)
+{
+    constexpr int A = R == 1 ? K : R;  // accumulator sets: kernel rows (R = 1) or output rows
+    VF acc[A][NV];
+    for (int a = 0; a < A; a++)
+        for (int j = 0; j < NV; j++)
+            acc[a][j] = (R > 1 || a == 0) ? splat(b) : VF{};
+#pragma GCC unroll 16
+    for (int ri = 0; ri < (R - 1) * S + K; ri++)
+    {
+        const float* pr = base + (size_t)ri * step;
+#pragma GCC unroll 8
+        for (int kx = 0; kx < K; kx++)
+        {
+            // stride 1: padded column x + kx; stride 2: padded column 2x + kx
+            const float* q = (S == 1 ? pr + kx : pr + (kx & 1) * half + (kx >> 1)) + x0;
+            VF in[NV];
+            for (int j = 0; j < NV; j++)
+                in[j] = loadV(q + j * V);
+#pragma GCC unroll 8
+            for (int r = 0; r < R; r++)
+            {
+                const int ky = ri - r * S;  // the kernel row that joins input row ri to output row r
+                if (ky < 0 || ky >= K)
+                    continue;
+                const VF wv = splat(w[ky * K + kx]);
+                VF* sum = acc[R == 1 ? ky : r];
+                for (int j = 0; j < NV; j++)
+                    sum[j] += wv * in[j];
+            }
+        }
+    }
+    for (int r = 0; r < R; r++)
+        for (int j = 0; j < NV; j++)
+        {
+            VF s = acc[r][j];
+            if (R == 1)
+                for (int a = 1; a < A; a++)
+                    s += acc[a][j];
+            storeV(d + (size_t)r * outW + x0 + j * V, activate(s, act));
+        }
+}
+
+// Outputs [x0, outW) of one row narrower than a vector, one at a time.
+template<int K, int S>
+inline void depthwiseScalar(const float* base, int step, int half, const float* w, float b, float* d,
+                            int x0, int outW, Activation act)
+{
+    for (int x = x0; x < outW; x++)
+    {
+        float s = b;
+        for (int ky = 0; ky < K; ky++)
+        {
+            const float* pr = base + (size_t)ky * step;
+            for (int kx = 0; kx < K; kx++)
+                s += w[ky * K + kx] * (S == 1 ? pr[x + kx] : pr[(kx & 1) * half + (kx >> 1) + x]);
+        }
+        if (act != Activation::None)
+            s = std::max(s, 0.f);
+        if (act == Activation::ReLU6)
+            s = std::min(s, 6.f);
+        d[x] = s;
+    }
+}
+
+// R whole output rows (outW >= V): blocks of 2 vectors, then 1, then the last vector moved back
+// to end at outW (it recomputes a few outputs instead of a scalar remainder).
+template<int K, int S, int R>
+inline void depthwiseRows(const float* base, int step, int half, const float* w, float b, float* d,
+                          int outW, Activation act)
+{
+    int x0 = 0;
+    for (; x0 + 2 * V <= outW; x0 += 2 * V)
+        depthwiseBlock<K, S, R, 2>(base, step, half, w, b, d, outW, x0, act);
+    for (; x0 + V <= outW; x0 += V)
+        depthwiseBlock<K, S, R, 1>(base, step, half, w, b, d, outW, x0, act);
+    if (x0 < outW)
+        depthwiseBlock<K, S, R, 1>(base, step, half, w, b, d, outW, outW - V, act);
+}
+
+// Padded row of one channel. Stride 1: k/2 zeros, the row, k/2 zeros. Stride 2: the padded row
+// split into even columns (d[0, half)) and odd columns (d[half, 2 half)).
+inline void padRow(const float* row, int width, int p, int stride, int step, float* d)
+{
+    const int wp = width + 2 * p;
+    if (stride == 1)
+    {
+        std::fill(d, d + p, 0.f);
+        std::memcpy(d + p, row, sizeof(float) * width);
+        std::fill(d + p + width, d + wp, 0.f);
+        return;
+    }
+    const int half = step / 2;
+    // padded column j = row[j - p]; even j = 2i -> d[i], odd j = 2i + 1 -> d[half + i].
+    // Columns j < 2p and j >= wp - 2p - 1 touch the padding: done one by one; in between, 2V
+    // consecutive row values split into V even and V odd columns per step.
+    float* even = d;
+    float* odd = d + half;
+    auto column = [&](int j) { return (j < p || j >= p + width) ? 0.f : row[j - p]; };
+    int i = 0;
+    const int iHead = p;  // first i whose 2i - p >= 0 and 2i + 1 - p >= 0
+    for (; i < std::min(iHead, half); i++)
+    {
+        even[i] = column(2 * i);
+        odd[i] = column(2 * i + 1);
+    }
+    // vector steps while 2i + 1 - p + 2V - 1 < width, i.e. all 2V values inside the row
+    for (; i + V <= half && 2 * i - p + 2 * V <= width; i += V)
+        deinterleave(row + 2 * i - p, even + i, odd + i);
+    for (; i < half; i++)
+    {
+        even[i] = column(2 * i);
+        odd[i] = column(2 * i + 1);
+    }
+}
+
+template<int K, int S>
+void depthwiseRowsT(const float* src, size_t srcChannelStride, int srcRow0, int height, int width,
+                    const float* W, const float* bias, int channels, int y0, int y1, float* dst,
+                    size_t dstChannelStride, Activation act, float* padded, int step)
+{
+    const int p = K / 2, outW = convOutputExtent(width, K, S);
+    const int rows = (y1 - y0 - 1) * S + K, firstRow = y0 * S - p;
+    const int half = step / 2;
+    for (int c = 0; c < channels; c++)
+    {
+        const float* s = src + c * srcChannelStride;
+        for (int r = 0; r < rows; r++)
+        {
+            float* d = padded + (size_t)r * step;
+            const int y = firstRow + r;
+            if (y < 0 || y >= height)
+                std::fill(d, d + step, 0.f);
+            else
+                padRow(s + (ptrdiff_t)(y - srcRow0) * width, width, p, S, step, d);
+        }
+        const float* w = W + (size_t)c * K * K;
+        const float b = bias ? bias[c] : 0.f;
+        float* out = dst + c * dstChannelStride;
+        int y = y0;
+        if (outW < V)
+            for (; y < y1; y++)
+                depthwiseScalar<K, S>(padded + (size_t)(y - y0) * S * step, step, half, w, b,
+                                      out + (size_t)(y - y0) * outW, 0, outW, act);
+        for (; y + 4 <= y1; y += 4)
+            depthwiseRows<K, S, 4>(padded + (size_t)(y - y0) * S * step, step, half, w, b,
+                                   out + (size_t)(y - y0) * outW, outW, act);
+        for (; y + 2 <= y1; y += 2)
+            depthwiseRows<K, S, 2>(padded + (size_t)(y - y0) * S * step, step, half, w, b,
+                                   out + (size_t)(y - y0) * outW, outW, act);
+        for (; y < y1; y++)
+            depthwiseRows<K, S, 1>(padded + (size_t)(y - y0) * S * step, step, half, w, b,
+                                   out + (size_t)(y - y0) * outW, outW, act);
+    }
+}
+
+// The generic kernel size (not used by TST, which has 3 and 5): one tap loop, runtime k.
+inline void depthwiseRowsGeneric(const float* src, size_t srcChannelStride, int srcRow0, int height,
+                                 int width, const float* W, const float* bias, int k, int stride,
+                                 int channels, int y0, int y1, float* dst, size_t dstChannelStride,
+                                 Activation act, float* padded, int step)
+{
+    const int p = k / 2, outW = convOutputExtent(width, k, stride);
+    const int rows = (y1 - y0 - 1) * stride + k, firstRow = y0 * stride - p;
+    const int half = step / 2;
+    for (int c = 0; c < channels; c++)
+    {
+        const float* s = src + c * srcChannelStride;
+        for (int r = 0; r < rows; r++)
+        {
+            float* d = padded + (size_t)r * step;
+            const int y = firstRow + r;
+            if (y < 0 || y >= height)
+                std::fill(d, d + step, 0.f);
+            else
+                padRow(s + (ptrdiff_t)(y - srcRow0) * width, width, p, stride, step, d);
+        }
+        const float* w = W + (size_t)c * k * k;
+        const float b = bias ? bias[c] : 0.f;
+        for (int y = y0; y < y1; y++)
+        {
+            const float* base = padded + (size_t)(y - y0) * stride * step;
+            float* d = dst + c * dstChannelStride + (size_t)(y - y0) * outW;
+            for (int x = 0; x < outW; x++)
+            {
+                float acc = b;
+                for (int ky = 0; ky < k; ky++)
+                    for (int kx = 0; kx < k; kx++)
+                    {
+                        const float* pr = base + (size_t)ky * step;
+                        acc += w[ky * k + kx] * (stride == 1 ? pr[x + kx] : pr[(kx & 1) * half + (kx >> 1) + x]);
+                    }
+                if (act != Activation::None)
+                    acc = std::max(acc, 0.f);
+                if (act == Activation::ReLU6)
+                    acc = std::min(acc, 6.f);
+                d[x] = acc;
+            }
+        }
+    }
+}
+
+inline void depthwiseRowsDispatch(const float* src, size_t srcChannelStride, int srcRow0, int height,
+                                  int width, const float* W, const float* bias, int k, int stride,
+                                  int channels, int y0, int y1, float* dst, size_t dstChannelStride,
+                                  Activation act, float* padded, int step)
+{
+#define TSTDEPTH_DW_CASE(K, S) \
+    if (k == K && stride == S) \
+        return depthwiseRowsT<K, S>(src, srcChannelStride, srcRow0, height, width, W, bias, channels, \
+                                    y0, y1, dst, dstChannelStride, act, padded, step);
+    TSTDEPTH_DW_CASE(3, 1)
+    TSTDEPTH_DW_CASE(3, 2)
+    TSTDEPTH_DW_CASE(5, 1)
+    TSTDEPTH_DW_CASE(5, 2)
+#undef TSTDEPTH_DW_CASE
+    depthwiseRowsGeneric(src, srcChannelStride, srcRow0, height, width, W, bias, k, stride, channels,
+                         y0, y1, dst, dstChannelStride, act, padded, step);
+}

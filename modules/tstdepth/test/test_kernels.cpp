@@ -1,0 +1,176 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
+// The compute kernels under the fused layers, each against a double-precision loop written here:
+// the GEMM of the 1x1 convolutions (pointwiseConvBlock: AVX-512 micro-kernel or Eigen) and the
+// depthwise convolution (depthwiseConvRows). The shapes are the edges of their blocking: output
+// channels around the 8-row block, positions around the 16/32-float vectors, inner dimensions past
+// the 256 chunk, rows around the 4- and 2-row blocks, widths under one vector, strided operands.
+// ctest runs this file twice: as it is (AVX-512 where the CPU has it) and with
+// TSTDEPTH_DISABLE_AVX512=1 (the AVX2 / Eigen path).
+#include "test_precomp.hpp"
+
+#include "kernels/depthwise_conv.hpp"
+#include "kernels/pointwise_conv.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace opencv_test { namespace {
+using cv::tstdepth::kernels::Activation;
+
+static std::vector<float> randomVector(RNG& rng, size_t n, float lo = -1.f, float hi = 1.f)
+{
+    std::vector<float> v(n);
+    for (float& x : v)
+        x = rng.uniform(lo, hi);
+    return v;
+}
+
+static double activate(double v, Activation act)
+{
+    if (act == Activation::None)
+        return v;
+    v = std::max(v, 0.0);
+    return act == Activation::ReLU6 ? std::min(v, 6.0) : v;
+}
+
+// max |got - ref| / max(1, max |ref|) over the elements ref has.
+static double relativeError(const std::vector<float>& got, const std::vector<double>& ref,
+                            const std::vector<size_t>& where)
+{
+    double err = 0, scale = 1;
+    for (size_t i : where)
+    {
+        err = std::max(err, std::fabs(got[i] - ref[i]));
+        scale = std::max(scale, std::fabs(ref[i]));
+    }
+    return err / scale;
+}
+
+// cout, cin, columns, activation, with bias, with residual
+typedef testing::TestWithParam<std::tuple<int, int, int, int, bool, bool>> Kernels_PointwiseConvBlock;
+
+TEST_P(Kernels_PointwiseConvBlock, matches_double_precision_reference)
+{
+    int cout, cin, columns, actIndex;
+    bool withBias, withResidual;
+    std::tie(cout, cin, columns, actIndex, withBias, withResidual) = GetParam();
+    const Activation act = (Activation)actIndex;
+    RNG rng(cout * 1000 + cin * 10 + columns);
+    // Strided operands (the fused layers pass row tiles of larger planes): rows longer than used.
+    const size_t inStride = columns + 7, outStride = columns + 5, resStride = columns + 3;
+    const std::vector<float> W = randomVector(rng, (size_t)cout * cin);
+    const std::vector<float> in = randomVector(rng, cin * inStride, -2.f, 2.f);
+    const std::vector<float> bias = randomVector(rng, cout), residual = randomVector(rng, cout * resStride);
+    const float sentinel = -12345.f;
+    std::vector<float> out(cout * outStride, sentinel);
+
+    cv::tstdepth::kernels::pointwiseConvBlock(W.data(), withBias ? bias.data() : nullptr, in.data(), inStride,
+                                              withResidual ? residual.data() : nullptr, resStride,
+                                              out.data(), outStride, cout, cin, columns, act);
+
+    std::vector<double> ref(out.size(), sentinel);
+    std::vector<size_t> where;
+    for (int o = 0; o < cout; o++)
+        for (int x = 0; x < columns; x++)
+        {
+            double s = withBias ? bias[o] : 0.0;
+            for (int c = 0; c < cin; c++)
+                s += (double)W[(size_t)o * cin + c] * in[c * inStride + x];
+            if (withResidual)
+                s += residual[o * resStride + x];
+            ref[o * outStride + x] = activate(s, act);
+            where.push_back(o * outStride + x);
+        }
+    EXPECT_LE(relativeError(out, ref, where), 1e-5);
+    for (int o = 0; o < cout; o++)  // the padding between rows is not written
+        for (size_t x = columns; x < outStride; x++)
+            ASSERT_EQ(out[o * outStride + x], sentinel) << "row " << o << " column " << x;
+}
+
+INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_PointwiseConvBlock, testing::Values(
+    // the TST shapes: expand (small cin), project, the im2col'd 3x3s (cin past the 256 chunk)
+    std::make_tuple(64, 16, 640, 1, true, false), std::make_tuple(32, 96, 97, 0, true, true),
+    std::make_tuple(64, 576, 160, 1, true, false), std::make_tuple(16, 1152, 45, 2, true, false),
+    // output channels 1, 2, 3 (wide column blocks), 5, 9 and 17 (a partial 8-row block)
+    std::make_tuple(1, 576, 300, 0, true, false), std::make_tuple(2, 64, 129, 2, false, false),
+    std::make_tuple(3, 70, 50, 1, true, true), std::make_tuple(5, 8, 33, 2, true, true),
+    std::make_tuple(9, 40, 77, 1, false, true), std::make_tuple(17, 300, 31, 0, true, false),
+    // positions 1, 15, 16, 17, 32 (vector edges), cin 1 and 257 (one past the chunk)
+    std::make_tuple(8, 1, 1, 0, true, false), std::make_tuple(8, 3, 15, 2, true, true),
+    std::make_tuple(8, 257, 16, 1, true, false), std::make_tuple(16, 24, 17, 0, false, false),
+    std::make_tuple(24, 513, 32, 2, true, true)));
+
+// One channel-plane input of height x width, its depthwise k x k stride s conv in double.
+static std::vector<double> depthwiseReference(const std::vector<float>& in, const std::vector<float>& W,
+                                              const std::vector<float>& bias, int channels, int h, int w,
+                                              int k, int s, Activation act)
+{
+    const int p = k / 2, oh = (h + 2 * p - k) / s + 1, ow = (w + 2 * p - k) / s + 1;
+    std::vector<double> out((size_t)channels * oh * ow);
+    for (int c = 0; c < channels; c++)
+        for (int y = 0; y < oh; y++)
+            for (int x = 0; x < ow; x++)
+            {
+                double sum = bias[c];
+                for (int ky = 0; ky < k; ky++)
+                    for (int kx = 0; kx < k; kx++)
+                    {
+                        const int iy = y * s + ky - p, ix = x * s + kx - p;
+                        if (iy >= 0 && iy < h && ix >= 0 && ix < w)
+                            sum += (double)W[(size_t)(c * k + ky) * k + kx] * in[((size_t)c * h + iy) * w + ix];
+                    }
+                out[((size_t)c * oh + y) * ow + x] = activate(sum, act);
+            }
+    return out;
+}
+
+// channels, height, width, kernel, stride, output rows per call, activation
+typedef testing::TestWithParam<std::tuple<int, int, int, int, int, int, int>> Kernels_DepthwiseConvRows;
+
+TEST_P(Kernels_DepthwiseConvRows, matches_double_precision_reference)
+{
+    int channels, h, w, k, s, rowsPerCall, actIndex;
+    std::tie(channels, h, w, k, s, rowsPerCall, actIndex) = GetParam();
+    const Activation act = (Activation)actIndex;
+    namespace kn = cv::tstdepth::kernels;
+    RNG rng(channels * 100 + h * 10 + w + k);
+    const int oh = kn::convOutputExtent(h, k, s), ow = kn::convOutputExtent(w, k, s);
+    const std::vector<float> in = randomVector(rng, (size_t)channels * h * w, -2.f, 2.f);
+    const std::vector<float> W = randomVector(rng, (size_t)channels * k * k), bias = randomVector(rng, channels);
+    const std::vector<double> ref = depthwiseReference(in, W, bias, channels, h, w, k, s, act);
+
+    // The output rows in calls of rowsPerCall rows (as the fused IR layer's tiles do), each call
+    // writing its rows to its own buffer (dst channel stride = the call's rows x ow).
+    std::vector<float> out((size_t)channels * oh * ow);
+    std::vector<size_t> where(out.size());
+    for (size_t i = 0; i < where.size(); i++)
+        where[i] = i;
+    for (int y0 = 0; y0 < oh; y0 += rowsPerCall)
+    {
+        const int y1 = std::min(oh, y0 + rowsPerCall);
+        std::vector<float> scratch(kn::depthwiseScratchSize(w, k, s, y0, y1));
+        std::vector<float> tile((size_t)channels * (y1 - y0) * ow);
+        kn::depthwiseConvRows(in.data(), (size_t)h * w, 0, h, w, W.data(), bias.data(), k, s, channels,
+                              y0, y1, tile.data(), (size_t)(y1 - y0) * ow, act, scratch.data());
+        for (int c = 0; c < channels; c++)
+            std::copy(tile.begin() + (size_t)c * (y1 - y0) * ow, tile.begin() + (size_t)(c + 1) * (y1 - y0) * ow,
+                      out.begin() + ((size_t)c * oh + y0) * ow);
+    }
+    EXPECT_LE(relativeError(out, ref, where), 1e-5);
+}
+
+INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_DepthwiseConvRows, testing::Values(
+    // TST's kernels and strides; widths around 16 / 32 (the vector blocks), under 16 (scalar),
+    // 1-pixel planes; rows per call 7 = a 4-row block + a 2-row block + 1 row
+    std::make_tuple(3, 13, 80, 5, 1, 7, 1), std::make_tuple(2, 9, 40, 3, 1, 7, 2),
+    std::make_tuple(2, 12, 20, 5, 1, 4, 0), std::make_tuple(3, 15, 33, 3, 2, 7, 2),
+    std::make_tuple(2, 30, 64, 5, 2, 3, 1), std::make_tuple(2, 11, 31, 5, 2, 5, 2),
+    std::make_tuple(2, 8, 17, 3, 1, 2, 1), std::make_tuple(2, 6, 15, 3, 1, 6, 2),
+    std::make_tuple(2, 5, 7, 5, 2, 1, 0), std::make_tuple(1, 1, 1, 3, 1, 1, 2),
+    std::make_tuple(1, 1, 1, 5, 2, 1, 2), std::make_tuple(2, 4, 129, 3, 2, 7, 1),
+    // a kernel size TST does not use: the generic path
+    std::make_tuple(2, 9, 21, 7, 1, 4, 2), std::make_tuple(2, 9, 21, 7, 2, 4, 1)));
+
+}} // namespace
