@@ -1,14 +1,16 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
 // The compute kernels under the fused layers, each against a double-precision loop written here:
-// the GEMM of the 1x1 convolutions (pointwiseConvBlock: AVX-512 micro-kernel or Eigen) and the
-// depthwise convolution (depthwiseConvRows). The shapes are the edges of their blocking: output
+// the GEMM of the 1x1 convolutions (pointwiseConvBlock: AVX-512 micro-kernel or Eigen), the
+// dense k x k convolution (convKxK: implicit GEMM on AVX-512, im2col otherwise) and the depthwise
+// convolution (depthwiseConvRows). The shapes are the edges of their blocking: output
 // channels around the 8-row block, positions around the 16/32-float vectors, inner dimensions past
 // the 256 chunk, rows around the 4- and 2-row blocks, widths under one vector, strided operands.
 // ctest runs this file twice: as it is (AVX-512 where the CPU has it) and with
 // TSTDEPTH_DISABLE_AVX512=1 (the AVX2 / Eigen path).
 #include "test_precomp.hpp"
 
+#include "kernels/conv_gemm.hpp"
 #include "kernels/depthwise_conv.hpp"
 #include "kernels/pointwise_conv.hpp"
 
@@ -172,5 +174,56 @@ INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_DepthwiseConvRows, testing::Values(
     std::make_tuple(1, 1, 1, 5, 2, 1, 2), std::make_tuple(2, 4, 129, 3, 2, 7, 1),
     // a kernel size TST does not use: the generic path
     std::make_tuple(2, 9, 21, 7, 1, 4, 2), std::make_tuple(2, 9, 21, 7, 2, 4, 1)));
+
+// cin, cout, height, width, kernel, stride, activation
+typedef testing::TestWithParam<std::tuple<int, int, int, int, int, int, int>> Kernels_ConvKxK;
+
+TEST_P(Kernels_ConvKxK, matches_double_precision_reference)
+{
+    int cin, cout, h, w, k, s, actIndex;
+    std::tie(cin, cout, h, w, k, s, actIndex) = GetParam();
+    const Activation act = (Activation)actIndex;
+    namespace kn = cv::tstdepth::kernels;
+    RNG rng(cin * 100 + cout * 10 + h + w);
+    const int p = k / 2, oh = kn::convOutputExtent(h, k, s), ow = kn::convOutputExtent(w, k, s);
+    const std::vector<float> in = randomVector(rng, (size_t)cin * h * w, -2.f, 2.f);
+    const std::vector<float> W = randomVector(rng, (size_t)cout * cin * k * k), bias = randomVector(rng, cout);
+    std::vector<const float*> planes;
+    for (int c = 0; c < cin; c++)
+        planes.push_back(in.data() + (size_t)c * h * w);
+    std::vector<float> out((size_t)cout * oh * ow);
+    kn::convKxK(planes.data(), cin, h, w, k, s, W.data(), bias.data(), cout, out.data(), act);
+
+    std::vector<double> ref(out.size());
+    std::vector<size_t> where(out.size());
+    for (int o = 0; o < cout; o++)
+        for (int y = 0; y < oh; y++)
+            for (int x = 0; x < ow; x++)
+            {
+                double sum = bias[o];
+                for (int c = 0; c < cin; c++)
+                    for (int ky = 0; ky < k; ky++)
+                        for (int kx = 0; kx < k; kx++)
+                        {
+                            const int iy = y * s + ky - p, ix = x * s + kx - p;
+                            if (iy >= 0 && iy < h && ix >= 0 && ix < w)
+                                sum += (double)W[((size_t)(o * cin + c) * k + ky) * k + kx] * in[((size_t)c * h + iy) * w + ix];
+                        }
+                const size_t i = ((size_t)o * oh + y) * ow + x;
+                ref[i] = activate(sum, act);
+                where[i] = i;
+            }
+    EXPECT_LE(relativeError(out, ref, where), 1e-5);
+}
+
+INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_ConvKxK, testing::Values(
+    // im2col (cout >= 8): the head's 64 -> 64, the SFF's 128 -> 64 (K = 1152, past the 256
+    // chunk), a 5x5, stride 2; implicit GEMM on AVX-512 (cout < 8): the head's 64 -> 1 and the
+    // SFF's 32 -> 2 (several bands of rows), a 5x5, 1-pixel and 1-row planes
+    std::make_tuple(64, 64, 13, 160, 3, 1, 1), std::make_tuple(64, 1, 9, 70, 3, 1, 0),
+    std::make_tuple(128, 64, 7, 20, 3, 1, 1), std::make_tuple(5, 9, 11, 17, 5, 1, 2),
+    std::make_tuple(32, 2, 13, 50, 3, 1, 0), std::make_tuple(5, 3, 11, 17, 5, 1, 2),
+    std::make_tuple(3, 4, 1, 1, 3, 1, 0), std::make_tuple(2, 3, 1, 40, 3, 1, 1),
+    std::make_tuple(3, 16, 15, 21, 3, 2, 1)));
 
 }} // namespace

@@ -1,6 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 #include "conv_gemm.hpp"
 #include "depthwise_conv.hpp"
+#include "cpu_dispatch.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
@@ -45,10 +46,79 @@ static void im2colRows(const float* const* planes, int cin, int height, int widt
             }
 }
 
+// Stride 1 on AVX-512 CPUs with few output channels: an implicit GEMM. The input is copied once into zero-padded planes
+// (Hp x Wp); on that grid, row (c, ky, kx) of the unfolded matrix is channel c's padded plane
+// shifted by ky * Wp + kx, so the GEMM reads it in place through a table of row offsets instead
+// of an im2col buffer k*k times the input (for the head's 64 -> 64 3x3 at 120x160: 44 MB written
+// and read again per forward). Output rows are computed on the padded grid, so a band of rows is
+// one contiguous run of columns; the 2p columns between rows are dropped when the band is copied
+// out.
+static void convKxKImplicitGemm(const float* const* planes, int cin, int height, int width, int k,
+                                const float* W, const float* bias, int cout, float* out, Activation act)
+{
+    const int p = k / 2, Hp = height + 2 * p, Wp = width + 2 * p, K = cin * k * k;
+    const size_t paddedPlane = (size_t)Hp * Wp, outPlane = (size_t)height * width;
+    AutoBuffer<float> padded((size_t)cin * paddedPlane);
+    parallel_for_(Range(0, cin), [&](const Range& r)
+    {
+        for (int c = r.start; c < r.end; c++)
+        {
+            float* d = padded.data() + c * paddedPlane;
+            std::fill(d, d + (size_t)p * Wp, 0.f);
+            for (int y = 0; y < height; y++)
+            {
+                float* row = d + (size_t)(y + p) * Wp;
+                std::fill(row, row + p, 0.f);
+                std::memcpy(row + p, planes[c] + (size_t)y * width, sizeof(float) * width);
+                std::fill(row + p + width, row + Wp, 0.f);
+            }
+            std::fill(d + (size_t)(p + height) * Wp, d + paddedPlane, 0.f);
+        }
+    }, (double)cin * paddedPlane > 1e5 ? -1. : 1.);
+    std::vector<ptrdiff_t> offsets(K);
+    for (int c = 0; c < cin; c++)
+        for (int ky = 0; ky < k; ky++)
+            for (int kx = 0; kx < k; kx++)
+                offsets[(c * k + ky) * k + kx] = (ptrdiff_t)(c * paddedPlane + (size_t)ky * Wp + kx);
+    // Bands of rows whose output (cout x rows x Wp) stays within ~256 KB, and at least 4 per
+    // thread of equal height (3 bands on 2 threads would leave one idle a third of the time).
+    const int maxRows = std::max(1, (int)((256 << 10) / (sizeof(float) * cout * Wp)));
+    const int bands = std::min(height, std::max((height + maxRows - 1) / maxRows, 4 * getNumThreads()));
+    const int rowsPerBand = (height + bands - 1) / bands;
+    auto run = [&](const Range& r)
+    {
+        AutoBuffer<float> band((size_t)cout * rowsPerBand * Wp);
+        for (int b = r.start; b < r.end; b++)
+        {
+            const int y0 = b * rowsPerBand, y1 = std::min(height, y0 + rowsPerBand);
+            if (y0 >= y1)
+                continue;
+            // output (y, x) sits at padded-grid column (y - y0) * Wp + x; the last row ends at x = width
+            const int n = (y1 - y0 - 1) * Wp + width;
+            gemmAvx512Offsets(W, padded.data() + (size_t)y0 * Wp, offsets.data(), band.data(), n, cout, K, n,
+                              bias, act);
+            for (int o = 0; o < cout; o++)
+                for (int y = y0; y < y1; y++)
+                    std::memcpy(out + o * outPlane + (size_t)y * width, band.data() + (size_t)o * n + (size_t)(y - y0) * Wp,
+                                sizeof(float) * width);
+        }
+    };
+    if ((double)cout * K * outPlane < 2e6 || bands < 2)
+        run(Range(0, bands));
+    else
+        parallel_for_(Range(0, bands), run, bands);
+}
+
 void convKxK(const float* const* planes, int cin, int height, int width, int k, int stride,
              const float* W, const float* bias, int cout, float* out, Activation act)
 {
     CV_Assert(k % 2 == 1 && (stride == 1 || stride == 2) && cin > 0 && cout > 0);
+    // The implicit GEMM where there are few output channels: the product is then bound by reading
+    // the unfolded rows, which it does not write first (64 -> 1 at 120x160: 1.37x im2col's speed,
+    // 32 -> 2: 1.2x). With a full 8-row block im2col's aligned, contiguous panel is faster
+    // (64 -> 64 at 120x160: 324 vs 301 GFLOP/s on 2 threads, 64 -> 32 at 60x80: 275 vs 223).
+    if (stride == 1 && cout < 8 && useAvx512Kernels())
+        return convKxKImplicitGemm(planes, cin, height, width, k, W, bias, cout, out, act);
     const int outH = convOutputExtent(height, k, stride), outW = convOutputExtent(width, k, stride);
     const int K = cin * k * k;
     const size_t outPlane = (size_t)outH * outW;
@@ -58,7 +128,7 @@ void convKxK(const float* const* planes, int cin, int height, int width, int k, 
     const int tiles = (outH + rowsPerTile - 1) / rowsPerTile;
     auto run = [&](const Range& r)
     {
-        std::vector<float> col((size_t)K * rowsPerTile * outW);
+        AutoBuffer<float> col((size_t)K * rowsPerTile * outW);
         for (int t = r.start; t < r.end; t++)
         {
             const int y0 = t * rowsPerTile, y1 = std::min(outH, y0 + rowsPerTile);

@@ -8,7 +8,8 @@ namespace cv { namespace tstdepth { namespace kernels {
 
 /** Dense k x k convolution (k odd, zero padding k/2, stride 1 or 2) + bias + activation of one
  *  sample as a blocked GEMM: output row tiles are unfolded (im2col) into a cache-sized buffer and
- *  multiplied by W with pointwiseConvBlock (Eigen), tiles spread over cv::parallel_for_.
+ *  multiplied by W with pointwiseConvBlock, tiles spread over cv::parallel_for_. Stride 1 with
+ *  cout < 8 on AVX-512 CPUs: an implicit GEMM over a zero-padded copy of the input instead.
  *  planes[c] is input channel c (height x width, contiguous): the input may be a concatenation
  *  of several tensors without copying them. W: cout x (cin*k*k) row-major (Cout x Cin x kh x kw);
  *  bias may be null. out: cout contiguous planes of outH x outW (convOutputExtent). */

@@ -22,6 +22,12 @@ void gemmAvx512(const float* W, const float* in, size_t inStride, float* out, si
                 int cout, int cin, int columns, const float* bias, const float* residual,
                 size_t residualStride, Activation act);
 
+/** out (cout x columns, rows outStride apart) = act(W * X + bias), W: cout x K row-major, where
+ *  row k of X is the `columns` floats at in + rowOffsets[k] (an implicit-GEMM convolution: the
+ *  rows are shifted views of a padded input, no im2col copy). AVX-512; only when useAvx512Kernels(). */
+void gemmAvx512Offsets(const float* W, const float* in, const ptrdiff_t* rowOffsets, float* out,
+                       size_t outStride, int cout, int K, int columns, const float* bias, Activation act);
+
 /** depthwiseConvRows (depthwise_conv.hpp) with 16-float vectors; call only when
  *  useAvx512Kernels(). `step` is the padded row length depthwise_conv.cpp computes. */
 void depthwiseConvRowsAvx512(const float* src, size_t srcChannelStride, int srcRow0, int height,

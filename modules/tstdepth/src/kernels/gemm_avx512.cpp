@@ -36,10 +36,26 @@ struct Epilogue
     Activation act;
 };
 
+// Where row k of the right-hand operand starts: a strided matrix (the 1x1 convolutions), or a
+// table of offsets into a padded input (a k x k convolution as an implicit GEMM: row
+// (c, ky, kx) is channel c's padded plane shifted by ky rows and kx columns).
+struct StridedRows
+{
+    const float* base;
+    size_t stride;
+    const float* operator()(int k) const { return base + (size_t)k * stride; }
+};
+struct OffsetRows
+{
+    const float* base;
+    const ptrdiff_t* offsets;
+    const float* operator()(int k) const { return base + offsets[k]; }
+};
+
 // C[0..MR) x [x0, x0 + min(n, 16 NV)) over inner indices [k0, k1) (vectors past n masked off).
 // first: start from bias (or 0), else from what C holds; last: add residual, activate.
-template<int MR, int NV>
-inline void microKernel(const float* W, int ldw, const float* X, size_t ldx, float* C, size_t ldc,
+template<int MR, int NV, class Rows>
+inline void microKernel(const float* W, int ldw, const Rows& X, float* C, size_t ldc,
                         int k0, int k1, int x0, int n, bool first, bool last,
                         const Epilogue& ep, int row0)
 {
@@ -64,10 +80,10 @@ inline void microKernel(const float* W, int ldw, const float* X, size_t ldx, flo
             else
                 acc[i][j] = _mm512_maskz_loadu_ps(m, C + (size_t)i * ldc + x0 + 16 * j);
         }
-    const float* x = X + (size_t)k0 * ldx + x0;
     const float* w = W + k0;
-    for (int k = k0; k < k1; k++, x += ldx, w++)
+    for (int k = k0; k < k1; k++, w++)
     {
+        const float* x = X(k) + x0;
         __m512 in[NV];
         #pragma GCC unroll 8
         for (int j = 0; j < NV; j++)
@@ -108,23 +124,54 @@ inline void microKernel(const float* W, int ldw, const float* X, size_t ldx, flo
 template<int MR>
 constexpr int vectorsPerBlock() { return MR >= 4 ? 2 : MR >= 2 ? 4 : 8; }
 
-template<int MR>
-inline void rowBlock(const float* W, int ldw, const float* X, size_t ldx, float* C, size_t ldc,
+template<int MR, class Rows>
+inline void rowBlock(const float* W, int ldw, const Rows& X, float* C, size_t ldc,
                      int k0, int k1, int x0, int columns, bool first, bool last, const Epilogue& ep,
                      int row0)
 {
     constexpr int NV = vectorsPerBlock<MR>();
     const int n = columns - x0;
     if (n > 16 * (NV / 2) || NV == 1)
-        microKernel<MR, NV>(W, ldw, X, ldx, C, ldc, k0, k1, x0, n, first, last, ep, row0);
+        microKernel<MR, NV>(W, ldw, X, C, ldc, k0, k1, x0, n, first, last, ep, row0);
     else
-        microKernel<MR, (NV > 1 ? NV / 2 : 1)>(W, ldw, X, ldx, C, ldc, k0, k1, x0, n, first, last, ep, row0);
+        microKernel<MR, (NV > 1 ? NV / 2 : 1)>(W, ldw, X, C, ldc, k0, k1, x0, n, first, last, ep, row0);
 }
 
-typedef void (*RowBlockFn)(const float*, int, const float*, size_t, float*, size_t, int, int, int, int,
-                           bool, bool, const Epilogue&, int);
-const RowBlockFn kRowBlock[kRows + 1] = { nullptr, rowBlock<1>, rowBlock<2>, rowBlock<3>, rowBlock<4>,
-                                          rowBlock<5>, rowBlock<6>, rowBlock<7>, rowBlock<8> };
+template<class Rows>
+using RowBlockFn = void (*)(const float*, int, const Rows&, float*, size_t, int, int, int, int, bool, bool,
+                            const Epilogue&, int);
+template<class Rows>
+const RowBlockFn<Rows> kRowBlock[kRows + 1] = { nullptr, rowBlock<1, Rows>, rowBlock<2, Rows>, rowBlock<3, Rows>,
+                                                rowBlock<4, Rows>, rowBlock<5, Rows>, rowBlock<6, Rows>,
+                                                rowBlock<7, Rows>, rowBlock<8, Rows> };
+
+// out (cout x columns, row stride outStride) = epilogue(W (cout x K) * rows).
+template<class Rows>
+void gemmDriver(const float* W, const Rows& rows, float* out, size_t outStride, int cout, int K, int columns,
+                const Epilogue& ep)
+{
+    // Column blocks as wide as the narrowest row block needs (all row blocks share the block's
+    // in-panel, which stays in L1 across them).
+    const int blockColumns = 16 * (cout >= 4 ? 2 : cout >= 2 ? 4 : 8);
+    for (int c0 = 0; c0 < columns; c0 += blockColumns)
+    {
+        const int c1 = std::min(columns, c0 + blockColumns);
+        for (int k0 = 0; k0 < K; k0 += kChunk)
+        {
+            const int k1 = std::min(K, k0 + kChunk);
+            const bool first = k0 == 0, last = k1 == K;
+            for (int r0 = 0; r0 < cout; r0 += kRows)
+            {
+                const int mr = std::min(kRows, cout - r0);
+                // a row block narrower than the column block (cout % 8 < 4) steps through it
+                const int step = 16 * (mr >= 4 ? 2 : mr >= 2 ? 4 : 8);
+                for (int x0 = c0; x0 < c1; x0 += step)
+                    kRowBlock<Rows>[mr](W + (size_t)r0 * K, K, rows, out + (size_t)r0 * outStride, outStride,
+                                        k0, k1, x0, c1, first, last, ep, r0);
+            }
+        }
+    }
+}
 
 } // namespace
 
@@ -132,28 +179,15 @@ void gemmAvx512(const float* W, const float* in, size_t inStride, float* out, si
                 int cout, int cin, int columns, const float* bias, const float* residual,
                 size_t residualStride, Activation act)
 {
-    const Epilogue ep{ bias, residual, residualStride, act };
-    // Column blocks as wide as the narrowest row block needs (all row blocks share the block's
-    // in-panel, which stays in L1 across them).
-    const int blockColumns = 16 * (cout >= 4 ? 2 : cout >= 2 ? 4 : 8);
-    for (int c0 = 0; c0 < columns; c0 += blockColumns)
-    {
-        const int c1 = std::min(columns, c0 + blockColumns);
-        for (int k0 = 0; k0 < cin; k0 += kChunk)
-        {
-            const int k1 = std::min(cin, k0 + kChunk);
-            const bool first = k0 == 0, last = k1 == cin;
-            for (int r0 = 0; r0 < cout; r0 += kRows)
-            {
-                const int mr = std::min(kRows, cout - r0);
-                // a row block narrower than the column block (cout % 8 < 4) steps through it
-                const int step = 16 * (mr >= 4 ? 2 : mr >= 2 ? 4 : 8);
-                for (int x0 = c0; x0 < c1; x0 += step)
-                    kRowBlock[mr](W + (size_t)r0 * cin, cin, in, inStride, out + (size_t)r0 * outStride,
-                                  outStride, k0, k1, x0, c1, first, last, ep, r0);
-            }
-        }
-    }
+    gemmDriver(W, StridedRows{ in, inStride }, out, outStride, cout, cin, columns,
+               Epilogue{ bias, residual, residualStride, act });
+}
+
+void gemmAvx512Offsets(const float* W, const float* in, const ptrdiff_t* rowOffsets, float* out,
+                       size_t outStride, int cout, int K, int columns, const float* bias, Activation act)
+{
+    gemmDriver(W, OffsetRows{ in, rowOffsets }, out, outStride, cout, K, columns,
+               Epilogue{ bias, nullptr, 0, act });
 }
 
 }}} // namespace cv::tstdepth::kernels
@@ -170,6 +204,12 @@ void gemmAvx512(const float*, const float*, size_t, float*, size_t, int, int, in
                 const float*, size_t, Activation)
 {
     CV_Error(Error::StsInternal, "gemmAvx512: this build has no AVX-512 kernels");
+}
+
+void gemmAvx512Offsets(const float*, const float*, const ptrdiff_t*, float*, size_t, int, int, int,
+                       const float*, Activation)
+{
+    CV_Error(Error::StsInternal, "gemmAvx512Offsets: this build has no AVX-512 kernels");
 }
 
 }}} // namespace cv::tstdepth::kernels

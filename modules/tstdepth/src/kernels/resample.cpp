@@ -1,6 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 #include "resample.hpp"
 
+#include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
 #include <algorithm>
 #include <vector>
@@ -75,19 +76,38 @@ void resizeBilinear(const float* in, float* out, int planes, int inH, int inW, i
     {
         const float* src = in + (size_t)p * inH * inW;
         float* dst = out + (size_t)p * outH * outW;
-        for (int i = 0; i < outH; i++)
+        // Separable: each input row is interpolated horizontally once (an upsampling by 2 uses it
+        // for two output rows) into one of two row buffers, then output rows blend two buffers
+        // in a loop that vectorises. Same arithmetic, in the same order, as blending per pixel.
+        AutoBuffer<float> buffers(2 * (size_t)outW);
+        float* rows[2] = { buffers.data(), buffers.data() + outW };
+        int held[2] = { -1, -1 };  // input row in each buffer
+        // input row y, interpolated; the buffer holding `keep` (the output row's other input row)
+        // is not overwritten
+        auto horizontal = [&](int y, int keep) -> const float*
         {
-            const float* r0 = src + (size_t)ty[i].i0 * inW;
-            const float* r1 = src + (size_t)ty[i].i1 * inW;
-            const float wy = ty[i].w1;
-            float* d = dst + (size_t)i * outW;
+            for (int b = 0; b < 2; b++)
+                if (held[b] == y)
+                    return rows[b];
+            const int b = held[0] != keep ? 0 : 1;
+            const float* r = src + (size_t)y * inW;
+            float* h = rows[b];
             for (int j = 0; j < outW; j++)
             {
                 const Tap& t = tx[j];
-                const float top = r0[t.i0] + t.w1 * (r0[t.i1] - r0[t.i0]);
-                const float bottom = r1[t.i0] + t.w1 * (r1[t.i1] - r1[t.i0]);
-                d[j] = top + wy * (bottom - top);
+                h[j] = r[t.i0] + t.w1 * (r[t.i1] - r[t.i0]);
             }
+            held[b] = y;
+            return h;
+        };
+        for (int i = 0; i < outH; i++)
+        {
+            const float* top = horizontal(ty[i].i0, ty[i].i1);
+            const float* bottom = horizontal(ty[i].i1, ty[i].i0);
+            const float wy = ty[i].w1;
+            float* d = dst + (size_t)i * outW;
+            for (int j = 0; j < outW; j++)
+                d[j] = top[j] + wy * (bottom[j] - top[j]);
         }
     });
 }

@@ -147,9 +147,11 @@ private:
                                                  (int)(work / 1e6) }));
         auto run = [&](const Range& r)
         {
-            std::vector<float> expanded(expand_ ? (size_t)hidden_ * cap * w : 0);
-            std::vector<float> dw((size_t)hidden_ * tileRows * outW);
-            std::vector<float> scratch(kernels::depthwiseScratchSize(w, k, s, 0, tileRows));
+            // Uninitialised (every float is written before it is read): zero-filled vectors cost a
+            // memset of each buffer per band per forward.
+            AutoBuffer<float> expanded(expand_ ? (size_t)hidden_ * cap * w : 0);
+            AutoBuffer<float> dw((size_t)hidden_ * tileRows * outW);
+            AutoBuffer<float> scratch(kernels::depthwiseScratchSize(w, k, s, 0, tileRows));
             for (int band = r.start; band < r.end; band++)
             {
                 const int oy0 = (int)((int64)band * outH / bands), oy1 = (int)((int64)(band + 1) * outH / bands);
