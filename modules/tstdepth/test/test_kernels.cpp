@@ -218,10 +218,11 @@ TEST_P(Kernels_ConvKxK, matches_double_precision_reference)
 
 INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_ConvKxK, testing::Values(
     // im2col (cout >= 8): the head's 64 -> 64, the SFF's 128 -> 64 (K = 1152, past the 256
-    // chunk), a 5x5, stride 2; implicit GEMM on AVX-512 (cout < 8): the head's 64 -> 1 and the
+    // chunk), odd sizes, a 5x5, stride 2; implicit GEMM on AVX-512 (cout < 8): the head's 64 -> 1 and the
     // SFF's 32 -> 2 (several bands of rows), a 5x5, 1-pixel and 1-row planes
     std::make_tuple(64, 64, 13, 160, 3, 1, 1), std::make_tuple(64, 1, 9, 70, 3, 1, 0),
     std::make_tuple(128, 64, 7, 20, 3, 1, 1), std::make_tuple(5, 9, 11, 17, 5, 1, 2),
+    std::make_tuple(16, 8, 9, 33, 3, 1, 2), std::make_tuple(8, 8, 1, 1, 3, 1, 1),
     std::make_tuple(32, 2, 13, 50, 3, 1, 0), std::make_tuple(5, 3, 11, 17, 5, 1, 2),
     std::make_tuple(3, 4, 1, 1, 3, 1, 0), std::make_tuple(2, 3, 1, 40, 3, 1, 1),
     std::make_tuple(3, 16, 15, 21, 3, 2, 1)));
