@@ -172,6 +172,8 @@ INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_DepthwiseConvRows, testing::Values(
     std::make_tuple(2, 8, 17, 3, 1, 2, 1), std::make_tuple(2, 6, 15, 3, 1, 6, 2),
     std::make_tuple(2, 5, 7, 5, 2, 1, 0), std::make_tuple(1, 1, 1, 3, 1, 1, 2),
     std::make_tuple(1, 1, 1, 5, 2, 1, 2), std::make_tuple(2, 4, 129, 3, 2, 7, 1),
+    // output rows 8-15 wide (TST's last encoder rows at 240x320: 10): the 8-float code on AVX-512
+    std::make_tuple(3, 15, 20, 5, 2, 4, 2), std::make_tuple(2, 9, 12, 5, 1, 7, 1),
     // a kernel size TST does not use: the generic path
     std::make_tuple(2, 9, 21, 7, 1, 4, 2), std::make_tuple(2, 9, 21, 7, 2, 4, 1)));
 

@@ -72,28 +72,9 @@ size_t depthwiseScratchSize(int width, int k, int stride, int y0, int y1)
 }
 
 namespace {
-// 8 floats (GCC/Clang vector extension: AVX with the AVX2 baseline, 2 x SSE without).
-typedef float VF __attribute__((vector_size(32)));
-
-inline void deinterleave(const float* s, float* even, float* odd)
-{
-#ifdef __AVX2__
-    const __m256 a = _mm256_loadu_ps(s), b = _mm256_loadu_ps(s + 8);
-    // per 128-bit lane: a0 a2 b0 b2 | a4 a6 b4 b6, then the 64-bit pairs reordered
-    const __m256 e = _mm256_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));
-    const __m256 o = _mm256_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1));
-    _mm256_storeu_ps(even, _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(e), _MM_SHUFFLE(3, 1, 2, 0))));
-    _mm256_storeu_ps(odd, _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(o), _MM_SHUFFLE(3, 1, 2, 0))));
-#else
-    for (int i = 0; i < 8; i++)
-    {
-        even[i] = s[2 * i];
-        odd[i] = s[2 * i + 1];
-    }
-#endif
-}
-
+#define TSTDEPTH_DW_FLOATS 8
 #include "depthwise_rows_impl.hpp"
+#undef TSTDEPTH_DW_FLOATS
 } // namespace
 
 void depthwiseConvRows(const float* src, size_t srcChannelStride, int srcRow0, int height, int width,

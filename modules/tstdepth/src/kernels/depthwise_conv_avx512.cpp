@@ -1,6 +1,6 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// depthwiseConvRows with 16-float vectors: this file alone gets -mavx512f -mavx512bw -mavx512vl
+// depthwiseConvRows with AVX-512 (16- and 8-float vectors): this file alone gets -mavx512f -mavx512bw -mavx512vl
 // -mavx512dq from CMake; depthwise_conv.cpp calls it when useAvx512Kernels() (cpuid).
 #include "cpu_dispatch.hpp"
 #include "depthwise_conv.hpp"
@@ -13,19 +13,20 @@
 
 namespace cv { namespace tstdepth { namespace kernels {
 
+// 16-float vectors where the output rows have at least 16 values; 8-float (AVX-512VL on ymm)
+// ones for narrower rows (TST's last encoder rows at 240x320 are 10 wide), which the 16-float
+// code could only do one value at a time.
 namespace {
-typedef float VF __attribute__((vector_size(64)));
-
-inline void deinterleave(const float* s, float* even, float* odd)
-{
-    const __m512 a = _mm512_loadu_ps(s), b = _mm512_loadu_ps(s + 16);
-    const __m512i evenIdx = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
-    const __m512i oddIdx = _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
-    _mm512_storeu_ps(even, _mm512_permutex2var_ps(a, evenIdx, b));
-    _mm512_storeu_ps(odd, _mm512_permutex2var_ps(a, oddIdx, b));
-}
-
+namespace wide {
+#define TSTDEPTH_DW_FLOATS 16
 #include "depthwise_rows_impl.hpp"
+#undef TSTDEPTH_DW_FLOATS
+}
+namespace narrow {
+#define TSTDEPTH_DW_FLOATS 8
+#include "depthwise_rows_impl.hpp"
+#undef TSTDEPTH_DW_FLOATS
+}
 } // namespace
 
 void depthwiseConvRowsAvx512(const float* src, size_t srcChannelStride, int srcRow0, int height,
@@ -33,8 +34,12 @@ void depthwiseConvRowsAvx512(const float* src, size_t srcChannelStride, int srcR
                              int channels, int y0, int y1, float* dst, size_t dstChannelStride,
                              Activation act, float* scratch, int step)
 {
-    depthwiseRowsDispatch(src, srcChannelStride, srcRow0, height, width, W, bias, k, stride, channels,
-                          y0, y1, dst, dstChannelStride, act, scratch, step);
+    if (convOutputExtent(width, k, stride) >= 16)
+        wide::depthwiseRowsDispatch(src, srcChannelStride, srcRow0, height, width, W, bias, k, stride,
+                                    channels, y0, y1, dst, dstChannelStride, act, scratch, step);
+    else
+        narrow::depthwiseRowsDispatch(src, srcChannelStride, srcRow0, height, width, W, bias, k, stride,
+                                      channels, y0, y1, dst, dstChannelStride, act, scratch, step);
 }
 
 }}} // namespace cv::tstdepth::kernels

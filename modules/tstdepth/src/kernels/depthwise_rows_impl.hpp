@@ -2,10 +2,9 @@
 //
 // The body of depthwiseConvRows (depthwise_conv.hpp) for one SIMD width. Included, inside an
 // anonymous namespace, by depthwise_conv.cpp (8 floats, AVX2 build) and depthwise_conv_avx512.cpp
-// (16 floats, built with -mavx512f): internal linkage keeps the two instantiations apart, so the
-// linker cannot hand the AVX-512 code to a CPU without it. The includer defines, before including:
-//   typedef float VF __attribute__((vector_size(...)));   the vector of V floats
-//   void deinterleave(const float* s, float* even, float* odd)   2V floats -> V even, V odd
+// (16 and 8 floats, built with -mavx512f): internal linkage keeps the instantiations apart, so the
+// linker cannot hand the AVX-512 code to a CPU without it. The includer defines
+// TSTDEPTH_DW_FLOATS (8 or 16) and includes <immintrin.h> first where the ISA has it.
 //
 // Why it is shaped like this (issue 8, perf/NOTES.md): a depthwise output costs k*k FMAs on data
 // already in cache, so the limits are the FMA latency chain and the loads. Each block of outputs
@@ -13,6 +12,43 @@
 // reaches; 8 independent accumulators), the kernel size and stride are template parameters so
 // every tap loop unrolls, and the stride-2 column split runs on vector shuffles instead of a
 // scalar gather.
+
+#if TSTDEPTH_DW_FLOATS == 16
+typedef float VF __attribute__((vector_size(64)));
+
+// 2V consecutive floats -> their V even and V odd ones
+inline void deinterleave(const float* s, float* even, float* odd)
+{
+    const __m512 a = _mm512_loadu_ps(s), b = _mm512_loadu_ps(s + 16);
+    const __m512i evenIdx = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+    const __m512i oddIdx = _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
+    _mm512_storeu_ps(even, _mm512_permutex2var_ps(a, evenIdx, b));
+    _mm512_storeu_ps(odd, _mm512_permutex2var_ps(a, oddIdx, b));
+}
+#elif TSTDEPTH_DW_FLOATS == 8
+// GCC/Clang vector extension: AVX with the AVX2 baseline, 2 x SSE without
+typedef float VF __attribute__((vector_size(32)));
+
+inline void deinterleave(const float* s, float* even, float* odd)
+{
+#ifdef __AVX2__
+    const __m256 a = _mm256_loadu_ps(s), b = _mm256_loadu_ps(s + 8);
+    // per 128-bit lane: a0 a2 b0 b2 | a4 a6 b4 b6, then the 64-bit pairs reordered
+    const __m256 e = _mm256_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));
+    const __m256 o = _mm256_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1));
+    _mm256_storeu_ps(even, _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(e), _MM_SHUFFLE(3, 1, 2, 0))));
+    _mm256_storeu_ps(odd, _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(o), _MM_SHUFFLE(3, 1, 2, 0))));
+#else
+    for (int i = 0; i < 8; i++)
+    {
+        even[i] = s[2 * i];
+        odd[i] = s[2 * i + 1];
+    }
+#endif
+}
+#else
+#error "define TSTDEPTH_DW_FLOATS (8 or 16) before including depthwise_rows_impl.hpp"
+#endif
 
 constexpr int V = (int)(sizeof(VF) / sizeof(float));
 
