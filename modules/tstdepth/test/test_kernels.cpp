@@ -13,9 +13,11 @@
 #include "kernels/conv_gemm.hpp"
 #include "kernels/depthwise_conv.hpp"
 #include "kernels/pointwise_conv.hpp"
+#include "kernels/scratch.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 #include <vector>
 
 namespace opencv_test { namespace {
@@ -228,5 +230,24 @@ INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_ConvKxK, testing::Values(
     std::make_tuple(32, 2, 13, 50, 3, 1, 0), std::make_tuple(5, 3, 11, 17, 5, 1, 2),
     std::make_tuple(3, 4, 1, 1, 3, 1, 0), std::make_tuple(2, 3, 1, 40, 3, 1, 1),
     std::make_tuple(3, 16, 15, 21, 3, 2, 1)));
+
+// The per-thread scratch is what keeps the fused layers from mapping (and page-faulting) fresh
+// buffers in every forward: a slot hands back the same memory while it is big enough, grows when
+// asked for more, and two slots never overlap (one call chain holds several at once).
+TEST(Kernels_ThreadScratch, reuses_a_slot_and_keeps_slots_apart)
+{
+    namespace kn = cv::tstdepth::kernels;
+    float* a = kn::threadScratch(kn::ScratchSlot::ConvTile, 1000);
+    float* b = kn::threadScratch(kn::ScratchSlot::ConvInput, 1000);
+    EXPECT_EQ(kn::threadScratch(kn::ScratchSlot::ConvTile, 500), a);
+    EXPECT_EQ(kn::threadScratch(kn::ScratchSlot::ConvTile, 1000), a);
+    EXPECT_TRUE(b + 1000 <= a || a + 1000 <= b) << "slots overlap";
+    float* grown = kn::threadScratch(kn::ScratchSlot::ConvTile, 1 << 20);
+    grown[(1 << 20) - 1] = 1.f;  // the whole size is usable (ASan checks the bound in CI)
+    EXPECT_EQ(kn::threadScratch(kn::ScratchSlot::ConvTile, 1 << 19), grown);
+    float* other = nullptr;
+    std::thread([&] { other = kn::threadScratch(kn::ScratchSlot::ConvTile, 1000); }).join();
+    EXPECT_NE(other, grown) << "threads must not share a slot";
+}
 
 }} // namespace

@@ -2,6 +2,7 @@
 #include "conv_gemm.hpp"
 #include "depthwise_conv.hpp"
 #include "cpu_dispatch.hpp"
+#include "scratch.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
@@ -58,12 +59,12 @@ static void convKxKImplicitGemm(const float* const* planes, int cin, int height,
 {
     const int p = k / 2, Hp = height + 2 * p, Wp = width + 2 * p, K = cin * k * k;
     const size_t paddedPlane = (size_t)Hp * Wp, outPlane = (size_t)height * width;
-    AutoBuffer<float> padded((size_t)cin * paddedPlane);
+    float* padded = threadScratch(ScratchSlot::ConvInput, (size_t)cin * paddedPlane);
     parallel_for_(Range(0, cin), [&](const Range& r)
     {
         for (int c = r.start; c < r.end; c++)
         {
-            float* d = padded.data() + c * paddedPlane;
+            float* d = padded + c * paddedPlane;
             std::fill(d, d + (size_t)p * Wp, 0.f);
             for (int y = 0; y < height; y++)
             {
@@ -87,7 +88,7 @@ static void convKxKImplicitGemm(const float* const* planes, int cin, int height,
     const int rowsPerBand = (height + bands - 1) / bands;
     auto run = [&](const Range& r)
     {
-        AutoBuffer<float> band((size_t)cout * rowsPerBand * Wp);
+        float* band = threadScratch(ScratchSlot::ConvTile, (size_t)cout * rowsPerBand * Wp);
         for (int b = r.start; b < r.end; b++)
         {
             const int y0 = b * rowsPerBand, y1 = std::min(height, y0 + rowsPerBand);
@@ -95,11 +96,11 @@ static void convKxKImplicitGemm(const float* const* planes, int cin, int height,
                 continue;
             // output (y, x) sits at padded-grid column (y - y0) * Wp + x; the last row ends at x = width
             const int n = (y1 - y0 - 1) * Wp + width;
-            gemmAvx512Offsets(W, padded.data() + (size_t)y0 * Wp, offsets.data(), band.data(), n, cout, K, n,
+            gemmAvx512Offsets(W, padded + (size_t)y0 * Wp, offsets.data(), band, n, cout, K, n,
                               bias, act);
             for (int o = 0; o < cout; o++)
                 for (int y = y0; y < y1; y++)
-                    std::memcpy(out + o * outPlane + (size_t)y * width, band.data() + (size_t)o * n + (size_t)(y - y0) * Wp,
+                    std::memcpy(out + o * outPlane + (size_t)y * width, band + (size_t)o * n + (size_t)(y - y0) * Wp,
                                 sizeof(float) * width);
         }
     };
@@ -128,13 +129,13 @@ void convKxK(const float* const* planes, int cin, int height, int width, int k, 
     const int tiles = (outH + rowsPerTile - 1) / rowsPerTile;
     auto run = [&](const Range& r)
     {
-        AutoBuffer<float> col((size_t)K * rowsPerTile * outW);
+        float* col = threadScratch(ScratchSlot::ConvTile, (size_t)K * rowsPerTile * outW);
         for (int t = r.start; t < r.end; t++)
         {
             const int y0 = t * rowsPerTile, y1 = std::min(outH, y0 + rowsPerTile);
             const int cols = (y1 - y0) * outW;
-            im2colRows(planes, cin, height, width, k, stride, y0, y1, outW, col.data());
-            pointwiseConvBlock(W, bias, col.data(), cols, nullptr, 0, out + (size_t)y0 * outW,
+            im2colRows(planes, cin, height, width, k, stride, y0, y1, outW, col);
+            pointwiseConvBlock(W, bias, col, cols, nullptr, 0, out + (size_t)y0 * outW,
                                outPlane, cout, K, cols, act);
         }
     };

@@ -1,6 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 #include "depthwise_conv.hpp"
 #include "cpu_dispatch.hpp"
+#include "scratch.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
@@ -19,10 +20,10 @@ void depthwiseConv3x3(const float* in, const float* W, const float* bias, float*
     const Activation act = relu6 ? Activation::ReLU6 : Activation::None;
     auto run = [&](const Range& r)
     {
-        AutoBuffer<float> scratch(depthwiseScratchSize(width, 3, 1, 0, height));
+        float* scratch = threadScratch(ScratchSlot::DepthwisePadding, depthwiseScratchSize(width, 3, 1, 0, height));
         depthwiseConvRows(in + r.start * plane, plane, 0, height, width, W + (size_t)r.start * 9,
                           bias ? bias + r.start : nullptr, 3, 1, r.end - r.start, 0, height,
-                          out + r.start * plane, plane, act, scratch.data());
+                          out + r.start * plane, plane, act, scratch);
     };
     if ((double)channels * plane < 1e5)
         run(Range(0, channels));

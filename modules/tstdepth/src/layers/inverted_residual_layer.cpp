@@ -12,6 +12,7 @@
 #include "layer_cost.hpp"
 #include "../kernels/depthwise_conv.hpp"
 #include "../kernels/pointwise_conv.hpp"
+#include "../kernels/scratch.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -147,11 +148,13 @@ private:
                                                  (int)(work / 1e6) }));
         auto run = [&](const Range& r)
         {
-            // Uninitialised (every float is written before it is read): zero-filled vectors cost a
-            // memset of each buffer per band per forward.
-            AutoBuffer<float> expanded(expand_ ? (size_t)hidden_ * cap * w : 0);
-            AutoBuffer<float> dw((size_t)hidden_ * tileRows * outW);
-            AutoBuffer<float> scratch(kernels::depthwiseScratchSize(w, k, s, 0, tileRows));
+            // Per-thread buffers kept between forwards (kernels/scratch.hpp), uninitialised: every
+            // float is written before it is read.
+            float* expanded = kernels::threadScratch(kernels::ScratchSlot::IRExpanded,
+                                                     expand_ ? (size_t)hidden_ * cap * w : 0);
+            float* dw = kernels::threadScratch(kernels::ScratchSlot::IRDepthwise, (size_t)hidden_ * tileRows * outW);
+            float* scratch = kernels::threadScratch(kernels::ScratchSlot::DepthwisePadding,
+                                                    kernels::depthwiseScratchSize(w, k, s, 0, tileRows));
             for (int band = r.start; band < r.end; band++)
             {
                 const int oy0 = (int)((int64)band * outH / bands), oy1 = (int)((int64)(band + 1) * outH / bands);
@@ -173,7 +176,7 @@ private:
                             if (r0 > e0)
                                 for (int c = 0; c < hidden_; c++)
                                 {
-                                    float* base = expanded.data() + (size_t)c * cap * w;
+                                    float* base = expanded + (size_t)c * cap * w;
                                     std::memmove(base, base + (size_t)(r0 - e0) * w, sizeof(float) * keep);
                                 }
                             from = e1;
@@ -181,20 +184,20 @@ private:
                         if (r1 > from)
                             kernels::pointwiseConvBlock(expandConv_.weights.ptr<float>(),
                                 expandConv_.bias.ptr<float>(), x + (size_t)from * w, inPlane, nullptr, 0,
-                                expanded.data() + (size_t)(from - r0) * w, (size_t)cap * w, hidden_,
+                                expanded + (size_t)(from - r0) * w, (size_t)cap * w, hidden_,
                                 inChannels_, (r1 - from) * w, Activation::ReLU);
                         e0 = r0;
                         e1 = r1;
-                        src = expanded.data();
+                        src = expanded;
                         srcStride = (size_t)cap * w;
                         srcRow0 = r0;
                     }
                     const size_t dwStride = (size_t)(ty1 - ty0) * outW;
                     kernels::depthwiseConvRows(src, srcStride, srcRow0, h, w, dwConv_.weights.ptr<float>(),
                                                dwConv_.bias.ptr<float>(), k, s, hidden_, ty0, ty1,
-                                               dw.data(), dwStride, Activation::ReLU, scratch.data());
+                                               dw, dwStride, Activation::ReLU, scratch);
                     kernels::pointwiseConvBlock(projectConv_.weights.ptr<float>(),
-                        projectConv_.bias.ptr<float>(), dw.data(), dwStride,
+                        projectConv_.bias.ptr<float>(), dw, dwStride,
                         residual_ ? x + (size_t)ty0 * outW : nullptr, inPlane,
                         y + (size_t)ty0 * outW, outPlane, outChannels_, hidden_, (int)dwStride);
                 }
