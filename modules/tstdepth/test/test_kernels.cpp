@@ -106,26 +106,29 @@ INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_PointwiseConvBlock, testing::Values(
     std::make_tuple(8, 257, 16, 1, true, false), std::make_tuple(16, 24, 17, 0, false, false),
     std::make_tuple(24, 513, 32, 2, true, true)));
 
-// One channel-plane input of height x width, its depthwise k x k stride s conv in double.
-static std::vector<double> depthwiseReference(const std::vector<float>& in, const std::vector<float>& W,
-                                              const std::vector<float>& bias, int channels, int h, int w,
-                                              int k, int s, Activation act)
+// A k x k stride s convolution (zero padding k/2) of channel planes in double: dense (W: cout x
+// cin x k x k) or depthwise (cout = cin, W: cin x k x k).
+static std::vector<double> convReference(const std::vector<float>& in, const std::vector<float>& W,
+                                         const std::vector<float>& bias, int cin, int cout, int h, int w,
+                                         int k, int s, Activation act, bool depthwise)
 {
     const int p = k / 2, oh = (h + 2 * p - k) / s + 1, ow = (w + 2 * p - k) / s + 1;
-    std::vector<double> out((size_t)channels * oh * ow);
-    for (int c = 0; c < channels; c++)
+    std::vector<double> out((size_t)cout * oh * ow);
+    for (int o = 0; o < cout; o++)
         for (int y = 0; y < oh; y++)
             for (int x = 0; x < ow; x++)
             {
-                double sum = bias[c];
-                for (int ky = 0; ky < k; ky++)
-                    for (int kx = 0; kx < k; kx++)
-                    {
-                        const int iy = y * s + ky - p, ix = x * s + kx - p;
-                        if (iy >= 0 && iy < h && ix >= 0 && ix < w)
-                            sum += (double)W[(size_t)(c * k + ky) * k + kx] * in[((size_t)c * h + iy) * w + ix];
-                    }
-                out[((size_t)c * oh + y) * ow + x] = activate(sum, act);
+                double sum = bias[o];
+                for (int c = depthwise ? o : 0; c < (depthwise ? o + 1 : cin); c++)
+                    for (int ky = 0; ky < k; ky++)
+                        for (int kx = 0; kx < k; kx++)
+                        {
+                            const int iy = y * s + ky - p, ix = x * s + kx - p;
+                            const size_t wi = ((size_t)(depthwise ? o : o * cin + c) * k + ky) * k + kx;
+                            if (iy >= 0 && iy < h && ix >= 0 && ix < w)
+                                sum += (double)W[wi] * in[((size_t)c * h + iy) * w + ix];
+                        }
+                out[((size_t)o * oh + y) * ow + x] = activate(sum, act);
             }
     return out;
 }
@@ -143,7 +146,7 @@ TEST_P(Kernels_DepthwiseConvRows, matches_double_precision_reference)
     const int oh = kn::convOutputExtent(h, k, s), ow = kn::convOutputExtent(w, k, s);
     const std::vector<float> in = randomVector(rng, (size_t)channels * h * w, -2.f, 2.f);
     const std::vector<float> W = randomVector(rng, (size_t)channels * k * k), bias = randomVector(rng, channels);
-    const std::vector<double> ref = depthwiseReference(in, W, bias, channels, h, w, k, s, act);
+    const std::vector<double> ref = convReference(in, W, bias, channels, channels, h, w, k, s, act, true);
 
     // The output rows in calls of rowsPerCall rows (as the fused IR layer's tiles do), each call
     // writing its rows to its own buffer (dst channel stride = the call's rows x ow).
@@ -198,25 +201,10 @@ TEST_P(Kernels_ConvKxK, matches_double_precision_reference)
     std::vector<float> out((size_t)cout * oh * ow);
     kn::convKxK(planes.data(), cin, h, w, k, s, W.data(), bias.data(), cout, out.data(), act);
 
-    std::vector<double> ref(out.size());
+    const std::vector<double> ref = convReference(in, W, bias, cin, cout, h, w, k, s, act, false);
     std::vector<size_t> where(out.size());
-    for (int o = 0; o < cout; o++)
-        for (int y = 0; y < oh; y++)
-            for (int x = 0; x < ow; x++)
-            {
-                double sum = bias[o];
-                for (int c = 0; c < cin; c++)
-                    for (int ky = 0; ky < k; ky++)
-                        for (int kx = 0; kx < k; kx++)
-                        {
-                            const int iy = y * s + ky - p, ix = x * s + kx - p;
-                            if (iy >= 0 && iy < h && ix >= 0 && ix < w)
-                                sum += (double)W[((size_t)(o * cin + c) * k + ky) * k + kx] * in[((size_t)c * h + iy) * w + ix];
-                        }
-                const size_t i = ((size_t)o * oh + y) * ow + x;
-                ref[i] = activate(sum, act);
-                where[i] = i;
-            }
+    for (size_t i = 0; i < where.size(); i++)
+        where[i] = i;
     EXPECT_LE(relativeError(out, ref, where), 1e-5);
 }
 

@@ -121,19 +121,19 @@ inline void depthwiseBlock(const float* base, int step, int half, const float* w
         }
 }
 
-// Outputs [x0, outW) of one row narrower than a vector, one at a time.
-template<int K, int S>
+// Outputs [x0, outW) of one row one at a time (rows narrower than a vector; kernel sizes without
+// a vector instantiation).
 inline void depthwiseScalar(const float* base, int step, int half, const float* w, float b, float* d,
-                            int x0, int outW, Activation act)
+                            int k, int stride, int x0, int outW, Activation act)
 {
     for (int x = x0; x < outW; x++)
     {
         float s = b;
-        for (int ky = 0; ky < K; ky++)
+        for (int ky = 0; ky < k; ky++)
         {
             const float* pr = base + (size_t)ky * step;
-            for (int kx = 0; kx < K; kx++)
-                s += w[ky * K + kx] * (S == 1 ? pr[x + kx] : pr[(kx & 1) * half + (kx >> 1) + x]);
+            for (int kx = 0; kx < k; kx++)
+                s += w[ky * k + kx] * (stride == 1 ? pr[x + kx] : pr[(kx & 1) * half + (kx >> 1) + x]);
         }
         if (act != Activation::None)
             s = std::max(s, 0.f);
@@ -194,88 +194,58 @@ inline void padRow(const float* row, int width, int p, int stride, int step, flo
     }
 }
 
-template<int K, int S>
-void depthwiseRowsT(const float* src, size_t srcChannelStride, int srcRow0, int height, int width,
-                    const float* W, const float* bias, int channels, int y0, int y1, float* dst,
-                    size_t dstChannelStride, Activation act, float* padded, int step)
+// The padded rows [firstRow, firstRow + rows) of one channel (image row y at
+// src + (y - srcRow0) * width), zero rows outside [0, height).
+inline void padRows(const float* src, int srcRow0, int height, int width, int p, int stride, int step,
+                    int firstRow, int rows, float* padded)
 {
-    const int p = K / 2, outW = convOutputExtent(width, K, S);
-    const int rows = (y1 - y0 - 1) * S + K, firstRow = y0 * S - p;
-    const int half = step / 2;
-    for (int c = 0; c < channels; c++)
+    for (int r = 0; r < rows; r++)
     {
-        const float* s = src + c * srcChannelStride;
-        for (int r = 0; r < rows; r++)
-        {
-            float* d = padded + (size_t)r * step;
-            const int y = firstRow + r;
-            if (y < 0 || y >= height)
-                std::fill(d, d + step, 0.f);
-            else
-                padRow(s + (ptrdiff_t)(y - srcRow0) * width, width, p, S, step, d);
-        }
-        const float* w = W + (size_t)c * K * K;
-        const float b = bias ? bias[c] : 0.f;
-        float* out = dst + c * dstChannelStride;
-        int y = y0;
-        if (outW < V)
-            for (; y < y1; y++)
-                depthwiseScalar<K, S>(padded + (size_t)(y - y0) * S * step, step, half, w, b,
-                                      out + (size_t)(y - y0) * outW, 0, outW, act);
-        for (; y + 4 <= y1; y += 4)
-            depthwiseRows<K, S, 4>(padded + (size_t)(y - y0) * S * step, step, half, w, b,
-                                   out + (size_t)(y - y0) * outW, outW, act);
-        for (; y + 2 <= y1; y += 2)
-            depthwiseRows<K, S, 2>(padded + (size_t)(y - y0) * S * step, step, half, w, b,
-                                   out + (size_t)(y - y0) * outW, outW, act);
-        for (; y < y1; y++)
-            depthwiseRows<K, S, 1>(padded + (size_t)(y - y0) * S * step, step, half, w, b,
-                                   out + (size_t)(y - y0) * outW, outW, act);
+        float* d = padded + (size_t)r * step;
+        const int y = firstRow + r;
+        if (y < 0 || y >= height)
+            std::fill(d, d + step, 0.f);
+        else
+            padRow(src + (ptrdiff_t)(y - srcRow0) * width, width, p, stride, step, d);
     }
 }
 
-// The generic kernel size (not used by TST, which has 3 and 5): one tap loop, runtime k.
-inline void depthwiseRowsGeneric(const float* src, size_t srcChannelStride, int srcRow0, int height,
-                                 int width, const float* W, const float* bias, int k, int stride,
-                                 int channels, int y0, int y1, float* dst, size_t dstChannelStride,
-                                 Activation act, float* padded, int step)
+// K = S = 0: a kernel size without a vector instantiation (TST has 3 and 5 only), k and stride at
+// run time, one output at a time.
+template<int K, int S>
+void depthwiseRowsT(const float* src, size_t srcChannelStride, int srcRow0, int height, int width,
+                    const float* W, const float* bias, int k, int stride, int channels, int y0, int y1,
+                    float* dst, size_t dstChannelStride, Activation act, float* padded, int step)
 {
+    constexpr bool generic = K == 0;
+    if constexpr (!generic)
+    {
+        k = K;
+        stride = S;
+    }
     const int p = k / 2, outW = convOutputExtent(width, k, stride);
     const int rows = (y1 - y0 - 1) * stride + k, firstRow = y0 * stride - p;
     const int half = step / 2;
     for (int c = 0; c < channels; c++)
     {
-        const float* s = src + c * srcChannelStride;
-        for (int r = 0; r < rows; r++)
-        {
-            float* d = padded + (size_t)r * step;
-            const int y = firstRow + r;
-            if (y < 0 || y >= height)
-                std::fill(d, d + step, 0.f);
-            else
-                padRow(s + (ptrdiff_t)(y - srcRow0) * width, width, p, stride, step, d);
-        }
+        padRows(src + c * srcChannelStride, srcRow0, height, width, p, stride, step, firstRow, rows, padded);
         const float* w = W + (size_t)c * k * k;
         const float b = bias ? bias[c] : 0.f;
-        for (int y = y0; y < y1; y++)
+        float* out = dst + c * dstChannelStride;
+        auto base = [&](int y) { return padded + (size_t)(y - y0) * stride * step; };
+        auto row = [&](int y) { return out + (size_t)(y - y0) * outW; };
+        int y = y0;
+        if (generic || outW < V)
+            for (; y < y1; y++)
+                depthwiseScalar(base(y), step, half, w, b, row(y), k, stride, 0, outW, act);
+        if constexpr (!generic)
         {
-            const float* base = padded + (size_t)(y - y0) * stride * step;
-            float* d = dst + c * dstChannelStride + (size_t)(y - y0) * outW;
-            for (int x = 0; x < outW; x++)
-            {
-                float acc = b;
-                for (int ky = 0; ky < k; ky++)
-                    for (int kx = 0; kx < k; kx++)
-                    {
-                        const float* pr = base + (size_t)ky * step;
-                        acc += w[ky * k + kx] * (stride == 1 ? pr[x + kx] : pr[(kx & 1) * half + (kx >> 1) + x]);
-                    }
-                if (act != Activation::None)
-                    acc = std::max(acc, 0.f);
-                if (act == Activation::ReLU6)
-                    acc = std::min(acc, 6.f);
-                d[x] = acc;
-            }
+            for (; y + 4 <= y1; y += 4)
+                depthwiseRows<K, S, 4>(base(y), step, half, w, b, row(y), outW, act);
+            for (; y + 2 <= y1; y += 2)
+                depthwiseRows<K, S, 2>(base(y), step, half, w, b, row(y), outW, act);
+            for (; y < y1; y++)
+                depthwiseRows<K, S, 1>(base(y), step, half, w, b, row(y), outW, act);
         }
     }
 }
@@ -287,13 +257,13 @@ inline void depthwiseRowsDispatch(const float* src, size_t srcChannelStride, int
 {
 #define TSTDEPTH_DW_CASE(K, S) \
     if (k == K && stride == S) \
-        return depthwiseRowsT<K, S>(src, srcChannelStride, srcRow0, height, width, W, bias, channels, \
-                                    y0, y1, dst, dstChannelStride, act, padded, step);
+        return depthwiseRowsT<K, S>(src, srcChannelStride, srcRow0, height, width, W, bias, k, stride, \
+                                    channels, y0, y1, dst, dstChannelStride, act, padded, step);
     TSTDEPTH_DW_CASE(3, 1)
     TSTDEPTH_DW_CASE(3, 2)
     TSTDEPTH_DW_CASE(5, 1)
     TSTDEPTH_DW_CASE(5, 2)
 #undef TSTDEPTH_DW_CASE
-    depthwiseRowsGeneric(src, srcChannelStride, srcRow0, height, width, W, bias, k, stride, channels,
+    depthwiseRowsT<0, 0>(src, srcChannelStride, srcRow0, height, width, W, bias, k, stride, channels,
                          y0, y1, dst, dstChannelStride, act, padded, step);
 }
