@@ -235,13 +235,15 @@ private:
     void run(const std::vector<Mat>& images, const std::function<void(size_t, const Mat&)>& sink)
     {
         const int64 t0 = getTickCount();
-        std::vector<Mat> planes;  // normalised RGB at the network size, one per image
+        // normalised RGB at the network size, one per image; members, so that their memory is
+        // reused from frame to frame (see toNetworkInput)
+        planes_.resize(images.size());
         for (size_t i = 0; i < images.size(); i++)
-            planes.push_back(toNetworkInput(images[i], params_.inputSize, params_.mean, params_.std,
-                                            format("image %d", (int)i)));
-        const Mat blob = dnn::blobFromImages(planes, 1.0, Size(), Scalar(), /*swapRB=*/false, false, CV_32F);
+            toNetworkInput(images[i], params_.inputSize, params_.mean, params_.std,
+                           format("image %d", (int)i), work_, planes_[i]);
+        dnn::blobFromImages(planes_, blob_, 1.0, Size(), Scalar(), /*swapRB=*/false, false, CV_32F);
 
-        net_.setInput(blob);
+        net_.setInput(blob_);
         const int64 t1 = getTickCount();
         const Mat out = net_.forward();  // a view that the next forward overwrites: copied below
         lastForwardMs_ = (getTickCount() - t1) * 1000.0 / getTickFrequency();
@@ -257,6 +259,8 @@ private:
     }
 
     mutable std::mutex mutex_;  // estimate() / estimateBatch() may be called from several threads
+    std::vector<Mat> planes_;   // run()'s preprocessing buffers, under mutex_
+    Mat work_, blob_;
     dnn::Net net_;
     Params params_;
     std::map<std::string, std::string> metadata_;

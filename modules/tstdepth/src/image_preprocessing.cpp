@@ -38,8 +38,8 @@ Mat shrinkByArea(const Mat& image, const Size& size, double scale)
 
 } // namespace
 
-Mat toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, const Scalar& std,
-                   const std::string& what)
+void toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, const Scalar& std,
+                    const std::string& what, Mat& work, Mat& out)
 {
     if (image.empty())
         CV_Error(Error::StsBadArg, what + " is empty");
@@ -82,18 +82,23 @@ Mat toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, const
     // versions of one picture would not give the same depth. Shrinking averages (INTER_AREA) so
     // small textures do not alias; enlarging interpolates. Channels are resampled independently,
     // so the colour conversion comes after the resize, at the network size.
-    Mat resized;
     const bool shrinkAny = size.width < image.cols || size.height < image.rows;
     const bool enlargeAny = size.width > image.cols || size.height > image.rows;
+    Mat resized;
     if (shrinkAny && !enlargeAny)
         resized = shrinkByArea(image, size, scale);  // bounded memory for huge images
+    else if (!enlargeAny)
+    {
+        image.convertTo(work, CV_32F, scale);  // already the network's size
+        resized = work;
+    }
     else
     {
         Mat scaled;
         image.convertTo(scaled, CV_32F, scale);
-        resize(scaled, resized, size, 0, 0, shrinkAny ? INTER_AREA : INTER_LINEAR);
+        resize(scaled, work, size, 0, 0, shrinkAny ? INTER_AREA : INTER_LINEAR);
+        resized = work;
     }
-    Mat out;
     if (cn == 1) cvtColor(resized, out, COLOR_GRAY2RGB);
     else if (cn == 3) cvtColor(resized, out, COLOR_BGR2RGB);
     else cvtColor(resized, out, COLOR_BGRA2RGB);
@@ -101,7 +106,6 @@ Mat toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, const
     // `out` is RGB now, the order mean and std are given in.
     subtract(out, Scalar(mean[0], mean[1], mean[2]), out);
     divide(out, Scalar(std[0], std[1], std[2]), out);
-    return out;
 }
 
 }} // namespace cv::tstdepth

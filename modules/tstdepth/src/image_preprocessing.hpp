@@ -18,9 +18,11 @@ const double kFloatRangeTolerance = 0.01;
  *  holding NaN or Inf or values outside [0, 1] (+- kFloatRangeTolerance), and images of more than
  *  kMaxImagePixels get a cv::Exception whose message starts with `what` ("image 0"). Shrinking
  *  works in strips: the working memory is about rows x size.width floats, not a float copy of
- *  the whole image. */
-Mat toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, const Scalar& std,
-                   const std::string& what);
+ *  the whole image. The result goes to `out`, with `work` as scratch: both keep their memory when
+ *  size and type match, so an estimator that holds them allocates nothing per frame (fresh
+ *  multi-megabyte buffers cost a page fault per 4 KB in every call once glibc maps them). */
+void toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, const Scalar& std,
+                    const std::string& what, Mat& work, Mat& out);
 
 }} // namespace cv::tstdepth
 
