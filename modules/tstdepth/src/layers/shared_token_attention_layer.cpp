@@ -9,7 +9,6 @@
 #include "layer_cost.hpp"
 #include "../kernels/pointwise_conv.hpp"
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <climits>
 
@@ -18,8 +17,6 @@ namespace cv { namespace tstdepth {
 const char* const SharedTokenAttentionLayer::kType = "tstdepth.SharedTokenAttention";
 
 namespace {
-
-using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 class SharedTokenAttentionLayerImpl CV_FINAL : public SharedTokenAttentionLayer,
                                                public LayerCostReporter
@@ -89,7 +86,7 @@ public:
         internals.push_back(dnn::shape(n, numHeads_ * keyDim_, global));    // k
         internals.push_back(dnn::shape(n, numHeads_ * valueDim_, global));  // v
         internals.push_back(dnn::shape(n, numHeads_ * valueDim_, local));   // o = attention output
-        internals.push_back(dnn::shape(n * numHeads_, local, global));      // attention weights
+        internals.push_back(dnn::shape(n * numHeads_, global, local));      // attention weights, transposed
         return false;
     }
 
@@ -125,27 +122,60 @@ public:
                                    v + (size_t)b * vC * global, vC, globalChannels_, global);
         }
 
-        // One task per (sample, head): its scores are local x global, independent of the others.
+        // One task per (sample, head): its scores are independent of the others. They are kept
+        // transposed (global x local), so that both products are GEMMs of the 1x1-conv kernel
+        // on channel-major operands (scores^T = (scale k)^T q, o = ReLU6(v scores^T)) and the
+        // softmax over the global positions runs down columns, across consecutive floats.
         parallel_for_(Range(0, n * numHeads_), [&](const Range& r)
         {
+            AutoBuffer<float> keysT((size_t)global * keyDim_), columnMax(local), columnScale(local);
             for (int task = r.start; task < r.end; task++)
             {
                 const int b = task / numHeads_, h = task % numHeads_;
-                Eigen::Map<const RowMajor> qh(q + ((size_t)b * qkC + h * keyDim_) * local, keyDim_, local);
-                Eigen::Map<const RowMajor> kh(k + ((size_t)b * qkC + h * keyDim_) * global, keyDim_, global);
-                Eigen::Map<const RowMajor> vh(v + ((size_t)b * vC + h * valueDim_) * global, valueDim_, global);
-                Eigen::Map<RowMajor> oh(o + ((size_t)b * vC + h * valueDim_) * local, valueDim_, local);
-                Eigen::Map<RowMajor> scores(a + (size_t)task * local * global, local, global);
-
-                scores.noalias() = (scale_ * qh.transpose()) * kh;
-                for (int i = 0; i < local; i++)  // softmax over the global positions
+                const float* qh = q + ((size_t)b * qkC + h * keyDim_) * local;
+                const float* kh = k + ((size_t)b * qkC + h * keyDim_) * global;
+                const float* vh = v + ((size_t)b * vC + h * valueDim_) * global;
+                float* oh = o + ((size_t)b * vC + h * valueDim_) * local;
+                float* scoresT = a + (size_t)task * local * global;
+                for (int c = 0; c < keyDim_; c++)
+                    for (int j = 0; j < global; j++)
+                        keysT[(size_t)j * keyDim_ + c] = scale_ * kh[(size_t)c * global + j];
+                kernels::pointwiseConvBlock(keysT.data(), nullptr, qh, local, nullptr, 0, scoresT, local,
+                                            global, keyDim_, local);
+                // softmax over the global positions (the rows), for every local position
+                std::copy(scoresT, scoresT + local, columnMax.data());
+                for (int j = 1; j < global; j++)
                 {
-                    auto row = scores.row(i);
-                    row = (row.array() - row.maxCoeff()).exp();
-                    row *= 1.f / row.sum();
+                    const float* row = scoresT + (size_t)j * local;
+                    for (int i = 0; i < local; i++)
+                        columnMax[i] = std::max(columnMax[i], row[i]);
                 }
-                oh.noalias() = vh * scores.transpose();
-                oh = oh.cwiseMax(0.f).cwiseMin(6.f);  // ReLU6 before the projection (TopFormer)
+                for (int j = 0; j < global; j++)
+                {
+                    float* row = scoresT + (size_t)j * local;
+                    for (int i = 0; i < local; i++)
+                        row[i] -= columnMax[i];
+                }
+                Mat all(global, local, CV_32F, scoresT);
+                cv::exp(all, all);
+                std::fill(columnScale.data(), columnScale.data() + local, 0.f);
+                for (int j = 0; j < global; j++)
+                {
+                    const float* row = scoresT + (size_t)j * local;
+                    for (int i = 0; i < local; i++)
+                        columnScale[i] += row[i];
+                }
+                for (int i = 0; i < local; i++)
+                    columnScale[i] = 1.f / columnScale[i];
+                for (int j = 0; j < global; j++)
+                {
+                    float* row = scoresT + (size_t)j * local;
+                    for (int i = 0; i < local; i++)
+                        row[i] *= columnScale[i];
+                }
+                // ReLU6 before the projection (TopFormer)
+                kernels::pointwiseConvBlock(vh, nullptr, scoresT, local, nullptr, 0, oh, local, valueDim_,
+                                            global, local, kernels::Activation::ReLU6);
             }
         });
 
