@@ -40,12 +40,12 @@ void pointwiseConvBlock(const float* W, const float* bias, const float* in, size
 }
 
 void pointwiseConv(const float* W, const float* bias, const float* in, const float* residual,
-                   float* out, int cout, int cin, int positions)
+                   float* out, int cout, int cin, int positions, Activation act)
 {
     auto block = [&](int p0, int p1)
     {
         pointwiseConvBlock(W, bias, in + p0, positions, residual ? residual + p0 : nullptr,
-                           positions, out + p0, positions, cout, cin, p1 - p0);
+                           positions, out + p0, positions, cout, cin, p1 - p0, act);
     };
 
     // Below ~1 MMAC a second thread costs more than it saves (the tokens of TST are 300 positions).

@@ -9,13 +9,13 @@ namespace cv { namespace tstdepth { namespace kernels {
 //! The activation a kernel applies to its output (after bias and residual).
 enum class Activation { None, ReLU, ReLU6 };
 
-/** out = W * in + bias (+ residual), the 1x1 convolution of one sample as a GEMM.
+/** out = act(W * in + bias (+ residual)), the 1x1 convolution of one sample as a GEMM.
  *  W: cout x cin row-major; in, out, residual: channel-major planes (cin x positions,
  *  cout x positions). bias and residual may be null. out must not alias in. Runs on Eigen's
  *  vectorised GEMM (cv::gemm is the reference BLAS on Debian, ~5 GFLOP/s), split over column
  *  blocks with cv::parallel_for_ when the product is large enough to pay for the threads. */
 void pointwiseConv(const float* W, const float* bias, const float* in, const float* residual,
-                   float* out, int cout, int cin, int positions);
+                   float* out, int cout, int cin, int positions, Activation act = Activation::None);
 
 /** The single-threaded block behind pointwiseConv, on strided operands: row c of `in` (cin rows
  *  of `columns` values) starts at in + c * inStride, row o of out at out + o * outStride (same for

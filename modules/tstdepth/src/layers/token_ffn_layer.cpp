@@ -77,10 +77,8 @@ public:
         for (int b = 0; b < n; b++)
         {
             kernels::pointwiseConv(fc1_.weights.ptr<float>(), fc1_.bias.ptr<float>(), t.ptr<float>(b),
-                                   nullptr, a, hidden_, channels_, positions);
-            if (actAfterFc1_)
-                for (size_t i = 0; i < (size_t)hidden_ * positions; i++)
-                    a[i] = std::min(std::max(a[i], 0.f), 6.f);
+                                   nullptr, a, hidden_, channels_, positions,
+                                   actAfterFc1_ ? kernels::Activation::ReLU6 : kernels::Activation::None);
             kernels::depthwiseConv3x3(a, dw_.weights.ptr<float>(), dw_.bias.ptr<float>(), d,
                                       hidden_, h, w, /*relu6=*/true);
             kernels::pointwiseConv(fc2_.weights.ptr<float>(), fc2_.bias.ptr<float>(), d,
