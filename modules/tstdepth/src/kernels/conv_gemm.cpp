@@ -47,13 +47,13 @@ static void im2colRows(const float* const* planes, int cin, int height, int widt
             }
 }
 
-// Stride 1 on AVX-512 CPUs with few output channels: an implicit GEMM. The input is copied once into zero-padded planes
-// (Hp x Wp); on that grid, row (c, ky, kx) of the unfolded matrix is channel c's padded plane
-// shifted by ky * Wp + kx, so the GEMM reads it in place through a table of row offsets instead
-// of an im2col buffer k*k times the input (for the head's 64 -> 64 3x3 at 120x160: 44 MB written
-// and read again per forward). Output rows are computed on the padded grid, so a band of rows is
-// one contiguous run of columns; the 2p columns between rows are dropped when the band is copied
-// out.
+// Stride 1 on AVX-512 CPUs with few output channels: an implicit GEMM. The input is copied once
+// into zero-padded planes (Hp x Wp); on that grid, row (c, ky, kx) of the unfolded matrix is
+// channel c's padded plane shifted by ky * Wp + kx, so the GEMM reads it in place through a table
+// of row offsets instead of an im2col buffer k*k times the input's size (for the head's 64 -> 1
+// 3x3 at 120x160, a GEMV-like product bound by reading that buffer). Output rows are computed on
+// the padded grid, so a band of rows is one contiguous run of columns; the 2p columns between
+// rows are dropped when the band is copied out.
 static void convKxKImplicitGemm(const float* const* planes, int cin, int height, int width, int k,
                                 const float* W, const float* bias, int cout, float* out, Activation act)
 {

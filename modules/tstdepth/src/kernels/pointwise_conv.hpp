@@ -11,9 +11,11 @@ enum class Activation { None, ReLU, ReLU6 };
 
 /** out = act(W * in + bias (+ residual)), the 1x1 convolution of one sample as a GEMM.
  *  W: cout x cin row-major; in, out, residual: channel-major planes (cin x positions,
- *  cout x positions). bias and residual may be null. out must not alias in. Runs on Eigen's
- *  vectorised GEMM (cv::gemm is the reference BLAS on Debian, ~5 GFLOP/s), split over column
- *  blocks with cv::parallel_for_ when the product is large enough to pay for the threads. */
+ *  cout x positions). bias and residual may be null. out must not alias in or residual (it holds
+ *  partial sums between chunks of the inner dimension). Runs on pointwiseConvBlock (the AVX-512
+ *  micro-kernel, or Eigen's GEMM; cv::gemm is the reference BLAS on Debian, ~5 GFLOP/s), split
+ *  over column blocks with cv::parallel_for_ when the product is large enough to pay for the
+ *  threads. */
 void pointwiseConv(const float* W, const float* bias, const float* in, const float* residual,
                    float* out, int cout, int cin, int positions, Activation act = Activation::None);
 
