@@ -99,7 +99,9 @@ if(TSTDEPTH_BUILD_TESTS)
   file(GLOB perf_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/perf/*.cpp)
   add_executable(opencv_perf_tstdepth ${perf_sources})
   target_link_libraries(opencv_perf_tstdepth PRIVATE opencv_tstdepth tstdepth_ts)
-  target_include_directories(opencv_perf_tstdepth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/perf)
+  # src/ too: perf_kernels.cpp times the internal kernels directly
+  target_include_directories(opencv_perf_tstdepth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/perf
+                                                          ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_definitions(opencv_perf_tstdepth PRIVATE
     TSTDEPTH_TEST_DATA_DIR="${TSTDEPTH_TESTDATA_DIR}" TSTDEPTH_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
   # A smoke run so a broken perf binary is caught by ctest; timings are read from the binary itself.

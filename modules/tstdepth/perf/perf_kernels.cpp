@@ -1,0 +1,85 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
+// The compute kernels under the fused layers, alone, at TST's shapes for a 480x640 input (their
+// accuracy tests: test/test_kernels.cpp). TSTDEPTH_DISABLE_AVX512=1 times the AVX2 / Eigen path.
+#include "perf_precomp.hpp"
+
+#include "kernels/conv_gemm.hpp"
+#include "kernels/depthwise_conv.hpp"
+#include "kernels/pointwise_conv.hpp"
+
+#include <vector>
+
+namespace opencv_test { namespace {
+namespace kn = cv::tstdepth::kernels;
+
+static std::vector<float> randomFloats(size_t n)
+{
+    std::vector<float> v(n);
+    Mat m(1, (int)n, CV_32F, v.data());
+    randu(m, -1, 1);
+    return v;
+}
+
+// cout, cin, positions: layers.1's expand (16 -> 64 on 2 rows of 320), layers.2's project
+// (96 -> 32 on 6 rows of 160), layers.8's expand (160 -> 960 on 15x20), the head's im2col'd 3x3
+// (576 -> 64 on 2 rows of 160)
+struct GemmShape { int cout, cin, positions; };
+static const GemmShape kGemms[] = { {64, 16, 640}, {32, 96, 960}, {960, 160, 300}, {64, 576, 320} };
+
+typedef perf::TestBaseWithParam<int> TstKernel_Gemm;
+
+PERF_TEST_P(TstKernel_Gemm, pointwiseConvBlock, testing::Values(0, 1, 2, 3))
+{
+    const GemmShape g = kGemms[GetParam()];
+    const std::vector<float> W = randomFloats((size_t)g.cout * g.cin), in = randomFloats((size_t)g.cin * g.positions);
+    const std::vector<float> bias = randomFloats(g.cout);
+    std::vector<float> out((size_t)g.cout * g.positions);
+    TEST_CYCLE() kn::pointwiseConvBlock(W.data(), bias.data(), in.data(), g.positions, nullptr, 0, out.data(),
+                                        g.positions, g.cout, g.cin, g.positions, kn::Activation::ReLU);
+    SANITY_CHECK_NOTHING();
+}
+
+// channels, height, width, kernel, stride: layers.1 (3x3 s2 at 240x320), layers.4 (5x5 s1 at
+// 60x80), layers.7 (5x5 s2 at 30x40), layers.8 (5x5 s1 at 15x20); whole planes in one call
+struct DepthwiseShape { int channels, h, w, k, s; };
+static const DepthwiseShape kDepthwise[] = { {64, 240, 320, 3, 2}, {192, 60, 80, 5, 1}, {768, 30, 40, 5, 2},
+                                             {960, 15, 20, 5, 1} };
+
+typedef perf::TestBaseWithParam<int> TstKernel_Depthwise;
+
+PERF_TEST_P(TstKernel_Depthwise, depthwiseConvRows, testing::Values(0, 1, 2, 3))
+{
+    const DepthwiseShape d = kDepthwise[GetParam()];
+    const int oh = kn::convOutputExtent(d.h, d.k, d.s), ow = kn::convOutputExtent(d.w, d.k, d.s);
+    const std::vector<float> in = randomFloats((size_t)d.channels * d.h * d.w);
+    const std::vector<float> W = randomFloats((size_t)d.channels * d.k * d.k), bias = randomFloats(d.channels);
+    std::vector<float> out((size_t)d.channels * oh * ow), scratch(kn::depthwiseScratchSize(d.w, d.k, d.s, 0, oh));
+    TEST_CYCLE() kn::depthwiseConvRows(in.data(), (size_t)d.h * d.w, 0, d.h, d.w, W.data(), bias.data(), d.k, d.s,
+                                       d.channels, 0, oh, out.data(), (size_t)oh * ow, kn::Activation::ReLU,
+                                       scratch.data());
+    SANITY_CHECK_NOTHING();
+}
+
+// cin, cout, height, width: the head's 64 -> 64 (im2col) and 64 -> 1 (implicit GEMM on AVX-512)
+// at 120x160, fusion3's 128 -> 64 at 60x80
+struct ConvShape { int cin, cout, h, w; };
+static const ConvShape kConvs[] = { {64, 64, 120, 160}, {64, 1, 120, 160}, {128, 64, 60, 80} };
+
+typedef perf::TestBaseWithParam<int> TstKernel_Conv3x3;
+
+PERF_TEST_P(TstKernel_Conv3x3, convKxK, testing::Values(0, 1, 2))
+{
+    const ConvShape c = kConvs[GetParam()];
+    const std::vector<float> in = randomFloats((size_t)c.cin * c.h * c.w);
+    const std::vector<float> W = randomFloats((size_t)c.cout * c.cin * 9), bias = randomFloats(c.cout);
+    std::vector<const float*> planes;
+    for (int i = 0; i < c.cin; i++)
+        planes.push_back(in.data() + (size_t)i * c.h * c.w);
+    std::vector<float> out((size_t)c.cout * c.h * c.w);
+    TEST_CYCLE() kn::convKxK(planes.data(), c.cin, c.h, c.w, 3, 1, W.data(), bias.data(), c.cout, out.data(),
+                             kn::Activation::ReLU);
+    SANITY_CHECK_NOTHING();
+}
+
+}} // namespace
