@@ -45,7 +45,7 @@ check_cxx_compiler_flag("-mavx512f -mavx512bw -mavx512vl -mavx512dq" TSTDEPTH_HA
 if(TSTDEPTH_HAVE_AVX512_FLAGS AND NOT TSTDEPTH_CPU_BASELINE STREQUAL "NONE")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/gemm_avx512.cpp
                               ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/depthwise_conv_avx512.cpp PROPERTIES
-    COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mfma;-Wno-maybe-uninitialized")
+    COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mfma;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 endif()
 
 if(TSTDEPTH_BUILD_TESTS)
