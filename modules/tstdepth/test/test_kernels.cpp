@@ -52,6 +52,15 @@ static double relativeError(const std::vector<float>& got, const std::vector<dou
     return err / scale;
 }
 
+// The same over every element.
+static double relativeError(const std::vector<float>& got, const std::vector<double>& ref)
+{
+    std::vector<size_t> all(ref.size());
+    for (size_t i = 0; i < all.size(); i++)
+        all[i] = i;
+    return relativeError(got, ref, all);
+}
+
 // cout, cin, columns, activation, with bias, with residual
 typedef testing::TestWithParam<std::tuple<int, int, int, int, bool, bool>> Kernels_PointwiseConvBlock;
 
@@ -151,9 +160,6 @@ TEST_P(Kernels_DepthwiseConvRows, matches_double_precision_reference)
     // The output rows in calls of rowsPerCall rows (as the fused IR layer's tiles do), each call
     // writing its rows to its own buffer (dst channel stride = the call's rows x ow).
     std::vector<float> out((size_t)channels * oh * ow);
-    std::vector<size_t> where(out.size());
-    for (size_t i = 0; i < where.size(); i++)
-        where[i] = i;
     for (int y0 = 0; y0 < oh; y0 += rowsPerCall)
     {
         const int y1 = std::min(oh, y0 + rowsPerCall);
@@ -165,7 +171,7 @@ TEST_P(Kernels_DepthwiseConvRows, matches_double_precision_reference)
             std::copy(tile.begin() + (size_t)c * (y1 - y0) * ow, tile.begin() + (size_t)(c + 1) * (y1 - y0) * ow,
                       out.begin() + ((size_t)c * oh + y0) * ow);
     }
-    EXPECT_LE(relativeError(out, ref, where), 1e-5);
+    EXPECT_LE(relativeError(out, ref), 1e-5);
 }
 
 INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_DepthwiseConvRows, testing::Values(
@@ -192,7 +198,7 @@ TEST_P(Kernels_ConvKxK, matches_double_precision_reference)
     const Activation act = (Activation)actIndex;
     namespace kn = cv::tstdepth::kernels;
     RNG rng(cin * 100 + cout * 10 + h + w);
-    const int p = k / 2, oh = kn::convOutputExtent(h, k, s), ow = kn::convOutputExtent(w, k, s);
+    const int oh = kn::convOutputExtent(h, k, s), ow = kn::convOutputExtent(w, k, s);
     const std::vector<float> in = randomVector(rng, (size_t)cin * h * w, -2.f, 2.f);
     const std::vector<float> W = randomVector(rng, (size_t)cout * cin * k * k), bias = randomVector(rng, cout);
     std::vector<const float*> planes;
@@ -202,10 +208,7 @@ TEST_P(Kernels_ConvKxK, matches_double_precision_reference)
     kn::convKxK(planes.data(), cin, h, w, k, s, W.data(), bias.data(), cout, out.data(), act);
 
     const std::vector<double> ref = convReference(in, W, bias, cin, cout, h, w, k, s, act, false);
-    std::vector<size_t> where(out.size());
-    for (size_t i = 0; i < where.size(); i++)
-        where[i] = i;
-    EXPECT_LE(relativeError(out, ref, where), 1e-5);
+    EXPECT_LE(relativeError(out, ref), 1e-5);
 }
 
 INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_ConvKxK, testing::Values(

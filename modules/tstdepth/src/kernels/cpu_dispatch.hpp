@@ -28,7 +28,8 @@ void gemmAvx512(const float* W, const float* in, size_t inStride, float* out, si
 void gemmAvx512Offsets(const float* W, const float* in, const ptrdiff_t* rowOffsets, float* out,
                        size_t outStride, int cout, int K, int columns, const float* bias, Activation act);
 
-/** depthwiseConvRows (depthwise_conv.hpp) with 16-float vectors; call only when
+/** depthwiseConvRows (depthwise_conv.hpp) with AVX-512 (16-float vectors, 8-float ones for rows
+ *  under 16 outputs); call only when
  *  useAvx512Kernels(). `step` is the padded row length depthwise_conv.cpp computes. */
 void depthwiseConvRowsAvx512(const float* src, size_t srcChannelStride, int srcRow0, int height,
                              int width, const float* W, const float* bias, int k, int stride,

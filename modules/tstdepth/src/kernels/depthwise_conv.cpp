@@ -44,7 +44,7 @@ static inline int rowStep(int width, int k, int stride)
 size_t depthwiseScratchSize(int width, int k, int stride, int y0, int y1)
 {
     const int rows = (y1 - y0 - 1) * stride + k;
-    return (size_t)rows * rowStep(width, k, stride) + (size_t)convOutputExtent(width, k, stride);
+    return (size_t)rows * rowStep(width, k, stride);
 }
 
 namespace {

@@ -118,23 +118,23 @@ inline void microKernel(const float* W, int ldw, const Rows& X, float* C, size_t
         }
 }
 
-// NV = 2 vectors (32 positions) per block where there are >= 4 output channels (>= 8 independent
-// accumulators); fewer channels (the head's 64 -> 1 conv) take 4 or 8 vectors so the FMAs still
-// have enough independent chains to hide their latency.
-template<int MR>
-constexpr int vectorsPerBlock() { return MR >= 4 ? 2 : MR >= 2 ? 4 : 8; }
+// Vectors (of 16 positions) per micro-kernel call for a block of `rows` output channels: 2 where
+// there are >= 4 channels (>= 8 independent accumulators); fewer channels (the head's 64 -> 1
+// conv) take 4 or 8 vectors so the FMAs still have enough independent chains to hide their
+// latency.
+constexpr int vectorsPerBlock(int rows) { return rows >= 4 ? 2 : rows >= 2 ? 4 : 8; }
 
 template<int MR, class Rows>
 inline void rowBlock(const float* W, int ldw, const Rows& X, float* C, size_t ldc,
                      int k0, int k1, int x0, int columns, bool first, bool last, const Epilogue& ep,
                      int row0)
 {
-    constexpr int NV = vectorsPerBlock<MR>();
+    constexpr int NV = vectorsPerBlock(MR);  // 2, 4 or 8: a tail of <= half of it takes NV / 2
     const int n = columns - x0;
-    if (n > 16 * (NV / 2) || NV == 1)
+    if (n > 16 * (NV / 2))
         microKernel<MR, NV>(W, ldw, X, C, ldc, k0, k1, x0, n, first, last, ep, row0);
     else
-        microKernel<MR, (NV > 1 ? NV / 2 : 1)>(W, ldw, X, C, ldc, k0, k1, x0, n, first, last, ep, row0);
+        microKernel<MR, NV / 2>(W, ldw, X, C, ldc, k0, k1, x0, n, first, last, ep, row0);
 }
 
 template<class Rows>
@@ -152,7 +152,7 @@ void gemmDriver(const float* W, const Rows& rows, float* out, size_t outStride, 
 {
     // Column blocks as wide as the narrowest row block needs (all row blocks share the block's
     // in-panel, which stays in L1 across them).
-    const int blockColumns = 16 * (cout >= 4 ? 2 : cout >= 2 ? 4 : 8);
+    const int blockColumns = 16 * vectorsPerBlock(cout);
     for (int c0 = 0; c0 < columns; c0 += blockColumns)
     {
         const int c1 = std::min(columns, c0 + blockColumns);
@@ -164,7 +164,7 @@ void gemmDriver(const float* W, const Rows& rows, float* out, size_t outStride, 
             {
                 const int mr = std::min(kRows, cout - r0);
                 // a row block narrower than the column block (cout % 8 < 4) steps through it
-                const int step = 16 * (mr >= 4 ? 2 : mr >= 2 ? 4 : 8);
+                const int step = 16 * vectorsPerBlock(mr);
                 for (int x0 = c0; x0 < c1; x0 += step)
                     kRowBlock<Rows>[mr](W + (size_t)r0 * K, K, rows, out + (size_t)r0 * outStride, outStride,
                                         k0, k1, x0, c1, first, last, ep, r0);
