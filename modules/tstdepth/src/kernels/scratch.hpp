@@ -14,7 +14,8 @@ enum class ScratchSlot { IRExpanded, IRDepthwise, DepthwisePadding, ConvInput, C
  *  Why: the fused layers need tile buffers of 0.5-30 MB in every forward. Allocated per call,
  *  glibc hands sizes above its mmap threshold to fresh mappings, and every page of them faults
  *  again in every forward: measured at 384x1280, TST's estimate() took 90 ms instead of 46 once a
- *  second network in the process had raised the heap (70,000 page faults per 6 forwards). */
+ *  second network in the process had raised the heap (70,000 page faults for loading both and 6
+ *  forwards, 31,000 with the estimator alone). */
 float* threadScratch(ScratchSlot slot, size_t floats);
 
 }}} // namespace cv::tstdepth::kernels
