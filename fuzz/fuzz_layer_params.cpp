@@ -1,7 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// libFuzzer target: the custom layers' attribute and weight parsing, all seven of them (the four
-// token / resampling layers and the three fused ones). The bytes choose a layer type, its attributes (present or not, any int / float / string value), its weight blobs (count,
+// libFuzzer target: the custom layers' attribute and weight parsing, all eight of them (the four
+// token / resampling layers, the three fused ones and Conv). The bytes choose a layer type, its attributes (present or not, any int / float / string value), its weight blobs (count,
 // dims, extents 0-9, element type, values including NaN/Inf) and the input shapes; then
 // create() -> getMemoryShapes() -> (if that accepts the shapes) forward() on tensors of those
 // shapes. Each step must succeed or throw cv::Exception. Extents are kept small so one input
@@ -67,12 +67,14 @@ private:
 const char* const kTypes[] = {"tstdepth.SharedTokenAttention", "tstdepth.TokenFFN",
                               "tstdepth.AdaptiveAvgPoolLike", "tstdepth.ResizeBilinearLike",
                               "tstdepth.InvertedResidual", "tstdepth.SelectiveFeatureFusion",
-                              "tstdepth.DepthHead"};
+                              "tstdepth.DepthHead", "tstdepth.Conv"};
 const int kNumTypes = (int)(sizeof(kTypes) / sizeof(kTypes[0]));
 // Attribute mask bits 0-3: these int keys; bits 4-5: "scale", "eps"; bit 6: "stride" and
-// "residual" (the fused InvertedResidual's); bit 7: "max_depth" (DepthHead's).
+// "residual" (the fused InvertedResidual's, Conv's stride); bit 7: "max_depth" (DepthHead's).
+// Conv alone reads one more byte here: its "activation" (one of kActivations).
 const char* const kIntKeys[] = {"num_heads", "key_dim", "value_dim", "act_after_fc1"};
 const char* const kFloatKeys[] = {"scale", "eps"};
+const char* const kActivations[] = {"none", "relu", "relu6", "gelu"};
 
 cv::Mat blobFrom(Bytes& in)
 {
@@ -133,6 +135,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     }
     if (attrMask & (1 << 7))
         lp.set("max_depth", in.floatValue());
+    if (lp.type == "tstdepth.Conv")
+        lp.set("activation", cv::String(kActivations[in.u8() % 4]));
     const int nBlobs = in.range(0, 24);
     for (int b = 0; b < nBlobs; b++)
         lp.blobs.push_back(blobFrom(in));

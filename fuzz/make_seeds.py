@@ -102,6 +102,13 @@ def depth_head(c, hidden, x):
     return bytes(b)
 
 
+def conv(cin, cout, k, stride, activation, x, batch_norm=True):
+    b = [7, 0x60] + fval(0.125) + int_attr(stride) + int_attr(0) + [activation]  # eps, stride, activation
+    blobs = conv_bn(cout, cin, k) if batch_norm else [blob([cout, cin, k, k]), blob([cout])]
+    b += [len(blobs)] + sum(blobs, []) + shapes(x)
+    return bytes(b)
+
+
 def resample(kind, x, ref):
     return bytes([kind, 0, 0] + shapes(x, ref))
 
@@ -117,6 +124,8 @@ seeds = {
     "inverted_residual_stride2_no_expand": inverted_residual(3, 3, 2, 2, 0, (2, 3, 5, 3), expand=False),
     "selective_feature_fusion": selective_feature_fusion(2, (1, 2, 3, 4)),
     "depth_head": depth_head(2, 3, (1, 2, 4, 5)),
+    "conv_stem": conv(3, 2, 3, 2, 1, (1, 3, 5, 4)),
+    "conv_1x1_bias": conv(4, 3, 1, 1, 0, (2, 4, 3, 2), batch_norm=False),
 }
 os.makedirs(OUT, exist_ok=True)
 for name, data in seeds.items():

@@ -159,9 +159,9 @@ class TestNumerics(unittest.TestCase):
         with torch.no_grad():
             ref = m(x)
             outs = {}
-            for form in ("dnn", "standard"):
-                m.set_form(form)
-                outs[form] = m(x)
+            for form, fused in (("dnn", False), ("dnn", True), ("standard", False)):
+                m.set_form(form, fused)
+                outs[form + (" fused" if fused else "")] = m(x)
             m.set_form("torch")
         for form, y in outs.items():
             self.assertLess(float((y - ref).abs().max()), 2e-4, form)
@@ -225,6 +225,26 @@ class TestExport(unittest.TestCase):
         self.assertEqual(counts["ResizeBilinearLike"], 6)   # 2 connection, 3 decoder, 1 final
         self.assertEqual(counts["AdaptiveAvgPoolLike"], 2)  # F1, F2 (F3 is G's size)
         self.assertIn(("tstdepth", 1), [(o.domain, o.version) for o in self.dnn.opset_import])
+
+    def test_fused_dnn_form_ops(self):
+        from tstdepth.export import export_model
+        m = export_model(self.model, os.path.join(self.tmp, "fused.onnx"), "dnn", size=(240, 320), fused=True)
+        counts = {}
+        for n in m.graph.node:
+            counts[(n.domain, n.op_type)] = counts.get((n.domain, n.op_type), 0) + 1
+        self.assertEqual(counts[("tstdepth", "InvertedResidual")], 10)
+        self.assertEqual(counts[("tstdepth", "SelectiveFeatureFusion")], 3)
+        self.assertEqual(counts[("tstdepth", "DepthHead")], 1)
+        self.assertEqual(counts[("tstdepth", "Conv")], 5)      # stem, bot_conv, skip_conv1-3
+        self.assertFalse({op for d, op in counts if d == ""} & {"Conv", "BatchNormalization", "Relu"}, counts)
+        # F_n + up(t_n) is one node for F1, F2; F3 has the token's size (no resize): a plain Add
+        residual = [n for n in m.graph.node if n.op_type == "ResizeBilinearLike"
+                    and any(a.name == "residual" and a.i == 1 for a in n.attribute)]
+        self.assertEqual((len(residual), counts[("", "Add")]), (2, 1))
+        stem = next(n for n in m.graph.node if n.op_type == "Conv")
+        attrs = {a.name: a for a in stem.attribute}
+        self.assertEqual((attrs["stride"].i, attrs["activation"].s), (2, b"relu"))
+        self.assertEqual(len(stem.input), 6)                  # x, W, gamma, beta, mean, var
 
     def test_attention_node_contract(self):
         inits = {i.name: i for i in self.dnn.graph.initializer}

@@ -9,8 +9,9 @@ The same module tree can be run in three "forms" (``TST.set_form``):
 * ``"dnn"``      - the connection blocks, adaptive pooling and every bilinear resize are emitted as
                    the ``tstdepth`` custom ops of doc/custom_ops.md (one ONNX file for all sizes);
                    with ``fused=True`` (``set_form("dnn", fused=True)``) also the
-                   encoder's inverted-residual blocks, the SFF blocks and the depth head, which
-                   cv::dnn 4.6 runs slowly as plain ops (doc/custom_ops.md §5-7);
+                   encoder's inverted-residual blocks, the SFF blocks, the depth head and the
+                   remaining convolutions (stem, decoder 1x1s), which cv::dnn 4.6 runs slowly as
+                   plain ops (doc/custom_ops.md §5-8);
 * ``"standard"`` - standard ONNX ops only, for a fixed input size (constant pooling matrices,
                    MatMul/Softmax attention, Resize with constant sizes).
 
@@ -59,7 +60,7 @@ class _FormMixin:
     """Modules whose traced graph depends on the export form."""
 
     form = "torch"
-    fused = False       # dnn form: emit the fused tstdepth ops (InvertedResidual, SFF, DepthHead)
+    fused = False       # dnn form: emit the fused tstdepth ops (InvertedResidual, SFF, DepthHead, Conv)
 
     @property
     def dnn_fused(self):
@@ -112,7 +113,18 @@ class InvertedResidual(_FormMixin, nn.Module):
         return x + y if self.use_res else y
 
 
-class TokenPyramidEncoder(nn.Module):
+def conv_act(form_module, conv, x, activation="none"):
+    """``conv`` (a ConvBN or an nn.Conv2d with bias) then ``activation``; the fused dnn form emits
+    one tstdepth.Conv node (doc/custom_ops.md §8) instead of Conv [+ BatchNormalization] [+ Relu]."""
+    if form_module.dnn_fused:
+        blobs = conv.unfolded_blobs() if isinstance(conv, ConvBN) else [conv.weight, conv.bias]
+        stride = (conv.conv if isinstance(conv, ConvBN) else conv).stride[0]
+        return onnx_ops.ConvFn.apply(x, stride, activation, BN_EPS, *blobs)
+    y = conv(x)
+    return torch.relu(y) if activation == "relu" else y
+
+
+class TokenPyramidEncoder(_FormMixin, nn.Module):
     """TopFormer TokenPyramidModule (ReLU), all 10 rows. Returns (1/4, F1, F2, F3=G)."""
 
     def __init__(self, cfg):
@@ -127,7 +139,7 @@ class TokenPyramidEncoder(nn.Module):
         self.channels = tuple(cfg[i][2] for i in TAPS)
 
     def forward(self, x):
-        x = self.stem(x)
+        x = conv_act(self, self.stem[0], x, "relu")      # stem = ConvBN + ReLU
         taps = {}
         for i, layer in enumerate(self.layers):
             x = layer(x)
@@ -168,15 +180,21 @@ class ResizeBilinearLike(_FormMixin, nn.Module):
         self.counted = counted
         self.same_size = same_size
 
-    def forward(self, x, ref):
+    def forward(self, x, ref, add_ref=False):
+        """add_ref: ref + up(x) (the fused dnn form makes it one node, doc/custom_ops.md §4)."""
         if self.same_size:
-            return x
-        if self.form == "dnn":
-            return onnx_ops.ResizeBilinearLikeFn.apply(x, ref)
-        size = (int(ref.shape[-2]), int(ref.shape[-1]))
-        if self.form == "standard":
-            return onnx_ops.ResizeConstFn.apply(x, size)
-        return F.interpolate(x, size=size, mode="bilinear", align_corners=False)
+            y = x
+        elif self.dnn_fused and add_ref:
+            return onnx_ops.ResizeBilinearLikeFn.apply(x, ref, True)
+        elif self.form == "dnn":
+            y = onnx_ops.ResizeBilinearLikeFn.apply(x, ref)
+        else:
+            size = (int(ref.shape[-2]), int(ref.shape[-1]))
+            if self.form == "standard":
+                y = onnx_ops.ResizeConstFn.apply(x, size)
+            else:
+                y = F.interpolate(x, size=size, mode="bilinear", align_corners=False)
+        return ref + y if add_ref else y
 
 
 class SharedTokenAttention(_FormMixin, nn.Module):
@@ -263,7 +281,7 @@ class ConnectionBlock(nn.Module):
         t = self.pool(f, g)
         t = self.attn(t, g if self.attention == "cross" else t)
         t = self.mlp(t)
-        return f + self.up(t, f)
+        return self.up(t, f, add_ref=True)
 
 
 class SelectiveFeatureFusion(_FormMixin, nn.Module):
@@ -297,7 +315,7 @@ class SelectiveFeatureFusion(_FormMixin, nn.Module):
         return x_local * onnx_ops.broadcast_channels(a0, self.c) + x_global * onnx_ops.broadcast_channels(a1, self.c)
 
 
-class GLPDecoder(nn.Module):
+class GLPDecoder(_FormMixin, nn.Module):
     """GLPDepth decoder (width 64) shifted one pyramid level down: fusions at 1/32, 1/16, 1/8."""
 
     def __init__(self, c1, c2, c3, cg, w=DECODER_WIDTH):
@@ -314,11 +332,11 @@ class GLPDecoder(nn.Module):
         self.up3 = ResizeBilinearLike()
 
     def forward(self, quarter, f1, f2, f3, g):
-        out = self.bot_conv(g)
-        out = self.fusion1(self.skip_conv1(f3), out)
-        s2 = self.skip_conv2(f2)
+        out = conv_act(self, self.bot_conv, g)
+        out = self.fusion1(conv_act(self, self.skip_conv1, f3), out)
+        s2 = conv_act(self, self.skip_conv2, f2)
         out = self.fusion2(s2, self.up1(out, s2))
-        s3 = self.skip_conv3(f1)
+        s3 = conv_act(self, self.skip_conv3, f1)
         out = self.fusion3(s3, self.up2(out, s3))
         return self.up3(out, quarter)      # to the 1/4 size of the encoder pyramid
 
@@ -358,7 +376,7 @@ class TST(nn.Module):
         self.final_up = ResizeBilinearLike(counted=False)
 
     def set_form(self, form, fused=False):
-        """fused: in the dnn form, also emit InvertedResidual / SelectiveFeatureFusion / DepthHead."""
+        """fused: in the dnn form, also emit InvertedResidual / SelectiveFeatureFusion / DepthHead / Conv."""
         if form not in FORMS:
             raise ValueError("form must be one of %s" % (FORMS,))
         for m in self.modules():

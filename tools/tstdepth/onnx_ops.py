@@ -134,6 +134,25 @@ def sff_ref(x_local, x_global, eps, *blobs):
     return x_local * a[:, 0:1] + x_global * a[:, 1:2]
 
 
+ACTIVATIONS = {"none": lambda y: y, "relu": torch.relu, "relu6": _relu6}
+
+
+def conv_ref(x, stride, activation, eps, *blobs):
+    """tstdepth.Conv: act(BN(Conv_kxk_s(x))) with 5 blobs (W, gamma, beta, mean, var), or
+    act(Conv_kxk_s(x) + b) with 2 (W, b); zero padding k/2."""
+    if len(blobs) not in (2, 5):
+        raise ValueError("Conv expects 5 (weight + BatchNorm) or 2 (weight, bias) blobs, got %d" % len(blobs))
+    w = blobs[0]
+    pad = int(w.shape[-1]) // 2
+    if len(blobs) == 5:
+        y = F.conv2d(x, w, stride=int(stride), padding=pad)
+        inv = blobs[1] / torch.sqrt(blobs[4] + eps)
+        y = y * inv.view(1, -1, 1, 1) + (blobs[2] - blobs[3] * inv).view(1, -1, 1, 1)
+    else:
+        y = F.conv2d(x, w, blobs[1], stride=int(stride), padding=pad)
+    return ACTIVATIONS[activation](y)
+
+
 def depth_head_ref(x, max_depth, w1, b1, w2, b2):
     """tstdepth.DepthHead: sigmoid(Conv3x3(ReLU(Conv3x3(x)))) * max_depth."""
     y = torch.relu(F.conv2d(x, w1, b1, padding=1))
@@ -181,13 +200,18 @@ class AdaptiveAvgPoolLikeFn(torch.autograd.Function):
 
 
 class ResizeBilinearLikeFn(torch.autograd.Function):
-    @staticmethod
-    def forward(ctx, x, ref):
-        return F.interpolate(x, size=(int(ref.shape[2]), int(ref.shape[3])), mode="bilinear",
-                             align_corners=False)
+    """residual=True: ref + resize(x) in one node (attribute residual = 1)."""
 
     @staticmethod
-    def symbolic(gr, x, ref):
+    def forward(ctx, x, ref, residual=False):
+        y = F.interpolate(x, size=(int(ref.shape[2]), int(ref.shape[3])), mode="bilinear",
+                          align_corners=False)
+        return ref + y if residual else y
+
+    @staticmethod
+    def symbolic(gr, x, ref, residual=False):
+        if residual:
+            return gr.op(DOMAIN + "::ResizeBilinearLike", x, ref, residual_i=1)
         return gr.op(DOMAIN + "::ResizeBilinearLike", x, ref)
 
 
@@ -222,6 +246,17 @@ class DepthHeadFn(torch.autograd.Function):
     @staticmethod
     def symbolic(gr, x, max_depth, w1, b1, w2, b2):
         return gr.op(DOMAIN + "::DepthHead", x, w1, b1, w2, b2, max_depth_f=float(max_depth))
+
+
+class ConvFn(torch.autograd.Function):
+    @staticmethod
+    def forward(ctx, x, stride, activation, eps, *blobs):
+        return conv_ref(x, stride, activation, eps, *blobs)
+
+    @staticmethod
+    def symbolic(gr, x, stride, activation, eps, *blobs):
+        return gr.op(DOMAIN + "::Conv", x, *blobs, stride_i=int(stride), activation_s=str(activation),
+                     eps_f=float(eps))
 
 
 class ResizeConstFn(torch.autograd.Function):

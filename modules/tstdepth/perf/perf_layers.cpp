@@ -167,4 +167,19 @@ PERF_TEST(TstHead, DepthHead_120x160)
     SANITY_CHECK_NOTHING();
 }
 
+// TST's stem at 480x640 (3 -> 16, 3x3 stride 2, BatchNorm folded, ReLU): cin = 3 and stride 2 make
+// the im2col copy, not the GEMM, the cost.
+PERF_TEST(TstStem, Conv_3to16_s2_480x640)
+{
+    dnn::LayerParams lp;
+    lp.set("stride", 2);
+    lp.set("activation", "relu");
+    lp.blobs = { tensor({16, 3, 3, 3}), tensor({16}) };
+    Mat x = tensor({1, 3, 480, 640});
+    declare.in(x);
+    dnn::Net net = singleLayerNet(cv::tstdepth::ConvLayer::kType, lp, {x});
+    TEST_CYCLE() net.forward();
+    SANITY_CHECK_NOTHING();
+}
+
 }} // namespace

@@ -26,6 +26,7 @@ void registerLayers()
     registerOnce<InvertedResidualLayer>();
     registerOnce<SelectiveFeatureFusionLayer>();
     registerOnce<DepthHeadLayer>();
+    registerOnce<ConvLayer>();
 }
 
 namespace {

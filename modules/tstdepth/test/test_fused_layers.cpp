@@ -1,7 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// tstdepth.InvertedResidual, tstdepth.SelectiveFeatureFusion and tstdepth.DepthHead against a
-// plain double-precision reference written here with loops (doc/custom_ops.md §5-7), at the
+// tstdepth.InvertedResidual, tstdepth.SelectiveFeatureFusion, tstdepth.DepthHead and tstdepth.Conv
+// against a plain double-precision reference written here with loops (doc/custom_ops.md §5-8), at the
 // shapes TST / TST-S use, odd sizes (the tile, band and border paths) and batch > 1; and their
 // errors.
 #include "test_layer_helpers.hpp"
@@ -374,6 +374,110 @@ TEST(DepthHead, errors_are_exceptions)
     lp = headParams(w, 10);
     lp.blobs[2] = randomTensor(rng, {2, 8, 3, 3});
     EXPECT_THROW(cv::tstdepth::DepthHeadLayer::create(lp), cv::Exception);   // conv2 not 1 output
+}
+
+// ---------------------------------------------------------------------------------------------
+// Conv
+
+static Mat referenceConv(const Mat& x, const std::vector<Mat>& w, int stride, const std::string& act)
+{
+    const int N = x.size[0], C = x.size[1], H = x.size[2], W = x.size[3], Co = w[0].size[0];
+    const bool bn = w.size() == 5;
+    std::vector<Planes> outs;
+    int oh = 0, ow = 0;
+    for (int b = 0; b < N; b++)
+    {
+        Planes y = conv(sample(x, b), C, H, W, w[0], bn ? nullptr : &w[1], stride, 1, oh, ow);
+        if (bn)
+            batchNorm(y, std::vector<Mat>(w.begin() + 1, w.end()), Co, false);
+        for (double& v : y)
+            v = act == "relu" ? std::max(v, 0.0) : act == "relu6" ? std::min(std::max(v, 0.0), 6.0) : v;
+        outs.push_back(y);
+    }
+    return stack(outs, {N, Co, oh, ow});
+}
+
+static dnn::LayerParams convParams(const std::vector<Mat>& w, int stride, const std::string& act)
+{
+    dnn::LayerParams lp;
+    lp.blobs = w;
+    lp.set("stride", stride);
+    lp.set("activation", act);
+    return lp;
+}
+
+static std::vector<Mat> randomConv(RNG& rng, int cin, int cout, int k, bool batchNorm)
+{
+    const double s = 2 / std::sqrt((double)cin * k * k);
+    std::vector<Mat> w = { randomTensor(rng, {cout, cin, k, k}, -s, s) };
+    if (batchNorm)
+    {
+        const std::vector<Mat> bn = randomBatchNorm(rng, cout);
+        w.insert(w.end(), bn.begin(), bn.end());
+    }
+    else
+        w.push_back(randomTensor(rng, {cout}, -0.5, 0.5));
+    return w;
+}
+
+// cin, cout, kernel, stride, BatchNorm (else bias), activation, N, H, W
+typedef testing::TestWithParam<std::tuple<int, int, int, int, bool, std::string, int, int, int>> Conv;
+
+TEST_P(Conv, matches_double_precision_reference)
+{
+    int cin, cout, k, s, N, H, W;
+    bool bn;
+    std::string act;
+    std::tie(cin, cout, k, s, bn, act, N, H, W) = GetParam();
+    RNG rng(cin * 5 + cout + k * 11 + H);
+    const std::vector<Mat> w = randomConv(rng, cin, cout, k, bn);
+    const Mat x = randomTensor(rng, {N, cin, H, W}, -2, 2);
+    const Mat out = runLayer(cv::tstdepth::ConvLayer::kType, convParams(w, s, act), {x});
+    const Mat ref = referenceConv(x, w, s, act);
+    ASSERT_EQ(dnn::shape(out), dnn::shape(ref));
+    EXPECT_LE(relativeError(out, ref), 1e-5);
+}
+
+// TST's stem (3 -> 16, 3x3 s2, BN, ReLU; odd sizes round the stride) and decoder 1x1s (bias, no
+// activation), batch 2, ReLU6, and the kernel / stride combinations the op accepts beyond those.
+INSTANTIATE_TEST_CASE_P(Tstdepth, Conv, testing::Values(
+    std::make_tuple(3, 16, 3, 2, true, std::string("relu"), 1, 48, 64),
+    std::make_tuple(3, 16, 3, 2, true, std::string("relu"), 2, 25, 33),
+    std::make_tuple(160, 64, 1, 1, false, std::string("none"), 1, 8, 10),
+    std::make_tuple(64, 64, 1, 1, false, std::string("none"), 2, 30, 41),
+    std::make_tuple(24, 40, 3, 1, false, std::string("relu6"), 1, 7, 9),
+    std::make_tuple(8, 12, 5, 2, true, std::string("none"), 1, 11, 14),
+    std::make_tuple(16, 8, 1, 2, true, std::string("relu6"), 1, 9, 12),
+    std::make_tuple(3, 4, 3, 1, false, std::string("relu"), 1, 1, 1)));
+
+TEST(Conv, errors_are_exceptions)
+{
+    RNG rng(9);
+    const std::vector<Mat> w = randomConv(rng, 4, 6, 3, true);
+    const Mat x = randomTensor(rng, {1, 4, 5, 5});
+    const char* type = cv::tstdepth::ConvLayer::kType;
+    EXPECT_THROW(runLayer(type, convParams(w, 1, "none"), {x, x}), cv::Exception);                         // 2 inputs
+    EXPECT_THROW(runLayer(type, convParams(w, 1, "none"), {randomTensor(rng, {1, 3, 5, 5})}), cv::Exception); // channels
+    EXPECT_THROW(cv::tstdepth::ConvLayer::create(convParams(w, 3, "none")), cv::Exception);    // stride 3
+    EXPECT_THROW(cv::tstdepth::ConvLayer::create(convParams(w, 1, "gelu")), cv::Exception);    // activation
+    dnn::LayerParams lp = convParams(w, 1, "none");
+    lp.erase("stride");
+    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);     // stride missing
+    lp = convParams(w, 1, "none");
+    lp.blobs.pop_back();
+    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);     // 4 blobs
+    lp = convParams(w, 1, "none");
+    lp.blobs[0] = randomTensor(rng, {6, 4, 2, 2});
+    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);     // even kernel
+    lp = convParams(w, 1, "none");
+    lp.blobs[0] = randomTensor(rng, {6, 4, 1, 3});
+    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);     // not square
+    lp = convParams(w, 1, "none");
+    lp.blobs[2] = randomTensor(rng, {5});
+    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);     // BN beta length
+    lp = convParams(w, 1, "none");
+    lp.blobs[4] = -lp.blobs[4];
+    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);     // negative variance
 }
 
 }} // namespace

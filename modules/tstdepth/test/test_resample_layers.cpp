@@ -102,6 +102,24 @@ TEST_P(ResizeBilinearLike, matches_pytorch_definition)
 }
 INSTANTIATE_TEST_CASE_P(Tstdepth, ResizeBilinearLike, resampleCases);
 
+typedef ResampleCase ResizeBilinearLikeResidual;
+TEST_P(ResizeBilinearLikeResidual, adds_the_reference)
+{
+    RNG rng(23);
+    const Mat x = randomTensor(rng, std::get<0>(GetParam()));
+    const Size to = std::get<1>(GetParam());
+    const Mat ref = randomTensor(rng, {x.size[0], x.size[1], to.height, to.width});
+    dnn::LayerParams lp;
+    lp.set("residual", 1);
+    const Mat out = runLayer(cv::tstdepth::ResizeBilinearLikeLayer::kType, lp, {x, ref});
+    Mat expected = referenceResize(x, to.height, to.width), ref64;
+    ref.convertTo(ref64, CV_64F);
+    expected += ref64;
+    ASSERT_EQ(dnn::shape(out), dnn::shape(ref));
+    EXPECT_LE(relativeError(out, expected), 1e-6);
+}
+INSTANTIATE_TEST_CASE_P(Tstdepth, ResizeBilinearLikeResidual, resampleCases);
+
 TEST(AdaptiveAvgPoolLike, overlapping_windows_hand_computed)
 {
     // 5 columns -> 2: windows [0, 3) and [2, 5) share column 2 (PyTorch's floor/ceil bounds).
@@ -135,6 +153,13 @@ TEST(ResampleLayers, errors_are_exceptions)
         EXPECT_THROW(runLayer(type, dnn::LayerParams(), {x}), cv::Exception) << type;
         EXPECT_THROW(runLayer(type, dnn::LayerParams(), {x, randomTensor(rng, {2, 2, 2})}), cv::Exception) << type;
     }
+    // residual = 1 needs a reference with the input's N and C
+    dnn::LayerParams lp;
+    lp.set("residual", 1);
+    const char* resize = cv::tstdepth::ResizeBilinearLikeLayer::kType;
+    EXPECT_THROW(runLayer(resize, lp, {x, randomTensor(rng, {1, 3, 8, 8})}), cv::Exception);
+    EXPECT_THROW(runLayer(resize, lp, {x, randomTensor(rng, {2, 2, 8, 8})}), cv::Exception);
+    EXPECT_NO_THROW(runLayer(resize, lp, {x, randomTensor(rng, {1, 2, 8, 8})}));
 }
 
 }} // namespace

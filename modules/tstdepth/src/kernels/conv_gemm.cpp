@@ -7,10 +7,32 @@
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
 #include <algorithm>
+#ifdef __AVX2__
+#include <immintrin.h>
+#endif
 #include <cstring>
 #include <vector>
 
 namespace cv { namespace tstdepth { namespace kernels {
+
+// d[x] = s[2x] for x in [0, n): the even elements, 8 at a time from two vector loads (a scalar
+// gather ran TST's stem, 3 -> 16 channels 3x3 stride 2, at half its GEMM's speed). The vector
+// loop stops one vector early so it never reads past s[2n - 2].
+static void copyEven(const float* s, float* d, int n)
+{
+    int x = 0;
+#ifdef __AVX2__
+    for (; x + 9 <= n; x += 8)
+    {
+        const __m256 a = _mm256_loadu_ps(s + 2 * x), b = _mm256_loadu_ps(s + 2 * x + 8);
+        const __m256 evens = _mm256_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));  // a0 a2 b0 b2 | a4 a6 b4 b6
+        _mm256_storeu_ps(d + x, _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(evens),
+                                                                       _MM_SHUFFLE(3, 1, 2, 0))));
+    }
+#endif
+    for (; x < n; x++)
+        d[x] = s[2 * x];
+}
 
 // Unfolds output rows [y0, y1) into col: row (c*k + ky)*k + kx, column (y - y0)*outW + x holds
 // input(c, y*stride + ky - p, x*stride + kx - p), 0 outside the image.
@@ -40,8 +62,7 @@ static void im2colRows(const float* const* planes, int cin, int height, int widt
                     if (stride == 1)
                         std::memcpy(d + xa, s + xa, sizeof(float) * (xb - xa));
                     else
-                        for (int x = xa; x < xb; x++)
-                            d[x] = s[x * stride];
+                        copyEven(s + 2 * xa, d + xa, xb - xa);
                     std::fill(d + xb, d + outW, 0.f);
                 }
             }

@@ -69,7 +69,8 @@ std::vector<Tap> bilinearTaps(int in, int out)
 }
 } // namespace
 
-void resizeBilinear(const float* in, float* out, int planes, int inH, int inW, int outH, int outW)
+void resizeBilinear(const float* in, float* out, int planes, int inH, int inW, int outH, int outW,
+                    const float* addend)
 {
     const std::vector<Tap> ty = bilinearTaps(inH, outH), tx = bilinearTaps(inW, outW);
     forEachPlane(planes, 4.0 * outH * outW, [&](int p)
@@ -106,8 +107,15 @@ void resizeBilinear(const float* in, float* out, int planes, int inH, int inW, i
             const float* bottom = horizontal(ty[i].i1, ty[i].i0);
             const float wy = ty[i].w1;
             float* d = dst + (size_t)i * outW;
-            for (int j = 0; j < outW; j++)
-                d[j] = top[j] + wy * (bottom[j] - top[j]);
+            if (addend)
+            {
+                const float* a = addend + ((size_t)p * outH + i) * outW;
+                for (int j = 0; j < outW; j++)
+                    d[j] = a[j] + (top[j] + wy * (bottom[j] - top[j]));
+            }
+            else
+                for (int j = 0; j < outW; j++)
+                    d[j] = top[j] + wy * (bottom[j] - top[j]);
         }
     });
 }

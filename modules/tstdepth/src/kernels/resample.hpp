@@ -9,8 +9,11 @@ namespace cv { namespace tstdepth { namespace kernels {
 void adaptiveAvgPool(const float* in, float* out, int planes, int inH, int inW, int outH, int outW);
 
 /** PyTorch interpolate(mode="bilinear", align_corners=False) of `planes` planes to outH x outW:
- *  source coordinate (d + 0.5) * in/out - 0.5, clamped below at 0, neighbours clamped at the edge. */
-void resizeBilinear(const float* in, float* out, int planes, int inH, int inW, int outH, int outW);
+ *  source coordinate (d + 0.5) * in/out - 0.5, clamped below at 0, neighbours clamped at the edge.
+ *  With `addend` (planes x outH x outW): out = addend + resized, added as each output row is made
+ *  (the rounding of `addend + interpolate(...)` in float). */
+void resizeBilinear(const float* in, float* out, int planes, int inH, int inW, int outH, int outW,
+                    const float* addend = nullptr);
 
 }}} // namespace cv::tstdepth::kernels
 

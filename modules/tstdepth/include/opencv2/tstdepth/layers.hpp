@@ -64,6 +64,8 @@ public:
 
 /** @brief Bilinear resize of input 0 to the spatial size of input 1, matching PyTorch
 `interpolate(mode="bilinear", align_corners=False)`.
+Parameters: `residual` (0/1, default 0): output `input1 + resize(input0)` (input 1 then must have
+input 0's N and C).
 */
 class CV_EXPORTS ResizeBilinearLikeLayer : public dnn::Layer
 {
@@ -105,6 +107,18 @@ class CV_EXPORTS DepthHeadLayer : public dnn::Layer
 public:
     static const char* const kType;  //!< "tstdepth.DepthHead"
     static Ptr<DepthHeadLayer> create(const dnn::LayerParams& params);
+};
+
+/** @brief A dense k x k convolution (k odd, zero padding k/2, stride 1 or 2) with BatchNorm or
+bias and an activation: TST's stem and the decoder's 1x1 convs.
+Parameters: `stride` (required, 1 or 2), `activation` ("none" (default), "relu", "relu6"), `eps`
+(default 1e-5). Blobs: W, gamma, beta, mean, var (5) or W, b (2).
+*/
+class CV_EXPORTS ConvLayer : public dnn::Layer
+{
+public:
+    static const char* const kType;  //!< "tstdepth.Conv"
+    static Ptr<ConvLayer> create(const dnn::LayerParams& params);
 };
 
 //! @}
