@@ -170,7 +170,11 @@ INSTANTIATE_TEST_CASE_P(Tstdepth, InvertedResidual, testing::Values(
     std::make_tuple(64, 3, 64, 5, 1, 1, 15, 20), std::make_tuple(160, 6, 160, 5, 1, 1, 8, 10),
     std::make_tuple(128, 6, 160, 5, 2, 1, 15, 20), std::make_tuple(16, 4, 24, 3, 2, 1, 1, 1),
     std::make_tuple(24, 3, 24, 3, 1, 1, 2, 3), std::make_tuple(8, 2, 8, 5, 1, 1, 6, 700),
-    std::make_tuple(8, 2, 16, 5, 2, 2, 9, 601)));
+    std::make_tuple(8, 2, 16, 5, 2, 2, 9, 601),
+    // bands of tiles that keep the previous tile's expanded rows (a tall, wide map), and bands
+    // that read the expanded map made once (the 1/32 rows: few rows, many bands' halos)
+    std::make_tuple(16, 4, 16, 3, 1, 1, 100, 400), std::make_tuple(160, 6, 160, 5, 1, 1, 15, 20),
+    std::make_tuple(160, 6, 160, 3, 1, 2, 15, 20)));
 
 TEST(InvertedResidual, errors_are_exceptions)
 {

@@ -5,7 +5,9 @@
 // It is computed in bands of output rows, each band in cache-sized tiles: the expanded rows a tile
 // needs are made by one GEMM (rows shared with the previous tile are kept, not recomputed), the
 // depthwise conv reads them from cache, and the projection GEMM writes the output rows. No
-// full-size expanded or depthwise tensor exists. Contract: doc/custom_ops.md §5.
+// full-size depthwise tensor exists, and no full-size expanded one except on small maps, where
+// the rows each band would recompute cost more than making the map once.
+// Contract: doc/custom_ops.md §5.
 #include "../precomp.hpp"
 #include "conv_bn.hpp"
 #include "layer_checks.hpp"
@@ -138,20 +140,45 @@ private:
         // depthwise output of a tile likewise.
         const size_t budget = (512 << 10) / sizeof(float);
         const int capRows = std::max(k, (int)(budget / ((size_t)hidden_ * w)));
-        const int tileRows = std::max(1, std::min({ outH, (capRows - k) / s + 1,
-                                                    (int)(budget / ((size_t)hidden_ * outW)) }));
+        int tileRows = std::max(1, std::min({ outH, (capRows - k) / s + 1,
+                                              (int)(budget / ((size_t)hidden_ * outW)) }));
         const int cap = (tileRows - 1) * s + k;
         // Bands of output rows run in parallel; more bands than threads so a busy core does not
-        // hold the others up. Each band recomputes only its first k - s expanded rows.
+        // hold the others up. Each band recomputes its first k - s expanded rows.
         const double work = (double)hidden_ * (inChannels_ + outChannels_ + k * k) * outPlane;
-        const int bands = std::max(1, std::min({ outH / std::max(1, tileRows), 4 * getNumThreads(),
-                                                 (int)(work / 1e6) }));
+        auto bandCount = [&]() {
+            return std::max(1, std::min({ outH / std::max(1, tileRows), 4 * getNumThreads(), (int)(work / 1e6) }));
+        };
+        int bands = bandCount();
+        // On small maps those recomputed rows become a large share of the expand GEMM (TST's 15-row
+        // 1/32 maps at 480x640: 7 bands x 4 rows for layers.8 = 2.6x its rows). Then the whole
+        // expanded map is made once, by one GEMM over all positions, and the bands only read it.
+        const size_t expandedFloats = (size_t)hidden_ * inPlane;
+        const bool expandOnce = expand_ && bands > 1 && bands * (k - s) > h / 5 &&
+                                expandedFloats <= ((size_t)16 << 20) / sizeof(float);
+        const float* expandedMap = nullptr;
+        if (expandOnce)
+        {
+            // The calling thread's slot: the bands below never ask for it, so it stays valid.
+            float* map = kernels::threadScratch(kernels::ScratchSlot::IRExpandedMap, expandedFloats);
+            kernels::pointwiseConv(expandConv_.weights.ptr<float>(), expandConv_.bias.ptr<float>(), x,
+                                   nullptr, map, hidden_, inChannels_, (int)inPlane, Activation::ReLU);
+            expandedMap = map;
+            // No halo to recompute now: as many bands as the rows and the work allow, but tiles of
+            // >= 64 positions (the projection GEMM's columns; 10-column tiles at TST-S's 8 x 10
+            // made layers.7 1.2x slower than recomputing).
+            bands = std::max(1, std::min({ outH, 4 * getNumThreads(), (int)(work / 1e6) }));
+            tileRows = std::max((outH + bands - 1) / bands, (64 + outW - 1) / outW);
+            tileRows = std::max(1, std::min({ outH, tileRows, (int)(budget / ((size_t)hidden_ * outW)) }));
+            bands = std::min(bands, (outH + tileRows - 1) / tileRows);
+        }
+        const bool tiledExpand = expand_ && !expandOnce;
         auto run = [&](const Range& r)
         {
             // Per-thread buffers kept between forwards (kernels/scratch.hpp), uninitialised: every
             // float is written before it is read.
             float* expanded = kernels::threadScratch(kernels::ScratchSlot::IRExpanded,
-                                                     expand_ ? (size_t)hidden_ * cap * w : 0);
+                                                     tiledExpand ? (size_t)hidden_ * cap * w : 0);
             float* dw = kernels::threadScratch(kernels::ScratchSlot::IRDepthwise, (size_t)hidden_ * tileRows * outW);
             float* scratch = kernels::threadScratch(kernels::ScratchSlot::DepthwisePadding,
                                                     kernels::depthwiseScratchSize(w, k, s, 0, tileRows));
@@ -163,10 +190,10 @@ private:
                 {
                     const int ty1 = std::min(oy1, ty0 + tileRows);
                     const int r0 = std::max(0, ty0 * s - p), r1 = std::min(h, (ty1 - 1) * s - p + k);
-                    const float* src = x;
+                    const float* src = expandOnce ? expandedMap : x;
                     size_t srcStride = inPlane;
                     int srcRow0 = 0;
-                    if (expand_)
+                    if (tiledExpand)
                     {
                         int from = r0;
                         if (e1 > r0 && e0 <= r0)
