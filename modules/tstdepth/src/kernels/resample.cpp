@@ -73,8 +73,14 @@ void resizeBilinear(const float* in, float* out, int planes, int inH, int inW, i
                     const float* addend)
 {
     const std::vector<Tap> ty = bilinearTaps(inH, outH), tx = bilinearTaps(inW, outW);
-    forEachPlane(planes, 4.0 * outH * outW, [&](int p)
+    // Work units of (plane, band of output rows): the final depth upsampling is one plane, which
+    // whole planes per thread would leave to a single core.
+    const int threads = std::max(1, getNumThreads());
+    const int rowBands = planes >= 2 * threads ? 1 : std::min(outH, (2 * threads + planes - 1) / planes);
+    forEachPlane(planes * rowBands, 4.0 * outH * outW / rowBands, [&](int unit)
     {
+        const int p = unit / rowBands, band = unit % rowBands;
+        const int i0 = (int)((int64)band * outH / rowBands), i1 = (int)((int64)(band + 1) * outH / rowBands);
         const float* src = in + (size_t)p * inH * inW;
         float* dst = out + (size_t)p * outH * outW;
         // Separable: each input row is interpolated horizontally once (an upsampling by 2 uses it
@@ -101,7 +107,7 @@ void resizeBilinear(const float* in, float* out, int planes, int inH, int inW, i
             held[b] = y;
             return h;
         };
-        for (int i = 0; i < outH; i++)
+        for (int i = i0; i < i1; i++)
         {
             const float* top = horizontal(ty[i].i0, ty[i].i1);
             const float* bottom = horizontal(ty[i].i1, ty[i].i0);
