@@ -79,22 +79,29 @@ def export_models(out, variants, sizes, log):
     import torch
     torch.set_num_threads(2)
     from tstdepth.export import build_model, export_model
+    # An export older than the exporter's sources is stale (e.g. made before an op was added).
+    src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools", "tstdepth")
+    newest_source = max(os.path.getmtime(os.path.join(src, f)) for f in os.listdir(src) if f.endswith(".py"))
+
+    def missing(path):
+        return not os.path.exists(path) or os.path.getmtime(path) < newest_source
+
     files = {}
     for v in variants:
         p = PREFIX[v]
         pth, dnn = os.path.join(out, p + ".pth"), os.path.join(out, p + "_dnn.onnx")
         plain = os.path.join(out, p + "_plain_dnn.onnx")
         model = build_model(v, seed=0)
-        if not os.path.exists(pth):
+        if missing(pth):
             torch.save(model.state_dict(), pth)
-        if not os.path.exists(dnn):
+        if missing(dnn):
             export_model(model, dnn, "dnn", fused=True)
-        if not os.path.exists(plain):
+        if missing(plain):
             export_model(model, plain, "dnn", fused=False)
         files[v] = {"pth": pth, "dnn": dnn, "plain": plain}
         for (h, w) in sizes:
             std = os.path.join(out, "%s_%dx%d.standard.onnx" % (p, h, w))
-            if not os.path.exists(std):
+            if missing(std):
                 export_model(model, std, "standard", size=(h, w))
             files[v][(h, w)] = std
         log("exported %s (dnn form + standard form at %d sizes) into %s" % (v, len(sizes), out))
