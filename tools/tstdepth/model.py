@@ -116,6 +116,8 @@ class InvertedResidual(_FormMixin, nn.Module):
 def conv_act(form_module, conv, x, activation="none"):
     """``conv`` (a ConvBN or an nn.Conv2d with bias) then ``activation``; the fused dnn form emits
     one tstdepth.Conv node (doc/custom_ops.md §8) instead of Conv [+ BatchNormalization] [+ Relu]."""
+    if activation not in ("none", "relu"):
+        raise ValueError("conv_act: activation must be 'none' or 'relu', got %r" % (activation,))
     if form_module.dnn_fused:
         blobs = conv.unfolded_blobs() if isinstance(conv, ConvBN) else [conv.weight, conv.bias]
         stride = (conv.conv if isinstance(conv, ConvBN) else conv).stride[0]

@@ -38,10 +38,7 @@ public:
         setParamsFrom(params);
         const std::string label = layerLabel(*this, "Conv");
         const float eps = params.get<float>("eps", 1e-5f);
-        stride_ = requiredPositiveInt(params, "stride", label);
-        if (stride_ > 2)
-            CV_Error(Error::StsBadArg, format("%s: attribute 'stride' must be 1 or 2, got %d",
-                                              label.c_str(), stride_));
+        stride_ = requiredStride(params, label);
         activation_ = parseActivation(params, label);
         if (blobs.size() != 5 && blobs.size() != 2)
             CV_Error(Error::StsBadArg, format("%s: expects 5 weight blobs (weight, BatchNorm gamma, "

@@ -35,10 +35,7 @@ public:
         setParamsFrom(params);
         const std::string label = layerLabel(*this, "InvertedResidual");
         const float eps = params.get<float>("eps", 1e-5f);
-        stride_ = requiredPositiveInt(params, "stride", label);
-        if (stride_ > 2)
-            CV_Error(Error::StsBadArg, format("%s: attribute 'stride' must be 1 or 2, got %d",
-                                              label.c_str(), stride_));
+        stride_ = requiredStride(params, label);
         residual_ = params.get<int>("residual", 0) != 0;
         if (blobs.size() == 15)
             expand_ = true;

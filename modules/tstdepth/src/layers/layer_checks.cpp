@@ -40,6 +40,15 @@ int requiredPositiveInt(const dnn::LayerParams& params, const char* key, const s
     return v;
 }
 
+int requiredStride(const dnn::LayerParams& params, const std::string& label)
+{
+    const int stride = requiredPositiveInt(params, "stride", label);
+    if (stride > 2)
+        CV_Error(Error::StsBadArg, format("%s: attribute 'stride' must be 1 or 2, got %d",
+                                          label.c_str(), stride));
+    return stride;
+}
+
 dnn::MatShape shapeLikeReference(const std::vector<dnn::MatShape>& inputs, const std::string& label)
 {
     checkInputs4D(inputs, 2, label);

@@ -17,6 +17,9 @@ void checkInputs4D(const std::vector<dnn::MatShape>& inputs, size_t count, const
 //! Reads a required positive integer attribute, with a message that names it when it is missing.
 int requiredPositiveInt(const dnn::LayerParams& params, const char* key, const std::string& label);
 
+//! Reads the required attribute 'stride' of the convolution ops: 1 or 2.
+int requiredStride(const dnn::LayerParams& params, const std::string& label);
+
 /** Output shape of the "...Like" ops: input 0's N x C with input 1's H x W. Checks two 4-D inputs.
  *  Input 1 is only a size reference; its batch and channels are not used. */
 dnn::MatShape shapeLikeReference(const std::vector<dnn::MatShape>& inputs, const std::string& label);
