@@ -16,7 +16,9 @@ modules/tstdepth/samples/tstdepth_bench.cpp):
   torchscript     torch.jit.trace + torch.jit.freeze of the same module
 All with --threads intra-op threads (default 2). One round runs every engine --iters times at
 every size, one engine after the other (never two at once); the rounds repeat --rounds times, so
-load from other processes hits all engines alike. Reported: the median over all samples.
+load from other processes hits all engines alike; the order is shuffled every round and each
+batch runs one extra, dropped, iteration first (warm timings, as a camera stream runs).
+Reported: the median over all kept samples.
 
 Weights: TST / TST-S with random weights (seed 0, tools/tstdepth/export.py build_model), saved as
 a state_dict and exported to both ONNX forms, so every engine runs the same numbers.
@@ -28,6 +30,7 @@ import argparse
 import datetime
 import json
 import os
+import random
 import platform
 import shutil
 import statistics
@@ -71,6 +74,7 @@ class Server:
             self.p.wait(timeout=30)
         except Exception:
             self.p.kill()
+
 
 
 def export_models(out, variants, sizes, log):
@@ -239,11 +243,15 @@ def main(argv=None):
                     servers[e].ask("run %s 1" % key)   # one more warm-up
                     cases.append(((v, (h, w), e), key))
             for r in range(args.rounds):
-                # rotate the order every round so no engine always follows the same one
-                k = r % len(cases)
-                for (case, key) in cases[k:] + cases[:k]:
-                    ans = servers[case[2]].ask("run %s %d" % (key, args.iters))
-                    samples.setdefault(case, []).extend(float(t) for t in ans.split()[1:])
+                # A new order every round (seeded), and each batch's first run dropped: the engine
+                # that ran right after ONNX Runtime used to pay 2-3 ms per forward at 240x320
+                # (the previous engine's threads and caches), and the order rotated by one case
+                # per round kept that neighbour fixed.
+                order = list(cases)
+                random.Random(r).shuffle(order)
+                for (case, key) in order:
+                    ans = servers[case[2]].ask("run %s %d" % (key, args.iters + 1))
+                    samples.setdefault(case, []).extend(float(t) for t in ans.split()[2:])
             log("%dx%d done (%.0f s)" % (h, w, time.time() - t_start))
     finally:
         for s in {id(s): s for s in servers.values()}.values():
