@@ -30,10 +30,14 @@ def broadcast_channels(a, c):
 # Reference maths (contract)
 # --------------------------------------------------------------------------------------------
 
-def _conv_bn(x, w, gamma, beta, mean, var, eps):
-    y = F.conv2d(x, w)
+def _batch_norm(y, gamma, beta, mean, var, eps):
+    """Inference BatchNorm of an N x C x H x W tensor from the contract's unfolded blobs."""
     inv = gamma / torch.sqrt(var + eps)
     return y * inv.view(1, -1, 1, 1) + (beta - mean * inv).view(1, -1, 1, 1)
+
+
+def _conv_bn(x, w, gamma, beta, mean, var, eps):
+    return _batch_norm(F.conv2d(x, w), gamma, beta, mean, var, eps)
 
 
 def _relu6(x):
@@ -111,16 +115,13 @@ def inverted_residual_ref(x, stride, residual, eps, *blobs):
     wdw = blobs[0]
     k = int(wdw.shape[-1])
     y = F.conv2d(y, wdw, stride=int(stride), padding=k // 2, groups=int(wdw.shape[0]))
-    inv = blobs[1] / torch.sqrt(blobs[4] + eps)
-    y = torch.relu(y * inv.view(1, -1, 1, 1) + (blobs[2] - blobs[3] * inv).view(1, -1, 1, 1))
+    y = torch.relu(_batch_norm(y, *blobs[1:5], eps))
     y = _conv_bn(y, *blobs[5:10], eps)
     return x + y if residual else y
 
 
 def _conv_bias_bn(x, w, b, gamma, beta, mean, var, eps):
-    y = F.conv2d(x, w, b, padding=int(w.shape[-1]) // 2)
-    inv = gamma / torch.sqrt(var + eps)
-    return y * inv.view(1, -1, 1, 1) + (beta - mean * inv).view(1, -1, 1, 1)
+    return _batch_norm(F.conv2d(x, w, b, padding=int(w.shape[-1]) // 2), gamma, beta, mean, var, eps)
 
 
 def sff_ref(x_local, x_global, eps, *blobs):
@@ -145,9 +146,7 @@ def conv_ref(x, stride, activation, eps, *blobs):
     w = blobs[0]
     pad = int(w.shape[-1]) // 2
     if len(blobs) == 5:
-        y = F.conv2d(x, w, stride=int(stride), padding=pad)
-        inv = blobs[1] / torch.sqrt(blobs[4] + eps)
-        y = y * inv.view(1, -1, 1, 1) + (blobs[2] - blobs[3] * inv).view(1, -1, 1, 1)
+        y = _batch_norm(F.conv2d(x, w, stride=int(stride), padding=pad), *blobs[1:5], eps)
     else:
         y = F.conv2d(x, w, blobs[1], stride=int(stride), padding=pad)
     return ACTIVATIONS[activation](y)

@@ -143,10 +143,7 @@ private:
         // Bands of output rows run in parallel; more bands than threads so a busy core does not
         // hold the others up. Each band recomputes its first k - s expanded rows.
         const double work = (double)hidden_ * (inChannels_ + outChannels_ + k * k) * outPlane;
-        auto bandCount = [&]() {
-            return std::max(1, std::min({ outH / std::max(1, tileRows), 4 * getNumThreads(), (int)(work / 1e6) }));
-        };
-        int bands = bandCount();
+        int bands = std::max(1, std::min({ outH / std::max(1, tileRows), 4 * getNumThreads(), (int)(work / 1e6) }));
         // On small maps those recomputed rows become a large share of the expand GEMM (TST's 15-row
         // 1/32 maps at 480x640: 7 bands x 4 rows for layers.8 = 2.6x its rows). Then the whole
         // expanded map is made once, by one GEMM over all positions, and the bands only read it.
