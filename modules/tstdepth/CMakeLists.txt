@@ -44,7 +44,9 @@ include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag("-mavx512f -mavx512bw -mavx512vl -mavx512dq" TSTDEPTH_HAVE_AVX512_FLAGS)
 if(TSTDEPTH_HAVE_AVX512_FLAGS AND NOT TSTDEPTH_CPU_BASELINE STREQUAL "NONE")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/gemm_avx512.cpp
-                              ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/depthwise_conv_avx512.cpp PROPERTIES
+                              ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/depthwise_conv_avx512.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/winograd_conv_avx512.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/conv_few_outputs_avx512.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mfma;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 endif()
 

@@ -7,6 +7,8 @@
 #include "kernels/conv_gemm.hpp"
 #include "kernels/depthwise_conv.hpp"
 #include "kernels/pointwise_conv.hpp"
+#include "kernels/winograd_conv.hpp"
+#include "kernels/cpu_dispatch.hpp"
 
 #include <vector>
 
@@ -61,14 +63,15 @@ PERF_TEST_P(TstKernel_Depthwise, depthwiseConvRows, testing::Values(0, 1, 2, 3))
     SANITY_CHECK_NOTHING();
 }
 
-// cin, cout, height, width: the head's 64 -> 64 (im2col) and 64 -> 1 (implicit GEMM on AVX-512)
-// at 120x160, fusion3's 128 -> 64 at 60x80
+// cin, cout, height, width: the head's 64 -> 64 and 64 -> 1 (the direct kernel on AVX-512) at
+// 120x160, fusion3's 128 -> 64 and 64 -> 32 at 60x80
 struct ConvShape { int cin, cout, h, w; };
-static const ConvShape kConvs[] = { {64, 64, 120, 160}, {64, 1, 120, 160}, {128, 64, 60, 80} };
+static const ConvShape kConvs[] = { {64, 64, 120, 160}, {64, 1, 120, 160}, {128, 64, 60, 80}, {64, 32, 60, 80} };
 
 typedef perf::TestBaseWithParam<int> TstKernel_Conv3x3;
 
-PERF_TEST_P(TstKernel_Conv3x3, convKxK, testing::Values(0, 1, 2))
+// convKxK without the Winograd filters: im2col (cout >= 8) or the direct kernel (cout < 8)
+PERF_TEST_P(TstKernel_Conv3x3, convKxK, testing::Values(0, 1, 2, 3))
 {
     const ConvShape c = kConvs[GetParam()];
     const std::vector<float> in = randomFloats((size_t)c.cin * c.h * c.w);
@@ -79,6 +82,24 @@ PERF_TEST_P(TstKernel_Conv3x3, convKxK, testing::Values(0, 1, 2))
     std::vector<float> out((size_t)c.cout * c.h * c.w);
     TEST_CYCLE() kn::convKxK(planes.data(), c.cin, c.h, c.w, 3, 1, W.data(), bias.data(), c.cout, out.data(),
                              kn::Activation::ReLU);
+    SANITY_CHECK_NOTHING();
+}
+
+// The same 3x3s by Winograd F(4x4, 3x3) (the path the layers take for cout >= 8 on AVX-512)
+PERF_TEST_P(TstKernel_Conv3x3, convWinograd3x3, testing::Values(0, 2, 3))
+{
+    if (!kn::useAvx512Kernels())
+        GTEST_SKIP() << "Winograd F(4x4, 3x3) is built for AVX-512 CPUs only";
+    const ConvShape c = kConvs[GetParam()];
+    const std::vector<float> in = randomFloats((size_t)c.cin * c.h * c.w);
+    const std::vector<float> W = randomFloats((size_t)c.cout * c.cin * 9), bias = randomFloats(c.cout);
+    const std::vector<float> U = kn::winogradFilters3x3(W.data(), c.cout, c.cin);
+    std::vector<const float*> planes;
+    for (int i = 0; i < c.cin; i++)
+        planes.push_back(in.data() + (size_t)i * c.h * c.w);
+    std::vector<float> out((size_t)c.cout * c.h * c.w);
+    TEST_CYCLE() kn::convWinograd3x3(planes.data(), c.cin, c.h, c.w, U.data(), bias.data(), c.cout,
+                                     out.data(), kn::Activation::ReLU);
     SANITY_CHECK_NOTHING();
 }
 

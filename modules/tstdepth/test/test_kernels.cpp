@@ -2,8 +2,8 @@
 //
 // The compute kernels under the fused layers, each against a double-precision loop written here:
 // the GEMM of the 1x1 convolutions (pointwiseConvBlock: AVX-512 micro-kernel or Eigen), the
-// dense k x k convolution (convKxK: implicit GEMM on AVX-512, im2col otherwise) and the depthwise
-// convolution (depthwiseConvRows). The shapes are the edges of their blocking: output
+// dense k x k convolution (convKxK: im2col; on AVX-512 a direct kernel for cout < 8), Winograd
+// F(4x4, 3x3) (AVX-512) and the depthwise convolution (depthwiseConvRows). The shapes are the edges of their blocking: output
 // channels around the 8-row block, positions around the 16/32-float vectors, inner dimensions past
 // the 256 chunk, rows around the 4- and 2-row blocks, widths under one vector, strided operands.
 // ctest runs this file twice: as it is (AVX-512 where the CPU has it) and with
@@ -14,6 +14,8 @@
 #include "kernels/depthwise_conv.hpp"
 #include "kernels/pointwise_conv.hpp"
 #include "kernels/scratch.hpp"
+#include "kernels/winograd_conv.hpp"
+#include "kernels/cpu_dispatch.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -213,14 +215,101 @@ TEST_P(Kernels_ConvKxK, matches_double_precision_reference)
 
 INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_ConvKxK, testing::Values(
     // im2col (cout >= 8): the head's 64 -> 64, the SFF's 128 -> 64 (K = 1152, past the 256
-    // chunk), odd sizes, a 5x5, stride 2; implicit GEMM on AVX-512 (cout < 8): the head's 64 -> 1 and the
-    // SFF's 32 -> 2 (several bands of rows), a 5x5, 1-pixel and 1-row planes
+    // chunk), odd sizes, a 5x5, stride 2; the direct kernel on AVX-512 (cout < 8): the head's
+    // 64 -> 1 and the SFF's 32 -> 2 (several bands of rows), a 5x5, a 7x7 (its largest k),
+    // 1-pixel and 1-row planes, rows of several 128-position blocks
     std::make_tuple(64, 64, 13, 160, 3, 1, 1), std::make_tuple(64, 1, 9, 70, 3, 1, 0),
     std::make_tuple(128, 64, 7, 20, 3, 1, 1), std::make_tuple(5, 9, 11, 17, 5, 1, 2),
     std::make_tuple(16, 8, 9, 33, 3, 1, 2), std::make_tuple(8, 8, 1, 1, 3, 1, 1),
     std::make_tuple(32, 2, 13, 50, 3, 1, 0), std::make_tuple(5, 3, 11, 17, 5, 1, 2),
     std::make_tuple(3, 4, 1, 1, 3, 1, 0), std::make_tuple(2, 3, 1, 40, 3, 1, 1),
-    std::make_tuple(3, 16, 15, 21, 3, 2, 1)));
+    std::make_tuple(3, 16, 15, 21, 3, 2, 1), std::make_tuple(4, 2, 9, 20, 7, 1, 0),
+    std::make_tuple(16, 1, 5, 300, 3, 1, 1)));
+
+// U = G g G^T, checked by hand for the centre tap: g = e_11 gives U = G[:, 1] G[:, 1]^T with
+// G[:, 1] = (0, -1/6, 1/6, 1/12, -1/12, 0); and the transform is linear per filter (filter 1 of 2
+// is 2x filter 0, in the second of its two input channels).
+TEST(Kernels_WinogradFilters, centre_tap_and_layout_match_hand_computed_values)
+{
+    namespace kn = cv::tstdepth::kernels;
+    const int cout = 2, cin = 2;
+    std::vector<float> W((size_t)cout * cin * 9, 0.f);
+    W[(0 * cin + 0) * 9 + 4] = 1.f;   // out 0, in 0: centre tap 1
+    W[(1 * cin + 1) * 9 + 4] = 2.f;   // out 1, in 1: centre tap 2
+    const std::vector<float> U = kn::winogradFilters3x3(W.data(), cout, cin);
+    ASSERT_EQ(U.size(), (size_t)kn::kWinogradPoints * cout * cin);
+    const double g1[6] = { 0, -1. / 6, 1. / 6, 1. / 12, -1. / 12, 0 };
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++)
+        {
+            const float* u = &U[(size_t)(i * 6 + j) * cout * cin];  // cout x cin at point (i, j)
+            EXPECT_NEAR(u[0 * cin + 0], g1[i] * g1[j], 1e-7) << "point " << i << "," << j;
+            EXPECT_NEAR(u[1 * cin + 1], 2 * g1[i] * g1[j], 1e-7) << "point " << i << "," << j;
+            EXPECT_EQ(u[0 * cin + 1], 0.f);
+            EXPECT_EQ(u[1 * cin + 0], 0.f);
+        }
+}
+
+// cin, cout, height, width, activation
+typedef testing::TestWithParam<std::tuple<int, int, int, int, int>> Kernels_Winograd3x3;
+
+// Winograd trades multiplications for a transform whose rounding error is a few times float32's:
+// measured 3e-6 .. 1.1e-5 relative to the output's scale on TST's shapes. The bound is the one
+// every optimised kernel keeps (issue 8: 1e-4); a wrong transform coefficient, tile offset or
+// edge mask gives errors of order 1.
+TEST_P(Kernels_Winograd3x3, matches_double_precision_reference)
+{
+    namespace kn = cv::tstdepth::kernels;
+    if (!kn::useAvx512Kernels())
+        GTEST_SKIP() << "Winograd F(4x4, 3x3) is built for AVX-512 CPUs only";
+    int cin, cout, h, w, actIndex;
+    std::tie(cin, cout, h, w, actIndex) = GetParam();
+    const Activation act = (Activation)actIndex;
+    RNG rng(cin * 1000 + cout * 10 + h * 7 + w);
+    const std::vector<float> in = randomVector(rng, (size_t)cin * h * w, -2.f, 2.f);
+    const std::vector<float> W = randomVector(rng, (size_t)cout * cin * 9), bias = randomVector(rng, cout);
+    std::vector<const float*> planes;
+    for (int c = 0; c < cin; c++)
+        planes.push_back(in.data() + (size_t)c * h * w);
+    const std::vector<float> U = kn::winogradFilters3x3(W.data(), cout, cin);
+    // the output is pre-filled so that a pixel the kernel never writes shows up
+    std::vector<float> out((size_t)cout * h * w, 1e30f);
+    kn::convWinograd3x3(planes.data(), cin, h, w, U.data(), bias.data(), cout, out.data(), act);
+    const std::vector<double> ref = convReference(in, W, bias, cin, cout, h, w, 3, 1, act, false);
+    EXPECT_LE(relativeError(out, ref), 1e-4);
+}
+
+INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_Winograd3x3, testing::Values(
+    // the head's 64 -> 64 and the fusions' 128 -> 64, 64 -> 32 at TST's small maps; sizes that
+    // are not multiples of the 4x4 tile (edge masks), blocks of 32 tiles that span tile rows,
+    // more than 16 tiles per row (two vector groups), a single pixel, one row, one column,
+    // channels that are not multiples of the 8-row GEMM block
+    std::make_tuple(64, 64, 30, 40, 1), std::make_tuple(128, 64, 15, 20, 1),
+    std::make_tuple(64, 32, 8, 10, 1), std::make_tuple(9, 12, 13, 17, 2),
+    std::make_tuple(16, 8, 9, 70, 0), std::make_tuple(8, 8, 1, 1, 1),
+    std::make_tuple(8, 16, 1, 37, 0), std::make_tuple(8, 9, 23, 1, 2),
+    std::make_tuple(24, 16, 63, 5, 1)));
+
+// convKxK takes the Winograd path where it pays when given the transformed filters, and the
+// result stays that of the convolution (on any CPU: elsewhere it ignores them).
+TEST(Kernels_ConvKxK, with_winograd_filters_matches_double_precision_reference)
+{
+    namespace kn = cv::tstdepth::kernels;
+    const int cin = 32, cout = 16, h = 36, w = 44;
+    ASSERT_EQ(kn::winogradPays(cin, cout, h, w), kn::useAvx512Kernels()) << "the case must reach Winograd";
+    RNG rng(7);
+    const std::vector<float> in = randomVector(rng, (size_t)cin * h * w, -2.f, 2.f);
+    const std::vector<float> W = randomVector(rng, (size_t)cout * cin * 9), bias = randomVector(rng, cout);
+    std::vector<const float*> planes;
+    for (int c = 0; c < cin; c++)
+        planes.push_back(in.data() + (size_t)c * h * w);
+    const std::vector<float> U = kn::winogradFilters3x3(W.data(), cout, cin);
+    std::vector<float> out((size_t)cout * h * w, 1e30f);
+    kn::convKxK(planes.data(), cin, h, w, 3, 1, W.data(), bias.data(), cout, out.data(),
+                Activation::ReLU, U.data());
+    const std::vector<double> ref = convReference(in, W, bias, cin, cout, h, w, 3, 1, Activation::ReLU, false);
+    EXPECT_LE(relativeError(out, ref), 1e-4);
+}
 
 // The per-thread scratch is what keeps the fused layers from mapping (and page-faulting) fresh
 // buffers in every forward: a slot hands back the same memory while it is big enough, grows when
@@ -229,7 +318,7 @@ TEST(Kernels_ThreadScratch, reuses_a_slot_and_keeps_slots_apart)
 {
     namespace kn = cv::tstdepth::kernels;
     float* a = kn::threadScratch(kn::ScratchSlot::ConvTile, 1000);
-    float* b = kn::threadScratch(kn::ScratchSlot::ConvInput, 1000);
+    float* b = kn::threadScratch(kn::ScratchSlot::WinogradTiles, 1000);
     EXPECT_EQ(kn::threadScratch(kn::ScratchSlot::ConvTile, 500), a);
     EXPECT_EQ(kn::threadScratch(kn::ScratchSlot::ConvTile, 1000), a);
     EXPECT_TRUE(b + 1000 <= a || a + 1000 <= b) << "slots overlap";

@@ -9,12 +9,15 @@ namespace cv { namespace tstdepth { namespace kernels {
 /** Dense k x k convolution (k odd, zero padding k/2, stride 1 or 2) + bias + activation of one
  *  sample as a blocked GEMM: output row tiles are unfolded (im2col) into a cache-sized buffer and
  *  multiplied by W with pointwiseConvBlock, tiles spread over cv::parallel_for_. Stride 1 with
- *  cout < 8 on AVX-512 CPUs: an implicit GEMM over a zero-padded copy of the input instead.
+ *  cout < 8 on AVX-512 CPUs: a direct kernel that reads the input planes in place instead.
+ *  3x3 stride 1 where winogradPays() and the caller passes `winograd` (winogradFilters3x3 of W):
+ *  Winograd F(4x4, 3x3) (winograd_conv.hpp).
  *  planes[c] is input channel c (height x width, contiguous): the input may be a concatenation
  *  of several tensors without copying them. W: cout x (cin*k*k) row-major (Cout x Cin x kh x kw);
  *  bias may be null. out: cout contiguous planes of outH x outW (convOutputExtent). */
 void convKxK(const float* const* planes, int cin, int height, int width, int k, int stride,
-             const float* W, const float* bias, int cout, float* out, Activation act);
+             const float* W, const float* bias, int cout, float* out, Activation act,
+             const float* winograd = nullptr);
 
 }}} // namespace cv::tstdepth::kernels
 

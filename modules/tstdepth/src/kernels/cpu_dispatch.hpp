@@ -22,11 +22,14 @@ void gemmAvx512(const float* W, const float* in, size_t inStride, float* out, si
                 int cout, int cin, int columns, const float* bias, const float* residual,
                 size_t residualStride, Activation act);
 
-/** out (cout x columns, rows outStride apart) = act(W * X + bias), W: cout x K row-major, where
- *  row k of X is the `columns` floats at in + rowOffsets[k] (an implicit-GEMM convolution: the
- *  rows are shifted views of a padded input, no im2col copy). AVX-512; only when useAvx512Kernels(). */
-void gemmAvx512Offsets(const float* W, const float* in, const ptrdiff_t* rowOffsets, float* out,
-                       size_t outStride, int cout, int K, int columns, const float* bias, Activation act);
+//! Whether convFewOutputsAvx512 takes this convolution: stride 1, k <= 7, 1 <= cout < 8.
+bool convFewOutputsAvx512Applies(int k, int stride, int cout);
+
+/** convKxK (conv_gemm.hpp) for few output channels, directly on the input planes (no im2col, no
+ *  padded copy; conv_few_outputs_avx512.cpp). AVX-512; only when useAvx512Kernels() and
+ *  convFewOutputsAvx512Applies(). */
+void convFewOutputsAvx512(const float* const* planes, int cin, int height, int width, int k,
+                          const float* W, const float* bias, int cout, float* out, Activation act);
 
 /** depthwiseConvRows (depthwise_conv.hpp) with AVX-512 (16-float vectors, 8-float ones for rows
  *  under 16 outputs); call only when

@@ -36,20 +36,12 @@ struct Epilogue
     Activation act;
 };
 
-// Where row k of the right-hand operand starts: a strided matrix (the 1x1 convolutions), or a
-// table of offsets into a padded input (a k x k convolution as an implicit GEMM: row
-// (c, ky, kx) is channel c's padded plane shifted by ky rows and kx columns).
+// Where row k of the right-hand operand starts (a strided matrix).
 struct StridedRows
 {
     const float* base;
     size_t stride;
     const float* operator()(int k) const { return base + (size_t)k * stride; }
-};
-struct OffsetRows
-{
-    const float* base;
-    const ptrdiff_t* offsets;
-    const float* operator()(int k) const { return base + offsets[k]; }
 };
 
 // C[0..MR) x [x0, x0 + min(n, 16 NV)) over inner indices [k0, k1) (vectors past n masked off).
@@ -183,13 +175,6 @@ void gemmAvx512(const float* W, const float* in, size_t inStride, float* out, si
                Epilogue{ bias, residual, residualStride, act });
 }
 
-void gemmAvx512Offsets(const float* W, const float* in, const ptrdiff_t* rowOffsets, float* out,
-                       size_t outStride, int cout, int K, int columns, const float* bias, Activation act)
-{
-    gemmDriver(W, OffsetRows{ in, rowOffsets }, out, outStride, cout, K, columns,
-               Epilogue{ bias, nullptr, 0, act });
-}
-
 }}} // namespace cv::tstdepth::kernels
 
 #else
@@ -204,12 +189,6 @@ void gemmAvx512(const float*, const float*, size_t, float*, size_t, int, int, in
                 const float*, size_t, Activation)
 {
     CV_Error(Error::StsInternal, "gemmAvx512: this build has no AVX-512 kernels");
-}
-
-void gemmAvx512Offsets(const float*, const float*, const ptrdiff_t*, float*, size_t, int, int, int,
-                       const float*, Activation)
-{
-    CV_Error(Error::StsInternal, "gemmAvx512Offsets: this build has no AVX-512 kernels");
 }
 
 }}} // namespace cv::tstdepth::kernels

@@ -1,6 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 #include "../precomp.hpp"
 #include "conv_bn.hpp"
+#include "../kernels/winograd_conv.hpp"
 
 #include <cmath>
 
@@ -27,6 +28,32 @@ static Mat vectorBlob(const std::vector<Mat>& blobs, size_t idx, int expected,
                         "got %d values of type %d", what.c_str(), role, (int)idx, expected,
                         (int)m.total(), m.type()));
     return m.reshape(1, expected);
+}
+
+// W and b of `conv` (read from blobs[first]) absorb the BatchNorm in blobs[first + 1 .. + 4].
+static void foldBatchNorm(const std::vector<Mat>& blobs, size_t first, float eps,
+                          const std::string& what, FoldedConv& conv)
+{
+    const int cols = conv.weights.cols;
+    const Mat gamma = vectorBlob(blobs, first + 1, conv.outChannels, what, "BatchNorm gamma");
+    const Mat beta  = vectorBlob(blobs, first + 2, conv.outChannels, what, "BatchNorm beta");
+    const Mat mean  = vectorBlob(blobs, first + 3, conv.outChannels, what, "BatchNorm mean");
+    const Mat var   = vectorBlob(blobs, first + 4, conv.outChannels, what, "BatchNorm variance");
+    conv.bias.create(conv.outChannels, 1, CV_32F);
+    for (int o = 0; o < conv.outChannels; o++)
+    {
+        const float v = var.at<float>(o);
+        if (!(v >= 0.f) || !std::isfinite(v))
+            CV_Error(Error::StsBadArg, format("%s: BatchNorm variance of channel %d is %g; it must "
+                                              "be finite and >= 0", what.c_str(), o, v));
+        // Fold in double: the variances of a trained net can be tiny, and the test references are
+        // computed in double precision.
+        const double s = gamma.at<float>(o) / std::sqrt((double)v + eps);
+        float* w = conv.weights.ptr<float>(o);
+        for (int c = 0; c < cols; c++)
+            w[c] = (float)(w[c] * s);
+        conv.bias.at<float>(o) = (float)(beta.at<float>(o) - mean.at<float>(o) * s);
+    }
 }
 
 FoldedConv readConv(const std::vector<Mat>& blobs, size_t first, bool batchNorm, float eps,
@@ -57,29 +84,13 @@ FoldedConv readConv(const std::vector<Mat>& blobs, size_t first, bool batchNorm,
     CV_Assert(conv.weights.cols == cols);
 
     if (!batchNorm)
-    {
         conv.bias = vectorBlob(blobs, first + 1, conv.outChannels, what, "bias").clone();
-        return conv;
-    }
-    const Mat gamma = vectorBlob(blobs, first + 1, conv.outChannels, what, "BatchNorm gamma");
-    const Mat beta  = vectorBlob(blobs, first + 2, conv.outChannels, what, "BatchNorm beta");
-    const Mat mean  = vectorBlob(blobs, first + 3, conv.outChannels, what, "BatchNorm mean");
-    const Mat var   = vectorBlob(blobs, first + 4, conv.outChannels, what, "BatchNorm variance");
-    conv.bias.create(conv.outChannels, 1, CV_32F);
-    for (int o = 0; o < conv.outChannels; o++)
-    {
-        const float v = var.at<float>(o);
-        if (!(v >= 0.f) || !std::isfinite(v))
-            CV_Error(Error::StsBadArg, format("%s: BatchNorm variance of channel %d is %g; it must "
-                                              "be finite and >= 0", what.c_str(), o, v));
-        // Fold in double: the variances of a trained net can be tiny, and the test references are
-        // computed in double precision.
-        const double s = gamma.at<float>(o) / std::sqrt((double)v + eps);
-        float* w = conv.weights.ptr<float>(o);
-        for (int c = 0; c < cols; c++)
-            w[c] = (float)(w[c] * s);
-        conv.bias.at<float>(o) = (float)(beta.at<float>(o) - mean.at<float>(o) * s);
-    }
+    else
+        foldBatchNorm(blobs, first, eps, what, conv);
+    // After the fold: the transform is linear, so it is applied to the folded filters.
+    if (kernelArea == 9 && conv.inChannels > 1)
+        conv.winograd = kernels::winogradFilters3x3(conv.weights.ptr<float>(), conv.outChannels,
+                                                    conv.inChannels);
     return conv;
 }
 

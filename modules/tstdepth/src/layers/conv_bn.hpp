@@ -15,6 +15,9 @@ struct FoldedConv
 {
     Mat weights;         //!< CV_32F, Cout x (Cin*kh*kw), continuous
     Mat bias;            //!< CV_32F, Cout x 1
+    //! 3x3 convs with Cin > 1: the filters in the Winograd domain (kernels/winograd_conv.hpp),
+    //! for convKxK's `winograd` argument; empty otherwise.
+    std::vector<float> winograd;
     int outChannels = 0;
     int inChannels = 0;  //!< per group
     int kernelArea = 1;
@@ -23,6 +26,8 @@ struct FoldedConv
 
     //! Learnable parameters as stored in the file: W + (gamma, beta) or W + b.
     int64 learnableParams() const;
+    //! What convKxK's `winograd` argument takes: null when there is no transformed copy.
+    const float* winogradFilters() const { return winograd.empty() ? nullptr : winograd.data(); }
     //! thop-convention MACs for `positions` output pixels: conv + (BN: 2/elem, bias: 1/elem).
     double macs(double positions) const;
 };

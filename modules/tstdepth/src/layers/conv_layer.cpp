@@ -83,7 +83,8 @@ public:
             for (int c = 0; c < cin; c++)
                 planes[c] = in + c * plane;
             kernels::convKxK(planes.data(), cin, h, w, kernel_, stride_, conv_.weights.ptr<float>(),
-                             conv_.bias.ptr<float>(), conv_.outChannels, out, activation_);
+                             conv_.bias.ptr<float>(), conv_.outChannels, out, activation_,
+                             conv_.winogradFilters());
         }
     }
 

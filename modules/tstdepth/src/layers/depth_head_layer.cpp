@@ -75,12 +75,14 @@ public:
             for (int c = 0; c < channels_; c++)
                 planes[c] = x.ptr<float>(b) + c * plane;
             kernels::convKxK(planes.data(), channels_, h, w, 3, 1, conv1_.weights.ptr<float>(),
-                             conv1_.bias.ptr<float>(), hidden, y1, Activation::ReLU);
+                             conv1_.bias.ptr<float>(), hidden, y1, Activation::ReLU,
+                             conv1_.winogradFilters());
             for (int c = 0; c < hidden; c++)
                 planes[c] = y1 + c * plane;
             float* d = outputs[0].ptr<float>(b);
             kernels::convKxK(planes.data(), hidden, h, w, 3, 1, conv2_.weights.ptr<float>(),
-                             conv2_.bias.ptr<float>(), 1, d, Activation::None);
+                             conv2_.bias.ptr<float>(), 1, d, Activation::None,
+                             conv2_.winogradFilters());
             for (size_t i = 0; i < plane; i++)
                 d[i] = maxDepth_ / (1.f + std::exp(-d[i]));
         }

@@ -89,15 +89,18 @@ public:
                 planes[channels_ + c] = gp + c * plane;
             }
             kernels::convKxK(planes.data(), 2 * channels_, h, w, 3, 1, conv1_.weights.ptr<float>(),
-                             conv1_.bias.ptr<float>(), channels_, x1, Activation::ReLU);
+                             conv1_.bias.ptr<float>(), channels_, x1, Activation::ReLU,
+                             conv1_.winogradFilters());
             for (int c = 0; c < channels_; c++)
                 planes[c] = x1 + c * plane;
             kernels::convKxK(planes.data(), channels_, h, w, 3, 1, conv2_.weights.ptr<float>(),
-                             conv2_.bias.ptr<float>(), c2, x2, Activation::ReLU);
+                             conv2_.bias.ptr<float>(), c2, x2, Activation::ReLU,
+                             conv2_.winogradFilters());
             for (int c = 0; c < c2; c++)
                 planes[c] = x2 + c * plane;
             kernels::convKxK(planes.data(), c2, h, w, 3, 1, conv3_.weights.ptr<float>(),
-                             conv3_.bias.ptr<float>(), 2, a, Activation::None);
+                             conv3_.bias.ptr<float>(), 2, a, Activation::None,
+                             conv3_.winogradFilters());
             for (size_t i = 0; i < 2 * plane; i++)
                 a[i] = 1.f / (1.f + std::exp(-a[i]));
             float* out = outputs[0].ptr<float>(b);
