@@ -14,6 +14,8 @@
 #include <opencv2/core.hpp>
 
 #if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__) && defined(__AVX512BW__)
+#include "avx512_lanes.hpp"
+
 #include <opencv2/core/utility.hpp>
 #include <immintrin.h>
 #include <algorithm>
@@ -23,12 +25,6 @@ namespace cv { namespace tstdepth { namespace kernels {
 namespace {
 
 constexpr int kMaxK = 7;
-
-inline __mmask16 lanesInside(int x, int width)  // lanes l with 0 <= x + l < width
-{
-    const int lo = std::max(0, -x), hi = std::min(16, width - x);
-    return hi <= lo ? (__mmask16)0 : (__mmask16)(((1u << hi) - 1u) & ~((1u << lo) - 1u));
-}
 
 // Output rows [y0, y1) of all CO channels in blocks of 16 NV positions whose accumulators stay
 // in registers over all input channels and taps.

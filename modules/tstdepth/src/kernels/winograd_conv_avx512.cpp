@@ -20,6 +20,7 @@
 #include <opencv2/core.hpp>
 
 #if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__) && defined(__AVX512BW__)
+#include "avx512_lanes.hpp"
 #include "scratch.hpp"
 
 #include <opencv2/core/utility.hpp>
@@ -100,8 +101,6 @@ inline void mergePhases(const __m512 y[4], float* d, const __mmask16 m[4])
     _mm512_mask_storeu_ps(d + 48, m[3], _mm512_permutex2var_ps(y01hi, indices(pairsHi), y23hi));
 }
 
-inline __mmask16 firstLanes(int n) { return n >= 16 ? (__mmask16)0xFFFF : n <= 0 ? 0 : (__mmask16)((1u << n) - 1u); }
-
 // A run of tiles [tx0, tx0 + count) in tile row ty; `local` is the first one's index in the block.
 struct Segment { int ty, tx0, count, local; };
 
@@ -122,6 +121,22 @@ struct Geometry
     int rowStep;  // floats per row of the vertical-pass buffer
 };
 
+// The input rows one segment reads from plane `in`, requested into L1 ahead of use.
+void prefetchSegment(const float* in, const Geometry& g, const Segment& s)
+{
+    const int x0 = std::max(0, 4 * s.tx0 - 1), x1 = std::min(g.width, 4 * (s.tx0 + s.count) + 1);
+    for (int j = 0; j < 6; j++)
+    {
+        const int y = 4 * s.ty - 1 + j;
+        if (y < 0 || y >= g.height)
+            continue;
+        const float* row = in + (size_t)y * g.width;
+        for (int x = x0; x < x1; x += 16)
+            _mm_prefetch((const char*)(row + x), _MM_HINT_T0);
+        _mm_prefetch((const char*)(row + x1 - 1), _MM_HINT_T0);
+    }
+}
+
 // V[p][c][local..] for the tiles of one segment and channel c (input plane `in`).
 void transformInputSegment(const float* in, const Geometry& g, const Segment& s, float* rows,
                            float* V, size_t pointStride)
@@ -133,10 +148,7 @@ void transformInputSegment(const float* in, const Geometry& g, const Segment& s,
     for (int u = 0; u < columns; u += 16)
     {
         const int x = x0 + u;
-        __mmask16 m = 0;
-        for (int l = 0; l < 16; l++)
-            if (x + l >= 0 && x + l < g.width)
-                m |= (__mmask16)(1u << l);
+        const __mmask16 m = lanesInside(x, g.width);
         __m512 d[6], t[6];
         for (int j = 0; j < 6; j++)
         {
@@ -235,9 +247,17 @@ void convWinograd3x3(const float* const* planes, int cin, int height, int width,
             const int t0 = bIdx * kBlock, t1 = std::min(tiles, t0 + kBlock), n = t1 - t0;
             forEachSegment(t0, t1, tilesX, [&](const Segment& s)
             {
+                // The planes are far apart and each segment reads only a few rows of each: the
+                // loads missed cache (perf: a third of the kernel's time was the input transform,
+                // mostly waiting on them), so the rows of the channel after next are requested
+                // while this one is transformed.
                 for (int c = 0; c < cin; c++)
+                {
+                    if (c + 2 < cin)
+                        prefetchSegment(planes[c + 2], g, s);
                     transformInputSegment(planes[c], g, s, rows, V + (size_t)c * kBlock,
                                           (size_t)cin * kBlock);
+                }
             });
             for (int p = 0; p < kWinogradPoints; p++)
                 gemmAvx512(U + (size_t)p * cout * cin, V + (size_t)p * cin * kBlock, kBlock,
