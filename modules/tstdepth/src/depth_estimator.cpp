@@ -222,26 +222,34 @@ private:
     // The network's depth of one image (netSize) -> the image's size, clamped, in place in `dst`.
     void finish(const Mat& netDepth, const Size& imageSize, OutputArray dst) const
     {
-        resize(netDepth, dst, imageSize, 0, 0, params_.interpolation);
-        if (params_.maxDepth > 0 || params_.minDepth > 0)
+        // At the network's size the clamp makes the copy (one pass fewer than copy, then clamp).
+        Mat src = netDepth;
+        const bool clamp = params_.maxDepth > 0 || params_.minDepth > 0;
+        if (netDepth.size() != imageSize || !clamp)
         {
-            Mat d = dst.getMat();
-            if (params_.maxDepth > 0)
-                cv::min(d, params_.maxDepth, d);
-            cv::max(d, params_.minDepth, d);
+            resize(netDepth, dst, imageSize, 0, 0, params_.interpolation);  // a copy at equal size
+            src = dst.getMat();
         }
+        if (!clamp)
+            return;
+        if (params_.maxDepth > 0)
+        {
+            cv::min(src, params_.maxDepth, dst);
+            src = dst.getMat();
+        }
+        cv::max(src, params_.minDepth, dst);
     }
 
     void run(const std::vector<Mat>& images, const std::function<void(size_t, const Mat&)>& sink)
     {
         const int64 t0 = getTickCount();
-        // normalised RGB at the network size, one per image; members, so that their memory is
-        // reused from frame to frame (see toNetworkInput)
-        planes_.resize(images.size());
+        // normalised RGB planes at the network size, straight into the blob; the blob and the
+        // buffers are members, so that their memory is reused from frame to frame (see toNetworkInput)
+        const int blobShape[4] = { (int)images.size(), 3, params_.inputSize.height, params_.inputSize.width };
+        blob_.create(4, blobShape, CV_32F);
         for (size_t i = 0; i < images.size(); i++)
             toNetworkInput(images[i], params_.inputSize, params_.mean, params_.std,
-                           format("image %d", (int)i), work_, planes_[i]);
-        dnn::blobFromImages(planes_, blob_, 1.0, Size(), Scalar(), /*swapRB=*/false, false, CV_32F);
+                           format("image %d", (int)i), buffers_, blob_.ptr<float>((int)i));
 
         net_.setInput(blob_);
         const int64 t1 = getTickCount();
@@ -259,8 +267,8 @@ private:
     }
 
     mutable std::mutex mutex_;  // estimate() / estimateBatch() may be called from several threads
-    std::vector<Mat> planes_;   // run()'s preprocessing buffers, under mutex_
-    Mat work_, blob_;
+    PreprocessingBuffers buffers_;  // run()'s preprocessing buffers, under mutex_
+    Mat blob_;
     dnn::Net net_;
     Params params_;
     std::map<std::string, std::string> metadata_;

@@ -36,10 +36,33 @@ Mat shrinkByArea(const Mat& image, const Size& size, double scale)
     return out;
 }
 
+// The R, G, B planes of `src` (gray, BGR or BGRA, any depth) times `scale`, normalised, into
+// `planes`. Two passes (channel picking at the source's depth, then one convertTo per plane with
+// the scale and the normalisation folded into its alpha and beta) instead of five (float
+// conversion, colour conversion, subtract, divide, blobFromImages' channel split): 1.4 ms of
+// estimate()'s overhead at 480x640 before (perf/NOTES.md change 14).
+void toNormalisedPlanes(const Mat& src, double scale, const Scalar& mean, const Scalar& std,
+                        std::vector<Mat>& picked, float* planes)
+{
+    const int cn = src.channels();
+    picked.resize(3);
+    for (Mat& p : picked)
+        p.create(src.size(), src.depth());
+    // source channel -> plane: R <- 2 (or gray 0), G <- 1 (or 0), B <- 0
+    const int fromTo[6] = { cn == 1 ? 0 : 2, 0, cn == 1 ? 0 : 1, 1, 0, 2 };
+    mixChannels(&src, 1, picked.data(), 3, fromTo, 3);
+    for (int c = 0; c < 3; c++)
+    {
+        Mat dst(src.size(), CV_32F, planes + (size_t)c * src.total());
+        picked[c].convertTo(dst, CV_32F, scale / std[c], -mean[c] / std[c]);
+        CV_Assert(dst.data == (uchar*)(planes + (size_t)c * src.total()));  // written in place
+    }
+}
+
 } // namespace
 
 void toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, const Scalar& std,
-                    const std::string& what, Mat& work, Mat& out)
+                    const std::string& what, PreprocessingBuffers& buffers, float* planes)
 {
     if (image.empty())
         CV_Error(Error::StsBadArg, what + " is empty");
@@ -84,28 +107,17 @@ void toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, cons
     // so the colour conversion comes after the resize, at the network size.
     const bool shrinkAny = size.width < image.cols || size.height < image.rows;
     const bool enlargeAny = size.width > image.cols || size.height > image.rows;
-    Mat resized;
+    if (!shrinkAny && !enlargeAny)
+        return toNormalisedPlanes(image, scale, mean, std, buffers.picked, planes);  // the network's size
     if (shrinkAny && !enlargeAny)
-        resized = shrinkByArea(image, size, scale);  // bounded memory for huge images
-    else if (!enlargeAny)
-    {
-        image.convertTo(work, CV_32F, scale);  // already the network's size
-        resized = work;
-    }
+        buffers.work = shrinkByArea(image, size, scale);  // bounded memory for huge images
     else
     {
         Mat scaled;
         image.convertTo(scaled, CV_32F, scale);
-        resize(scaled, work, size, 0, 0, shrinkAny ? INTER_AREA : INTER_LINEAR);
-        resized = work;
+        resize(scaled, buffers.work, size, 0, 0, shrinkAny ? INTER_AREA : INTER_LINEAR);
     }
-    if (cn == 1) cvtColor(resized, out, COLOR_GRAY2RGB);
-    else if (cn == 3) cvtColor(resized, out, COLOR_BGR2RGB);
-    else cvtColor(resized, out, COLOR_BGRA2RGB);
-
-    // `out` is RGB now, the order mean and std are given in.
-    subtract(out, Scalar(mean[0], mean[1], mean[2]), out);
-    divide(out, Scalar(std[0], std[1], std[2]), out);
+    toNormalisedPlanes(buffers.work, 1.0, mean, std, buffers.picked, planes);
 }
 
 }} // namespace cv::tstdepth

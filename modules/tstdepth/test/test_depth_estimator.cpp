@@ -12,19 +12,22 @@
 
 namespace opencv_test { namespace {
 
-static dnn::Net redChannelNet()
+// A network whose output is input channel `channel` (0 = red: the input is RGB).
+static dnn::Net channelNet(int channel)
 {
     dnn::LayerParams conv;
     conv.set("kernel_size", 1);
     conv.set("num_output", 1);
     conv.set("bias_term", false);
     Mat W(std::vector<int>{1, 3, 1, 1}, CV_32F, Scalar(0));
-    W.ptr<float>()[0] = 1.f;  // the input is RGB: channel 0 is red
+    W.ptr<float>()[channel] = 1.f;
     conv.blobs.push_back(W);
     dnn::Net net;
-    net.addLayerToPrev("red", "Convolution", conv);
+    net.addLayerToPrev("pick", "Convolution", conv);
     return net;
 }
+
+static dnn::Net redChannelNet() { return channelNet(0); }
 
 static tstdepth::DepthEstimator::Params identityParams(Size netSize = Size(64, 48))
 {
@@ -108,6 +111,27 @@ TEST(DepthEstimator, normalisation_uses_mean_and_std)
     Mat depth;
     est->estimate(Mat(8, 8, CV_8UC3, Scalar(0, 0, 255)), depth);  // red = 1.0
     EXPECT_NEAR(depth.at<float>(3, 3), (1.0 - 0.25) / 0.5, 1e-6);
+}
+
+// Each of the three planes the network sees: the BGR pixel's channel in RGB order, with that
+// channel's mean and std (hand-computed: (v / 255 - mean) / std); 8-bit at the network's size
+// and 16-bit through a resize (the two paths of the preprocessing).
+TEST(DepthEstimator, each_input_plane_is_its_rgb_channel_normalised_by_its_own_mean_and_std)
+{
+    const double bgr[3] = { 51, 102, 204 }, mean[3] = { 0.1, 0.2, 0.3 }, stdev[3] = { 0.5, 0.25, 0.125 };
+    for (int c = 0; c < 3; c++)  // c: R, G, B
+    {
+        tstdepth::DepthEstimator::Params p = identityParams(Size(8, 8));
+        p.mean = Scalar(mean[0], mean[1], mean[2]);
+        p.std = Scalar(stdev[0], stdev[1], stdev[2]);
+        Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(channelNet(c), p);
+        const double expected = (bgr[2 - c] / 255 - mean[c]) / stdev[c];
+        Mat depth;
+        est->estimate(Mat(8, 8, CV_8UC3, Scalar(bgr[0], bgr[1], bgr[2])), depth);
+        EXPECT_NEAR(depth.at<float>(3, 3), expected, 1e-5) << "plane " << c << ", 8-bit";
+        est->estimate(Mat(16, 12, CV_16UC3, Scalar(bgr[0] * 257, bgr[1] * 257, bgr[2] * 257)), depth);
+        EXPECT_NEAR(depth.at<float>(5, 5), expected, 1e-5) << "plane " << c << ", 16-bit, resized";
+    }
 }
 
 TEST(DepthEstimator, clamps_to_the_requested_range)
