@@ -191,6 +191,20 @@ INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_DepthwiseConvRows, testing::Values(
     std::make_tuple(2, 9, 21, 7, 1, 4, 2), std::make_tuple(2, 9, 21, 7, 2, 4, 1)));
 
 // cin, cout, height, width, kernel, stride, activation
+// A random k x k convolution problem: input planes in [-2, 2], weights and bias in [-1, 1].
+struct ConvProblem
+{
+    std::vector<float> in, W, bias;
+    std::vector<const float*> planes;  // planes[c] = channel c of `in`
+    ConvProblem(RNG& rng, int cin, int cout, int h, int w, int k)
+        : in(randomVector(rng, (size_t)cin * h * w, -2.f, 2.f)),
+          W(randomVector(rng, (size_t)cout * cin * k * k)), bias(randomVector(rng, cout))
+    {
+        for (int c = 0; c < cin; c++)
+            planes.push_back(in.data() + (size_t)c * h * w);
+    }
+};
+
 typedef testing::TestWithParam<std::tuple<int, int, int, int, int, int, int>> Kernels_ConvKxK;
 
 TEST_P(Kernels_ConvKxK, matches_double_precision_reference)
@@ -201,15 +215,11 @@ TEST_P(Kernels_ConvKxK, matches_double_precision_reference)
     namespace kn = cv::tstdepth::kernels;
     RNG rng(cin * 100 + cout * 10 + h + w);
     const int oh = kn::convOutputExtent(h, k, s), ow = kn::convOutputExtent(w, k, s);
-    const std::vector<float> in = randomVector(rng, (size_t)cin * h * w, -2.f, 2.f);
-    const std::vector<float> W = randomVector(rng, (size_t)cout * cin * k * k), bias = randomVector(rng, cout);
-    std::vector<const float*> planes;
-    for (int c = 0; c < cin; c++)
-        planes.push_back(in.data() + (size_t)c * h * w);
+    const ConvProblem p(rng, cin, cout, h, w, k);
     std::vector<float> out((size_t)cout * oh * ow);
-    kn::convKxK(planes.data(), cin, h, w, k, s, W.data(), bias.data(), cout, out.data(), act);
+    kn::convKxK(p.planes.data(), cin, h, w, k, s, p.W.data(), p.bias.data(), cout, out.data(), act);
 
-    const std::vector<double> ref = convReference(in, W, bias, cin, cout, h, w, k, s, act, false);
+    const std::vector<double> ref = convReference(p.in, p.W, p.bias, cin, cout, h, w, k, s, act, false);
     EXPECT_LE(relativeError(out, ref), 1e-5);
 }
 
@@ -266,16 +276,12 @@ TEST_P(Kernels_Winograd3x3, matches_double_precision_reference)
     std::tie(cin, cout, h, w, actIndex) = GetParam();
     const Activation act = (Activation)actIndex;
     RNG rng(cin * 1000 + cout * 10 + h * 7 + w);
-    const std::vector<float> in = randomVector(rng, (size_t)cin * h * w, -2.f, 2.f);
-    const std::vector<float> W = randomVector(rng, (size_t)cout * cin * 9), bias = randomVector(rng, cout);
-    std::vector<const float*> planes;
-    for (int c = 0; c < cin; c++)
-        planes.push_back(in.data() + (size_t)c * h * w);
-    const std::vector<float> U = kn::winogradFilters3x3(W.data(), cout, cin);
+    const ConvProblem p(rng, cin, cout, h, w, 3);
+    const std::vector<float> U = kn::winogradFilters3x3(p.W.data(), cout, cin);
     // the output is pre-filled so that a pixel the kernel never writes shows up
     std::vector<float> out((size_t)cout * h * w, 1e30f);
-    kn::convWinograd3x3(planes.data(), cin, h, w, U.data(), bias.data(), cout, out.data(), act);
-    const std::vector<double> ref = convReference(in, W, bias, cin, cout, h, w, 3, 1, act, false);
+    kn::convWinograd3x3(p.planes.data(), cin, h, w, U.data(), p.bias.data(), cout, out.data(), act);
+    const std::vector<double> ref = convReference(p.in, p.W, p.bias, cin, cout, h, w, 3, 1, act, false);
     EXPECT_LE(relativeError(out, ref), 1e-4);
 }
 
@@ -298,16 +304,12 @@ TEST(Kernels_ConvKxK, with_winograd_filters_matches_double_precision_reference)
     const int cin = 32, cout = 16, h = 36, w = 44;
     ASSERT_EQ(kn::winogradPays(cin, cout, h, w), kn::useAvx512Kernels()) << "the case must reach Winograd";
     RNG rng(7);
-    const std::vector<float> in = randomVector(rng, (size_t)cin * h * w, -2.f, 2.f);
-    const std::vector<float> W = randomVector(rng, (size_t)cout * cin * 9), bias = randomVector(rng, cout);
-    std::vector<const float*> planes;
-    for (int c = 0; c < cin; c++)
-        planes.push_back(in.data() + (size_t)c * h * w);
-    const std::vector<float> U = kn::winogradFilters3x3(W.data(), cout, cin);
+    const ConvProblem p(rng, cin, cout, h, w, 3);
+    const std::vector<float> U = kn::winogradFilters3x3(p.W.data(), cout, cin);
     std::vector<float> out((size_t)cout * h * w, 1e30f);
-    kn::convKxK(planes.data(), cin, h, w, 3, 1, W.data(), bias.data(), cout, out.data(),
+    kn::convKxK(p.planes.data(), cin, h, w, 3, 1, p.W.data(), p.bias.data(), cout, out.data(),
                 Activation::ReLU, U.data());
-    const std::vector<double> ref = convReference(in, W, bias, cin, cout, h, w, 3, 1, Activation::ReLU, false);
+    const std::vector<double> ref = convReference(p.in, p.W, p.bias, cin, cout, h, w, 3, 1, Activation::ReLU, false);
     EXPECT_LE(relativeError(out, ref), 1e-4);
 }
 
