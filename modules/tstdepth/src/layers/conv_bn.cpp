@@ -1,6 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 #include "../precomp.hpp"
 #include "conv_bn.hpp"
+#include "../kernels/cpu_dispatch.hpp"
 #include "../kernels/winograd_conv.hpp"
 
 #include <cmath>
@@ -87,8 +88,9 @@ FoldedConv readConv(const std::vector<Mat>& blobs, size_t first, bool batchNorm,
         conv.bias = vectorBlob(blobs, first + 1, conv.outChannels, what, "bias").clone();
     else
         foldBatchNorm(blobs, first, eps, what, conv);
-    // After the fold: the transform is linear, so it is applied to the folded filters.
-    if (kernelArea == 9 && conv.inChannels > 1)
+    // After the fold: the transform is linear, so it is applied to the folded filters. Only where
+    // the Winograd kernel can run (it holds 4x the filters' memory).
+    if (kernelArea == 9 && conv.inChannels > 1 && kernels::useAvx512Kernels())
         conv.winograd = kernels::winogradFilters3x3(conv.weights.ptr<float>(), conv.outChannels,
                                                     conv.inChannels);
     return conv;

@@ -15,8 +15,8 @@ struct FoldedConv
 {
     Mat weights;         //!< CV_32F, Cout x (Cin*kh*kw), continuous
     Mat bias;            //!< CV_32F, Cout x 1
-    //! 3x3 convs with Cin > 1: the filters in the Winograd domain (kernels/winograd_conv.hpp),
-    //! for convKxK's `winograd` argument; empty otherwise.
+    //! 3x3 convs with Cin > 1 on CPUs that run the AVX-512 kernels: the filters in the Winograd
+    //! domain (kernels/winograd_conv.hpp), for convKxK's `winograd` argument; empty otherwise.
     std::vector<float> winograd;
     int outChannels = 0;
     int inChannels = 0;  //!< per group
