@@ -95,7 +95,7 @@ static void expectFollowsHeldoutScenes(const std::string& model, const std::stri
 
 TEST(Tstdepth_BundledModels, tst_follows_heldout_synthetic_scenes)
 {
-    expectFollowsHeldoutScenes("tst.onnx", "TST", 0.72);   // measured 0.771 when shipped
+    expectFollowsHeldoutScenes("tst.onnx", "TST", 0.74);   // measured 0.793 when shipped
 }
 
 TEST(Tstdepth_BundledModels, tst_s_follows_heldout_synthetic_scenes)
