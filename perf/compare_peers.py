@@ -76,7 +76,6 @@ class Server:
             self.p.kill()
 
 
-
 def export_models(out, variants, sizes, log):
     import warnings
     warnings.filterwarnings("ignore")

@@ -14,7 +14,7 @@
 #include <opencv2/core.hpp>
 
 #if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__) && defined(__AVX512BW__)
-#include "avx512_lanes.hpp"
+#include "avx512_util.hpp"
 
 #include <opencv2/core/utility.hpp>
 #include <immintrin.h>
@@ -34,7 +34,6 @@ void convRowBlocks(const float* const* planes, int cin, int height, int width, i
 {
     const int p = k / 2, K = cin * k * k;
     const size_t outPlane = (size_t)height * width;
-    const __m512 zero = _mm512_setzero_ps(), six = _mm512_set1_ps(6.f);
     for (int y = y0; y < y1; y++)
         for (int x0 = 0; x0 < width; x0 += 16 * NV)
         {
@@ -80,14 +79,8 @@ void convRowBlocks(const float* const* planes, int cin, int height, int width, i
             for (int o = 0; o < CO; o++)
 #pragma GCC unroll 8
                 for (int j = 0; j < NV; j++)
-                {
-                    __m512 v = acc[o][j];
-                    if (act != Activation::None)
-                        v = _mm512_max_ps(v, zero);
-                    if (act == Activation::ReLU6)
-                        v = _mm512_min_ps(v, six);
-                    _mm512_mask_storeu_ps(out + o * outPlane + (size_t)y * width + x0 + 16 * j, store[j], v);
-                }
+                    _mm512_mask_storeu_ps(out + o * outPlane + (size_t)y * width + x0 + 16 * j, store[j],
+                                          activate(acc[o][j], act));
         }
 }
 

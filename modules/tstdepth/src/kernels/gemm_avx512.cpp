@@ -17,6 +17,8 @@
 #include <algorithm>
 
 #if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__) && defined(__AVX512BW__)
+#include "avx512_util.hpp"
+
 #include <immintrin.h>
 
 namespace cv { namespace tstdepth { namespace kernels {
@@ -36,7 +38,7 @@ struct Epilogue
     Activation act;
 };
 
-// Where row k of the right-hand operand starts (a strided matrix).
+// The right-hand operand: row k starts at base + k * stride.
 struct StridedRows
 {
     const float* base;
@@ -46,8 +48,8 @@ struct StridedRows
 
 // C[0..MR) x [x0, x0 + min(n, 16 NV)) over inner indices [k0, k1) (vectors past n masked off).
 // first: start from bias (or 0), else from what C holds; last: add residual, activate.
-template<int MR, int NV, class Rows>
-inline void microKernel(const float* W, int ldw, const Rows& X, float* C, size_t ldc,
+template<int MR, int NV>
+inline void microKernel(const float* W, int ldw, const StridedRows& X, float* C, size_t ldc,
                         int k0, int k1, int x0, int n, bool first, bool last,
                         const Epilogue& ep, int row0)
 {
@@ -57,10 +59,7 @@ inline void microKernel(const float* W, int ldw, const Rows& X, float* C, size_t
     __mmask16 lanes[NV];
 #pragma GCC unroll 8
     for (int j = 0; j < NV; j++)
-    {
-        const int count = std::max(0, std::min(16, n - 16 * j));
-        lanes[j] = (__mmask16)(count == 16 ? 0xFFFFu : (1u << count) - 1u);
-    }
+        lanes[j] = firstLanes(n - 16 * j);
     #pragma GCC unroll 8
     for (int i = 0; i < MR; i++)
         #pragma GCC unroll 8
@@ -89,7 +88,6 @@ inline void microKernel(const float* W, int ldw, const Rows& X, float* C, size_t
                 acc[i][j] = _mm512_fmadd_ps(wi, in[j], acc[i][j]);
         }
     }
-    const __m512 zero = _mm512_setzero_ps(), six = _mm512_set1_ps(6.f);
     #pragma GCC unroll 8
     for (int i = 0; i < MR; i++)
         #pragma GCC unroll 8
@@ -101,10 +99,7 @@ inline void microKernel(const float* W, int ldw, const Rows& X, float* C, size_t
             {
                 if (ep.residual)
                     v = _mm512_add_ps(v, _mm512_maskz_loadu_ps(m, ep.residual + (size_t)(row0 + i) * ep.residualStride + x0 + 16 * j));
-                if (ep.act != Activation::None)
-                    v = _mm512_max_ps(v, zero);
-                if (ep.act == Activation::ReLU6)
-                    v = _mm512_min_ps(v, six);
+                v = activate(v, ep.act);
             }
             _mm512_mask_storeu_ps(C + (size_t)i * ldc + x0 + 16 * j, m, v);
         }
@@ -116,8 +111,8 @@ inline void microKernel(const float* W, int ldw, const Rows& X, float* C, size_t
 // latency.
 constexpr int vectorsPerBlock(int rows) { return rows >= 4 ? 2 : rows >= 2 ? 4 : 8; }
 
-template<int MR, class Rows>
-inline void rowBlock(const float* W, int ldw, const Rows& X, float* C, size_t ldc,
+template<int MR>
+inline void rowBlock(const float* W, int ldw, const StridedRows& X, float* C, size_t ldc,
                      int k0, int k1, int x0, int columns, bool first, bool last, const Epilogue& ep,
                      int row0)
 {
@@ -129,17 +124,13 @@ inline void rowBlock(const float* W, int ldw, const Rows& X, float* C, size_t ld
         microKernel<MR, NV / 2>(W, ldw, X, C, ldc, k0, k1, x0, n, first, last, ep, row0);
 }
 
-template<class Rows>
-using RowBlockFn = void (*)(const float*, int, const Rows&, float*, size_t, int, int, int, int, bool, bool,
-                            const Epilogue&, int);
-template<class Rows>
-const RowBlockFn<Rows> kRowBlock[kRows + 1] = { nullptr, rowBlock<1, Rows>, rowBlock<2, Rows>, rowBlock<3, Rows>,
-                                                rowBlock<4, Rows>, rowBlock<5, Rows>, rowBlock<6, Rows>,
-                                                rowBlock<7, Rows>, rowBlock<8, Rows> };
+using RowBlockFn = void (*)(const float*, int, const StridedRows&, float*, size_t, int, int, int, int, bool,
+                            bool, const Epilogue&, int);
+const RowBlockFn kRowBlock[kRows + 1] = { nullptr, rowBlock<1>, rowBlock<2>, rowBlock<3>, rowBlock<4>,
+                                          rowBlock<5>, rowBlock<6>, rowBlock<7>, rowBlock<8> };
 
 // out (cout x columns, row stride outStride) = epilogue(W (cout x K) * rows).
-template<class Rows>
-void gemmDriver(const float* W, const Rows& rows, float* out, size_t outStride, int cout, int K, int columns,
+void gemmDriver(const float* W, const StridedRows& rows, float* out, size_t outStride, int cout, int K, int columns,
                 const Epilogue& ep)
 {
     // Column blocks as wide as the narrowest row block needs (all row blocks share the block's
@@ -158,8 +149,8 @@ void gemmDriver(const float* W, const Rows& rows, float* out, size_t outStride, 
                 // a row block narrower than the column block (cout % 8 < 4) steps through it
                 const int step = 16 * vectorsPerBlock(mr);
                 for (int x0 = c0; x0 < c1; x0 += step)
-                    kRowBlock<Rows>[mr](W + (size_t)r0 * K, K, rows, out + (size_t)r0 * outStride, outStride,
-                                        k0, k1, x0, c1, first, last, ep, r0);
+                    kRowBlock[mr](W + (size_t)r0 * K, K, rows, out + (size_t)r0 * outStride, outStride,
+                                  k0, k1, x0, c1, first, last, ep, r0);
             }
         }
     }

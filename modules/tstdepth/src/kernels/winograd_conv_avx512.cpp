@@ -20,7 +20,7 @@
 #include <opencv2/core.hpp>
 
 #if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__) && defined(__AVX512BW__)
-#include "avx512_lanes.hpp"
+#include "avx512_util.hpp"
 #include "scratch.hpp"
 
 #include <opencv2/core/utility.hpp>
@@ -182,7 +182,7 @@ void transformInputSegment(const float* in, const Geometry& g, const Segment& s,
 void transformOutputSegment(const float* M, size_t pointStride, const Geometry& g, const Segment& s,
                             float bias, Activation act, float* out)
 {
-    const __m512 zero = _mm512_setzero_ps(), six = set1(6.f), b = set1(bias);
+    const __m512 b = set1(bias);
     for (int j0 = 0; j0 < s.count; j0 += 16)
     {
         const __mmask16 lanes = firstLanes(s.count - j0);
@@ -202,14 +202,7 @@ void transformOutputSegment(const float* M, size_t pointStride, const Geometry& 
             __m512 o[4];
             transformOut(col, o);
             for (int r = 0; r < 4; r++)
-            {
-                __m512 v = _mm512_add_ps(o[r], b);
-                if (act != Activation::None)
-                    v = _mm512_max_ps(v, zero);
-                if (act == Activation::ReLU6)
-                    v = _mm512_min_ps(v, six);
-                y[r][q] = v;
-            }
+                y[r][q] = activate(_mm512_add_ps(o[r], b), act);
         }
         // columns 4 (tx0 + j0) + [0, 64) of each output row, cut at the image's and the group's end
         const int x = 4 * (s.tx0 + j0);
