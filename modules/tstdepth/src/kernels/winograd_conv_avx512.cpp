@@ -10,7 +10,8 @@
 // For channel c and a segment, the 6 input rows it reads are first combined vertically (B^T
 // along y, on contiguous columns), then each row of that result is split by column phase
 // (x mod 4) with permutes so that lane j holds tile j's six columns, and B^T is applied along
-// x. The 36 transformed values of each tile go to V (36 x cin x block, point-major), so that
+// x. The 36 transformed values of each tile go to V (36 x cin x block, point-major, each point's
+// slice padded by kPointPad), so that
 // every point is a plain GEMM M_p = U_p V_p on the micro-kernel. The inverse transform reads
 // M_p for 16 tiles per vector, applies A^T both ways, adds the bias, activates, and interleaves
 // the four columns of each tile back into output rows.
@@ -32,6 +33,11 @@ namespace cv { namespace tstdepth { namespace kernels {
 namespace {
 
 constexpr int kBlock = 32;  // tiles per block: V and M of 64 + 64 channels = 590 KB (L2 is 1 MB)
+
+// Floats added to each point's slice of V and M. Unpadded, a slice is cin x kBlock floats, 8 KB for
+// 64 channels: the 36 stores of one tile's points (and the inverse transform's 36 loads) then fall
+// in one L1 set and evict each other.
+constexpr size_t kPointPad = 16;
 
 inline __m512 set1(float v) { return _mm512_set1_ps(v); }
 
@@ -229,7 +235,8 @@ void convWinograd3x3(const float* const* planes, int cin, int height, int width,
     // room for the segment's 4 * kBlock + 2 columns plus the 64-float reads of the last group
     const Geometry g{ height, width, tilesX, 4 * kBlock + 80 };
     const size_t outPlane = (size_t)height * width;
-    const size_t vFloats = (size_t)kWinogradPoints * cin * kBlock, mFloats = (size_t)kWinogradPoints * cout * kBlock;
+    const size_t vPoint = (size_t)cin * kBlock + kPointPad, mPoint = (size_t)cout * kBlock + kPointPad;
+    const size_t vFloats = kWinogradPoints * vPoint, mFloats = kWinogradPoints * mPoint;
     auto run = [&](const Range& r)
     {
         float* V = threadScratch(ScratchSlot::WinogradTiles, vFloats + mFloats + 6 * (size_t)g.rowStep);
@@ -248,18 +255,17 @@ void convWinograd3x3(const float* const* planes, int cin, int height, int width,
                 {
                     if (c + 2 < cin)
                         prefetchSegment(planes[c + 2], g, s);
-                    transformInputSegment(planes[c], g, s, rows, V + (size_t)c * kBlock,
-                                          (size_t)cin * kBlock);
+                    transformInputSegment(planes[c], g, s, rows, V + (size_t)c * kBlock, vPoint);
                 }
             });
             for (int p = 0; p < kWinogradPoints; p++)
-                gemmAvx512(U + (size_t)p * cout * cin, V + (size_t)p * cin * kBlock, kBlock,
-                           M + (size_t)p * cout * kBlock, kBlock, cout, cin, n, nullptr, nullptr, 0,
+                gemmAvx512(U + (size_t)p * cout * cin, V + p * vPoint, kBlock,
+                           M + p * mPoint, kBlock, cout, cin, n, nullptr, nullptr, 0,
                            Activation::None);
             forEachSegment(t0, t1, tilesX, [&](const Segment& s)
             {
                 for (int o = 0; o < cout; o++)
-                    transformOutputSegment(M + (size_t)o * kBlock, (size_t)cout * kBlock, g, s,
+                    transformOutputSegment(M + (size_t)o * kBlock, mPoint, g, s,
                                            bias ? bias[o] : 0.f, act, out + o * outPlane);
             });
         }
