@@ -3,6 +3,7 @@
 #include "depthwise_conv.hpp"
 #include "cpu_dispatch.hpp"
 #include "scratch.hpp"
+#include "thread_pool.hpp"
 #include "winograd_conv.hpp"
 
 #include <opencv2/core.hpp>
@@ -103,7 +104,7 @@ void convKxK(const float* const* planes, int cin, int height, int width, int k, 
     if ((double)cout * K * outPlane < 2e6 || tiles < 2)
         run(Range(0, tiles));
     else
-        parallel_for_(Range(0, tiles), run, tiles);
+        parallelFor(Range(0, tiles), run, tiles);
 }
 
 }}} // namespace cv::tstdepth::kernels

@@ -2,6 +2,7 @@
 #include "depthwise_conv.hpp"
 #include "cpu_dispatch.hpp"
 #include "scratch.hpp"
+#include "thread_pool.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
@@ -28,7 +29,7 @@ void depthwiseConv3x3(const float* in, const float* W, const float* bias, float*
     if ((double)channels * plane < 1e5)
         run(Range(0, channels));
     else
-        parallel_for_(Range(0, channels), run);
+        parallelFor(Range(0, channels), run);
 }
 
 // The padded rows of one channel: (rows) x (rowStep) floats. Stride 1: the row with k/2 zeros on

@@ -1,6 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 #include "pointwise_conv.hpp"
 #include "cpu_dispatch.hpp"
+#include "thread_pool.hpp"
 
 #include <opencv2/core/utility.hpp>
 #include <Eigen/Core>
@@ -57,7 +58,7 @@ void pointwiseConv(const float* W, const float* bias, const float* in, const flo
         block(0, positions);
         return;
     }
-    parallel_for_(Range(0, stripes), [&](const Range& r)
+    parallelFor(Range(0, stripes), [&](const Range& r)
     {
         // Column boundaries rounded to 16 floats keep the blocks' rows vector-aligned.
         auto edge = [&](int s) { return s == stripes ? positions

@@ -14,7 +14,7 @@ enum class Activation { None, ReLU, ReLU6 };
  *  cout x positions). bias and residual may be null. out must not alias in or residual (it holds
  *  partial sums between chunks of the inner dimension). Runs on pointwiseConvBlock (the AVX-512
  *  micro-kernel, or Eigen's GEMM; cv::gemm is the reference BLAS on Debian, ~5 GFLOP/s), split
- *  over column blocks with cv::parallel_for_ when the product is large enough to pay for the
+ *  over column blocks with parallelFor (thread_pool.hpp) when the product is large enough to pay for the
  *  threads. */
 void pointwiseConv(const float* W, const float* bias, const float* in, const float* residual,
                    float* out, int cout, int cin, int positions, Activation act = Activation::None);

@@ -23,6 +23,7 @@
 #if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__) && defined(__AVX512BW__)
 #include "avx512_util.hpp"
 #include "scratch.hpp"
+#include "thread_pool.hpp"
 
 #include <opencv2/core/utility.hpp>
 #include <immintrin.h>
@@ -273,7 +274,7 @@ void convWinograd3x3(const float* const* planes, int cin, int height, int width,
     if ((double)cout * cin * tiles * 36 < 4e6 || blocks < 2)
         run(Range(0, blocks));
     else
-        parallel_for_(Range(0, blocks), run, blocks);
+        parallelFor(Range(0, blocks), run, blocks);
 }
 
 }}} // namespace cv::tstdepth::kernels

@@ -15,6 +15,7 @@
 #include "../kernels/depthwise_conv.hpp"
 #include "../kernels/pointwise_conv.hpp"
 #include "../kernels/scratch.hpp"
+#include "../kernels/thread_pool.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -227,7 +228,7 @@ private:
         if (bands < 2)
             run(Range(0, 1));
         else
-            parallel_for_(Range(0, bands), run, bands);
+            kernels::parallelFor(Range(0, bands), run, bands);
     }
 
     bool expand_ = false, residual_ = false;

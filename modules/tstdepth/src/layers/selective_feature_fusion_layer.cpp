@@ -11,6 +11,7 @@
 #include "layer_checks.hpp"
 #include "layer_cost.hpp"
 #include "../kernels/conv_gemm.hpp"
+#include "../kernels/thread_pool.hpp"
 
 #include <cmath>
 
@@ -106,7 +107,7 @@ public:
             float* out = outputs[0].ptr<float>(b);
             const float* a0 = a;
             const float* a1 = a + plane;
-            parallel_for_(Range(0, channels_), [&](const Range& r)
+            kernels::parallelFor(Range(0, channels_), [&](const Range& r)
             {
                 for (int c = r.start; c < r.end; c++)
                 {

@@ -8,6 +8,7 @@
 #include "layer_checks.hpp"
 #include "layer_cost.hpp"
 #include "../kernels/pointwise_conv.hpp"
+#include "../kernels/thread_pool.hpp"
 
 #include <algorithm>
 #include <climits>
@@ -126,7 +127,7 @@ public:
         // transposed (global x local), so that both products are GEMMs of the 1x1-conv kernel
         // on channel-major operands (scores^T = (scale k)^T q, o = ReLU6(v scores^T)) and the
         // softmax over the global positions runs down columns, across consecutive floats.
-        parallel_for_(Range(0, n * numHeads_), [&](const Range& r)
+        kernels::parallelFor(Range(0, n * numHeads_), [&](const Range& r)
         {
             AutoBuffer<float> keysT((size_t)global * keyDim_), columnMax(local), columnScale(local);
             for (int task = r.start; task < r.end; task++)

@@ -1,0 +1,25 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#ifndef OPENCV_TSTDEPTH_KERNELS_THREAD_POOL_HPP
+#define OPENCV_TSTDEPTH_KERNELS_THREAD_POOL_HPP
+
+#include <opencv2/core.hpp>
+
+#include <functional>
+
+namespace cv { namespace tstdepth { namespace kernels {
+
+/** cv::parallel_for_ for the module's kernels and layers: `range` cut into `nstripes` stripes
+ *  (all of its indices when nstripes <= 0), body called on each, on up to cv::getNumThreads()
+ *  threads, returning when all are done. Same contract as cv::parallel_for_, different threads:
+ *  the module's own pool (thread_pool.cpp says why). Thread t first takes the t-th share of the
+ *  stripes, in order, so that consecutive layers split their maps the same way and each thread
+ *  reads what it wrote; a thread done with its share takes the others' remaining stripes from
+ *  their ends, so a thread slowed by another process does not hold the others up. Called from
+ *  inside a body, or while another thread's call holds the pool, it runs the stripes serially on
+ *  the calling thread. TSTDEPTH_THREAD_POOL=0 in the environment hands every call to
+ *  cv::parallel_for_ instead (A/B timing). */
+void parallelFor(const Range& range, const std::function<void(const Range&)>& body, double nstripes = -1.);
+
+}}} // namespace cv::tstdepth::kernels
+
+#endif
