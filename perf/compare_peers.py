@@ -17,7 +17,11 @@ modules/tstdepth/samples/tstdepth_bench.cpp):
 All with --threads intra-op threads (default 2). One round runs every engine --iters times at
 every size, one engine after the other (never two at once); the rounds repeat --rounds times, so
 load from other processes hits all engines alike; the order is shuffled every round and each
-batch runs one extra, dropped, iteration first (warm timings, as a camera stream runs).
+batch runs one extra, dropped, iteration first (warm timings, as a camera stream runs). Before
+each batch the machine idles --gap-ms (50): an engine's threads spin for a while after its last
+call (ONNX Runtime's, TBB's, cv::tstdepth's pool), and without the gap they ran during the next
+engine's batch (TST 480x640, alternating runs without the gap: ONNX Runtime 23.8-24.8 ms beside
+cv::tstdepth's pool, 26.6-27.4 ms beside cv::tstdepth on TBB).
 Reported: the median over all kept samples.
 
 Weights: TST / TST-S with random weights (seed 0, tools/tstdepth/export.py build_model), saved as
@@ -179,6 +183,8 @@ def main(argv=None):
     ap.add_argument("--rounds", type=int, default=7)
     ap.add_argument("--iters", type=int, default=3)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--gap-ms", type=float, default=50.0,
+                    help="idle time before each engine's batch (default 50)")
     args = ap.parse_args(argv)
     out = args.out or os.path.join(args.build, "peers")
     os.makedirs(out, exist_ok=True)
@@ -249,6 +255,9 @@ def main(argv=None):
                 order = list(cases)
                 random.Random(r).shuffle(order)
                 for (case, key) in order:
+                    # Idle first, so that the threads the previous engine left spinning (ONNX
+                    # Runtime's, TBB's, the module's pool) are asleep before this one is timed.
+                    time.sleep(args.gap_ms / 1000.0)
                     ans = servers[case[2]].ask("run %s %d" % (key, args.iters + 1))
                     samples.setdefault(case, []).extend(float(t) for t in ans.split()[2:])
             log("%dx%d done (%.0f s)" % (h, w, time.time() - t_start))
@@ -271,8 +280,10 @@ def main(argv=None):
     load = os.getloadavg()
     when = datetime.datetime.now().strftime("%Y-%m-%d %H:%M")
     lines = ["Measured %s on %s, %d logical CPUs, %d threads per engine; load average before/after "
-             "%.1f / %.1f; %d rounds x %d iterations, interleaved; median ms (FPS) and time / ONNX Runtime's."
-             % (when, cpu, os.cpu_count(), args.threads, load_before, load[0], args.rounds, args.iters), ""]
+             "%.1f / %.1f; %d rounds x %d iterations, interleaved, %g ms idle before each batch; median ms (FPS) "
+             "and time / ONNX Runtime's."
+             % (when, cpu, os.cpu_count(), args.threads, load_before, load[0], args.rounds, args.iters,
+                args.gap_ms), ""]
     for v in variants:
         hdr = "| %s | " % v + " | ".join("%dx%d" % s for s in sizes) + " |"
         lines += [hdr, "|---" * (len(sizes) + 1) + "|"]
@@ -294,7 +305,7 @@ def main(argv=None):
         f.write(table + "\n\n```\n" + complexity + "```\n")
     with open(os.path.join(out, "peers.json"), "w") as f:
         json.dump({"cpu": cpu, "when": when, "threads": args.threads, "rounds": args.rounds,
-                   "iters": args.iters,
+                   "iters": args.iters, "gap_ms": args.gap_ms,
                    "results": [{"variant": c[0], "size": "%dx%d" % c[1], "engine": c[2], **results[c],
                                 "samples_ms": samples[c]} for c in results]}, f, indent=1)
     plot_png(os.path.join(out, "peers_fps.png"), results, variants, sizes, engines)
