@@ -171,10 +171,13 @@ INSTANTIATE_TEST_CASE_P(Tstdepth, InvertedResidual, testing::Values(
     std::make_tuple(128, 6, 160, 5, 2, 1, 15, 20), std::make_tuple(16, 4, 24, 3, 2, 1, 1, 1),
     std::make_tuple(24, 3, 24, 3, 1, 1, 2, 3), std::make_tuple(8, 2, 8, 5, 1, 1, 6, 700),
     std::make_tuple(8, 2, 16, 5, 2, 2, 9, 601),
-    // bands of tiles that keep the previous tile's expanded rows (a tall, wide map), and bands
-    // that read the expanded map made once (the 1/32 rows: few rows, many bands' halos)
-    std::make_tuple(16, 4, 16, 3, 1, 1, 100, 400), std::make_tuple(160, 6, 160, 5, 1, 1, 15, 20),
-    std::make_tuple(160, 6, 160, 3, 1, 2, 15, 20)));
+    // bands of tiles that keep the previous tile's expanded rows (a tall, wide map; a stride-2
+    // 1/16 row), bands that read the expanded map made once (few rows, many bands' halos: TST's
+    // layers.6 at 480x640), and on maps of <= 300 outputs (the 1/32 rows) the hidden channels
+    // split between the threads (15x20, 8x10 outputs; 203 hidden channels: a partial 8-channel group)
+    std::make_tuple(16, 4, 16, 3, 1, 1, 100, 400), std::make_tuple(128, 3, 128, 3, 1, 1, 30, 40),
+    std::make_tuple(32, 3, 48, 5, 2, 1, 60, 80), std::make_tuple(160, 6, 160, 5, 1, 1, 15, 20),
+    std::make_tuple(160, 6, 160, 3, 1, 2, 15, 20), std::make_tuple(29, 7, 40, 5, 1, 1, 10, 30)));
 
 TEST(InvertedResidual, errors_are_exceptions)
 {

@@ -117,6 +117,41 @@ INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_PointwiseConvBlock, testing::Values(
     std::make_tuple(8, 257, 16, 1, true, false), std::make_tuple(16, 24, 17, 0, false, false),
     std::make_tuple(24, 513, 32, 2, true, true)));
 
+// cout, cin, positions, with residual: pointwiseConv, the threaded 1x1 conv over whole planes
+typedef testing::TestWithParam<std::tuple<int, int, int, bool>> Kernels_PointwiseConv;
+
+TEST_P(Kernels_PointwiseConv, matches_double_precision_reference_on_either_split)
+{
+    int cout, cin, positions;
+    bool withResidual;
+    std::tie(cout, cin, positions, withResidual) = GetParam();
+    RNG rng(cout * 7 + cin * 3 + positions);
+    const std::vector<float> W = randomVector(rng, (size_t)cout * cin, -0.2f, 0.2f);
+    const std::vector<float> in = randomVector(rng, (size_t)cin * positions, -2.f, 2.f);
+    const std::vector<float> bias = randomVector(rng, cout), residual = randomVector(rng, (size_t)cout * positions);
+    std::vector<float> out((size_t)cout * positions, -12345.f);
+    cv::tstdepth::kernels::pointwiseConv(W.data(), bias.data(), in.data(), withResidual ? residual.data() : nullptr,
+                                         out.data(), cout, cin, positions, Activation::ReLU6);
+    std::vector<double> ref(out.size());
+    for (int o = 0; o < cout; o++)
+        for (int x = 0; x < positions; x++)
+        {
+            double v = bias[o] + (withResidual ? residual[(size_t)o * positions + x] : 0.0);
+            for (int c = 0; c < cin; c++)
+                v += (double)W[(size_t)o * cin + c] * in[(size_t)c * positions + x];
+            ref[(size_t)o * positions + x] = activate(v, Activation::ReLU6);
+        }
+    EXPECT_LE(relativeError(out, ref), 1e-5);
+}
+
+INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_PointwiseConv, testing::Values(
+    // few positions, many channels: split by output channels (TST's 1/32 rows at 240x320, the
+    // tokens), also with a partial last 8-row block
+    std::make_tuple(960, 160, 80, false), std::make_tuple(160, 960, 300, true),
+    std::make_tuple(203, 300, 100, true),
+    // many positions: split by columns; and a product too small for a second thread
+    std::make_tuple(64, 64, 4800, true), std::make_tuple(16, 16, 300, false)));
+
 // A k x k stride s convolution (zero padding k/2) of channel planes in double: dense (W: cout x
 // cin x k x k) or depthwise (cout = cin, W: cin x k x k).
 static std::vector<double> convReference(const std::vector<float>& in, const std::vector<float>& W,

@@ -51,8 +51,26 @@ void pointwiseConv(const float* W, const float* bias, const float* in, const flo
 
     // Below ~1 MMAC a second thread costs more than it saves (the tokens of TST are 300 positions).
     const double work = (double)cout * cin * positions;
+    const int byWork = (int)(work / (1 << 20));
     const int minColumns = 64;
-    const int stripes = std::min(positions / minColumns, (int)(work / (1 << 20)));
+    const int columnStripes = std::min(positions / minColumns, byWork);
+    // Few positions (TST's 1/32 and token maps: 80-300 at 240x320) give too few column stripes
+    // for the threads; there the output channels are split instead, in blocks of the GEMM's 8 rows.
+    const int rowStripes = std::min((cout + 7) / 8, byWork);
+    if (columnStripes < 2 * getNumThreads() && rowStripes > columnStripes)
+    {
+        parallelFor(Range(0, rowStripes), [&](const Range& r)
+        {
+            auto edge = [&](int s) { return std::min(cout, (int)((int64)(cout + 7) / 8 * s / rowStripes) * 8); };
+            const int o0 = edge(r.start), o1 = edge(r.end);
+            if (o1 > o0)
+                pointwiseConvBlock(W + (size_t)o0 * cin, bias ? bias + o0 : nullptr, in, positions,
+                                   residual ? residual + (size_t)o0 * positions : nullptr, positions,
+                                   out + (size_t)o0 * positions, positions, o1 - o0, cin, positions, act);
+        }, rowStripes);
+        return;
+    }
+    const int stripes = columnStripes;
     if (stripes < 2)
     {
         block(0, positions);

@@ -14,8 +14,8 @@ enum class Activation { None, ReLU, ReLU6 };
  *  cout x positions). bias and residual may be null. out must not alias in or residual (it holds
  *  partial sums between chunks of the inner dimension). Runs on pointwiseConvBlock (the AVX-512
  *  micro-kernel, or Eigen's GEMM; cv::gemm is the reference BLAS on Debian, ~5 GFLOP/s), split
- *  over column blocks with parallelFor (thread_pool.hpp) when the product is large enough to pay for the
- *  threads. */
+ *  over column blocks (over blocks of output channels where the positions are few) with
+ *  parallelFor (thread_pool.hpp) when the product is large enough to pay for the threads. */
 void pointwiseConv(const float* W, const float* bias, const float* in, const float* residual,
                    float* out, int cout, int cin, int positions, Activation act = Activation::None);
 

@@ -130,8 +130,42 @@ private:
         return dnn::shape(in[0], outChannels_, extent(in[2]), extent(in[3]));
     }
 
+    // Small maps (TST's 1/32 rows: 80 output positions at 240x320, 300 at 480x640) have too few
+    // rows for bands that keep both threads busy (at 240x320 the 1/32 rows ran on one core: 8
+    // rows, bands of >= 64 positions), but hundreds of hidden channels. There the hidden channels are split:
+    // each thread expands and depthwise-convolves its groups of channels over the whole map (no
+    // dependency between channels), then the projection splits its output channels.
+    void forwardByChannels(const float* x, float* y, int h, int w, int outH, int outW) const
+    {
+        const size_t inPlane = (size_t)h * w, outPlane = (size_t)outH * outW;
+        // The calling thread's slots: the groups below never ask for them, so they stay valid.
+        float* expanded = kernels::threadScratch(kernels::ScratchSlot::IRExpandedMap, (size_t)hidden_ * inPlane);
+        float* dw = kernels::threadScratch(kernels::ScratchSlot::IRDepthwiseMap, (size_t)hidden_ * outPlane);
+        const int blocks = (hidden_ + 7) / 8;  // the GEMM's 8-row blocks
+        const int groups = std::min(blocks, 4 * getNumThreads());
+        kernels::parallelFor(Range(0, groups), [&](const Range& r)
+        {
+            float* scratch = kernels::threadScratch(kernels::ScratchSlot::DepthwisePadding,
+                                                    kernels::depthwiseScratchSize(w, kernel_, stride_, 0, outH));
+            auto edge = [&](int g) { return std::min(hidden_, (int)((int64)blocks * g / groups) * 8); };
+            const int c0 = edge(r.start), c1 = edge(r.end);
+            if (c1 <= c0)
+                return;
+            kernels::pointwiseConvBlock(expandConv_.weights.ptr<float>(c0), expandConv_.bias.ptr<float>() + c0,
+                                        x, inPlane, nullptr, 0, expanded + c0 * inPlane, inPlane, c1 - c0,
+                                        inChannels_, (int)inPlane, Activation::ReLU);
+            kernels::depthwiseConvRows(expanded + c0 * inPlane, inPlane, 0, h, w, dwConv_.weights.ptr<float>(c0),
+                                       dwConv_.bias.ptr<float>() + c0, kernel_, stride_, c1 - c0, 0, outH,
+                                       dw + c0 * outPlane, outPlane, Activation::ReLU, scratch);
+        }, groups);
+        kernels::pointwiseConv(projectConv_.weights.ptr<float>(), projectConv_.bias.ptr<float>(), dw,
+                               residual_ ? x : nullptr, y, outChannels_, hidden_, (int)outPlane);
+    }
+
     void forwardSample(const float* x, float* y, int h, int w, int outH, int outW) const
     {
+        if (expand_ && (size_t)outH * outW <= kChannelSplitPositions)
+            return forwardByChannels(x, y, h, w, outH, outW);
         const int k = kernel_, s = stride_, p = k / 2;
         const size_t inPlane = (size_t)h * w, outPlane = (size_t)outH * outW;
         // Tile height: the expanded rows of a tile (hidden x rows x w) within ~512 KB, the
@@ -230,6 +264,10 @@ private:
         else
             kernels::parallelFor(Range(0, bands), run, bands);
     }
+
+    // Measured (perf/NOTES.md change 17): up to 300 positions, TST 240x320 6.8 -> 6.3 ms and
+    // 480x640 19.9 -> 19.5 ms; up to 1200 (the 1/16 rows too), 480x640 became slower than bands.
+    static constexpr size_t kChannelSplitPositions = 300;
 
     bool expand_ = false, residual_ = false;
     int stride_ = 1, kernel_ = 3, inChannels_ = 0, hidden_ = 0, outChannels_ = 0;
