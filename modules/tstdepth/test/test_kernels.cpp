@@ -324,8 +324,11 @@ INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_Winograd3x3, testing::Values(
     // the head's 64 -> 64 and the fusions' 128 -> 64, 64 -> 32 at TST's small maps; sizes that
     // are not multiples of the 4x4 tile (edge masks), blocks of 32 tiles that span tile rows,
     // more than 16 tiles per row (two vector groups), a single pixel, one row, one column,
-    // channels that are not multiples of the 8-row GEMM block
+    // channels that are not multiples of the 8-row GEMM block; maps of <= 96 tiles as one block
+    // split by channel and point (30x40, 15x20, and 7x130: 33-tile rows), larger ones in blocks
+    // of 32 tiles over the threads (60x80)
     std::make_tuple(64, 64, 30, 40, 1), std::make_tuple(128, 64, 15, 20, 1),
+    std::make_tuple(72, 40, 7, 130, 2), std::make_tuple(32, 16, 60, 80, 1),
     std::make_tuple(64, 32, 8, 10, 1), std::make_tuple(9, 12, 13, 17, 2),
     std::make_tuple(16, 8, 9, 70, 0), std::make_tuple(8, 8, 1, 1, 1),
     std::make_tuple(8, 16, 1, 37, 0), std::make_tuple(8, 9, 23, 1, 2),

@@ -26,10 +26,12 @@ void depthwiseConv3x3(const float* in, const float* W, const float* bias, float*
                           bias ? bias + r.start : nullptr, 3, 1, r.end - r.start, 0, height,
                           out + r.start * plane, plane, act, scratch);
     };
-    if ((double)channels * plane < 1e5)
+    // TST's token FFNs: 128-320 channels of 15x20 at 480x640 (8x10 at 240x320); a few
+    // microseconds of work per channel, so groups of channels, and none below ~3e4 outputs.
+    if ((double)channels * plane < 3e4)
         run(Range(0, channels));
     else
-        parallelFor(Range(0, channels), run);
+        parallelFor(Range(0, channels), run, std::min(channels, 4 * getNumThreads()));
 }
 
 // The padded rows of one channel: (rows) x (rowStep) floats. Stride 1: the row with k/2 zeros on

@@ -225,6 +225,49 @@ void transformOutputSegment(const float* M, size_t pointStride, const Geometry& 
     }
 }
 
+// Maps of at most kWholeMapTiles tiles (the 1/32 and 1/16 fusions: 20 and 80 tiles at 480x640)
+// make one or three blocks: one or two threads' work. There all tiles form one block and its
+// three steps are each split: the input transform by input channels, the 36 GEMMs by point,
+// the inverse transform by output channels.
+constexpr int kWholeMapTiles = 96;
+
+void convWinogradWholeMap(const float* const* planes, int cin, int height, int width, const float* U,
+                          const float* bias, int cout, float* out, Activation act)
+{
+    const int tilesX = (width + 3) / 4, tiles = tilesX * ((height + 3) / 4);
+    const Geometry g{ height, width, tilesX, 4 * std::min(tilesX, tiles) + 80 };
+    const size_t outPlane = (size_t)height * width;
+    const size_t vPoint = (size_t)cin * tiles + kPointPad, mPoint = (size_t)cout * tiles + kPointPad;
+    // The calling thread's slot: the steps below ask only for WinogradRows, so it stays valid.
+    float* V = threadScratch(ScratchSlot::WinogradTiles, kWinogradPoints * (vPoint + mPoint));
+    float* M = V + kWinogradPoints * vPoint;
+    const int threads = getNumThreads();
+    parallelFor(Range(0, cin), [&](const Range& r)
+    {
+        float* rows = threadScratch(ScratchSlot::WinogradRows, 6 * (size_t)g.rowStep);
+        for (int c = r.start; c < r.end; c++)
+            forEachSegment(0, tiles, tilesX, [&](const Segment& s)
+            {
+                transformInputSegment(planes[c], g, s, rows, V + (size_t)c * tiles, vPoint);
+            });
+    }, std::min(cin, 4 * threads));
+    parallelFor(Range(0, kWinogradPoints), [&](const Range& r)
+    {
+        for (int p = r.start; p < r.end; p++)
+            gemmAvx512(U + (size_t)p * cout * cin, V + p * vPoint, tiles, M + p * mPoint, tiles, cout, cin,
+                       tiles, nullptr, nullptr, 0, Activation::None);
+    }, kWinogradPoints);
+    parallelFor(Range(0, cout), [&](const Range& r)
+    {
+        for (int o = r.start; o < r.end; o++)
+            forEachSegment(0, tiles, tilesX, [&](const Segment& s)
+            {
+                transformOutputSegment(M + (size_t)o * tiles, mPoint, g, s, bias ? bias[o] : 0.f, act,
+                                       out + o * outPlane);
+            });
+    }, std::min(cout, 4 * threads));
+}
+
 } // namespace
 
 void convWinograd3x3(const float* const* planes, int cin, int height, int width, const float* U,
@@ -233,6 +276,9 @@ void convWinograd3x3(const float* const* planes, int cin, int height, int width,
     CV_Assert(cin > 0 && cout > 0 && height > 0 && width > 0);
     const int tilesX = (width + 3) / 4, tilesY = (height + 3) / 4, tiles = tilesX * tilesY;
     const int blocks = (tiles + kBlock - 1) / kBlock;
+    const bool worthThreads = (double)cout * cin * tiles * 36 >= 4e6 && getNumThreads() > 1;
+    if (worthThreads && tiles <= kWholeMapTiles)
+        return convWinogradWholeMap(planes, cin, height, width, U, bias, cout, out, act);
     // room for the segment's 4 * kBlock + 2 columns plus the 64-float reads of the last group
     const Geometry g{ height, width, tilesX, 4 * kBlock + 80 };
     const size_t outPlane = (size_t)height * width;
@@ -271,7 +317,7 @@ void convWinograd3x3(const float* const* planes, int cin, int height, int width,
             });
         }
     };
-    if ((double)cout * cin * tiles * 36 < 4e6 || blocks < 2)
+    if (!worthThreads || blocks < 2)
         run(Range(0, blocks));
     else
         parallelFor(Range(0, blocks), run, blocks);
