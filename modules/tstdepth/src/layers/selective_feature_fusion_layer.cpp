@@ -102,22 +102,32 @@ public:
             kernels::convKxK(planes.data(), c2, h, w, 3, 1, conv3_.weights.ptr<float>(),
                              conv3_.bias.ptr<float>(), 2, a, Activation::None,
                              conv3_.winogradFilters());
-            for (size_t i = 0; i < 2 * plane; i++)
-                a[i] = 1.f / (1.f + std::exp(-a[i]));
             float* out = outputs[0].ptr<float>(b);
-            const float* a0 = a;
-            const float* a1 = a + plane;
-            kernels::parallelFor(Range(0, channels_), [&](const Range& r)
+            float* a0 = a;
+            float* a1 = a + plane;
+            // The attention's sigmoid and the weighted sum in one pass over stripes of positions
+            // (before, the sigmoid ran on one core and the sum in stripes of channels).
+            const int stripes = std::max(1, (double)plane * channels_ > 3e4
+                                                ? std::min((int)(plane / 16), 4 * getNumThreads()) : 1);
+            kernels::parallelFor(Range(0, stripes), [&](const Range& r)
             {
-                for (int c = r.start; c < r.end; c++)
+                // boundaries on multiples of 16 positions: whole vectors per stripe
+                auto edge = [&](int s) { return s == stripes ? plane : (plane * s / stripes) & ~(size_t)15; };
+                const size_t i0 = edge(r.start), i1 = edge(r.end);
+                for (size_t i = i0; i < i1; i++)
+                {
+                    a0[i] = 1.f / (1.f + std::exp(-a0[i]));
+                    a1[i] = 1.f / (1.f + std::exp(-a1[i]));
+                }
+                for (int c = 0; c < channels_; c++)
                 {
                     const float* lc = lp + c * plane;
                     const float* gc = gp + c * plane;
                     float* oc = out + c * plane;
-                    for (size_t i = 0; i < plane; i++)
+                    for (size_t i = i0; i < i1; i++)
                         oc[i] = lc[i] * a0[i] + gc[i] * a1[i];
                 }
-            }, plane * channels_ > 100000 ? 4 : 1);
+            }, stripes);
         }
     }
 
