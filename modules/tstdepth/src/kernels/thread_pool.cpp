@@ -6,8 +6,9 @@
 // calls of 2 stripes x 22 us, and 7 of 100 calls of 2 x 230 us. TBB gives no say in which thread
 // runs which stripe either, and TST's layers cut each feature map into bands of rows: here thread
 // t always starts on the t-th share of the stripes, so that consecutive layers cut their maps
-// alike and a thread can find the rows it wrote in its own cache. An idle worker spins for a
-// while before it sleeps (layers follow each other within microseconds).
+// alike and a thread can find the rows it wrote in its own cache. An idle worker spins (giving
+// its core away now and then) for a while before it sleeps (layers follow each other within
+// microseconds).
 //
 // Protocol, for one call: the caller writes the job, then publishes it in `state_` (generation
 // << 32 | a bit per worker invited). A worker joins by clearing its bit (CAS), so once the caller
@@ -45,6 +46,11 @@ constexpr int kMaxThreads = 32;  // worker bits in the 32 low bits of state_, ca
 // layers and between the frames of a stream processed back to back, short enough not to hold a
 // core a user needs between calls.
 constexpr std::chrono::microseconds kSpinTime(2000);
+// While it spins, a worker gives its core away every so often: with another process busy on the
+// machine, a worker that only paused was preempted in the middle of its stripes and the caller
+// waited for them (TST 480x640 forward, median of 50, one busy loop beside it: 40-62 ms pausing
+// only, 33.8-34.2 ms yielding every 16 spins, 36.3-37.7 ms under TBB; idle 21.4 vs 21.8 ms).
+constexpr int kYieldEvery = 16;
 
 thread_local bool insideBody = false;
 
@@ -185,7 +191,10 @@ private:
                 }
                 if ((spins & 255) == 255 && std::chrono::steady_clock::now() - spinStart > kSpinTime)
                     break;
-                TSTDEPTH_PAUSE();
+                if (spins % kYieldEvery == kYieldEvery - 1)
+                    std::this_thread::yield();
+                else
+                    TSTDEPTH_PAUSE();
             }
             std::unique_lock<std::mutex> lock(sleep_);
             sleepers_.fetch_add(1, std::memory_order_seq_cst);
