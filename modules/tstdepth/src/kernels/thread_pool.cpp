@@ -49,7 +49,8 @@ constexpr std::chrono::microseconds kSpinTime(2000);
 // While it spins, a worker gives its core away every so often: with another process busy on the
 // machine, a worker that only paused was preempted in the middle of its stripes and the caller
 // waited for them (TST 480x640 forward, median of 50, one busy loop beside it: 40-62 ms pausing
-// only, 33.8-34.2 ms yielding every 16 spins, 36.3-37.7 ms under TBB; idle 21.4 vs 21.8 ms).
+// only, 33.4-37.6 ms yielding every 16 spins, 36.3-37.7 ms under TBB; with the machine idle the
+// two were within noise of each other over five alternations).
 constexpr int kYieldEvery = 16;
 
 thread_local bool insideBody = false;

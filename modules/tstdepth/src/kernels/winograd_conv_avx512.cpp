@@ -12,9 +12,8 @@
 // (x mod 4) with permutes so that lane j holds tile j's six columns, and B^T is applied along
 // x. The 36 transformed values of each tile go to V (36 x cin x block, point-major, each point's
 // slice padded by kPointPad), so that every point is a plain GEMM M_p = U_p V_p on the
-// micro-kernel. The inverse transform reads
-// M_p for 16 tiles per vector, applies A^T both ways, adds the bias, activates, and interleaves
-// the four columns of each tile back into output rows.
+// micro-kernel. The inverse transform reads M_p for 16 tiles per vector, applies A^T both ways,
+// adds the bias, activates, and interleaves the four columns of each tile back into output rows.
 #include "winograd_conv.hpp"
 #include "cpu_dispatch.hpp"
 

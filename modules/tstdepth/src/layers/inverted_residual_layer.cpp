@@ -132,9 +132,9 @@ private:
 
     // Small maps (TST's 1/32 rows: 80 output positions at 240x320, 300 at 480x640) have too few
     // rows for bands that keep both threads busy (at 240x320 the 1/32 rows ran on one core: 8
-    // rows, bands of >= 64 positions), but hundreds of hidden channels. There the hidden channels are split:
-    // each thread expands and depthwise-convolves its groups of channels over the whole map (no
-    // dependency between channels), then the projection splits its output channels.
+    // rows, bands of >= 64 positions), but hundreds of hidden channels. There the hidden
+    // channels are split: each thread expands and depthwise-convolves its groups of channels over
+    // the whole map (no dependency between channels), then the projection splits its outputs.
     void forwardByChannels(const float* x, float* y, int h, int w, int outH, int outW) const
     {
         const size_t inPlane = (size_t)h * w, outPlane = (size_t)outH * outW;
