@@ -128,10 +128,12 @@ TEST_P(Kernels_PointwiseConv, matches_double_precision_reference_on_either_split
     RNG rng(cout * 7 + cin * 3 + positions);
     const std::vector<float> W = randomVector(rng, (size_t)cout * cin, -0.2f, 0.2f);
     const std::vector<float> in = randomVector(rng, (size_t)cin * positions, -2.f, 2.f);
-    const std::vector<float> bias = randomVector(rng, cout), residual = randomVector(rng, (size_t)cout * positions);
+    const std::vector<float> bias = randomVector(rng, cout);
+    const std::vector<float> residual = randomVector(rng, (size_t)cout * positions);
     std::vector<float> out((size_t)cout * positions, -12345.f);
-    cv::tstdepth::kernels::pointwiseConv(W.data(), bias.data(), in.data(), withResidual ? residual.data() : nullptr,
-                                         out.data(), cout, cin, positions, Activation::ReLU6);
+    cv::tstdepth::kernels::pointwiseConv(W.data(), bias.data(), in.data(),
+                                         withResidual ? residual.data() : nullptr, out.data(), cout, cin,
+                                         positions, Activation::ReLU6);
     std::vector<double> ref(out.size());
     for (int o = 0; o < cout; o++)
         for (int x = 0; x < positions; x++)

@@ -25,7 +25,8 @@ struct NumThreadsGuard
 };
 
 // How many times parallelFor ran each index of `range`, and the sub-ranges it handed out.
-static std::vector<int> visitCounts(const cv::Range& range, double nstripes, std::vector<cv::Range>* calls = nullptr)
+static std::vector<int> visitCounts(const cv::Range& range, double nstripes,
+                                    std::vector<cv::Range>* calls = nullptr)
 {
     std::vector<std::atomic<int>> counts(range.end + 1);
     std::mutex m;
@@ -59,7 +60,8 @@ TEST(Kernels_ParallelFor, runs_every_index_once)
                 const std::vector<int> counts = visitCounts(range, nstripes);
                 for (int i = 0; i <= range.end; i++)
                     ASSERT_EQ(i >= range.start && i < range.end ? 1 : 0, counts[i])
-                        << "index " << i << " of [" << range.start << ", " << range.end << "), nstripes " << nstripes << ", threads " << threads;
+                        << "index " << i << " of [" << range.start << ", " << range.end << "), nstripes "
+                        << nstripes << ", threads " << threads;
             }
     }
 }
