@@ -22,7 +22,8 @@ each batch the machine idles --gap-ms (50): an engine's threads spin for a while
 call (ONNX Runtime's, TBB's, cv::tstdepth's pool), and without the gap they ran during the next
 engine's batch (TST 480x640, alternating runs without the gap: ONNX Runtime 23.8-24.8 ms beside
 cv::tstdepth's pool, 26.6-27.4 ms beside cv::tstdepth on TBB).
-Reported: the median over all kept samples.
+Reported: the median over all kept samples, and under each table the lowest and highest ratio to
+ONNX Runtime of one round's medians (this VM changes speed within a run; README, speed section).
 
 Weights: TST / TST-S with random weights (seed 0, tools/tstdepth/export.py build_model), saved as
 a state_dict and exported to both ONNX forms, so every engine runs the same numbers.
@@ -269,6 +270,18 @@ def main(argv=None):
     for case, ts in samples.items():
         med = statistics.median(ts)
         results[case] = {"median_ms": med, "fps": 1000.0 / med, "min_ms": min(ts), "n": len(ts)}
+    # The ratio to ONNX Runtime round by round (each round adds --iters samples per case, in
+    # order): this VM changes speed within a run, and the range shows how far the ratio moves.
+    for (v, s, e), r in results.items():
+        ort = samples.get((v, s, "ort"))
+        if e == "ort" or not ort:
+            continue
+        mine = samples[(v, s, e)]
+        k = args.iters
+        per_round = [statistics.median(mine[i:i + k]) / statistics.median(ort[i:i + k])
+                     for i in range(0, min(len(mine), len(ort)) - k + 1, k)]
+        if per_round:
+            r["round_ratio_min"], r["round_ratio_max"] = min(per_round), max(per_round)
     cpu = "?"
     try:
         for ln in open("/proc/cpuinfo"):
@@ -298,6 +311,14 @@ def main(argv=None):
                 ratio = " %.2fx" % (r["median_ms"] / o["median_ms"]) if o else ""
                 cells.append("%.1f ms (%.0f)%s" % (r["median_ms"], r["fps"], ratio))
             lines.append("| %s | " % LABELS[e] + " | ".join(cells) + " |")
+        spans = []
+        for e in engines:
+            rs = [(s, results[(v, s, e)]) for s in sizes if "round_ratio_min" in results.get((v, s, e), {})]
+            cells = ["%dx%d %.2f-%.2f" % (s + (r["round_ratio_min"], r["round_ratio_max"])) for s, r in rs]
+            if cells:
+                spans.append("%s: %s" % (LABELS[e], ", ".join(cells)))
+        if spans:
+            lines += ["", "Per-round time / ONNX Runtime's, lowest-highest: " + "; ".join(spans) + "."]
         lines.append("")
     table = "\n".join(lines)
     print(table)
