@@ -100,6 +100,35 @@ TEST(Kernels_ParallelFor, one_thread_runs_the_whole_range_on_the_caller)
     EXPECT_EQ(std::this_thread::get_id(), ids[0]);
 }
 
+// cv::setNumThreads(0) turns OpenCV's threads off, though its TBB backend still reports 2 threads
+// here; the module's loops follow it (noticed within 100 ms) and come back with setNumThreads(2).
+TEST(Kernels_ParallelFor, follows_opencv_threads_off)
+{
+    NumThreadsGuard guard;
+    auto callsOf = [](const cv::Range& range)
+    {
+        std::vector<cv::Range> calls;
+        std::mutex m;
+        parallelFor(range, [&](const cv::Range& r)
+        {
+            std::lock_guard<std::mutex> lock(m);
+            calls.push_back(r);
+        }, 8);
+        return calls;
+    };
+    setNumThreads(0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    std::vector<cv::Range> calls = callsOf(cv::Range(0, 40));
+    ASSERT_EQ(1u, calls.size());
+    EXPECT_TRUE(cv::Range(0, 40) == calls[0]);
+
+    setNumThreads(2);
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    if (getNumThreads() < 2)
+        return;  // no threads to come back to
+    EXPECT_EQ(8u, callsOf(cv::Range(0, 40)).size());
+}
+
 TEST(Kernels_ParallelFor, empty_range_calls_nothing)
 {
     bool called = false;

@@ -230,6 +230,26 @@ bool poolDisabled()
     return disabled;
 }
 
+// Whether OpenCV runs its own loops serially: after cv::setNumThreads(0) (threads off), whose
+// TBB backend here still answers getNumThreads() with 2, or inside one of its own parallel loops.
+// The one sign of it: parallel_for_ then calls the body once with the whole range. Asked at most
+// every 100 ms (a 2-stripe parallel_for_ of nothing costs ~0.3 us, but it may wake TBB's workers).
+bool openCVThreadsOff()
+{
+    static std::atomic<int64_t> lastAsked{ -1000000 };  // ms; steady_clock counts from >= 0
+    static std::atomic<bool> off{ false };
+    const int64_t now = std::chrono::duration_cast<std::chrono::milliseconds>(
+        std::chrono::steady_clock::now().time_since_epoch()).count();
+    int64_t last = lastAsked.load(std::memory_order_relaxed);
+    if (now - last >= 100 && lastAsked.compare_exchange_strong(last, now, std::memory_order_relaxed))
+    {
+        std::atomic<bool> whole{ false };
+        parallel_for_(Range(0, 2), [&](const Range& r) { if (r.size() == 2) whole = true; }, 2);
+        off.store(whole.load(), std::memory_order_relaxed);
+    }
+    return off.load(std::memory_order_relaxed);
+}
+
 } // namespace
 
 void parallelFor(const Range& range, const std::function<void(const Range&)>& body, double nstripes)
@@ -240,7 +260,9 @@ void parallelFor(const Range& range, const std::function<void(const Range&)>& bo
         return parallel_for_(range, body, nstripes);
     const int len = range.size();
     const int stripes = nstripes <= 0 ? len : std::max(1, std::min(len, cvRound(nstripes)));
-    const int threads = std::min(getNumThreads(), stripes);
+    int threads = std::min(getNumThreads(), stripes);
+    if (threads > 1 && !insideBody && openCVThreadsOff())
+        threads = 1;
     if (threads > 1 && !insideBody && Pool::instance().run(range, stripes, threads, body))
         return;
     body(range);

@@ -16,8 +16,9 @@ namespace cv { namespace tstdepth { namespace kernels {
  *  reads what it wrote; a thread done with its share takes the others' remaining stripes from
  *  their ends, so a thread slowed by another process does not hold the others up. Called from
  *  inside a body, or while another thread's call holds the pool, it runs the stripes serially on
- *  the calling thread. TSTDEPTH_THREAD_POOL=0 in the environment hands every call to
- *  cv::parallel_for_ instead (A/B timing). */
+ *  the calling thread; so it does when OpenCV's own threads are off (cv::setNumThreads(0), noticed
+ *  within 100 ms) or when called inside one of OpenCV's parallel loops. TSTDEPTH_THREAD_POOL=0 in
+ *  the environment hands every call to cv::parallel_for_ instead (A/B timing). */
 void parallelFor(const Range& range, const std::function<void(const Range&)>& body, double nstripes = -1.);
 
 }}} // namespace cv::tstdepth::kernels
