@@ -24,6 +24,9 @@ from several threads at once: an internal mutex serialises them (cv::dnn::Net ke
 state), so a shared estimator gives the same results as one thread but no speed-up. For parallel
 throughput give each thread its own estimator; estimators are independent of each other. The
 create(const dnn::Net&) variant uses the caller's network: do not run that network elsewhere.
+Inside a forward the module's layers use cv::getNumThreads() threads of their own pool
+(cv::setNumThreads(1) or 0 makes them serial); a forward that starts while another holds the pool
+runs its layers on its own thread.
 
 Limits (doc/reliability.md): images of at most 2^27 pixels (134 MP); shrinking to the network
 size works in strips, so the working memory is the depth map itself plus about
