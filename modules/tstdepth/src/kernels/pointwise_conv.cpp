@@ -61,8 +61,8 @@ void pointwiseConv(const float* W, const float* bias, const float* in, const flo
     {
         parallelFor(Range(0, rowStripes), [&](const Range& r)
         {
-            auto edge = [&](int s) { return std::min(cout, (int)((int64)(cout + 7) / 8 * s / rowStripes) * 8); };
-            const int o0 = edge(r.start), o1 = edge(r.end);
+            const int o0 = blockBoundary(cout, 8, r.start, rowStripes);
+            const int o1 = blockBoundary(cout, 8, r.end, rowStripes);
             if (o1 > o0)
                 pointwiseConvBlock(W + (size_t)o0 * cin, bias ? bias + o0 : nullptr, in, positions,
                                    residual ? residual + (size_t)o0 * positions : nullptr, positions,

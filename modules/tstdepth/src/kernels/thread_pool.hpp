@@ -4,6 +4,8 @@
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
+#include <cstdint>
 #include <functional>
 
 namespace cv { namespace tstdepth { namespace kernels {
@@ -20,6 +22,15 @@ namespace cv { namespace tstdepth { namespace kernels {
  *  within 100 ms) or when called inside one of OpenCV's parallel loops. TSTDEPTH_THREAD_POOL=0 in
  *  the environment hands every call to cv::parallel_for_ instead (A/B timing). */
 void parallelFor(const Range& range, const std::function<void(const Range&)>& body, double nstripes = -1.);
+
+/** Where part s of `parts` starts when [0, n) is shared out in whole blocks of `block` items (the
+ *  last block may be partial): boundaries on multiples of `block`, parts differing by at most one
+ *  block; s = parts gives n. For splitting output channels by the GEMM's 8-row blocks. */
+inline int blockBoundary(int n, int block, int s, int parts)
+{
+    const int64_t blocks = (n + block - 1) / block;
+    return std::min(n, (int)(blocks * s / parts) * block);
+}
 
 }}} // namespace cv::tstdepth::kernels
 

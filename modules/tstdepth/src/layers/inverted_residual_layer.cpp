@@ -141,14 +141,14 @@ private:
         // The calling thread's slots: the groups below never ask for them, so they stay valid.
         float* expanded = kernels::threadScratch(kernels::ScratchSlot::IRExpandedMap, (size_t)hidden_ * inPlane);
         float* dw = kernels::threadScratch(kernels::ScratchSlot::IRDepthwiseMap, (size_t)hidden_ * outPlane);
-        const int blocks = (hidden_ + 7) / 8;  // the GEMM's 8-row blocks
-        const int groups = std::min(blocks, 4 * getNumThreads());
+        // groups of whole 8-row blocks (the GEMM's)
+        const int groups = std::min((hidden_ + 7) / 8, 4 * getNumThreads());
         kernels::parallelFor(Range(0, groups), [&](const Range& r)
         {
             float* scratch = kernels::threadScratch(kernels::ScratchSlot::DepthwisePadding,
                                                     kernels::depthwiseScratchSize(w, kernel_, stride_, 0, outH));
-            auto edge = [&](int g) { return std::min(hidden_, (int)((int64)blocks * g / groups) * 8); };
-            const int c0 = edge(r.start), c1 = edge(r.end);
+            const int c0 = kernels::blockBoundary(hidden_, 8, r.start, groups);
+            const int c1 = kernels::blockBoundary(hidden_, 8, r.end, groups);
             if (c1 <= c0)
                 return;
             kernels::pointwiseConvBlock(expandConv_.weights.ptr<float>(c0), expandConv_.bias.ptr<float>() + c0,
