@@ -48,6 +48,12 @@ if(TSTDEPTH_HAVE_AVX512_FLAGS AND NOT TSTDEPTH_CPU_BASELINE STREQUAL "NONE")
                               ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/winograd_conv_avx512.cpp
                               ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/conv_few_outputs_avx512.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mfma;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
+  # The BF16 GEMM (precision PRECISION_BF16) also needs AVX512-BF16 (GCC >= 10, Clang >= 9).
+  check_cxx_compiler_flag("-mavx512f -mavx512bw -mavx512bf16" TSTDEPTH_HAVE_AVX512BF16_FLAGS)
+  if(TSTDEPTH_HAVE_AVX512BF16_FLAGS)
+    set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/gemm_bf16_avx512.cpp PROPERTIES
+      COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mavx512bf16;-mfma;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
+  endif()
 endif()
 
 if(TSTDEPTH_BUILD_TESTS)

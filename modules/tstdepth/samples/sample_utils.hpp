@@ -5,6 +5,7 @@
 #define OPENCV_TSTDEPTH_SAMPLE_UTILS_HPP
 
 #include <opencv2/core.hpp>
+#include <opencv2/tstdepth/layers.hpp>
 #include <cstdio>
 #include <string>
 
@@ -21,6 +22,16 @@ inline cv::Size parseSizeHxW(const std::string& text, const char* option = "--si
         CV_Error(cv::Error::StsBadArg, std::string(option) + ": expected HxW with positive integers "
                                        "(e.g. 480x640), got '" + text + "'");
     return cv::Size(w, h);
+}
+
+//! --precision: "fp32" or "bf16" -> cv::tstdepth::Precision (a clear error otherwise).
+inline int parsePrecision(const std::string& text, const char* option = "--precision")
+{
+    if (text == "fp32")
+        return cv::tstdepth::PRECISION_FP32;
+    if (text == "bf16")
+        return cv::tstdepth::PRECISION_BF16;
+    CV_Error(cv::Error::StsBadArg, std::string(option) + ": expected fp32 or bf16, got '" + text + "'");
 }
 
 } // namespace tstdepth_samples

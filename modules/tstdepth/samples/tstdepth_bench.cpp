@@ -3,7 +3,7 @@
 // tstdepth_bench: the cv::tstdepth / cv::dnn side of perf/compare_peers.sh. A small timing server
 // that loads models once and then times them on request, so that a driver can interleave it with
 // other engines (ONNX Runtime, PyTorch) run by their own processes. Protocol, one line each way:
-//   load KEY estimate|net MODEL H W   ->  ok
+//   load KEY estimate|net MODEL H W [fp32|bf16]  ->  ok   (the precision of the module's layers)
 //   run KEY ITERS                     ->  ms T1 T2 ...   (one wall-clock time per iteration)
 //   quit
 // "estimate" times DepthEstimator::estimate on an 8-bit W x H BGR image (pre/postprocessing
@@ -15,6 +15,7 @@
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/dnn.hpp>
 #include <opencv2/tstdepth.hpp>
+#include "sample_utils.hpp"
 
 #include <iostream>
 #include <map>
@@ -71,9 +72,12 @@ int main(int argc, char** argv)
             {
                 std::string kind, model;
                 int h = 0, w = 0;
+                std::string precisionText = "fp32";
                 in >> kind >> model >> h >> w;
                 if (!in || h <= 0 || w <= 0 || (kind != "estimate" && kind != "net"))
-                    CV_Error(cv::Error::StsBadArg, "usage: load KEY estimate|net MODEL H W");
+                    CV_Error(cv::Error::StsBadArg, "usage: load KEY estimate|net MODEL H W [fp32|bf16]");
+                in >> precisionText;
+                const int precision = tstdepth_samples::parsePrecision(precisionText, "load");
                 Engine e;
                 e.estimate = kind == "estimate";
                 cv::RNG rng(1);
@@ -81,6 +85,7 @@ int main(int argc, char** argv)
                 {
                     cv::tstdepth::DepthEstimator::Params p;
                     p.inputSize = cv::Size(w, h);
+                    p.precision = precision;
                     e.estimator = cv::tstdepth::DepthEstimator::create(model, p);
                     e.image.create(h, w, CV_8UC3);
                     rng.fill(e.image, cv::RNG::UNIFORM, 0, 256);
@@ -88,6 +93,7 @@ int main(int argc, char** argv)
                 else
                 {
                     e.net = cv::tstdepth::readModel(model);
+                    cv::tstdepth::setPrecision(e.net, precision);
                     e.blob.create(std::vector<int>{1, 3, h, w}, CV_32F);
                     rng.fill(e.blob, cv::RNG::UNIFORM, -2, 2);
                 }

@@ -33,7 +33,8 @@ static const char* const kKeys =
     "{cx             | -1      | principal point x, for --ply (default: image centre) }"
     "{cy             | -1      | principal point y, for --ply (default: image centre) }"
     "{size s         |         | network input size HxW (default: the model's, e.g. 480x640) }"
-    "{frames         | 0       | stop after this many video/camera frames (0 = all) }";
+    "{frames         | 0       | stop after this many video/camera frames (0 = all) }"
+    "{precision      | fp32    | fp32, or bf16 (faster GEMMs on AVX512-BF16 CPUs; see doc/custom_ops.md) }";
 
 static void writeOrThrow(const std::string& path, const Mat& image)
 {
@@ -81,6 +82,7 @@ int main(int argc, char** argv)
     const std::string videoPath = parser.get<std::string>("video");
     const std::string plyPath = parser.get<std::string>("ply");
     const std::string sizeText = parser.get<std::string>("size");
+    const std::string precisionText = parser.get<std::string>("precision");
     const double fx = parser.get<double>("fx"), fy = parser.get<double>("fy");
     const double cxArg = parser.get<double>("cx"), cyArg = parser.get<double>("cy");
     const int maxFrames = parser.get<int>("frames");
@@ -96,6 +98,7 @@ int main(int argc, char** argv)
         tstdepth::DepthEstimator::Params params;
         if (!sizeText.empty())
             params.inputSize = tstdepth_samples::parseSizeHxW(sizeText);
+        params.precision = tstdepth_samples::parsePrecision(precisionText);
         Ptr<tstdepth::DepthEstimator> estimator = tstdepth::DepthEstimator::create(modelPath, params);
         const Size netSize = estimator->getParams().inputSize;
         std::cout << "model: " << modelPath << " (" << estimator->getMetadata("tstdepth.variant")

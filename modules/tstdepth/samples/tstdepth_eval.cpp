@@ -38,7 +38,8 @@ static const char* const kKeys =
     "{csv              |        | write per-image metrics as CSV to this path }"
     "{save-predictions |        | with --model: write each prediction as <DIR>/<name>.npy (reusable with --predictions) }"
     "{save-ground-truth |       | write each decoded ground truth as <DIR>/<name>.npy (float32 m, 0 = invalid; for figures) }"
-    "{progress         | true   | show a progress bar on stderr }";
+    "{progress         | true   | show a progress bar on stderr }"
+    "{precision        | fp32   | with --model: fp32, or bf16 (the GEMMs in bfloat16, AVX512-BF16 CPUs) }";
 
 static td::EvalProtocol parseProtocol(const std::string& s)
 {
@@ -146,6 +147,7 @@ int main(int argc, char** argv)
     const std::string datasetName = parser.get<std::string>("dataset");
     const std::string encodingName = parser.get<std::string>("depth-encoding");
     const std::string sizeText = parser.get<std::string>("size");
+    const std::string precisionText = parser.get<std::string>("precision");
     const bool medianScaling = parser.get<bool>("median-scaling");
     const bool flip = parser.get<bool>("flip");
     const std::string jsonPath = parser.get<std::string>("json");
@@ -194,6 +196,7 @@ int main(int argc, char** argv)
             td::DepthEstimator::Params params;
             if (!sizeText.empty())
                 params.inputSize = tstdepth_samples::parseSizeHxW(sizeText);
+            params.precision = tstdepth_samples::parsePrecision(precisionText);
             estimator = td::DepthEstimator::create(modelPath, params);
         }
 

@@ -103,4 +103,36 @@ TEST(Tstdepth_BundledModels, tst_s_follows_heldout_synthetic_scenes)
     expectFollowsHeldoutScenes("tst-s.onnx", "TST-S", 0.62);   // measured 0.683 when shipped
 }
 
+static double heldoutMeanDelta1(const std::string& model, int precision)
+{
+    tstdepth::DepthEstimator::Params params;
+    params.precision = precision;
+    Ptr<tstdepth::DepthEstimator> est =
+        tstdepth::DepthEstimator::create(cvtest::findDataFile("../models/" + model), params);
+    const std::vector<HeldoutFrame> frames = loadHeldoutFrames();
+    double mean = 0;
+    for (const HeldoutFrame& f : frames)
+    {
+        Mat pred;
+        est->estimate(f.bgr, pred);
+        mean += delta1(pred, f.depth) / frames.size();
+    }
+    return mean;
+}
+
+// Issue 8's bar for a reduced-precision path: d1 within 0.005 of float32's. Here on the 10 bundled
+// held-out frames; scripts/evaluate_models.sh measures the 200-frame split (README).
+static void expectBf16KeepsDelta1(const std::string& model)
+{
+    if (!tstdepth::isPrecisionSupported(tstdepth::PRECISION_BF16))
+        GTEST_SKIP() << "this CPU has no AVX512-BF16";
+    const double fp32 = heldoutMeanDelta1(model, tstdepth::PRECISION_FP32);
+    const double bf16 = heldoutMeanDelta1(model, tstdepth::PRECISION_BF16);
+    std::cout << model << ": mean d1 FP32 " << fp32 << ", BF16 " << bf16 << "\n";
+    EXPECT_LE(std::fabs(bf16 - fp32), 0.005);
+}
+
+TEST(Tstdepth_BundledModels, tst_bf16_keeps_heldout_delta1) { expectBf16KeepsDelta1("tst.onnx"); }
+TEST(Tstdepth_BundledModels, tst_s_bf16_keeps_heldout_delta1) { expectBf16KeepsDelta1("tst-s.onnx"); }
+
 }} // namespace

@@ -71,7 +71,7 @@ static void im2colRows(const float* const* planes, int cin, int height, int widt
 }
 
 void convKxK(const float* const* planes, int cin, int height, int width, int k, int stride,
-             const float* W, const float* bias, int cout, float* out, Activation act,
+             const GemmWeights& W, const float* bias, int cout, float* out, Activation act,
              const float* winograd)
 {
     CV_Assert(k % 2 == 1 && (stride == 1 || stride == 2) && cin > 0 && cout > 0);
@@ -81,7 +81,7 @@ void convKxK(const float* const* planes, int cin, int height, int width, int k, 
     // reads the input in place (perf/NOTES.md change 13; before, an implicit GEMM over a padded
     // copy, change 6). With a full 8-row block im2col's aligned, contiguous panel is faster.
     if (useAvx512Kernels() && convFewOutputsAvx512Applies(k, stride, cout))
-        return convFewOutputsAvx512(planes, cin, height, width, k, W, bias, cout, out, act);
+        return convFewOutputsAvx512(planes, cin, height, width, k, W.f32, bias, cout, out, act);  // float32 only
     const int outH = convOutputExtent(height, k, stride), outW = convOutputExtent(width, k, stride);
     const int K = cin * k * k;
     const size_t outPlane = (size_t)outH * outW;

@@ -23,4 +23,19 @@ bool useAvx512Kernels()
     return use;
 }
 
+bool useBf16Kernels()
+{
+    static const bool use = []
+    {
+        if (!useAvx512Kernels() || !bf16KernelsBuilt())
+            return false;
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+        return __builtin_cpu_supports("avx512bf16") != 0;
+#else
+        return false;
+#endif
+    }();
+    return use;
+}
+
 }}} // namespace cv::tstdepth::kernels

@@ -13,6 +13,19 @@ namespace cv { namespace tstdepth { namespace kernels {
  *  in the environment turns them off (A/B timing, or a CPU that downclocks on 512-bit code). */
 bool useAvx512Kernels();
 
+/** Whether the BF16 GEMM (gemm_bf16_avx512.cpp) is built and the CPU has AVX512-BF16 (and the
+ *  AVX-512 kernels are in use: TSTDEPTH_DISABLE_AVX512=1 turns it off too). */
+bool useBf16Kernels();
+
+//! Whether gemm_bf16_avx512.cpp was compiled with AVX512-BF16 enabled.
+bool bf16KernelsBuilt();
+
+/** pointwiseConvBlock's GEMM in BF16: Wp = packBf16Pairs(W, cout, cin) (bf16.hpp), `in` rounded
+ *  to bf16 on the fly, float32 sums and epilogue. Call only when useBf16Kernels(). */
+void gemmBf16Avx512(const uint32_t* Wp, const float* in, size_t inStride, float* out, size_t outStride,
+                    int cout, int cin, int columns, const float* bias, const float* residual,
+                    size_t residualStride, Activation act);
+
 //! Whether the AVX-512 files were compiled with AVX-512 enabled (says nothing of the CPU).
 bool avx512KernelsBuilt();
 

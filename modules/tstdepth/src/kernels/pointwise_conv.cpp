@@ -12,10 +12,17 @@ namespace cv { namespace tstdepth { namespace kernels {
 using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using Stride = Eigen::OuterStride<>;
 
-void pointwiseConvBlock(const float* W, const float* bias, const float* in, size_t inStride,
+void pointwiseConvBlock(const GemmWeights& weights, const float* bias, const float* in, size_t inStride,
                         const float* residual, size_t residualStride, float* out, size_t outStride,
                         int cout, int cin, int columns, Activation act)
 {
+    if (weights.bf16)
+    {
+        CV_Assert(useBf16Kernels());  // layers pack bf16 weights only where the CPU runs them
+        return gemmBf16Avx512(weights.bf16, in, inStride, out, outStride, cout, cin, columns, bias,
+                              residual, residualStride, act);
+    }
+    const float* W = weights.f32;
     if (useAvx512Kernels())
         return gemmAvx512(W, in, inStride, out, outStride, cout, cin, columns, bias, residual,
                           residualStride, act);
@@ -40,7 +47,7 @@ void pointwiseConvBlock(const float* W, const float* bias, const float* in, size
     }
 }
 
-void pointwiseConv(const float* W, const float* bias, const float* in, const float* residual,
+void pointwiseConv(const GemmWeights& W, const float* bias, const float* in, const float* residual,
                    float* out, int cout, int cin, int positions, Activation act)
 {
     auto block = [&](int p0, int p1)
@@ -64,7 +71,7 @@ void pointwiseConv(const float* W, const float* bias, const float* in, const flo
             const int o0 = blockBoundary(cout, 8, r.start, rowStripes);
             const int o1 = blockBoundary(cout, 8, r.end, rowStripes);
             if (o1 > o0)
-                pointwiseConvBlock(W + (size_t)o0 * cin, bias ? bias + o0 : nullptr, in, positions,
+                pointwiseConvBlock(W.fromRow(o0, cin), bias ? bias + o0 : nullptr, in, positions,
                                    residual ? residual + (size_t)o0 * positions : nullptr, positions,
                                    out + (size_t)o0 * positions, positions, o1 - o0, cin, positions, act);
         }, rowStripes);

@@ -3,11 +3,29 @@
 #define OPENCV_TSTDEPTH_KERNELS_POINTWISE_CONV_HPP
 
 #include <cstddef>
+#include <cstdint>
 
 namespace cv { namespace tstdepth { namespace kernels {
 
 //! The activation a kernel applies to its output (after bias and residual).
 enum class Activation { None, ReLU, ReLU6 };
+
+/** The left-hand operand of the GEMMs (a convolution's weights, cout x K row-major) in the
+ *  precision the layer computes in: float32, plus its bf16 pairs (bf16.hpp packBf16Pairs) when
+ *  the layer runs at PRECISION_BF16 (layers.hpp). With bf16 set, the GEMM rounds its right-hand
+ *  operand to bfloat16 too and multiplies on gemmBf16Avx512 (float32 sums). A plain pointer
+ *  converts to float32 weights. */
+struct GemmWeights
+{
+    GemmWeights(const float* w = nullptr, const uint32_t* pairs = nullptr) : f32(w), bf16(pairs) {}
+    //! The weights from row `row` on, for rows of K values.
+    GemmWeights fromRow(size_t row, int K) const
+    {
+        return GemmWeights(f32 ? f32 + row * K : nullptr, bf16 ? bf16 + row * ((K + 1) / 2) : nullptr);
+    }
+    const float* f32;
+    const uint32_t* bf16;  //!< null: float32 GEMM
+};
 
 /** out = act(W * in + bias (+ residual)), the 1x1 convolution of one sample as a GEMM.
  *  W: cout x cin row-major; in, out, residual: channel-major planes (cin x positions,
@@ -16,14 +34,14 @@ enum class Activation { None, ReLU, ReLU6 };
  *  micro-kernel, or Eigen's GEMM; cv::gemm is the reference BLAS on Debian, ~5 GFLOP/s), split
  *  over column blocks (over blocks of output channels where the positions are few) with
  *  parallelFor (thread_pool.hpp) when the product is large enough to pay for the threads. */
-void pointwiseConv(const float* W, const float* bias, const float* in, const float* residual,
+void pointwiseConv(const GemmWeights& W, const float* bias, const float* in, const float* residual,
                    float* out, int cout, int cin, int positions, Activation act = Activation::None);
 
 /** The single-threaded block behind pointwiseConv, on strided operands: row c of `in` (cin rows
  *  of `columns` values) starts at in + c * inStride, row o of out at out + o * outStride (same for
  *  residual). out = act(W * in + bias + residual); bias and residual may be null. Used inside the
  *  tiles of the fused layers, which bring their own threads. */
-void pointwiseConvBlock(const float* W, const float* bias, const float* in, size_t inStride,
+void pointwiseConvBlock(const GemmWeights& W, const float* bias, const float* in, size_t inStride,
                         const float* residual, size_t residualStride, float* out, size_t outStride,
                         int cout, int cin, int columns, Activation act = Activation::None);
 

@@ -1,6 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 #include "../precomp.hpp"
 #include "conv_bn.hpp"
+#include "../kernels/bf16.hpp"
 #include "../kernels/cpu_dispatch.hpp"
 #include "../kernels/winograd_conv.hpp"
 
@@ -119,6 +120,15 @@ FoldedConv readConvBiasBN(const std::vector<Mat>& blobs, size_t first, float eps
     }
     conv.convBias = true;
     return conv;
+}
+
+void FoldedConv::setBf16(bool on)
+{
+    weightsBf16.clear();
+    if (!on)
+        return;
+    CV_Assert(kernels::useBf16Kernels() && weights.isContinuous());
+    weightsBf16 = kernels::packBf16Pairs(weights.ptr<float>(), weights.rows, weights.cols);
 }
 
 void checkConvShape(const FoldedConv& conv, int outC, int inC, const std::string& what)

@@ -2,7 +2,10 @@
 #ifndef OPENCV_TSTDEPTH_CONV_BN_HPP
 #define OPENCV_TSTDEPTH_CONV_BN_HPP
 
+#include "../kernels/pointwise_conv.hpp"
+
 #include <opencv2/core.hpp>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -18,6 +21,9 @@ struct FoldedConv
     //! 3x3 convs with Cin > 1 on CPUs that run the AVX-512 kernels: the filters in the Winograd
     //! domain (kernels/winograd_conv.hpp), for convKxK's `winograd` argument; empty otherwise.
     std::vector<float> winograd;
+    //! At PRECISION_BF16 (setBf16): the weights as bf16 pairs (kernels/bf16.hpp); empty in
+    //! float32. The Winograd filters stay float32 (kernels/conv_gemm.hpp says why).
+    std::vector<uint32_t> weightsBf16;
     int outChannels = 0;
     int inChannels = 0;  //!< per group
     int kernelArea = 1;
@@ -28,6 +34,14 @@ struct FoldedConv
     int64 learnableParams() const;
     //! What convKxK's `winograd` argument takes: null when there is no transformed copy.
     const float* winogradFilters() const { return winograd.empty() ? nullptr : winograd.data(); }
+    //! The weights (from output channel `row` on) in the precision set by setBf16.
+    kernels::GemmWeights gemmWeights(int row = 0) const
+    {
+        return kernels::GemmWeights(weights.ptr<float>(row), weightsBf16.empty() ? nullptr
+                                    : weightsBf16.data() + (size_t)row * ((weights.cols + 1) / 2));
+    }
+    //! BF16 on: makes the bf16 pairs of the weights; off: frees them. Not while a forward runs.
+    void setBf16(bool on);
     //! thop-convention MACs for `positions` output pixels: conv + (BN: 2/elem, bias: 1/elem).
     double macs(double positions) const;
 };

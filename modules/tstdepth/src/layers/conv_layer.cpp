@@ -9,6 +9,7 @@
 #include "conv_bn.hpp"
 #include "layer_checks.hpp"
 #include "layer_cost.hpp"
+#include "precision_switch.hpp"
 #include "../kernels/conv_gemm.hpp"
 #include "../kernels/depthwise_conv.hpp"
 
@@ -30,7 +31,7 @@ static Activation parseActivation(const dnn::LayerParams& params, const std::str
                                       "\"relu6\", got \"%s\"", label.c_str(), name.c_str()));
 }
 
-class ConvLayerImpl CV_FINAL : public ConvLayer, public LayerCostReporter
+class ConvLayerImpl CV_FINAL : public ConvLayer, public LayerCostReporter, public PrecisionSwitch
 {
 public:
     explicit ConvLayerImpl(const dnn::LayerParams& params)
@@ -76,13 +77,13 @@ public:
             float* out = outputs[0].ptr<float>(b);
             if (kernel_ == 1 && stride_ == 1)
             {
-                kernels::pointwiseConv(conv_.weights.ptr<float>(), conv_.bias.ptr<float>(), in, nullptr,
+                kernels::pointwiseConv(conv_.gemmWeights(), conv_.bias.ptr<float>(), in, nullptr,
                                        out, conv_.outChannels, cin, (int)plane, activation_);
                 continue;
             }
             for (int c = 0; c < cin; c++)
                 planes[c] = in + c * plane;
-            kernels::convKxK(planes.data(), cin, h, w, kernel_, stride_, conv_.weights.ptr<float>(),
+            kernels::convKxK(planes.data(), cin, h, w, kernel_, stride_, conv_.gemmWeights(),
                              conv_.bias.ptr<float>(), conv_.outChannels, out, activation_,
                              conv_.winogradFilters());
         }
@@ -102,6 +103,11 @@ public:
         c.learnableParams = conv_.learnableParams();
         c.macs = conv_.macs((double)out[0] * out[2] * out[3]);
         return c;
+    }
+
+    void setBf16(bool on) CV_OVERRIDE
+    {
+        conv_.setBf16(on);
     }
 
 private:

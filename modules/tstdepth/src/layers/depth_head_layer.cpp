@@ -8,6 +8,7 @@
 #include "conv_bn.hpp"
 #include "layer_checks.hpp"
 #include "layer_cost.hpp"
+#include "precision_switch.hpp"
 #include "../kernels/conv_gemm.hpp"
 
 #include <cmath>
@@ -20,7 +21,7 @@ namespace {
 
 using kernels::Activation;
 
-class DepthHeadLayerImpl CV_FINAL : public DepthHeadLayer, public LayerCostReporter
+class DepthHeadLayerImpl CV_FINAL : public DepthHeadLayer, public LayerCostReporter, public PrecisionSwitch
 {
 public:
     explicit DepthHeadLayerImpl(const dnn::LayerParams& params)
@@ -74,13 +75,13 @@ public:
         {
             for (int c = 0; c < channels_; c++)
                 planes[c] = x.ptr<float>(b) + c * plane;
-            kernels::convKxK(planes.data(), channels_, h, w, 3, 1, conv1_.weights.ptr<float>(),
+            kernels::convKxK(planes.data(), channels_, h, w, 3, 1, conv1_.gemmWeights(),
                              conv1_.bias.ptr<float>(), hidden, y1, Activation::ReLU,
                              conv1_.winogradFilters());
             for (int c = 0; c < hidden; c++)
                 planes[c] = y1 + c * plane;
             float* d = outputs[0].ptr<float>(b);
-            kernels::convKxK(planes.data(), hidden, h, w, 3, 1, conv2_.weights.ptr<float>(),
+            kernels::convKxK(planes.data(), hidden, h, w, 3, 1, conv2_.gemmWeights(),
                              conv2_.bias.ptr<float>(), 1, d, Activation::None,
                              conv2_.winogradFilters());
             for (size_t i = 0; i < plane; i++)
@@ -103,6 +104,12 @@ public:
         c.learnableParams = conv1_.learnableParams() + conv2_.learnableParams();
         c.macs = conv1_.macs(positions) + conv2_.macs(positions);
         return c;
+    }
+
+    void setBf16(bool on) CV_OVERRIDE
+    {
+        conv1_.setBf16(on);
+        conv2_.setBf16(on);
     }
 
 private:

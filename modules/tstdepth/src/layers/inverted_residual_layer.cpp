@@ -12,6 +12,7 @@
 #include "conv_bn.hpp"
 #include "layer_checks.hpp"
 #include "layer_cost.hpp"
+#include "precision_switch.hpp"
 #include "../kernels/depthwise_conv.hpp"
 #include "../kernels/pointwise_conv.hpp"
 #include "../kernels/scratch.hpp"
@@ -28,7 +29,7 @@ namespace {
 
 using kernels::Activation;
 
-class InvertedResidualLayerImpl CV_FINAL : public InvertedResidualLayer, public LayerCostReporter
+class InvertedResidualLayerImpl CV_FINAL : public InvertedResidualLayer, public LayerCostReporter, public PrecisionSwitch
 {
 public:
     explicit InvertedResidualLayerImpl(const dnn::LayerParams& params)
@@ -122,6 +123,14 @@ public:
         return c;
     }
 
+    void setBf16(bool on) CV_OVERRIDE
+    {
+        // the two 1x1 GEMMs; the depthwise conv stays float32
+        if (expand_)
+            expandConv_.setBf16(on);
+        projectConv_.setBf16(on);
+    }
+
 private:
     dnn::MatShape outputShape(const dnn::MatShape& in) const
     {
@@ -151,14 +160,14 @@ private:
             const int c1 = kernels::blockBoundary(hidden_, 8, r.end, groups);
             if (c1 <= c0)
                 return;
-            kernels::pointwiseConvBlock(expandConv_.weights.ptr<float>(c0), expandConv_.bias.ptr<float>() + c0,
+            kernels::pointwiseConvBlock(expandConv_.gemmWeights(c0), expandConv_.bias.ptr<float>() + c0,
                                         x, inPlane, nullptr, 0, expanded + c0 * inPlane, inPlane, c1 - c0,
                                         inChannels_, (int)inPlane, Activation::ReLU);
             kernels::depthwiseConvRows(expanded + c0 * inPlane, inPlane, 0, h, w, dwConv_.weights.ptr<float>(c0),
                                        dwConv_.bias.ptr<float>() + c0, kernel_, stride_, c1 - c0, 0, outH,
                                        dw + c0 * outPlane, outPlane, Activation::ReLU, scratch);
         }, groups);
-        kernels::pointwiseConv(projectConv_.weights.ptr<float>(), projectConv_.bias.ptr<float>(), dw,
+        kernels::pointwiseConv(projectConv_.gemmWeights(), projectConv_.bias.ptr<float>(), dw,
                                residual_ ? x : nullptr, y, outChannels_, hidden_, (int)outPlane);
     }
 
@@ -190,7 +199,7 @@ private:
         {
             // The calling thread's slot: the bands below never ask for it, so it stays valid.
             float* map = kernels::threadScratch(kernels::ScratchSlot::IRExpandedMap, expandedFloats);
-            kernels::pointwiseConv(expandConv_.weights.ptr<float>(), expandConv_.bias.ptr<float>(), x,
+            kernels::pointwiseConv(expandConv_.gemmWeights(), expandConv_.bias.ptr<float>(), x,
                                    nullptr, map, hidden_, inChannels_, (int)inPlane, Activation::ReLU);
             expandedMap = map;
             // No halo to recompute now: as many bands as the rows and the work allow, but tiles of
@@ -238,7 +247,7 @@ private:
                             from = e1;
                         }
                         if (r1 > from)
-                            kernels::pointwiseConvBlock(expandConv_.weights.ptr<float>(),
+                            kernels::pointwiseConvBlock(expandConv_.gemmWeights(),
                                 expandConv_.bias.ptr<float>(), x + (size_t)from * w, inPlane, nullptr, 0,
                                 expanded + (size_t)(from - r0) * w, (size_t)cap * w, hidden_,
                                 inChannels_, (r1 - from) * w, Activation::ReLU);
@@ -252,7 +261,7 @@ private:
                     kernels::depthwiseConvRows(src, srcStride, srcRow0, h, w, dwConv_.weights.ptr<float>(),
                                                dwConv_.bias.ptr<float>(), k, s, hidden_, ty0, ty1,
                                                dw, dwStride, Activation::ReLU, scratch);
-                    kernels::pointwiseConvBlock(projectConv_.weights.ptr<float>(),
+                    kernels::pointwiseConvBlock(projectConv_.gemmWeights(),
                         projectConv_.bias.ptr<float>(), dw, dwStride,
                         residual_ ? x + (size_t)ty0 * outW : nullptr, inPlane,
                         y + (size_t)ty0 * outW, outPlane, outChannels_, hidden_, (int)dwStride);

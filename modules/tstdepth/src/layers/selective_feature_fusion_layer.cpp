@@ -10,6 +10,7 @@
 #include "conv_bn.hpp"
 #include "layer_checks.hpp"
 #include "layer_cost.hpp"
+#include "precision_switch.hpp"
 #include "../kernels/conv_gemm.hpp"
 #include "../kernels/thread_pool.hpp"
 
@@ -24,7 +25,7 @@ namespace {
 using kernels::Activation;
 
 class SelectiveFeatureFusionLayerImpl CV_FINAL : public SelectiveFeatureFusionLayer,
-                                                 public LayerCostReporter
+                                                 public LayerCostReporter, public PrecisionSwitch
 {
 public:
     explicit SelectiveFeatureFusionLayerImpl(const dnn::LayerParams& params)
@@ -89,17 +90,17 @@ public:
                 planes[c] = lp + c * plane;
                 planes[channels_ + c] = gp + c * plane;
             }
-            kernels::convKxK(planes.data(), 2 * channels_, h, w, 3, 1, conv1_.weights.ptr<float>(),
+            kernels::convKxK(planes.data(), 2 * channels_, h, w, 3, 1, conv1_.gemmWeights(),
                              conv1_.bias.ptr<float>(), channels_, x1, Activation::ReLU,
                              conv1_.winogradFilters());
             for (int c = 0; c < channels_; c++)
                 planes[c] = x1 + c * plane;
-            kernels::convKxK(planes.data(), channels_, h, w, 3, 1, conv2_.weights.ptr<float>(),
+            kernels::convKxK(planes.data(), channels_, h, w, 3, 1, conv2_.gemmWeights(),
                              conv2_.bias.ptr<float>(), c2, x2, Activation::ReLU,
                              conv2_.winogradFilters());
             for (int c = 0; c < c2; c++)
                 planes[c] = x2 + c * plane;
-            kernels::convKxK(planes.data(), c2, h, w, 3, 1, conv3_.weights.ptr<float>(),
+            kernels::convKxK(planes.data(), c2, h, w, 3, 1, conv3_.gemmWeights(),
                              conv3_.bias.ptr<float>(), 2, a, Activation::None,
                              conv3_.winogradFilters());
             float* out = outputs[0].ptr<float>(b);
@@ -147,6 +148,13 @@ public:
         c.learnableParams = conv1_.learnableParams() + conv2_.learnableParams() + conv3_.learnableParams();
         c.macs = conv1_.macs(positions) + conv2_.macs(positions) + conv3_.macs(positions);
         return c;
+    }
+
+    void setBf16(bool on) CV_OVERRIDE
+    {
+        conv1_.setBf16(on);
+        conv2_.setBf16(on);
+        conv3_.setBf16(on);
     }
 
 private:

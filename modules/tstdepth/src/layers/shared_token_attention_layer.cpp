@@ -7,6 +7,7 @@
 #include "conv_bn.hpp"
 #include "layer_checks.hpp"
 #include "layer_cost.hpp"
+#include "precision_switch.hpp"
 #include "../kernels/pointwise_conv.hpp"
 #include "../kernels/thread_pool.hpp"
 
@@ -20,7 +21,7 @@ const char* const SharedTokenAttentionLayer::kType = "tstdepth.SharedTokenAttent
 namespace {
 
 class SharedTokenAttentionLayerImpl CV_FINAL : public SharedTokenAttentionLayer,
-                                               public LayerCostReporter
+                                               public LayerCostReporter, public PrecisionSwitch
 {
 public:
     explicit SharedTokenAttentionLayerImpl(const dnn::LayerParams& params)
@@ -115,11 +116,11 @@ public:
         {
             const float* tb = t.ptr<float>(b);
             const float* gb = g.ptr<float>(b);
-            kernels::pointwiseConv(q_.weights.ptr<float>(), q_.bias.ptr<float>(), tb, nullptr,
+            kernels::pointwiseConv(q_.gemmWeights(), q_.bias.ptr<float>(), tb, nullptr,
                                    q + (size_t)b * qkC * local, qkC, localChannels_, local);
-            kernels::pointwiseConv(k_.weights.ptr<float>(), k_.bias.ptr<float>(), gb, nullptr,
+            kernels::pointwiseConv(k_.gemmWeights(), k_.bias.ptr<float>(), gb, nullptr,
                                    k + (size_t)b * qkC * global, qkC, globalChannels_, global);
-            kernels::pointwiseConv(v_.weights.ptr<float>(), v_.bias.ptr<float>(), gb, nullptr,
+            kernels::pointwiseConv(v_.gemmWeights(), v_.bias.ptr<float>(), gb, nullptr,
                                    v + (size_t)b * vC * global, vC, globalChannels_, global);
         }
 
@@ -181,7 +182,7 @@ public:
         });
 
         for (int b = 0; b < n; b++)  // out = t + BN(Conv1x1(ReLU6(o)))
-            kernels::pointwiseConv(proj_.weights.ptr<float>(), proj_.bias.ptr<float>(),
+            kernels::pointwiseConv(proj_.gemmWeights(), proj_.bias.ptr<float>(),
                                    o + (size_t)b * vC * local, t.ptr<float>(b), out.ptr<float>(b),
                                    localChannels_, vC, local);
     }
@@ -208,6 +209,14 @@ public:
         c.macs = q_.macs(n * local) + k_.macs(n * global) + v_.macs(n * global) + proj_.macs(n * local);
         c.attentionMacs = n * numHeads_ * local * global * (double)(keyDim_ + valueDim_);
         return c;
+    }
+
+    void setBf16(bool on) CV_OVERRIDE
+    {
+        q_.setBf16(on);
+        k_.setBf16(on);
+        v_.setBf16(on);
+        proj_.setBf16(on);
     }
 
 private:

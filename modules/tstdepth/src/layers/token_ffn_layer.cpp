@@ -6,6 +6,7 @@
 #include "conv_bn.hpp"
 #include "layer_checks.hpp"
 #include "layer_cost.hpp"
+#include "precision_switch.hpp"
 #include "../kernels/depthwise_conv.hpp"
 #include "../kernels/pointwise_conv.hpp"
 
@@ -17,7 +18,7 @@ const char* const TokenFFNLayer::kType = "tstdepth.TokenFFN";
 
 namespace {
 
-class TokenFFNLayerImpl CV_FINAL : public TokenFFNLayer, public LayerCostReporter
+class TokenFFNLayerImpl CV_FINAL : public TokenFFNLayer, public LayerCostReporter, public PrecisionSwitch
 {
 public:
     explicit TokenFFNLayerImpl(const dnn::LayerParams& params)
@@ -76,12 +77,12 @@ public:
         float* d = internals[1].ptr<float>();
         for (int b = 0; b < n; b++)
         {
-            kernels::pointwiseConv(fc1_.weights.ptr<float>(), fc1_.bias.ptr<float>(), t.ptr<float>(b),
+            kernels::pointwiseConv(fc1_.gemmWeights(), fc1_.bias.ptr<float>(), t.ptr<float>(b),
                                    nullptr, a, hidden_, channels_, positions,
                                    actAfterFc1_ ? kernels::Activation::ReLU6 : kernels::Activation::None);
             kernels::depthwiseConv3x3(a, dw_.weights.ptr<float>(), dw_.bias.ptr<float>(), d,
                                       hidden_, h, w, /*relu6=*/true);
-            kernels::pointwiseConv(fc2_.weights.ptr<float>(), fc2_.bias.ptr<float>(), d,
+            kernels::pointwiseConv(fc2_.gemmWeights(), fc2_.bias.ptr<float>(), d,
                                    t.ptr<float>(b), outputs[0].ptr<float>(b), channels_, hidden_,
                                    positions);
         }
@@ -102,6 +103,12 @@ public:
         c.learnableParams = fc1_.learnableParams() + dw_.learnableParams() + fc2_.learnableParams();
         c.macs = fc1_.macs(positions) + dw_.macs(positions) + fc2_.macs(positions);
         return c;
+    }
+
+    void setBf16(bool on) CV_OVERRIDE
+    {
+        fc1_.setBf16(on);
+        fc2_.setBf16(on);
     }
 
 private:

@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
+#include "opencv2/tstdepth/layers.hpp"
 
 namespace cv {
 namespace tstdepth {
@@ -52,6 +53,10 @@ public:
         CV_PROP_RW double maxDepth = 0;
         //! Interpolation of the depth back to the image size: INTER_LINEAR or INTER_NEAREST.
         CV_PROP_RW int interpolation = INTER_LINEAR;
+        /** The arithmetic of the module's layers: PRECISION_FP32 (default) or PRECISION_BF16
+            (layers.hpp: the convolutions' GEMMs in bfloat16, ~1.2-1.3x faster on AVX512-BF16 CPUs;
+            create() throws where isPrecisionSupported() is false). */
+        CV_PROP_RW int precision = PRECISION_FP32;
         CV_PROP_RW int backend = dnn::DNN_BACKEND_OPENCV;
         CV_PROP_RW int target = dnn::DNN_TARGET_CPU;
     };

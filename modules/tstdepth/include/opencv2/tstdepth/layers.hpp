@@ -21,6 +21,28 @@ than once is harmless. The op contract is documented in doc/custom_ops.md.
 */
 CV_EXPORTS_W void registerLayers();
 
+//! The arithmetic of the module's layers in a network (setPrecision).
+enum Precision
+{
+    //! float32 throughout (the default).
+    PRECISION_FP32 = 0,
+    /** The convolutions' and projections' GEMMs (1x1, im2col and Winograd 3x3) with weights and
+        activations rounded to bfloat16 and float32 sums; depthwise convolutions, attention
+        scores, softmax, BatchNorm-folded biases and activations stay float32. Needs a CPU with
+        AVX512-BF16 (isPrecisionSupported). Accuracy and speed measured: doc/custom_ops.md. */
+    PRECISION_BF16 = 1
+};
+
+//! Whether setPrecision(net, precision) can run here (PRECISION_BF16: AVX512-BF16 CPU and build).
+CV_EXPORTS_W bool isPrecisionSupported(int precision);
+
+/** @brief Switches every custom layer of a loaded network to `precision` (a Precision value);
+cv::dnn's own layers are not affected. Call it after loading and before, or between, forwards:
+never while the network runs a forward. Switching back to PRECISION_FP32 restores float32
+results exactly. Throws cv::Exception for an unknown value or a precision this CPU cannot run.
+*/
+CV_EXPORTS_W void setPrecision(dnn::Net& net, int precision);
+
 //! The ONNX domain of the module's custom ops.
 static const char* const kOnnxDomain = "tstdepth";
 

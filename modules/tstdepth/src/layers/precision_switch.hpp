@@ -1,0 +1,19 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#ifndef OPENCV_TSTDEPTH_PRECISION_SWITCH_HPP
+#define OPENCV_TSTDEPTH_PRECISION_SWITCH_HPP
+
+namespace cv { namespace tstdepth {
+
+/** Implemented by the custom layers whose GEMMs have a BF16 form, so setPrecision (layers.hpp)
+ *  can switch a loaded cv::dnn::Net without knowing each layer. setBf16(true) is only called
+ *  where kernels::useBf16Kernels(); never while a forward runs. */
+class PrecisionSwitch
+{
+public:
+    virtual ~PrecisionSwitch() {}
+    virtual void setBf16(bool on) = 0;
+};
+
+}} // namespace cv::tstdepth
+
+#endif
