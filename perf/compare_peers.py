@@ -8,6 +8,9 @@ Engines (each a timing server process that loads its models once; see the protoc
 modules/tstdepth/samples/tstdepth_bench.cpp):
   tstdepth        cv::tstdepth DepthEstimator::estimate (8-bit image in, depth at image size out)
   tstdepth_fwd    the bare cv::dnn forward of the dnn-form model (the module's custom layers)
+  tstdepth_bf16, tstdepth_fwd_bf16
+                  the same two at PRECISION_BF16 (the convolutions' GEMMs in bfloat16; left out
+                  where the CPU has no AVX512-BF16). Not FP32: not what the 0.8x goal is about
   tstdepth_plain  the same for the dnn form without the fused ops (--no-fused-ops: the state
                   before the fused InvertedResidual / SFF / DepthHead layers)
   ort             ONNX Runtime (onnxruntime-node, CPU EP) on the standard-op export
@@ -47,8 +50,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 
-ENGINES = ("tstdepth", "tstdepth_fwd", "tstdepth_plain", "ort", "cvdnn_std", "torch", "torchscript")
+ENGINES = ("tstdepth", "tstdepth_fwd", "tstdepth_bf16", "tstdepth_fwd_bf16", "tstdepth_plain", "ort",
+           "cvdnn_std", "torch", "torchscript")
 LABELS = {"tstdepth": "cv::tstdepth estimate()", "tstdepth_fwd": "cv::tstdepth forward",
+          "tstdepth_bf16": "cv::tstdepth estimate(), BF16", "tstdepth_fwd_bf16": "cv::tstdepth forward, BF16",
           "tstdepth_plain": "cv::tstdepth forward, --no-fused-ops",
           "ort": "ONNX Runtime 1.31", "cvdnn_std": "plain cv::dnn (std export)",
           "torch": "PyTorch eager", "torchscript": "TorchScript (frozen)"}
@@ -147,6 +152,7 @@ def plot_png(path, results, variants, sizes, engines):
     cv2.putText(img, "FPS vs resolution, %s, %d threads" % (platform.processor() or platform.machine(), 2),
                 (L, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 0), 1, cv2.LINE_AA)
     colors = {"tstdepth": (0, 0, 220), "tstdepth_fwd": (0, 120, 255), "tstdepth_plain": (0, 200, 255), "ort": (200, 0, 0),
+              "tstdepth_bf16": (0, 90, 140), "tstdepth_fwd_bf16": (60, 170, 230),
               "cvdnn_std": (120, 120, 120), "torch": (0, 160, 0), "torchscript": (160, 0, 160)}
     ly = T + 10
     for v in variants:
@@ -224,6 +230,7 @@ def main(argv=None):
         servers.setdefault(e, torch_server if e in ("torch", "torchscript") else cv_server)
 
     samples = {}
+    dropped = set()  # BF16 engines where the CPU cannot run them
     load_before = os.getloadavg()[0]
     t_start = time.time()
     try:
@@ -236,6 +243,10 @@ def main(argv=None):
                         cmd = "load %s estimate %s %d %d" % (key, files[v]["dnn"], h, w)
                     elif e == "tstdepth_fwd":
                         cmd = "load %s net %s %d %d" % (key, files[v]["dnn"], h, w)
+                    elif e == "tstdepth_bf16":
+                        cmd = "load %s estimate %s %d %d bf16" % (key, files[v]["dnn"], h, w)
+                    elif e == "tstdepth_fwd_bf16":
+                        cmd = "load %s net %s %d %d bf16" % (key, files[v]["dnn"], h, w)
                     elif e == "tstdepth_plain":
                         cmd = "load %s net %s %d %d" % (key, files[v]["plain"], h, w)
                     elif e == "cvdnn_std":
@@ -245,7 +256,16 @@ def main(argv=None):
                     else:
                         cmd = "load %s %s %s %s %d %d" % (key, "eager" if e == "torch" else "script",
                                                           files[v]["pth"], v, h, w)
-                    servers[e].ask(cmd)
+                    if e in dropped:
+                        continue
+                    try:
+                        servers[e].ask(cmd)
+                    except RuntimeError as err:
+                        if not e.endswith("_bf16") or "AVX512-BF16" not in str(err):
+                            raise
+                        log("%s left out: this CPU has no AVX512-BF16" % e)
+                        dropped.add(e)
+                        continue
                     servers[e].ask("run %s 1" % key)   # one more warm-up
                     cases.append(((v, (h, w), e), key))
             for r in range(args.rounds):
@@ -266,6 +286,7 @@ def main(argv=None):
         for s in {id(s): s for s in servers.values()}.values():
             s.close()
 
+    engines = [e for e in engines if e not in dropped]
     results = {}
     for case, ts in samples.items():
         med = statistics.median(ts)

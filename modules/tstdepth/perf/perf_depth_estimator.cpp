@@ -22,7 +22,10 @@ static std::string modelPath(const std::string& variant)
 // Height x width as the paper writes them: NYU 240x320 / 480x640, KITTI 192x640 / 384x1280.
 static const Size kPaperSizes[] = { Size(320, 240), Size(640, 480), Size(640, 192), Size(1280, 384) };
 
-typedef perf::TestBaseWithParam<std::tuple<std::string, int>> TstModel_Size;
+struct TstModel_Size : perf::TestBaseWithParam<std::tuple<std::string, int>>
+{
+    void timeNetworkForward(int precision);
+};
 
 PERF_TEST_P(TstModel_Size, estimate, testing::Combine(testing::Values("TST", "TST-S"),
                                                       testing::Values(0, 1, 2, 3)))
@@ -39,12 +42,14 @@ PERF_TEST_P(TstModel_Size, estimate, testing::Combine(testing::Values("TST", "TS
     SANITY_CHECK_NOTHING();
 }
 
-PERF_TEST_P(TstModel_Size, network_forward, testing::Combine(testing::Values("TST", "TST-S"),
-                                                             testing::Values(0, 1, 2, 3)))
+// The bare forward at `precision` (PRECISION_FP32, or PRECISION_BF16 where the CPU has it).
+void TstModel_Size::timeNetworkForward(int precision)
 {
+    const std::tuple<std::string, int> param = GetParam();
     utils::logging::setLogLevel(utils::logging::LOG_LEVEL_ERROR);
-    const Size size = kPaperSizes[std::get<1>(GetParam())];
-    dnn::Net net = dnn::readNetFromONNX(modelPath(std::get<0>(GetParam())));
+    const Size size = kPaperSizes[std::get<1>(param)];
+    dnn::Net net = dnn::readNetFromONNX(modelPath(std::get<0>(param)));
+    tstdepth::setPrecision(net, precision);
     Mat blob(std::vector<int>{1, 3, size.height, size.width}, CV_32F);
     declare.in(blob, WARMUP_RNG);
     net.setInput(blob);
@@ -63,6 +68,22 @@ PERF_TEST_P(TstModel_Size, network_forward, testing::Combine(testing::Values("TS
         if (kv.second > 0.05 * totalMs)
             std::cout << " " << kv.first << " " << cv::format("%.1f", kv.second) << " ms";
     std::cout << std::endl;
+}
+
+PERF_TEST_P(TstModel_Size, network_forward, testing::Combine(testing::Values("TST", "TST-S"),
+                                                             testing::Values(0, 1, 2, 3)))
+{
+    timeNetworkForward(tstdepth::PRECISION_FP32);
+    SANITY_CHECK_NOTHING();
+}
+
+// The same at PRECISION_BF16 (issue 8's stretch: the convolutions' GEMMs in bfloat16).
+PERF_TEST_P(TstModel_Size, network_forward_bf16, testing::Combine(testing::Values("TST", "TST-S"),
+                                                                  testing::Values(0, 1, 2, 3)))
+{
+    if (!tstdepth::isPrecisionSupported(tstdepth::PRECISION_BF16))
+        GTEST_SKIP() << "no AVX512-BF16 here";
+    timeNetworkForward(tstdepth::PRECISION_BF16);
     SANITY_CHECK_NOTHING();
 }
 

@@ -4,6 +4,7 @@
 // accuracy tests: test/test_kernels.cpp). TSTDEPTH_DISABLE_AVX512=1 times the AVX2 / Eigen path.
 #include "perf_precomp.hpp"
 
+#include "kernels/bf16.hpp"
 #include "kernels/conv_gemm.hpp"
 #include "kernels/depthwise_conv.hpp"
 #include "kernels/pointwise_conv.hpp"
@@ -39,6 +40,22 @@ PERF_TEST_P(TstKernel_Gemm, pointwiseConvBlock, testing::Values(0, 1, 2, 3))
     std::vector<float> out((size_t)g.cout * g.positions);
     TEST_CYCLE() kn::pointwiseConvBlock(W.data(), bias.data(), in.data(), g.positions, nullptr, 0, out.data(),
                                         g.positions, g.cout, g.cin, g.positions, kn::Activation::ReLU);
+    SANITY_CHECK_NOTHING();
+}
+
+// The same shapes at PRECISION_BF16 (gemm_bf16_avx512.cpp; accuracy: test/test_precision.cpp).
+PERF_TEST_P(TstKernel_Gemm, pointwiseConvBlock_bf16, testing::Values(0, 1, 2, 3))
+{
+    if (!kn::useBf16Kernels())
+        GTEST_SKIP() << "no AVX512-BF16 here";
+    const GemmShape g = kGemms[GetParam()];
+    const std::vector<float> W = randomFloats((size_t)g.cout * g.cin), in = randomFloats((size_t)g.cin * g.positions);
+    const std::vector<uint32_t> Wp = kn::packBf16Pairs(W.data(), g.cout, g.cin);
+    const std::vector<float> bias = randomFloats(g.cout);
+    std::vector<float> out((size_t)g.cout * g.positions);
+    TEST_CYCLE() kn::pointwiseConvBlock(kn::GemmWeights(W.data(), Wp.data()), bias.data(), in.data(), g.positions,
+                                        nullptr, 0, out.data(), g.positions, g.cout, g.cin, g.positions,
+                                        kn::Activation::ReLU);
     SANITY_CHECK_NOTHING();
 }
 
