@@ -44,6 +44,14 @@ expect estimate_missing_image 1 "cannot" -- "$bin/tstdepth_estimate" --model="$m
 expect estimate_unwritable_output 1 "cannot write" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output=/nonexistent/dir/d.png --size=240x320
 expect estimate_bad_size 1 "size" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/x.png" --size=0x320
 expect estimate_ply_without_focal 1 "fx" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/x.png" --ply="$tmp/p2.ply" --size=240x320
+expect estimate_bad_precision 1 "expected fp32 or bf16" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/x.png" --precision=fp16
+if grep -q avx512_bf16 /proc/cpuinfo && [ "${TSTDEPTH_DISABLE_AVX512:-0}" = 0 ]; then
+  expect estimate_bf16 0 "depth (16-bit PNG" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" \
+    --output="$tmp/bf16.png" --size=240x320 --precision=bf16
+else
+  expect estimate_bf16_unsupported 1 "AVX512-BF16" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" \
+    --output="$tmp/bf16.png" --size=240x320 --precision=bf16
+fi
 expect info_counts 0 "params: 1795847" -- "$bin/tstdepth_info" --model="$model" --size=480x640
 expect info_missing_model 1 "error" -- "$bin/tstdepth_info" --model="$tmp/none.onnx"
 expect info_bad_size 1 "HxW" -- "$bin/tstdepth_info" --model="$model" --size=big
