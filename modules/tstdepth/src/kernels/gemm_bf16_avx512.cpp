@@ -5,9 +5,9 @@
 // residual and activation in float32. Compiled with -mavx512bf16 on top of gemm_avx512.cpp's
 // flags, chosen at run time (useBf16Kernels, cpu_dispatch.cpp).
 //
-// Why: the network's time is mostly its 1x1 and Winograd GEMMs, which run at the FMA units' peak
-// in float32 (perf/NOTES.md). vdpbf16ps does two multiply-adds per float32 lane, so the same FMA
-// throughput does twice the work. Shape of the kernel: like gemm_avx512.cpp (8 output channels x
+// Why: the GEMMs run at the FMA units' peak in float32 (perf/NOTES.md); vdpbf16ps does two
+// multiply-adds per float32 lane, so the same throughput does twice the work (1.8-2x on the
+// encoder's shapes from cin 64 up; the network 1.1-1.24x, NOTES change 20). Shape of the kernel: like gemm_avx512.cpp (8 output channels x
 // 32 positions in 16 accumulators), except that the operand is first converted, per block of
 // columns and chunk of the inner dimension, into a panel of bf16 pairs (rows 2p and 2p+1 of a
 // column side by side, what vdpbf16ps multiplies with one 32-bit weight pair) that stays in L1
