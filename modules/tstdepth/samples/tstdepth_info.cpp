@@ -61,6 +61,10 @@ int main(int argc, char** argv)
         cv::dnn::Net net = cv::tstdepth::readModel(modelPath);  // validated before cv::dnn parses it
         std::cout << "model: " << modelPath << "\n";
         std::cout << "layers: " << net.getLayerNames().size() << "\n";
+        // what --precision=bf16 / Params::precision can use on this machine
+        std::cout << "precision_bf16: "
+                  << (cv::tstdepth::isPrecisionSupported(cv::tstdepth::PRECISION_BF16) ? "supported" : "unsupported")
+                  << "\n";
         bool first = true;
         for (const cv::Size& size : sizes)
         {

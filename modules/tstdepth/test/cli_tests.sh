@@ -52,6 +52,8 @@ else
   expect estimate_bf16_unsupported 1 "AVX512-BF16" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" \
     --output="$tmp/bf16.png" --size=240x320 --precision=bf16
 fi
+if grep -q avx512_bf16 /proc/cpuinfo && [ "${TSTDEPTH_DISABLE_AVX512:-0}" = 0 ]; then bf16_state=supported; else bf16_state=unsupported; fi
+expect info_bf16 0 "precision_bf16: $bf16_state" -- "$bin/tstdepth_info" --model="$model"
 expect info_counts 0 "params: 1795847" -- "$bin/tstdepth_info" --model="$model" --size=480x640
 expect info_missing_model 1 "error" -- "$bin/tstdepth_info" --model="$tmp/none.onnx"
 expect info_bad_size 1 "HxW" -- "$bin/tstdepth_info" --model="$model" --size=big
