@@ -233,33 +233,40 @@ TEST(Kernels_Bf16, refused_with_a_clear_error_where_the_cpu_cannot_run_it)
                  cv::Exception);
 }
 
-// The bundled TST at its 240x320 on random input: BF16 moves the depth by a few millimetres (the
-// head's sigmoid * max_depth; measured max 1.4 cm, mean 1.5 mm at 480x640), switching back gives
-// float32's result bit for bit, and BF16 twice gives the same result (no state kept between runs).
+// The bundled models on random input at two sizes (the blocking differs with the maps: row
+// bands, whole-map expands, channel splits): BF16 moves the depth by millimetres (the head's
+// sigmoid * max_depth; measured here max 7-14 mm, mean 1.8-2.7 mm), switching back gives
+// float32's result bit for bit, and BF16 twice gives the same result (no state between runs).
 TEST(Tstdepth_Precision, bf16_network_is_close_to_fp32_and_switches_back_exactly)
 {
     if (!tstdepth::isPrecisionSupported(tstdepth::PRECISION_BF16))
         GTEST_SKIP() << "this CPU has no AVX512-BF16";
-    dnn::Net net = bundledNet();
-    Mat blob(std::vector<int>{ 1, 3, 240, 320 }, CV_32F);
-    RNG rng(5);
-    rng.fill(blob, RNG::UNIFORM, -2, 2);
-    net.setInput(blob);
-    const Mat fp32 = net.forward().clone();
-    tstdepth::setPrecision(net, tstdepth::PRECISION_BF16);
-    const Mat bf16 = net.forward().clone();
-    const Mat bf16Again = net.forward().clone();
-    tstdepth::setPrecision(net, tstdepth::PRECISION_FP32);
-    const Mat fp32Again = net.forward().clone();
+    for (const char* model : { "tst.onnx", "tst-s.onnx" })
+        for (const Size size : { Size(320, 240), Size(640, 192) })
+        {
+            SCOPED_TRACE(cv::format("%s %dx%d", model, size.height, size.width));
+            dnn::Net net = tstdepth::readModel(cvtest::findDataFile(std::string("../models/") + model));
+            Mat blob(std::vector<int>{ 1, 3, size.height, size.width }, CV_32F);
+            RNG rng(5);
+            rng.fill(blob, RNG::UNIFORM, -2, 2);
+            net.setInput(blob);
+            const Mat fp32 = net.forward().clone();
+            tstdepth::setPrecision(net, tstdepth::PRECISION_BF16);
+            const Mat bf16 = net.forward().clone();
+            const Mat bf16Again = net.forward().clone();
+            tstdepth::setPrecision(net, tstdepth::PRECISION_FP32);
+            const Mat fp32Again = net.forward().clone();
 
-    const double maxDiff = cv::norm(fp32, bf16, NORM_INF);
-    const double meanDiff = cv::norm(fp32, bf16, NORM_L1) / fp32.total();
-    std::cout << "    TST 240x320 BF16 vs FP32: max " << maxDiff << " m, mean " << meanDiff << " m\n";
-    EXPECT_GT(maxDiff, 0.0) << "BF16 gave float32's result: the switch did nothing";
-    EXPECT_LE(maxDiff, 0.05);
-    EXPECT_LE(meanDiff, 0.005);
-    EXPECT_EQ(cv::norm(bf16, bf16Again, NORM_INF), 0.0);
-    EXPECT_EQ(cv::norm(fp32, fp32Again, NORM_INF), 0.0);
+            const double maxDiff = cv::norm(fp32, bf16, NORM_INF);
+            const double meanDiff = cv::norm(fp32, bf16, NORM_L1) / fp32.total();
+            std::cout << "    " << model << " " << size.height << "x" << size.width << " BF16 vs FP32: max "
+                      << maxDiff << " m, mean " << meanDiff << " m\n";
+            EXPECT_GT(maxDiff, 0.0) << "BF16 gave float32's result: the switch did nothing";
+            EXPECT_LE(maxDiff, 0.05);
+            EXPECT_LE(meanDiff, 0.005);
+            EXPECT_EQ(cv::norm(bf16, bf16Again, NORM_INF), 0.0);
+            EXPECT_EQ(cv::norm(fp32, fp32Again, NORM_INF), 0.0);
+        }
 }
 
 // DepthEstimator::Params::precision reaches the network's layers.
