@@ -17,7 +17,7 @@
 #include <algorithm>
 
 #if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__) && defined(__AVX512BW__)
-#include "avx512_util.hpp"
+#include "gemm_avx512_common.hpp"
 
 #include <immintrin.h>
 
@@ -27,16 +27,11 @@ bool avx512KernelsBuilt() { return true; }
 
 namespace {
 
-constexpr int kRows = 8;      // output channels per micro-kernel call
-constexpr int kChunk = 256;   // inner-dimension chunk: 256 x 32 floats of `in` = 32 KB (L1 is 48 KB)
+using gemm::Epilogue;
+using gemm::kRows;
+using gemm::vectorsPerBlock;
 
-struct Epilogue
-{
-    const float* bias;
-    const float* residual;
-    size_t residualStride;
-    Activation act;
-};
+constexpr int kChunk = 256;   // inner-dimension chunk: 256 x 32 floats of `in` = 32 KB (L1 is 48 KB)
 
 // The right-hand operand: row k starts at base + k * stride.
 struct StridedRows
@@ -64,13 +59,7 @@ inline void microKernel(const float* W, int ldw, const StridedRows& X, float* C,
     for (int i = 0; i < MR; i++)
         #pragma GCC unroll 8
         for (int j = 0; j < NV; j++)
-        {
-            const __mmask16 m = lanes[j];
-            if (first)
-                acc[i][j] = _mm512_set1_ps(ep.bias ? ep.bias[row0 + i] : 0.f);
-            else
-                acc[i][j] = _mm512_maskz_loadu_ps(m, C + (size_t)i * ldc + x0 + 16 * j);
-        }
+            acc[i][j] = gemm::startValue(first, ep, row0 + i, C + (size_t)i * ldc + x0 + 16 * j, lanes[j]);
     const float* w = W + k0;
     for (int k = k0; k < k1; k++, w++)
     {
@@ -92,24 +81,8 @@ inline void microKernel(const float* W, int ldw, const StridedRows& X, float* C,
     for (int i = 0; i < MR; i++)
         #pragma GCC unroll 8
         for (int j = 0; j < NV; j++)
-        {
-            const __mmask16 m = lanes[j];
-            __m512 v = acc[i][j];
-            if (last)
-            {
-                if (ep.residual)
-                    v = _mm512_add_ps(v, _mm512_maskz_loadu_ps(m, ep.residual + (size_t)(row0 + i) * ep.residualStride + x0 + 16 * j));
-                v = activate(v, ep.act);
-            }
-            _mm512_mask_storeu_ps(C + (size_t)i * ldc + x0 + 16 * j, m, v);
-        }
+            gemm::storeResult(acc[i][j], last, ep, row0 + i, x0 + 16 * j, C + (size_t)i * ldc + x0 + 16 * j, lanes[j]);
 }
-
-// Vectors (of 16 positions) per micro-kernel call for a block of `rows` output channels: 2 where
-// there are >= 4 channels (>= 8 independent accumulators); fewer channels (the head's 64 -> 1
-// conv) take 4 or 8 vectors so the FMAs still have enough independent chains to hide their
-// latency.
-constexpr int vectorsPerBlock(int rows) { return rows >= 4 ? 2 : rows >= 2 ? 4 : 8; }
 
 template<int MR>
 inline void rowBlock(const float* W, int ldw, const StridedRows& X, float* C, size_t ldc,

@@ -18,7 +18,7 @@
 #include <cstdint>
 
 #if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512BF16__)
-#include "avx512_util.hpp"
+#include "gemm_avx512_common.hpp"
 #include "scratch.hpp"
 
 #include <immintrin.h>
@@ -29,11 +29,11 @@ bool bf16KernelsBuilt() { return true; }
 
 namespace {
 
-constexpr int kRows = 8;                  // output channels per micro-kernel call
-constexpr int kPanelBytes = 32 << 10;     // a panel chunk fills ~2/3 of the 48 KB L1
+using gemm::Epilogue;
+using gemm::kRows;
+using gemm::vectorsPerBlock;
 
-// Vectors (16 positions each) per call, as gemm_avx512.cpp: enough independent accumulators.
-constexpr int vectorsPerBlock(int rows) { return rows >= 4 ? 2 : rows >= 2 ? 4 : 8; }
+constexpr int kPanelBytes = 32 << 10;     // a panel chunk fills ~2/3 of the 48 KB L1
 
 // panel[(p - p0) * 16 * NVB + 32 * j + 2 * l + t] = bf16(in row 2p + t, column x0 + 16 j + l) for
 // the pairs p of rows [k0, k1) (a missing odd row and columns past n are zeros).
@@ -60,14 +60,6 @@ void packPanel(const float* in, size_t inStride, int k0, int k1, int x0, int n, 
     }
 }
 
-struct Epilogue
-{
-    const float* bias;
-    const float* residual;
-    size_t residualStride;
-    Activation act;
-};
-
 // C[0..MR) x [x0, x0 + min(n, 16 NV)) += Wp rows (pairs [p0, p1)) * panel columns [v0, v0 + NV)
 // of a panel NVB vectors wide. first / last: as gemm_avx512.cpp's microKernel.
 template<int MR, int NV>
@@ -84,8 +76,7 @@ inline void microKernel(const uint32_t* Wp, int ldp, const uint16_t* panel, int 
     for (int i = 0; i < MR; i++)
 #pragma GCC unroll 8
         for (int j = 0; j < NV; j++)
-            acc[i][j] = first ? _mm512_set1_ps(ep.bias ? ep.bias[row0 + i] : 0.f)
-                              : _mm512_maskz_loadu_ps(lanes[j], C + (size_t)i * ldc + x0 + 16 * j);
+            acc[i][j] = gemm::startValue(first, ep, row0 + i, C + (size_t)i * ldc + x0 + 16 * j, lanes[j]);
     const uint16_t* b = panel + 32 * v0;
     for (int p = p0; p < p1; p++, b += 32 * NVB)
     {
@@ -106,16 +97,7 @@ inline void microKernel(const uint32_t* Wp, int ldp, const uint16_t* panel, int 
     for (int i = 0; i < MR; i++)
 #pragma GCC unroll 8
         for (int j = 0; j < NV; j++)
-        {
-            __m512 v = acc[i][j];
-            if (last)
-            {
-                if (ep.residual)
-                    v = _mm512_add_ps(v, _mm512_maskz_loadu_ps(lanes[j], ep.residual + (size_t)(row0 + i) * ep.residualStride + x0 + 16 * j));
-                v = activate(v, ep.act);
-            }
-            _mm512_mask_storeu_ps(C + (size_t)i * ldc + x0 + 16 * j, lanes[j], v);
-        }
+            gemm::storeResult(acc[i][j], last, ep, row0 + i, x0 + 16 * j, C + (size_t)i * ldc + x0 + 16 * j, lanes[j]);
 }
 
 template<int MR>
