@@ -54,7 +54,7 @@ public:
         //! Interpolation of the depth back to the image size: INTER_LINEAR or INTER_NEAREST.
         CV_PROP_RW int interpolation = INTER_LINEAR;
         /** The arithmetic of the module's layers: PRECISION_FP32 (default) or PRECISION_BF16
-            (layers.hpp: the convolutions' GEMMs in bfloat16, ~1.2-1.3x faster on AVX512-BF16 CPUs;
+            (layers.hpp: the convolutions' GEMMs in bfloat16, 1.1-1.24x faster here on AVX512-BF16;
             create() throws where isPrecisionSupported() is false). */
         CV_PROP_RW int precision = PRECISION_FP32;
         CV_PROP_RW int backend = dnn::DNN_BACKEND_OPENCV;
