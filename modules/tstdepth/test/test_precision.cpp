@@ -17,6 +17,7 @@
 
 #include <cmath>
 #include <limits>
+#include <thread>
 #include <vector>
 
 namespace opencv_test { namespace {
@@ -123,6 +124,36 @@ INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_GemmBf16, testing::Values(
     std::make_tuple(3, 7, 50, 1, true), std::make_tuple(5, 1, 33, 2, true),
     std::make_tuple(17, 300, 31, 0, false), std::make_tuple(8, 3, 1, 0, false),
     std::make_tuple(8, 40, 15, 1, true), std::make_tuple(9, 41, 17, 0, true)));
+
+// A last block of 1-3 output channels under more (cout % 8 < 4, cout >= 4) multiplies a panel made
+// 2 vectors wide; it must not read past it. Run on a thread of its own, whose scratch panel is
+// allocated for exactly this call, so that AddressSanitizer (the CI's ASan run) sees any read
+// past the panel; the values are checked as above.
+TEST(Kernels_GemmBf16, tail_row_blocks_read_only_their_panel)
+{
+    if (!kn::useBf16Kernels())
+        GTEST_SKIP() << "this CPU (or build) has no AVX512-BF16";
+    for (const int cout : { 5, 9, 17 })
+    {
+        const int cin = 1 + cout % 3, columns = 33;
+        RNG rng(cout);
+        const std::vector<float> W = uniformVector(rng, (size_t)cout * cin, -1.f, 1.f);
+        const std::vector<float> in = uniformVector(rng, (size_t)cin * columns, -2.f, 2.f);
+        const std::vector<uint32_t> Wp = kn::packBf16Pairs(W.data(), cout, cin);
+        std::vector<float> out((size_t)cout * columns);
+        std::thread([&] {
+            kn::pointwiseConvBlock(kn::GemmWeights(W.data(), Wp.data()), nullptr, in.data(), columns, nullptr, 0,
+                                   out.data(), columns, cout, cin, columns);
+        }).join();
+        std::vector<double> ref(out.size());
+        for (int o = 0; o < cout; o++)
+            for (int x = 0; x < columns; x++)
+                for (int c = 0; c < cin; c++)
+                    ref[(size_t)o * columns + x] += (double)bf16Rounded(W[(size_t)o * cin + c]) *
+                                                    bf16Rounded(in[(size_t)c * columns + x]);
+        EXPECT_LE(relativeError(out, ref), 1e-5) << "cout " << cout;
+    }
+}
 
 // pointwiseConv's split by output channels (few positions) hands each thread its rows of the
 // bf16 pairs (GemmWeights::fromRow): a wrong offset there gives a wrong row block.

@@ -107,6 +107,16 @@ inline void rowBlock(const uint32_t* Wp, int ldp, const uint16_t* panel, int NVB
 {
     constexpr int NV = vectorsPerBlock(MR);
     const int n = columns - x0, v0 = (x0 - c0) / 16;
+    if (NV > NVB)
+    {
+        // A last block of 1-3 rows under a panel made for >= 4 (2 vectors wide): the panel's
+        // width, not this block's wider one, which would read past the panel's pairs.
+        if (n > 16)
+            microKernel<MR, 2>(Wp, ldp, panel, NVB, v0, C, ldc, p0, p1, x0, n, first, last, ep, row0);
+        else
+            microKernel<MR, 1>(Wp, ldp, panel, NVB, v0, C, ldc, p0, p1, x0, n, first, last, ep, row0);
+        return;
+    }
     if (n > 16 * (NV / 2))
         microKernel<MR, NV>(Wp, ldp, panel, NVB, v0, C, ldc, p0, p1, x0, n, first, last, ep, row0);
     else
@@ -143,7 +153,7 @@ void gemmBf16Avx512(const uint32_t* Wp, const float* in, size_t inStride, float*
             for (int r0 = 0; r0 < cout; r0 += kRows)
             {
                 const int mr = std::min(kRows, cout - r0);
-                const int step = 16 * vectorsPerBlock(mr);
+                const int step = 16 * std::min(vectors, vectorsPerBlock(mr));
                 for (int x0 = c0; x0 < c1; x0 += step)
                     kRowBlock[mr](Wp + (size_t)r0 * ldp + p0, ldp, panel, vectors,
                                   out + (size_t)r0 * outStride, outStride, 0, p1 - p0, c0, x0, c1,
