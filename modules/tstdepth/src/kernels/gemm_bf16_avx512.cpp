@@ -35,7 +35,7 @@ using gemm::vectorsPerBlock;
 
 constexpr int kPanelBytes = 32 << 10;     // a panel chunk fills ~2/3 of the 48 KB L1
 
-// panel[(p - p0) * 16 * NVB + 32 * j + 2 * l + t] = bf16(in row 2p + t, column x0 + 16 j + l) for
+// panel[(p - p0) * 32 * vectors + 32 * j + 2 * l + t] = bf16(in row 2p + t, column x0 + 16 j + l) for
 // the pairs p of rows [k0, k1) (a missing odd row and columns past n are zeros).
 void packPanel(const float* in, size_t inStride, int k0, int k1, int x0, int n, int vectors,
                uint16_t* panel)
