@@ -16,6 +16,7 @@
 #include "kernels/scratch.hpp"
 #include "kernels/winograd_conv.hpp"
 #include "kernels/cpu_dispatch.hpp"
+#include "test_kernel_helpers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -24,44 +25,6 @@
 
 namespace opencv_test { namespace {
 using cv::tstdepth::kernels::Activation;
-
-static std::vector<float> randomVector(RNG& rng, size_t n, float lo = -1.f, float hi = 1.f)
-{
-    std::vector<float> v(n);
-    for (float& x : v)
-        x = rng.uniform(lo, hi);
-    return v;
-}
-
-static double activate(double v, Activation act)
-{
-    if (act == Activation::None)
-        return v;
-    v = std::max(v, 0.0);
-    return act == Activation::ReLU6 ? std::min(v, 6.0) : v;
-}
-
-// max |got - ref| / max(1, max |ref|) over the elements ref has.
-static double relativeError(const std::vector<float>& got, const std::vector<double>& ref,
-                            const std::vector<size_t>& where)
-{
-    double err = 0, scale = 1;
-    for (size_t i : where)
-    {
-        err = std::max(err, std::fabs(got[i] - ref[i]));
-        scale = std::max(scale, std::fabs(ref[i]));
-    }
-    return err / scale;
-}
-
-// The same over every element.
-static double relativeError(const std::vector<float>& got, const std::vector<double>& ref)
-{
-    std::vector<size_t> all(ref.size());
-    for (size_t i = 0; i < all.size(); i++)
-        all[i] = i;
-    return relativeError(got, ref, all);
-}
 
 // cout, cin, columns, activation, with bias, with residual
 typedef testing::TestWithParam<std::tuple<int, int, int, int, bool, bool>> Kernels_PointwiseConvBlock;
@@ -154,32 +117,6 @@ INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_PointwiseConv, testing::Values(
     // many positions: split by columns; and a product too small for a second thread
     std::make_tuple(64, 64, 4800, true), std::make_tuple(16, 16, 300, false)));
 
-// A k x k stride s convolution (zero padding k/2) of channel planes in double: dense (W: cout x
-// cin x k x k) or depthwise (cout = cin, W: cin x k x k).
-static std::vector<double> convReference(const std::vector<float>& in, const std::vector<float>& W,
-                                         const std::vector<float>& bias, int cin, int cout, int h, int w,
-                                         int k, int s, Activation act, bool depthwise)
-{
-    const int p = k / 2, oh = (h + 2 * p - k) / s + 1, ow = (w + 2 * p - k) / s + 1;
-    std::vector<double> out((size_t)cout * oh * ow);
-    for (int o = 0; o < cout; o++)
-        for (int y = 0; y < oh; y++)
-            for (int x = 0; x < ow; x++)
-            {
-                double sum = bias[o];
-                for (int c = depthwise ? o : 0; c < (depthwise ? o + 1 : cin); c++)
-                    for (int ky = 0; ky < k; ky++)
-                        for (int kx = 0; kx < k; kx++)
-                        {
-                            const int iy = y * s + ky - p, ix = x * s + kx - p;
-                            const size_t wi = ((size_t)(depthwise ? o : o * cin + c) * k + ky) * k + kx;
-                            if (iy >= 0 && iy < h && ix >= 0 && ix < w)
-                                sum += (double)W[wi] * in[((size_t)c * h + iy) * w + ix];
-                        }
-                out[((size_t)o * oh + y) * ow + x] = activate(sum, act);
-            }
-    return out;
-}
 
 // channels, height, width, kernel, stride, output rows per call, activation
 typedef testing::TestWithParam<std::tuple<int, int, int, int, int, int, int>> Kernels_DepthwiseConvRows;
@@ -228,19 +165,6 @@ INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_DepthwiseConvRows, testing::Values(
     std::make_tuple(2, 9, 21, 7, 1, 4, 2), std::make_tuple(2, 9, 21, 7, 2, 4, 1)));
 
 // cin, cout, height, width, kernel, stride, activation
-// A random k x k convolution problem: input planes in [-2, 2], weights and bias in [-1, 1].
-struct ConvProblem
-{
-    std::vector<float> in, W, bias;
-    std::vector<const float*> planes;  // planes[c] = channel c of `in`
-    ConvProblem(RNG& rng, int cin, int cout, int h, int w, int k)
-        : in(randomVector(rng, (size_t)cin * h * w, -2.f, 2.f)),
-          W(randomVector(rng, (size_t)cout * cin * k * k)), bias(randomVector(rng, cout))
-    {
-        for (int c = 0; c < cin; c++)
-            planes.push_back(in.data() + (size_t)c * h * w);
-    }
-};
 
 typedef testing::TestWithParam<std::tuple<int, int, int, int, int, int, int>> Kernels_ConvKxK;
 

@@ -14,6 +14,7 @@
 #include "kernels/cpu_dispatch.hpp"
 #include "kernels/pointwise_conv.hpp"
 #include "kernels/winograd_conv.hpp"
+#include "test_kernel_helpers.hpp"
 
 #include <cmath>
 #include <limits>
@@ -22,29 +23,8 @@
 
 namespace opencv_test { namespace {
 namespace kn = cv::tstdepth::kernels;
-using kn::Activation;
-
-static std::vector<float> uniformVector(RNG& rng, size_t n, float lo, float hi)
-{
-    std::vector<float> v(n);
-    for (float& x : v)
-        x = rng.uniform(lo, hi);
-    return v;
-}
 
 static float bf16Rounded(float v) { return kn::bf16ToFloat(kn::roundToBf16(v)); }
-
-// max |got - ref| / max(1, max |ref|)
-static double relativeError(const std::vector<float>& got, const std::vector<double>& ref)
-{
-    double err = 0, scale = 1;
-    for (size_t i = 0; i < ref.size(); i++)
-    {
-        err = std::max(err, std::fabs(got[i] - ref[i]));
-        scale = std::max(scale, std::fabs(ref[i]));
-    }
-    return err / scale;
-}
 
 // bfloat16 keeps float32's sign and exponent and 7 mantissa bits: 1 + 2^-8 lies halfway between
 // 1 (0x3F80) and 1 + 2^-7 (0x3F81) and goes to the even one; 1 + 3 * 2^-8 lies halfway between
@@ -90,10 +70,10 @@ TEST_P(Kernels_GemmBf16, matches_double_product_of_the_rounded_operands)
     const Activation act = (Activation)actIndex;
     RNG rng(cout * 1000 + cin * 10 + columns);
     const size_t inStride = columns + 3, outStride = columns + 5;
-    const std::vector<float> W = uniformVector(rng, (size_t)cout * cin, -1.f, 1.f);
-    const std::vector<float> in = uniformVector(rng, cin * inStride, -2.f, 2.f);
-    const std::vector<float> bias = uniformVector(rng, cout, -1.f, 1.f);
-    const std::vector<float> residual = uniformVector(rng, cout * outStride, -1.f, 1.f);
+    const std::vector<float> W = randomVector(rng, (size_t)cout * cin, -1.f, 1.f);
+    const std::vector<float> in = randomVector(rng, cin * inStride, -2.f, 2.f);
+    const std::vector<float> bias = randomVector(rng, cout, -1.f, 1.f);
+    const std::vector<float> residual = randomVector(rng, cout * outStride, -1.f, 1.f);
     const std::vector<uint32_t> Wp = kn::packBf16Pairs(W.data(), cout, cin);
     const float sentinel = -12345.f;
     std::vector<float> out(cout * outStride, sentinel);
@@ -108,8 +88,7 @@ TEST_P(Kernels_GemmBf16, matches_double_product_of_the_rounded_operands)
             double s = bias[o] + (withResidual ? residual[o * outStride + x] : 0.0);
             for (int c = 0; c < cin; c++)
                 s += (double)bf16Rounded(W[(size_t)o * cin + c]) * bf16Rounded(in[c * inStride + x]);
-            s = act == Activation::None ? s : std::max(s, 0.0);
-            ref[o * outStride + x] = act == Activation::ReLU6 ? std::min(s, 6.0) : s;
+            ref[o * outStride + x] = activate(s, act);
         }
     EXPECT_LE(relativeError(out, ref), 1e-5);  // the padding between rows must stay the sentinel too
 }
@@ -137,8 +116,8 @@ TEST(Kernels_GemmBf16, tail_row_blocks_read_only_their_panel)
     {
         const int cin = 1 + cout % 3, columns = 33;
         RNG rng(cout);
-        const std::vector<float> W = uniformVector(rng, (size_t)cout * cin, -1.f, 1.f);
-        const std::vector<float> in = uniformVector(rng, (size_t)cin * columns, -2.f, 2.f);
+        const std::vector<float> W = randomVector(rng, (size_t)cout * cin, -1.f, 1.f);
+        const std::vector<float> in = randomVector(rng, (size_t)cin * columns, -2.f, 2.f);
         const std::vector<uint32_t> Wp = kn::packBf16Pairs(W.data(), cout, cin);
         std::vector<float> out((size_t)cout * columns);
         std::thread([&] {
@@ -163,9 +142,9 @@ TEST(Kernels_GemmBf16, row_split_over_threads_matches_the_single_block)
         GTEST_SKIP() << "this CPU (or build) has no AVX512-BF16";
     const int cout = 203, cin = 301, positions = 100;
     RNG rng(3);
-    const std::vector<float> W = uniformVector(rng, (size_t)cout * cin, -0.2f, 0.2f);
-    const std::vector<float> in = uniformVector(rng, (size_t)cin * positions, -2.f, 2.f);
-    const std::vector<float> bias = uniformVector(rng, cout, -1.f, 1.f);
+    const std::vector<float> W = randomVector(rng, (size_t)cout * cin, -0.2f, 0.2f);
+    const std::vector<float> in = randomVector(rng, (size_t)cin * positions, -2.f, 2.f);
+    const std::vector<float> bias = randomVector(rng, cout, -1.f, 1.f);
     const std::vector<uint32_t> Wp = kn::packBf16Pairs(W.data(), cout, cin);
     const kn::GemmWeights weights(W.data(), Wp.data());
     std::vector<float> split((size_t)cout * positions), whole(split.size());
@@ -187,28 +166,13 @@ TEST(Kernels_ConvBf16, im2col_within_bf16_rounding_and_winograd_stays_float32)
     const int cin = 64, cout = 32, h = 30, w = 44;
     ASSERT_TRUE(kn::winogradPays(cin, cout, h, w));
     RNG rng(11);
-    const std::vector<float> in = uniformVector(rng, (size_t)cin * h * w, -2.f, 2.f);
-    const std::vector<float> W = uniformVector(rng, (size_t)cout * cin * 9, -0.2f, 0.2f);
-    const std::vector<float> bias = uniformVector(rng, cout, -1.f, 1.f);
+    const std::vector<float> in = randomVector(rng, (size_t)cin * h * w, -2.f, 2.f);
+    const std::vector<float> W = randomVector(rng, (size_t)cout * cin * 9, -0.2f, 0.2f);
+    const std::vector<float> bias = randomVector(rng, cout, -1.f, 1.f);
     std::vector<const float*> planes;
     for (int c = 0; c < cin; c++)
         planes.push_back(in.data() + (size_t)c * h * w);
-    std::vector<double> ref((size_t)cout * h * w);
-    for (int o = 0; o < cout; o++)
-        for (int y = 0; y < h; y++)
-            for (int x = 0; x < w; x++)
-            {
-                double s = bias[o];
-                for (int c = 0; c < cin; c++)
-                    for (int ky = 0; ky < 3; ky++)
-                        for (int kx = 0; kx < 3; kx++)
-                        {
-                            const int sy = y + ky - 1, sx = x + kx - 1;
-                            if (sy >= 0 && sy < h && sx >= 0 && sx < w)
-                                s += (double)W[((size_t)o * cin + c) * 9 + ky * 3 + kx] * planes[c][sy * w + sx];
-                        }
-                ref[((size_t)o * h + y) * w + x] = s;
-            }
+    const std::vector<double> ref = convReference(in, W, bias, cin, cout, h, w, 3, 1, Activation::None, false);
     const std::vector<float> U = kn::winogradFilters3x3(W.data(), cout, cin);
     const std::vector<uint32_t> Wp = kn::packBf16Pairs(W.data(), cout, cin * 9);
     const kn::GemmWeights bf16(W.data(), Wp.data());
