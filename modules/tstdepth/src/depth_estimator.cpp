@@ -2,6 +2,7 @@
 //
 // DepthEstimator: image in, metric depth out, through an exported TST model in cv::dnn.
 #include "precomp.hpp"
+#include "layers/precision_switch.hpp"
 #include "onnx_metadata.hpp"
 #include "image_preprocessing.hpp"
 
@@ -163,13 +164,7 @@ private:
 
         net_.setPreferableBackend(params_.backend);
         net_.setPreferableTarget(params_.target);
-        if (params_.precision != PRECISION_FP32 && params_.precision != PRECISION_BF16)
-            CV_Error(Error::StsOutOfRange, format("DepthEstimator::Params::precision must be "
-                     "PRECISION_FP32 (0) or PRECISION_BF16 (1), got %d", params_.precision));
-        if (!isPrecisionSupported(params_.precision))
-            CV_Error(Error::StsNotImplemented, "DepthEstimator::Params::precision = PRECISION_BF16 "
-                     "needs a CPU with AVX512-BF16, which this one lacks (check "
-                     "tstdepth::isPrecisionSupported() first, or use PRECISION_FP32)");
+        checkPrecision(params_.precision, "DepthEstimator::Params::precision");
         setPrecision(net_, params_.precision);
         checkIsDepthNetwork();
     }

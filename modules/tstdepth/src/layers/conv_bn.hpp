@@ -37,8 +37,8 @@ struct FoldedConv
     //! The weights (from output channel `row` on) in the precision set by setBf16.
     kernels::GemmWeights gemmWeights(int row = 0) const
     {
-        return kernels::GemmWeights(weights.ptr<float>(row), weightsBf16.empty() ? nullptr
-                                    : weightsBf16.data() + (size_t)row * ((weights.cols + 1) / 2));
+        return kernels::GemmWeights(weights.ptr<float>(), weightsBf16.empty() ? nullptr : weightsBf16.data())
+            .fromRow(row, weights.cols);
     }
     //! BF16 on: makes the bf16 pairs of the weights; off: frees them. Not while a forward runs.
     void setBf16(bool on);

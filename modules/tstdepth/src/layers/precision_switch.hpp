@@ -14,6 +14,10 @@ public:
     virtual void setBf16(bool on) = 0;
 };
 
+/** Throws a cv::Exception naming `what` (e.g. "tstdepth::setPrecision") unless `precision` is a
+ *  Precision value (layers.hpp) this machine can run. */
+void checkPrecision(int precision, const char* what);
+
 }} // namespace cv::tstdepth
 
 #endif

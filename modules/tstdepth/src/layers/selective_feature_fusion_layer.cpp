@@ -152,9 +152,10 @@ public:
 
     void setBf16(bool on) CV_OVERRIDE
     {
+        // conv3 (-> 2) runs on the float32 direct kernel for few outputs wherever BF16 can run
+        // (AVX-512): bf16 weights for it would never be read
         conv1_.setBf16(on);
         conv2_.setBf16(on);
-        conv3_.setBf16(on);
     }
 
 private:
