@@ -30,16 +30,25 @@ static std::vector<float> randomFloats(size_t n)
 struct GemmShape { int cout, cin, positions; };
 static const GemmShape kGemms[] = { {64, 16, 640}, {32, 96, 960}, {960, 160, 300}, {64, 576, 320} };
 
-typedef perf::TestBaseWithParam<int> TstKernel_Gemm;
+struct TstKernel_Gemm : perf::TestBaseWithParam<int>
+{
+    // pointwiseConvBlock on kGemms[GetParam()], float32 or (bf16) on the BF16 GEMM
+    void timeGemm(bool bf16)
+    {
+        const GemmShape g = kGemms[GetParam()];
+        const std::vector<float> W = randomFloats((size_t)g.cout * g.cin), in = randomFloats((size_t)g.cin * g.positions);
+        const std::vector<uint32_t> Wp = bf16 ? kn::packBf16Pairs(W.data(), g.cout, g.cin) : std::vector<uint32_t>();
+        const kn::GemmWeights weights(W.data(), bf16 ? Wp.data() : nullptr);
+        const std::vector<float> bias = randomFloats(g.cout);
+        std::vector<float> out((size_t)g.cout * g.positions);
+        TEST_CYCLE() kn::pointwiseConvBlock(weights, bias.data(), in.data(), g.positions, nullptr, 0, out.data(),
+                                            g.positions, g.cout, g.cin, g.positions, kn::Activation::ReLU);
+    }
+};
 
 PERF_TEST_P(TstKernel_Gemm, pointwiseConvBlock, testing::Values(0, 1, 2, 3))
 {
-    const GemmShape g = kGemms[GetParam()];
-    const std::vector<float> W = randomFloats((size_t)g.cout * g.cin), in = randomFloats((size_t)g.cin * g.positions);
-    const std::vector<float> bias = randomFloats(g.cout);
-    std::vector<float> out((size_t)g.cout * g.positions);
-    TEST_CYCLE() kn::pointwiseConvBlock(W.data(), bias.data(), in.data(), g.positions, nullptr, 0, out.data(),
-                                        g.positions, g.cout, g.cin, g.positions, kn::Activation::ReLU);
+    timeGemm(false);
     SANITY_CHECK_NOTHING();
 }
 
@@ -48,14 +57,7 @@ PERF_TEST_P(TstKernel_Gemm, pointwiseConvBlock_bf16, testing::Values(0, 1, 2, 3)
 {
     if (!kn::useBf16Kernels())
         GTEST_SKIP() << "no AVX512-BF16 here";
-    const GemmShape g = kGemms[GetParam()];
-    const std::vector<float> W = randomFloats((size_t)g.cout * g.cin), in = randomFloats((size_t)g.cin * g.positions);
-    const std::vector<uint32_t> Wp = kn::packBf16Pairs(W.data(), g.cout, g.cin);
-    const std::vector<float> bias = randomFloats(g.cout);
-    std::vector<float> out((size_t)g.cout * g.positions);
-    TEST_CYCLE() kn::pointwiseConvBlock(kn::GemmWeights(W.data(), Wp.data()), bias.data(), in.data(), g.positions,
-                                        nullptr, 0, out.data(), g.positions, g.cout, g.cin, g.positions,
-                                        kn::Activation::ReLU);
+    timeGemm(true);
     SANITY_CHECK_NOTHING();
 }
 
