@@ -34,7 +34,7 @@ if(NOT TARGET Threads::Threads)
   find_package(Threads REQUIRED)
 endif()
 add_library(tstdepth_synth_core STATIC
-  catalog.cpp model_loader.cpp scene.cpp renderer.cpp generator.cpp synth.hpp)
+  catalog.cpp model_loader.cpp scene_geometry.cpp scene.cpp renderer.cpp generator.cpp synth.hpp scene_geometry.hpp)
 target_include_directories(tstdepth_synth_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS} ${SYNTH_LIBZIP_INCLUDE_DIR})
 target_link_libraries(tstdepth_synth_core PUBLIC opencv_core opencv_imgproc opencv_imgcodecs
   OpenGL::OpenGL OpenGL::EGL assimp::assimp ${SYNTH_LIBZIP_LIBRARY} Threads::Threads)

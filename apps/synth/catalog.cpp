@@ -391,7 +391,33 @@ AssetPaths AssetPaths::discover(const std::string& furnitureDir) {
         fs::path p = fs::path(world) / (std::string(n) + ".exr");
         if (fs::exists(p, ec)) a.hdris.push_back(p.string());
     }
+    // Wallpaper photographs: lomiri-wallpapers (/usr/share/backgrounds/*.jpg) and mate-backgrounds' nature photos.
+    for (const char* dir : {"/usr/share/backgrounds", "/usr/share/backgrounds/mate/nature"}) {
+        std::vector<std::string> found;
+        if (fs::is_directory(dir, ec))
+            for (const auto& e : fs::directory_iterator(dir, ec))
+                if (e.is_regular_file() && e.path().extension() == ".jpg") found.push_back(e.path().string());
+        std::sort(found.begin(), found.end());
+        a.photos.insert(a.photos.end(), found.begin(), found.end());
+    }
+    const char* pk3 = "/usr/share/games/ufoai/base/0textures.pk3";
+    if (fs::exists(pk3, ec)) a.photoTextures = pk3;
     return a;
+}
+
+std::vector<std::string> AssetPaths::missingOptional() const {
+    std::vector<std::string> m;
+    if (jar.empty()) m.push_back("Sweet Home 3D's floor and wall textures (sweethome3d)");
+    if (hdris.empty()) m.push_back("HDRI window views (blender-data)");
+    bool lomiri = false, mate = false;
+    for (const std::string& p : photos) {
+        if (p.find("/mate/") != std::string::npos) mate = true;
+        else lomiri = true;
+    }
+    if (!lomiri) m.push_back("wallpaper photos (lomiri-wallpapers-16.04 lomiri-wallpapers-20.04)");
+    if (!mate) m.push_back("nature photos (mate-backgrounds)");
+    if (photoTextures.empty()) m.push_back("photo-derived textures (ufoai-textures)");
+    return m;
 }
 
 }  // namespace synth

@@ -219,9 +219,9 @@ const char* kMainFS = R"(
 in vec3 vWorld; in vec3 vNrm; in vec2 vUV; in vec3 vView;
 uniform vec3 uKd; uniform vec3 uKs; uniform vec3 uKe; uniform float uNs; uniform float uOpacity;
 uniform bool uHasTex; uniform bool uAlphaTest; uniform sampler2D uTex;
-uniform int uNumLights; uniform vec3 uLightPos[3]; uniform vec3 uLightCol[3]; uniform mat4 uLightVP[3];
+uniform int uNumLights; uniform vec3 uLightPos[MAX_LIGHTS]; uniform vec3 uLightCol[MAX_LIGHTS]; uniform mat4 uLightVP[MAX_LIGHTS];
 uniform sampler2DArrayShadow uShadow;
-uniform int uLightShadow[3]; uniform vec3 uAmbSky; uniform vec3 uAmbGround;
+uniform int uLightShadow[MAX_LIGHTS]; uniform vec3 uAmbSky; uniform vec3 uAmbGround;
 uniform sampler2D uAO; uniform bool uUseAO; uniform vec3 uCamPos; uniform float uShadowTexel;
 out vec4 oColor;
 float shadowAt(int i, vec3 w, vec3 n) {
@@ -283,7 +283,7 @@ struct Renderer::Impl {
         int key = lights * 4 + (shadows ? 2 : 0) + (alpha ? 1 : 0);
         auto it = mains.find(key);
         if (it != mains.end()) return it->second;
-        std::string defs = "#version 450 core\n#define NUM_LIGHTS " + std::to_string(lights) + "\n";
+        std::string defs = "#version 450 core\n#define NUM_LIGHTS " + std::to_string(lights) + "\n#define MAX_LIGHTS " + std::to_string(kMaxLights) + "\n";
         if (shadows) defs += "#define SHADOWS 1\n";
         if (alpha) defs += "#define ALPHA_TEST 1\n";
         Program& p = mains[key];
@@ -516,14 +516,14 @@ Renderer::Renderer(const Intrinsics& K, const RenderSettings& rs) : K_(K), impl_
     glGenFramebuffers(1, &I.sFbo);
     glGenTextures(1, &I.shadowArr);
     glBindTexture(GL_TEXTURE_2D_ARRAY, I.shadowArr);
-    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_DEPTH_COMPONENT32F, rs.shadowSize, rs.shadowSize, 3);
+    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_DEPTH_COMPONENT32F, rs.shadowSize, rs.shadowSize, kMaxLights);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
     glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-    I.lightVP.assign(3, Mat4::eye());
+    I.lightVP.assign(kMaxLights, Mat4::eye());
     const uint8_t white[4] = {255, 255, 255, 255};
     glGenTextures(1, &I.whiteTex);
     glBindTexture(GL_TEXTURE_2D, I.whiteTex);
@@ -617,7 +617,7 @@ void Renderer::setScene(const Scene& scene, Library* lib) {
     glBindFramebuffer(GL_FRAMEBUFFER, I.sFbo);
     glViewport(0, 0, I.rs.shadowSize, I.rs.shadowSize);
     const Vec3 centre(scene.roomW / 2, scene.roomL / 2, 0.8);
-    for (size_t i = 0; i < std::min<size_t>(3, scene.lights.size()); ++i) {
+    for (size_t i = 0; i < std::min<size_t>(kMaxLights, scene.lights.size()); ++i) {
         const Light& L = scene.lights[i];
         if (!L.shadow) continue;
         Vec3 fwd = centre - L.position;
@@ -737,7 +737,7 @@ void Renderer::renderColor(const Mat4& pose, RenderOutput& out) {
     setMat4(P.u("uView"), view);
     setMat4(P.u("uProj"), I.proj);
     glUniform3f(P.u("uCamPos"), float(pose(0, 3)), float(pose(1, 3)), float(pose(2, 3)));
-    const int nl = int(std::min<size_t>(3, S.lights.size()));
+    const int nl = int(std::min<size_t>(kMaxLights, S.lights.size()));
     glUniform1i(P.u("uNumLights"), nl);
     for (int i = 0; i < nl; ++i) {
         const std::string s = "[" + std::to_string(i) + "]";
@@ -759,7 +759,7 @@ void Renderer::renderColor(const Mat4& pose, RenderOutput& out) {
     glUniform1i(P.u("uUseAO"), I.rs.ssao ? 1 : 0);
     glUniform1i(P.u("uTex"), 0);
     };
-    const int nLights = int(std::min<size_t>(3, S.lights.size()));
+    const int nLights = int(std::min<size_t>(kMaxLights, S.lights.size()));
     Program& P = I.mainProgram(std::max(1, nLights), I.rs.shadows, false);
     Program& PA = I.mainProgram(std::max(1, nLights), I.rs.shadows, true);
     setup(P);

@@ -1,5 +1,6 @@
 // Seeded room grammar: room shell with doors/windows, furniture along walls and in the middle,
 // chairs at tables, small objects on surfaces, ceiling/window lights; NYU-style camera sampling.
+#include "scene_geometry.hpp"
 #include "synth.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -7,6 +8,8 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <set>
 
@@ -34,6 +37,56 @@ Library::Library(const AssetPaths& paths) : paths_(paths) {
             else if (t.category == "Wall") wallTextures.push_back(t);
         }
     }
+    if (!paths.photoTextures.empty()) classifyPhotoTextures(zip(paths.photoTextures));
+}
+
+// ufoai-textures' interior building textures, by file name: carpets, floors, tiles and parquet for
+// floors; wallpapers, plaster, wood panels, brick and concrete for walls; ceiling boards. Their
+// normal/specular/gloss maps (_nm, _sm, _gm) and the sci-fi and outdoor folders are left out.
+void Library::classifyPhotoTextures(const ZipArchive& pk3) {
+    const std::string folder = "textures/tex_buildings/";
+    auto starts = [](const std::string& s, const char* p) { return s.compare(0, std::strlen(p), p) == 0; };
+    for (const std::string& name : pk3.names()) {
+        if (name.compare(0, folder.size(), folder) != 0) continue;
+        std::string base = name.substr(folder.size());
+        if (base.find('/') != std::string::npos || base.size() < 5) continue;
+        const std::string ext = base.substr(base.size() - 4);
+        if (ext != ".jpg" && ext != ".png") continue;
+        const std::string stem = base.substr(0, base.size() - 4);
+        if (stem.size() > 3 && stem[stem.size() - 3] == '_' &&
+            (stem.compare(stem.size() - 2, 2, "nm") == 0 || stem.compare(stem.size() - 2, 2, "sm") == 0 || stem.compare(stem.size() - 2, 2, "gm") == 0))
+            continue;
+        TextureItem t;
+        t.name = stem;
+        t.image = name;
+        t.archive = pk3.path();
+        if (starts(stem, "carpet") || starts(stem, "floor0") || starts(stem, "floor_wood") || starts(stem, "tile0")) {
+            t.category = "Floor"; t.width = t.height = starts(stem, "carpet") ? 1.0 : 1.2;
+            photoFloors.push_back(t);
+        } else if (starts(stem, "wallpaper") || starts(stem, "wall0") || starts(stem, "wall_wood") || starts(stem, "wall_brick") ||
+                   starts(stem, "japwall") || starts(stem, "concrete0")) {
+            t.category = "Wall"; t.width = t.height = 1.5;
+            photoWalls.push_back(t);
+        } else if (starts(stem, "ceiling") || starts(stem, "woodceiling")) {
+            t.category = "Ceiling"; t.width = t.height = 1.5;
+            photoCeilings.push_back(t);
+        }
+    }
+}
+
+cv::Mat Library::photo(int i) {
+    auto it = photos_.find(i);
+    if (it != photos_.end()) return it->second;
+    cv::Mat img = cv::imread(paths_.photos[size_t(i)], cv::IMREAD_COLOR);
+    if (!img.empty() && img.cols > 1024) cv::resize(img, img, cv::Size(1024, std::max(1, img.rows * 1024 / img.cols)), 0, 0, cv::INTER_AREA);
+    photos_[i] = img;
+    return img;
+}
+
+std::string Library::photoCredit(const std::string& path) {
+    const std::string file = std::filesystem::path(path).filename().string();
+    if (path.find("/mate/") != std::string::npos) return "photo " + file + " (mate-backgrounds, GPL-2+)";
+    return "photo " + file + " (lomiri-wallpapers, CC-BY-SA 4.0 / CC-BY 4.0; author in the file name)";
 }
 
 const ZipArchive& Library::zip(const std::string& path) {
@@ -88,187 +141,6 @@ cv::Mat Library::hdri(int i) {
 // ---------------------------------------------------------------------------------------------
 namespace {
 
-Mat4 placeMatrix(const Vec3& pos, double yaw, double sx = 1, double sy = 1, double sz = 1) {
-    double c = std::cos(yaw), s = std::sin(yaw);
-    return Mat4(c * sx, -s * sy, 0, pos[0], s * sx, c * sy, 0, pos[1], 0, 0, sz, pos[2], 0, 0, 0, 1);
-}
-
-cv::Mat paintTexture(cv::Vec3d bgr, double amp, double blur, uint64_t seed, int size = 256) {
-    cv::RNG rng(seed);
-    cv::Mat n(size, size, CV_32F);
-    rng.fill(n, cv::RNG::NORMAL, 0.0, 1.0);
-    if (blur > 0) {  // tileable: blur a 3x3 tiling and keep the centre
-        cv::Mat big;
-        cv::repeat(n, 3, 3, big);
-        cv::GaussianBlur(big, big, cv::Size(0, 0), blur, blur);
-        big(cv::Rect(size, size, size, size)).copyTo(n);
-    }
-    cv::Scalar m, sd;
-    cv::meanStdDev(n, m, sd);
-    n = (n - m[0]) / std::max(sd[0], 1e-6);
-    cv::Mat fine(size, size, CV_32F);
-    rng.fill(fine, cv::RNG::NORMAL, 0.0, 1.0);
-    n = n * amp + fine * (amp * 0.35);
-    cv::Mat out(size, size, CV_8UC3);
-    for (int y = 0; y < size; ++y)
-        for (int x = 0; x < size; ++x) {
-            double f = 1.0 + n.at<float>(y, x);
-            out.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<uchar>(bgr[0] * f), cv::saturate_cast<uchar>(bgr[1] * f),
-                                                cv::saturate_cast<uchar>(bgr[2] * f));
-        }
-    return out;
-}
-
-struct Surface {  // room surface material
-    cv::Mat texture;
-    double tw = 1, th = 1;  // metres per texture repeat
-    cv::Vec3f kd{0.8f, 0.8f, 0.8f};
-    std::string name;
-};
-
-std::shared_ptr<Mesh> makeMesh(const Surface& s) {
-    auto m = std::make_shared<Mesh>();
-    Material mat;
-    mat.kd = s.kd;
-    mat.ns = 8;
-    mat.ks = cv::Vec3f(0.03f, 0.03f, 0.03f);
-    if (!s.texture.empty()) { mat.texture = 0; m->textures.push_back(s.texture); }
-    m->materials.push_back(mat);
-    return m;
-}
-
-void addQuad(Mesh& m, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& n,
-             const cv::Vec2d& ta, const cv::Vec2d& tb, const cv::Vec2d& tc, const cv::Vec2d& td) {
-    uint32_t base = uint32_t(m.vertices.size() / 8);
-    m.addVertex(a, n, ta[0], ta[1]);
-    m.addVertex(b, n, tb[0], tb[1]);
-    m.addVertex(c, n, tc[0], tc[1]);
-    m.addVertex(d, n, td[0], td[1]);
-    m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
-}
-
-void finish(Mesh& m) {
-    m.groups.clear();
-    if (!m.indices.empty()) m.groups.push_back({0, uint32_t(m.indices.size()), 0});
-    m.computeBounds();
-}
-
-// Sorted breakpoints 0..len every `step`, plus extra cuts inside (0, len).
-std::vector<double> breaks(double len, double step, const std::vector<double>& extra = {}) {
-    std::vector<double> v;
-    int n = std::max(1, int(std::ceil(len / step - 1e-9)));
-    for (int i = 0; i <= n; ++i) v.push_back(len * i / n);
-    for (double e : extra) if (e > 1e-6 && e < len - 1e-6) v.push_back(e);
-    std::sort(v.begin(), v.end());
-    v.erase(std::unique(v.begin(), v.end(), [](double a, double b) { return std::abs(a - b) < 1e-7; }), v.end());
-    return v;
-}
-
-// T-junction-free grid over origin + a*U + b*V (a in us, b in vs). Small cells also keep near-plane
-// clipping local: clipped huge triangles crack on llvmpipe.
-template <class Skip, class UV>
-void addGrid(Mesh& m, const Vec3& origin, const Vec3& U, const Vec3& V, const std::vector<double>& us,
-             const std::vector<double>& vs, const Vec3& n, Skip skip, UV uv) {
-    const uint32_t base = uint32_t(m.vertices.size() / 8), nu = uint32_t(us.size());
-    for (double b : vs)
-        for (double a : us) {
-            cv::Vec2d t = uv(a, b);
-            m.addVertex(origin + U * a + V * b, n, t[0], t[1]);
-        }
-    for (size_t j = 0; j + 1 < vs.size(); ++j)
-        for (size_t i = 0; i + 1 < us.size(); ++i) {
-            if (skip(0.5 * (us[i] + us[i + 1]), 0.5 * (vs[j] + vs[j + 1]))) continue;
-            uint32_t a = base + uint32_t(j) * nu + uint32_t(i), b = a + 1, c = a + nu + 1, d = a + nu;
-            m.indices.insert(m.indices.end(), {a, b, c, a, c, d});
-        }
-}
-const double kCell = 0.25;
-const double kSeam = 0.01;  // surfaces overlap at the room's corners so no ray slips through a seam
-std::vector<double> seamBreaks(double len) {
-    std::vector<double> v = breaks(len, kCell);
-    v.insert(v.begin(), -kSeam);
-    v.push_back(len + kSeam);
-    return v;
-}
-
-std::shared_ptr<Mesh> planeMesh(const Surface& s, double W, double L, double z, bool up) {
-    auto m = makeMesh(s);
-    addGrid(*m, Vec3(0, 0, z), Vec3(1, 0, 0), Vec3(0, 1, 0), seamBreaks(W), seamBreaks(L), Vec3(0, 0, up ? 1 : -1),
-            [](double, double) { return false; }, [&](double a, double b) { return cv::Vec2d(a / s.tw, (L - b) / s.th); });
-    finish(*m);
-    return m;
-}
-
-struct WallDef { Vec3 start, dir, n; double len; };
-struct Opening { int wall; double s0, s1, z0, z1; bool door; };
-
-std::array<WallDef, 4> wallDefs(double W, double L) {
-    return {WallDef{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, W}, WallDef{{W, 0, 0}, {0, 1, 0}, {-1, 0, 0}, L},
-            WallDef{{W, L, 0}, {-1, 0, 0}, {0, -1, 0}, W}, WallDef{{0, L, 0}, {0, -1, 0}, {1, 0, 0}, L}};
-}
-
-// Wall face with rectangular holes, plus reveals of thickness t (all on one shared grid).
-std::shared_ptr<Mesh> wallMesh(const Surface& s, const WallDef& w, double H, const std::vector<Opening>& ops, double t) {
-    auto m = makeMesh(s);
-    std::vector<double> sx, zx;
-    for (const Opening& o : ops) { sx.push_back(o.s0); sx.push_back(o.s1); zx.push_back(o.z0); zx.push_back(o.z1); }
-    std::vector<double> us = breaks(w.len, kCell, sx), vs = breaks(H, kCell, zx);
-    us.insert(us.begin(), -kSeam); us.push_back(w.len + kSeam);
-    vs.insert(vs.begin(), -kSeam); vs.push_back(H + kSeam);
-    auto inside = [&](double a, double b) {
-        for (const Opening& o : ops) if (a > o.s0 && a < o.s1 && b > o.z0 && b < o.z1) return true;
-        return false;
-    };
-    addGrid(*m, w.start, w.dir, Vec3(0, 0, 1), us, vs, w.n, inside, [&](double a, double b) { return cv::Vec2d(a / s.tw, (H - b) / s.th); });
-    auto sub = [](const std::vector<double>& v, double lo, double hi) {
-        std::vector<double> r;
-        for (double x : v) if (x >= lo - 1e-7 && x <= hi + 1e-7) r.push_back(x);
-        return r;
-    };
-    const std::vector<double> ts = {0.0, t};
-    const auto never = [](double, double) { return false; };
-    for (const Opening& o : ops) {
-        const std::vector<double> oz = sub(vs, o.z0, o.z1), os = sub(us, o.s0, o.s1);
-        const Vec3 out = -w.n;
-        auto uvS = [&](double a, double b) { return cv::Vec2d(a / s.tw, b / s.th); };
-        addGrid(*m, w.start + w.dir * o.s0, out, Vec3(0, 0, 1), ts, oz, w.dir, never, uvS);
-        addGrid(*m, w.start + w.dir * o.s1, out, Vec3(0, 0, 1), ts, oz, -w.dir, never, uvS);
-        addGrid(*m, w.start + Vec3(0, 0, o.z1), w.dir, out, os, ts, Vec3(0, 0, -1), never, uvS);
-        addGrid(*m, w.start + Vec3(0, 0, o.z0), w.dir, out, os, ts, Vec3(0, 0, 1), never, uvS);
-    }
-    finish(*m);
-    return m;
-}
-
-std::shared_ptr<Mesh> boxMesh(const Surface& s, const Vec3& lo, const Vec3& hi) {
-    auto m = makeMesh(s);
-    const Vec3 c[8] = {{lo[0], lo[1], lo[2]}, {hi[0], lo[1], lo[2]}, {hi[0], hi[1], lo[2]}, {lo[0], hi[1], lo[2]},
-                       {lo[0], lo[1], hi[2]}, {hi[0], lo[1], hi[2]}, {hi[0], hi[1], hi[2]}, {lo[0], hi[1], hi[2]}};
-    const cv::Vec2d a(0, 0), b(1, 0), d(1, 1), e(0, 1);
-    addQuad(*m, c[0], c[1], c[5], c[4], {0, -1, 0}, a, b, d, e);
-    addQuad(*m, c[1], c[2], c[6], c[5], {1, 0, 0}, a, b, d, e);
-    addQuad(*m, c[2], c[3], c[7], c[6], {0, 1, 0}, a, b, d, e);
-    addQuad(*m, c[3], c[0], c[4], c[7], {-1, 0, 0}, a, b, d, e);
-    addQuad(*m, c[4], c[5], c[6], c[7], {0, 0, 1}, a, b, d, e);
-    addQuad(*m, c[0], c[3], c[2], c[1], {0, 0, -1}, a, b, d, e);
-    finish(*m);
-    return m;
-}
-
-// 2D footprint with a vertical extent, for collision tests.
-struct Box2 {
-    double x0, y0, x1, y1, z0, z1;
-    bool overlaps(const Box2& o, double margin = 0) const {
-        return x0 < o.x1 + margin && o.x0 < x1 + margin && y0 < o.y1 + margin && o.y0 < y1 + margin && z0 < o.z1 && o.z0 < z1;
-    }
-};
-
-Box2 footprint(const Vec3& c, double yaw, double w, double d, double z0, double h) {
-    double cs = std::abs(std::cos(yaw)), sn = std::abs(std::sin(yaw));
-    double ex = 0.5 * (w * cs + d * sn), ey = 0.5 * (w * sn + d * cs);
-    return {c[0] - ex, c[1] - ey, c[0] + ex, c[1] + ey, z0, z0 + h};
-}
-
 struct Placed {
     int item;
     Vec3 pos;  // bottom centre
@@ -294,6 +166,18 @@ private:
     std::vector<Placed> placed_;
     std::array<WallDef, 4> walls_;
     uint32_t nextId_ = 10;
+    uint64_t texSeed_ = 0;
+    std::vector<Box2> onTopBoxes_;  // everything standing on furniture tops, so that nothing interpenetrates
+    // A space behind one of the room's openings (Scene::Space), with its walls and the hole in the
+    // wall that faces the room, in that wall's own coordinates.
+    struct SpacePlan {
+        std::string kind;
+        double x0 = 0, y0 = 0, W = 0, L = 0;
+        int frontWall = 0;
+        Opening hole{0, 0, 0, 0, 0, true};
+    };
+    std::vector<SpacePlan> spaces_;
+    struct RoomSurfaces { Surface wall, floor, ceiling; };
 
     int pickItem(Role r, double maxW = 1e9, double maxD = 1e9, double maxH = 1e9) {
         const auto& v = lib_.byRole[size_t(r)];
@@ -435,7 +319,6 @@ private:
         const FurnitureItem& pf = lib_.items[size_t(p.item)];
         if (pf.dropOnTop <= 0.2 || pf.dropOnTop > 1.9) return;
         const double top = p.pos[2] + pf.dropOnTop;
-        std::vector<Box2> local;
         for (int k = 0; k < count * 3 && count > 0; ++k) {
             int item = pickItem(roles[size_t(rng_.randint(int(roles.size())))], pf.width * 0.8, pf.depth * 0.8, 0.7);
             if (item < 0) continue;
@@ -448,9 +331,9 @@ private:
             double yaw = p.yaw + rng_.uniform(-0.6, 0.6);
             Box2 b = footprint(pos, yaw, f.width, f.depth, top, f.height);
             bool clash = false;
-            for (const Box2& o : local) clash = clash || o.overlaps(b, 0.01);
+            for (const Box2& o : onTopBoxes_) clash = clash || o.overlaps(b, 0.01);
             if (clash) continue;
-            local.push_back(b);
+            onTopBoxes_.push_back(b);
             Placed q{item, pos, yaw, b, -1, 0, f.role};
             placed_.push_back(q);
             if (--count <= 0) break;
@@ -477,6 +360,13 @@ private:
         placeAt(item, pos, p.yaw + CV_PI + rng_.uniform(-0.5, 0.5), d, 0.0);
     }
     void addOpenings(int doors, int windows);
+    void addSpaces(const std::string& type);
+    void furnishSpace(const SpacePlan& sp);
+    void clutter(const std::string& type);
+    void bookStack(int parent);
+    Surface textureSurface(const TextureItem& t, double scale);
+    RoomSurfaces pickSurfaces();
+    void addShellInstance(std::shared_ptr<Mesh> m, const std::string& label, uint32_t id);
     void decorate(const std::string& type);
     cv::Mat pictureImage();
     void furnish(const std::string& type);
@@ -524,6 +414,158 @@ void Builder::addOpenings(int doors, int windows) {
     };
     for (int i = 0; i < doors; ++i) tryOpening(pickItem(Role::Door, 1.2, 0.4, 2.3), true);
     for (int i = 0; i < windows; ++i) tryOpening(pickItem(Role::Window, 1.6, 0.4, std::max(0.5, H_ - 1.0)), false);
+}
+
+// Spaces beyond the walls, so that views reach as far as NYU's (6-10 m): a corridor running away
+// from the room, a neighbouring room behind a doorway, or the other wing of an open-plan space
+// behind a wide opening (the plan becomes an L or a T). Each is an axis-aligned box outside the
+// room, behind one wall and within that wall's extent, so two spaces never overlap.
+void Builder::addSpaces(const std::string& type) {
+    const bool openPlan = type == "living_room" || type == "kitchen" || type == "dining_room" || type == "office";
+    std::vector<std::string> kinds;
+    if (openPlan && rng_.chance(0.45)) kinds.push_back("open_plan");
+    if (rng_.chance(type == "bathroom" ? 0.3 : 0.8)) kinds.push_back(rng_.chance(0.5) ? "corridor" : "room");
+    if (W_ * L_ > 20 && rng_.chance(0.5)) kinds.push_back(rng_.chance(0.5) ? "corridor" : "room");
+    for (const std::string& kind : kinds) {
+        for (int t = 0; t < 20; ++t) {
+            const int wi = rng_.randint(4);
+            const WallDef& wd = walls_[size_t(wi)];
+            double ow, oh, span, depth;  // opening width and height, the space's width along the wall, its depth
+            if (kind == "open_plan") {
+                if (wd.len < 2.4) continue;
+                ow = rng_.uniform(1.8, std::min(4.5, wd.len - 0.4));
+                oh = rng_.chance(0.5) ? H_ : std::min(H_ - 0.05, rng_.uniform(2.1, 2.45));
+                span = std::min(wd.len, ow + rng_.uniform(0.4, 3.0));
+                depth = rng_.uniform(2.5, 6.0);
+            } else if (kind == "corridor") {
+                ow = rng_.uniform(0.8, 1.3);
+                oh = std::min(H_ - 0.1, rng_.uniform(2.0, 2.3));
+                span = ow + rng_.uniform(0.3, 0.9);
+                depth = rng_.uniform(3.0, 8.0);
+            } else {
+                ow = rng_.uniform(0.8, 1.6);
+                oh = std::min(H_ - 0.1, rng_.uniform(2.0, 2.4));
+                span = rng_.uniform(std::max(ow + 0.6, 2.4), 4.5);
+                depth = rng_.uniform(2.5, 5.0);
+            }
+            if (span > wd.len || span < ow + 0.2) continue;
+            double a0 = rng_.uniform(0.0, wd.len - span);
+            if (rng_.chance(0.35)) a0 = rng_.chance(0.5) ? 0.0 : wd.len - span;  // flush with a corner
+            const double s0 = rng_.uniform(a0 + 0.1, a0 + span - 0.1 - ow), s1 = s0 + ow;
+            bool clash = false;
+            for (const Opening& o : openings_)
+                clash = clash || (o.wall == wi && o.s0 < a0 + span + 0.3 && o.s1 > a0 - 0.3);
+            if (clash) continue;
+            const Vec3 out = -wd.n;
+            const Vec3 p0 = wd.start + wd.dir * a0 + out * T_, p1 = wd.start + wd.dir * (a0 + span) + out * (T_ + depth);
+            SpacePlan sp;
+            sp.kind = kind;
+            sp.x0 = std::min(p0[0], p1[0]);
+            sp.y0 = std::min(p0[1], p1[1]);
+            sp.W = std::abs(p1[0] - p0[0]);
+            sp.L = std::abs(p1[1] - p0[1]);
+            const auto sw = wallDefs(sp.W, sp.L, sp.x0, sp.y0);
+            for (int j = 0; j < 4; ++j)
+                if (sw[size_t(j)].n.dot(out) > 0.9) sp.frontWall = j;
+            const WallDef& fw = sw[size_t(sp.frontWall)];
+            const double e0 = (wd.start + wd.dir * s0 - fw.start).dot(fw.dir), e1 = (wd.start + wd.dir * s1 - fw.start).dot(fw.dir);
+            sp.hole = Opening{sp.frontWall, std::min(e0, e1), std::max(e0, e1), 0.0, oh, true};
+            openings_.push_back(Opening{wi, s0, s1, 0.0, oh, true, int(spaces_.size())});
+            const double yaw = std::atan2(wd.n[0], -wd.n[1]);
+            reserved_.push_back(footprint(wd.start + wd.dir * (0.5 * (s0 + s1)) + wd.n * 0.45, yaw, ow + 0.1, 0.9, 0, 2.2));
+            spaces_.push_back(sp);
+            sc_.spaces.push_back({kind, cv::Rect2d(sp.x0, sp.y0, sp.W, sp.L), wd.start + wd.dir * (0.5 * (s0 + s1))});
+            break;
+        }
+    }
+}
+
+// A few pieces of furniture against the space's walls (not the one facing the room), clear of the
+// way in. They join placed_, so build() turns them into instances like the room's own.
+void Builder::furnishSpace(const SpacePlan& sp) {
+    static const std::vector<Role> roomRoles = {Role::Bookcase, Role::Cabinet, Role::Sofa, Role::Bed, Role::Desk, Role::Wardrobe,
+                                                Role::Dresser, Role::Plant, Role::Shelves, Role::Armchair, Role::KitchenLow, Role::TvUnit};
+    static const std::vector<Role> corridorRoles = {Role::Plant, Role::Cabinet, Role::Radiator, Role::Shelves, Role::Chair};
+    const bool corridor = sp.kind == "corridor";
+    const std::vector<Role>& roles = corridor ? corridorRoles : roomRoles;
+    const int wanted = corridor ? rng_.randint(3) : 2 + rng_.randint(4);
+    const auto walls = wallDefs(sp.W, sp.L, sp.x0, sp.y0);
+    const WallDef& fw = walls[size_t(sp.frontWall)];
+    std::vector<Box2> boxes = {footprint(fw.start + fw.dir * (0.5 * (sp.hole.s0 + sp.hole.s1)) + fw.n * 0.6, std::atan2(fw.n[0], -fw.n[1]),
+                                         sp.hole.s1 - sp.hole.s0 + 0.4, 1.2, 0, 2.5)};
+    for (int made = 0, tries = 0; made < wanted && tries < 30; ++tries) {
+        const int item = pickItem(roles[size_t(rng_.randint(int(roles.size())))], corridor ? 1.2 : 2.4, corridor ? 0.45 : 1.0, H_ - 0.1);
+        const int j = rng_.randint(4);
+        if (item < 0 || j == sp.frontWall) continue;
+        const FurnitureItem& f = lib_.items[size_t(item)];
+        const WallDef& wd = walls[size_t(j)];
+        if (wd.len < f.width + 0.1) continue;
+        const double s = rng_.uniform(f.width / 2 + 0.03, wd.len - f.width / 2 - 0.03), yaw = std::atan2(wd.n[0], -wd.n[1]);
+        const Vec3 pos = wd.start + wd.dir * s + wd.n * (f.depth / 2 + 0.02) + Vec3(0, 0, f.elevation);
+        const Box2 b = footprint(pos, yaw, f.width, f.depth, f.elevation, f.height);
+        if (b.x0 < sp.x0 || b.y0 < sp.y0 || b.x1 > sp.x0 + sp.W || b.y1 > sp.y0 + sp.L) continue;
+        bool clash = false;
+        for (const Box2& o : boxes) clash = clash || o.overlaps(b, 0.03);
+        if (clash) continue;
+        boxes.push_back(b);
+        commit(item, pos, yaw, b);
+        ++made;
+    }
+}
+
+// NYU's rooms are cluttered: small objects on every table, counter, desk and shelf top, books in
+// piles, things on the floor. Extra objects per furniture top and on the floor, by room type.
+void Builder::clutter(const std::string& type) {
+    struct Density { const char* type; double perTop, books; int floorItems; };
+    static const Density table[] = {{"living_room", 2.0, 0.5, 4}, {"bedroom", 1.5, 0.4, 3}, {"kitchen", 2.5, 0.15, 2},
+                                    {"bathroom", 1.5, 0.0, 1},    {"office", 2.5, 0.7, 4},  {"kids_room", 2.5, 0.4, 6},
+                                    {"dining_room", 2.0, 0.3, 2}};
+    Density d = table[0];
+    for (const Density& t : table) if (type == t.type) d = t;
+    const std::vector<Role> small = {Role::Small, Role::Small, Role::Small, Role::Electronics, Role::Plant, Role::TableLamp};
+    const size_t n0 = placed_.size();
+    for (size_t i = 0; i < n0; ++i) {
+        const FurnitureItem& f = lib_.items[size_t(placed_[i].item)];
+        if (f.dropOnTop <= 0.2 || f.dropOnTop > 1.9) continue;
+        onTop(int(i), small, int(rng_.uniform(0.0, 2.0 * d.perTop) + 0.5));
+        if (rng_.chance(d.books)) bookStack(int(i));
+    }
+    floorClutter({Role::Box, Role::Small, Role::Toy, Role::Plant}, rng_.randint(d.floorItems + 1));
+}
+
+// A pile of 1-6 books (plain coloured boxes of book sizes) at a free spot on a furniture top.
+void Builder::bookStack(int parent) {
+    const Placed p = placed_[size_t(parent)];
+    const FurnitureItem& pf = lib_.items[size_t(p.item)];
+    const double bw = rng_.uniform(0.14, 0.26), bd = rng_.uniform(0.18, 0.3);
+    const double ax = pf.width / 2 - bd / 2 - 0.03, ay = pf.depth / 2 - bd / 2 - 0.03;
+    if (ax < 0 || ay < 0) return;
+    const double ox = rng_.uniform(-ax, ax), oy = rng_.uniform(-ay, ay), c = std::cos(p.yaw), sn = std::sin(p.yaw);
+    const double top = p.pos[2] + pf.dropOnTop, yaw = p.yaw + rng_.uniform(-0.5, 0.5);
+    const Vec3 base(p.pos[0] + c * ox - sn * oy, p.pos[1] + sn * ox + c * oy, top);
+    const int books = 1 + rng_.randint(6);
+    Box2 all = footprint(base, yaw, bd, bd, top, 0.06 * books);  // a square around any of the books' turns
+    for (const Box2& o : onTopBoxes_) if (o.overlaps(all, 0.01)) return;
+    onTopBoxes_.push_back(all);
+    static const cv::Vec3d covers[] = {{40, 40, 150}, {140, 60, 30}, {30, 110, 40}, {200, 200, 200}, {30, 30, 30}, {60, 160, 200},
+                                       {120, 40, 110}, {20, 90, 170}, {170, 150, 120}, {60, 60, 90}};
+    double z = top;
+    for (int b = 0; b < books; ++b) {
+        const double w = bw * rng_.uniform(0.85, 1.1), dd = bd * rng_.uniform(0.85, 1.05), h = rng_.uniform(0.015, 0.055);
+        Surface cover;
+        cover.texture = paintTexture(covers[rng_.randint(10)] * rng_.uniform(0.7, 1.2), 0.04, 1.0, texSeed_++, 16);
+        Instance in;
+        in.mesh = boxMesh(cover, Vec3(-w / 2, -dd / 2, 0), Vec3(w / 2, dd / 2, h));
+        const Vec3 pos(base[0], base[1], z);
+        in.model = placeMatrix(pos, yaw + rng_.uniform(-0.25, 0.25));
+        in.id = nextId_++;
+        in.label = "books";
+        in.center = pos;
+        in.size = Vec3(w, dd, h);
+        in.yaw = yaw;
+        sc_.instances.push_back(in);
+        z += h;
+    }
 }
 
 void Builder::furnish(const std::string& type) {
@@ -669,7 +711,20 @@ void Builder::furnish(const std::string& type) {
 cv::Mat Builder::pictureImage() {
     const int w = 256, h = 192;
     cv::Mat img;
-    int kind = rng_.randint(3);
+    const double u = rng_.uniform();
+    const int kind = u < 0.45 ? 1 : u < 0.7 ? 0 : 2;  // 0 HDRI crop, 1 wallpaper photo, 2 abstract print
+    if (kind == 1 && lib_.photoCount() > 0) {  // a photograph: a random crop of a wallpaper photo
+        const int pi = rng_.randint(int(lib_.photoCount()));
+        cv::Mat ph = lib_.photo(pi);
+        if (!ph.empty()) {
+            const double aspect = double(w) / h;
+            int cw = int(ph.cols * rng_.uniform(0.4, 1.0)), ch = int(cw / aspect);
+            if (ch > ph.rows) { ch = ph.rows; cw = int(ch * aspect); }
+            const int x = rng_.randint(std::max(1, ph.cols - cw + 1)), y = rng_.randint(std::max(1, ph.rows - ch + 1));
+            cv::resize(ph(cv::Rect(x, y, cw, ch)), img, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+            sc_.assetCredits.push_back(Library::photoCredit(lib_.photoPath(pi)));
+        }
+    }
     if (kind == 0 && lib_.hdriCount() > 0) {  // a "photo": crop of a (CC0) HDRI panorama
         cv::Mat pano = lib_.hdri(rng_.randint(int(lib_.hdriCount())));
         if (!pano.empty()) {
@@ -706,7 +761,7 @@ void Builder::decorate(const std::string& type) {
     // Framed pictures on free wall space (above low furniture).
     int nPic = type == "bathroom" ? rng_.randint(2) : rng_.randint(4);
     for (int k = 0; k < nPic; ++k) {
-        double pw = rng_.uniform(0.3, 1.0), ph = pw * rng_.uniform(0.6, 1.3), depth = 0.025;
+        double pw = rng_.chance(0.2) ? rng_.uniform(1.0, 1.6) : rng_.uniform(0.3, 1.0), ph = pw * rng_.uniform(0.6, 1.1), depth = 0.025;
         for (int t = 0; t < 15; ++t) {
             int wi = rng_.randint(4);
             const WallDef& wd = walls_[size_t(wi)];
@@ -794,52 +849,75 @@ void Builder::decorate(const std::string& type) {
     }
 }
 
-void Builder::shell() {
-    uint64_t texSeed = rng_.next();
+Surface Builder::textureSurface(const TextureItem& t, double scale) {
+    Surface s;
+    s.texture = lib_.texture(t);
+    s.tw = t.width * scale;
+    s.th = t.height * scale;
+    s.name = t.name;
+    if (!s.texture.empty() && t.archive.find("ufoai") != std::string::npos) {
+        // A colour tint per use, so that one photo texture serves several rooms.
+        const cv::Scalar tint(rng_.uniform(0.8, 1.1), rng_.uniform(0.8, 1.1), rng_.uniform(0.8, 1.1));
+        cv::multiply(s.texture, tint, s.texture);
+        sc_.assetCredits.push_back("texture " + t.name + " (ufoai-textures, UFO: Alien Invasion team; GPL-2+ / CC-BY(-SA) 3.0)");
+    }
+    return s;
+}
+
+// Wall, floor and ceiling materials of one space: real-photo textures (ufoai-textures), Sweet Home
+// 3D's textures, or procedural paint and carpet.
+Builder::RoomSurfaces Builder::pickSurfaces() {
     auto paint = [&](double amp, double blur) {
         static const cv::Vec3d palette[] = {{215, 228, 238}, {200, 222, 236}, {185, 205, 225}, {225, 232, 235}, {230, 230, 228},
                                             {170, 200, 215}, {205, 210, 190}, {210, 205, 200}, {160, 190, 220}, {220, 225, 215},
                                             {175, 190, 200}, {140, 175, 210}, {200, 190, 175}, {180, 215, 230}};
         cv::Vec3d c = palette[rng_.randint(int(sizeof(palette) / sizeof(palette[0])))];
         double shade = rng_.uniform(0.85, 1.05);
-        return paintTexture(c * shade, amp, blur, texSeed++);
+        return paintTexture(c * shade, amp, blur, texSeed_++);
     };
-    Surface wallS, floorS, ceilS;
-    if (!lib_.wallTextures.empty() && rng_.chance(0.3)) {
-        const TextureItem& t = rng_.pick(lib_.wallTextures);
-        wallS.texture = lib_.texture(t); wallS.tw = t.width; wallS.th = t.height; wallS.name = t.name;
-    }
-    if (wallS.texture.empty()) { wallS.texture = paint(0.025, 6); wallS.tw = wallS.th = 1.3; wallS.name = "paint"; }
-    if (!lib_.floorTextures.empty() && rng_.chance(0.65)) {
-        const TextureItem& t = rng_.pick(lib_.floorTextures);
-        floorS.texture = lib_.texture(t); floorS.tw = t.width; floorS.th = t.height; floorS.name = t.name;
-    }
-    if (floorS.texture.empty()) {  // carpet
+    RoomSurfaces r;
+    double u = rng_.uniform();
+    if (!lib_.photoWalls.empty() && u < 0.3) r.wall = textureSurface(rng_.pick(lib_.photoWalls), rng_.uniform(0.7, 1.4));
+    else if (!lib_.wallTextures.empty() && u < 0.5) r.wall = textureSurface(rng_.pick(lib_.wallTextures), 1.0);
+    if (r.wall.texture.empty()) { r.wall.texture = paint(0.025, 6); r.wall.tw = r.wall.th = 1.3; r.wall.name = "paint"; }
+    u = rng_.uniform();
+    if (!lib_.photoFloors.empty() && u < 0.35) r.floor = textureSurface(rng_.pick(lib_.photoFloors), rng_.uniform(0.6, 1.4));
+    else if (!lib_.floorTextures.empty() && u < 0.8) r.floor = textureSurface(rng_.pick(lib_.floorTextures), 1.0);
+    if (r.floor.texture.empty()) {  // carpet
         static const cv::Vec3d carpets[] = {{150, 165, 175}, {120, 130, 140}, {110, 120, 125}, {90, 100, 120}, {160, 170, 170}, {100, 90, 80}};
-        floorS.texture = paintTexture(carpets[rng_.randint(6)] * rng_.uniform(0.8, 1.1), 0.08, 1.2, texSeed++);
-        floorS.tw = floorS.th = 0.6; floorS.name = "carpet";
+        r.floor.texture = paintTexture(carpets[rng_.randint(6)] * rng_.uniform(0.8, 1.1), 0.08, 1.2, texSeed_++);
+        r.floor.tw = r.floor.th = 0.6;
+        r.floor.name = "carpet";
     }
-    ceilS.texture = paintTexture(cv::Vec3d(232, 236, 238), 0.015, 5, texSeed++);
-    ceilS.tw = ceilS.th = 1.5;
-    ceilS.name = "ceiling";
+    if (!lib_.photoCeilings.empty() && rng_.chance(0.12)) r.ceiling = textureSurface(rng_.pick(lib_.photoCeilings), rng_.uniform(0.8, 1.3));
+    if (r.ceiling.texture.empty()) {
+        r.ceiling.texture = paintTexture(cv::Vec3d(232, 236, 238), 0.015, 5, texSeed_++);
+        r.ceiling.tw = r.ceiling.th = 1.5;
+        r.ceiling.name = "ceiling";
+    }
+    return r;
+}
 
-    auto addSurface = [&](std::shared_ptr<Mesh> m, const std::string& label, uint32_t id) {
-        Instance in;
-        in.mesh = std::move(m);
-        in.id = id;
-        in.label = label;
-        in.size = Vec3(W_, L_, H_);
-        in.center = Vec3(W_ / 2, L_ / 2, H_ / 2);
-        sc_.instances.push_back(in);
-    };
-    addSurface(planeMesh(floorS, W_, L_, 0.0, true), "floor", 1);
-    addSurface(planeMesh(ceilS, W_, L_, H_, false), "ceiling", 2);
+void Builder::addShellInstance(std::shared_ptr<Mesh> m, const std::string& label, uint32_t id) {
+    Instance in;
+    in.mesh = std::move(m);
+    in.id = id;
+    in.label = label;
+    in.size = Vec3(W_, L_, H_);
+    in.center = Vec3(W_ / 2, L_ / 2, H_ / 2);
+    sc_.instances.push_back(in);
+}
+
+void Builder::shell() {
+    const RoomSurfaces room = pickSurfaces();
+    addShellInstance(planeMesh(room.floor, W_, L_, 0.0, true), "floor", 1);
+    addShellInstance(planeMesh(room.ceiling, W_, L_, H_, false), "ceiling", 2);
     Surface board;
-    board.texture = paintTexture(rng_.chance(0.6) ? cv::Vec3d(235, 238, 240) : cv::Vec3d(60, 90, 120), 0.02, 2, texSeed++, 64);
+    board.texture = paintTexture(rng_.chance(0.6) ? cv::Vec3d(235, 238, 240) : cv::Vec3d(60, 90, 120), 0.02, 2, texSeed_++, 64);
     for (int w = 0; w < 4; ++w) {
         std::vector<Opening> ops;
         for (const Opening& o : openings_) if (o.wall == w) ops.push_back(o);
-        addSurface(wallMesh(wallS, walls_[size_t(w)], H_, ops, T_), "wall", uint32_t(3 + w));
+        addShellInstance(wallMesh(room.wall, walls_[size_t(w)], H_, ops, T_), "wall", uint32_t(3 + w));
         // Baseboard segments between door openings.
         const WallDef& wd = walls_[size_t(w)];
         std::vector<std::pair<double, double>> segs = {{0, wd.len}};
@@ -857,66 +935,108 @@ void Builder::shell() {
             if (sg.second - sg.first < 0.05) continue;
             Vec3 a = wd.start + wd.dir * sg.first, b = wd.start + wd.dir * sg.second + wd.n * 0.015;
             Vec3 lo(std::min(a[0], b[0]), std::min(a[1], b[1]), 0), hi(std::max(a[0], b[0]), std::max(a[1], b[1]), 0.08);
-            addSurface(boxMesh(board, lo, hi), "baseboard", 7);
+            addShellInstance(boxMesh(board, lo, hi), "baseboard", 7);
         }
     }
-    // Dark backing behind door openings (a corridor wall).
+    // Dark backing behind door leaves (a corridor wall); spaces have their own walls.
     Surface back;
-    back.texture = paintTexture(cv::Vec3d(120, 130, 140), 0.02, 3, texSeed++, 64);
+    back.texture = paintTexture(cv::Vec3d(120, 130, 140), 0.02, 3, texSeed_++, 64);
     for (const Opening& o : openings_) {
-        if (!o.door) continue;
+        if (!o.door || o.space >= 0) continue;
         const WallDef& wd = walls_[size_t(o.wall)];
         Vec3 a = wd.start + wd.dir * (o.s0 - 0.2) - wd.n * (T_ + 0.6), b = wd.start + wd.dir * (o.s1 + 0.2) - wd.n * (T_ + 0.62);
         Vec3 lo(std::min(a[0], b[0]), std::min(a[1], b[1]), 0), hi(std::max(a[0], b[0]), std::max(a[1], b[1]), o.z1 + 0.3);
-        addSurface(boxMesh(back, lo, hi), "corridor", 8);
+        addShellInstance(boxMesh(back, lo, hi), "corridor", 8);
+    }
+    // The spaces behind openings: an open-plan wing continues the room's materials.
+    for (const SpacePlan& sp : spaces_) {
+        const RoomSurfaces m = sp.kind == "open_plan" ? room : pickSurfaces();
+        addShellInstance(planeMesh(m.floor, sp.W, sp.L, 0.0, true, sp.x0, sp.y0), "floor", 1);
+        addShellInstance(planeMesh(m.ceiling, sp.W, sp.L, H_, false, sp.x0, sp.y0), "ceiling", 2);
+        const auto sw = wallDefs(sp.W, sp.L, sp.x0, sp.y0);
+        for (int j = 0; j < 4; ++j) {
+            std::vector<Opening> ops;
+            if (j == sp.frontWall) ops.push_back(sp.hole);
+            addShellInstance(wallMesh(m.wall, sw[size_t(j)], H_, ops, 0.0), "wall", uint32_t(3 + j));
+        }
     }
     sc_.openings.clear();
     for (const Opening& o : openings_) sc_.openings.push_back(cv::Rect2d(o.s0, o.z0, o.s1 - o.s0, o.z1 - o.z0));
 }
 
+// Linear-RGB colour of a light of colour temperature `kelvin` (2700-6500 K), normalised to a red of 1:
+// the blackbody colours of the usual 8-bit sRGB table (2700 K: 255,169,87 ... 6500 K: 255,249,253),
+// linearised and interpolated.
+cv::Vec3f kelvinColor(double kelvin) {
+    static const double K[] = {2700, 3000, 3500, 4000, 5000, 6500};
+    static const double G[] = {169, 180, 196, 209, 228, 249}, B[] = {87, 107, 137, 163, 206, 253};
+    kelvin = std::clamp(kelvin, K[0], K[5]);
+    int i = 0;
+    while (i < 4 && kelvin > K[i + 1]) ++i;
+    const double t = (kelvin - K[i]) / (K[i + 1] - K[i]);
+    auto lin = [](double v) { return std::pow(v / 255.0, 2.2); };
+    return cv::Vec3f(1.f, float(lin(G[i] + t * (G[i + 1] - G[i]))), float(lin(B[i] + t * (B[i + 1] - B[i]))));
+}
+
 void Builder::lights() {
-    // Ceiling lamp(s): a model at the ceiling and a point light just below it.
-    int nCeil = (W_ * L_ > 16 && rng_.chance(0.4)) ? 2 : 1;
-    cv::Vec3f warm = rng_.chance(0.5) ? cv::Vec3f(1.0f, 0.86f, 0.68f) : cv::Vec3f(1.0f, 0.95f, 0.88f);
+    // Ceiling lamps along the room's long side, a light in each space behind an opening, daylight
+    // at a window; at most kMaxLights in all. Colour temperatures vary by lamp (2700-4500 K).
+    const double area = W_ * L_;
+    bool window = false;
+    for (const Opening& o : openings_) window = window || !o.door;
+    int nCeil = area > 40 ? 2 + (rng_.chance(0.4) ? 1 : 0) : (area > 16 && rng_.chance(0.5)) ? 2 : 1;
+    nCeil = std::max(1, std::min(nCeil, kMaxLights - int(spaces_.size()) - (window ? 1 : 0)));
+    const double lampKelvin = rng_.uniform(2700, 4500);
+    const bool alongX = W_ > L_;
     for (int i = 0; i < nCeil; ++i) {
-        Vec3 pos(nCeil == 1 ? W_ / 2 : (W_ > L_ ? W_ * (i + 0.5) / 2 : W_ / 2), nCeil == 1 ? L_ / 2 : (W_ > L_ ? L_ / 2 : L_ * (i + 0.5) / 2), 0);
+        const double f = (i + 0.5) / nCeil;
+        Vec3 pos(alongX ? W_ * f : W_ / 2, alongX ? L_ / 2 : L_ * f, 0);
         pos[0] += rng_.uniform(-0.3, 0.3);
         pos[1] += rng_.uniform(-0.3, 0.3);
         int item = rng_.chance(0.85) ? pickItem(Role::CeilingLamp, 1.2, 1.2, std::min(0.9, H_ - 1.9)) : -1;
         double bottom = H_ - 0.05;
         if (item >= 0) {
-            const FurnitureItem& f = lib_.items[size_t(item)];
+            const FurnitureItem& fi = lib_.items[size_t(item)];
             Instance in;
             in.mesh = lib_.mesh(item);
-            bottom = H_ - f.height;
+            bottom = H_ - fi.height;
             Vec3 p(pos[0], pos[1], bottom);
             in.model = placeMatrix(p, rng_.uniform(0, CV_PI));
             in.id = nextId_++;
             in.label = "ceiling_lamp";
             in.item = item;
             in.center = p;
-            in.size = Vec3(f.width, f.depth, f.height);
+            in.size = Vec3(fi.width, fi.depth, fi.height);
             in.castShadow = false;
             sc_.instances.push_back(in);
         }
         Light L;
         L.position = Vec3(pos[0], pos[1], std::max(1.7, bottom - 0.08));
-        L.color = warm;
-        L.intensity = float(rng_.uniform(5.0, 9.0) / nCeil);
+        L.color = kelvinColor(lampKelvin + rng_.uniform(-200, 200));
+        L.intensity = float(rng_.uniform(5.0, 9.0) * std::sqrt(std::max(1.0, area / 16.0)) / nCeil);
+        sc_.lights.push_back(L);
+    }
+    for (const SpacePlan& sp : spaces_) {
+        if (int(sc_.lights.size()) >= kMaxLights - (window ? 1 : 0)) break;
+        Light L;
+        L.position = Vec3(sp.x0 + sp.W / 2, sp.y0 + sp.L / 2, H_ - 0.1);
+        L.color = kelvinColor(rng_.uniform(2700, 5000));
+        L.intensity = float(rng_.uniform(2.0, 7.0));
         sc_.lights.push_back(L);
     }
     // Daylight through a window, if any: a cool light just inside the opening.
     for (const Opening& o : openings_) {
-        if (o.door || sc_.lights.size() >= 3) continue;
+        if (o.door || int(sc_.lights.size()) >= kMaxLights) continue;
         const WallDef& wd = walls_[size_t(o.wall)];
         Light L;
         L.position = wd.start + wd.dir * (0.5 * (o.s0 + o.s1)) + wd.n * 0.25 + Vec3(0, 0, 0.5 * (o.z0 + o.z1) + 0.2);
-        L.color = cv::Vec3f(0.85f, 0.93f, 1.05f);
+        L.color = kelvinColor(rng_.uniform(5500, 6500));
+        L.color[2] *= 1.05f;
         L.intensity = float(rng_.uniform(2.0, 7.0));
         sc_.lights.push_back(L);
         break;
     }
-    double amb = rng_.uniform(0.18, 0.35);
+    double amb = rng_.uniform(0.12, 0.35);
     sc_.ambientSky = cv::Vec3f(float(amb * 1.0), float(amb * 1.0), float(amb * 1.05));
     sc_.ambientGround = cv::Vec3f(float(amb * 0.55), float(amb * 0.5), float(amb * 0.45));
 }
@@ -932,15 +1052,26 @@ Scene Builder::build(const SceneOptions& opt) {
     }
     sc_ = Scene();
     sc_.roomType = type;
-    if (type == "bathroom") { W_ = rng_.uniform(1.8, 3.2); L_ = rng_.uniform(2.0, 3.5); }
-    else if (type == "kitchen") { W_ = rng_.uniform(2.6, 4.8); L_ = rng_.uniform(2.8, 5.0); }
-    else if (type == "living_room" || type == "dining_room") { W_ = rng_.uniform(3.4, 6.5); L_ = rng_.uniform(3.4, 6.5); }
-    else { W_ = rng_.uniform(2.8, 5.0); L_ = rng_.uniform(2.8, 5.0); }
-    H_ = rng_.uniform(2.4, 2.9);
+    // Plan sizes as in real homes and offices: 2 x 2.5 m bathrooms up to 8 x 12 m open-plan living
+    // rooms and offices (skewed towards the smaller sizes), ceilings 2.4-3.2 m.
+    auto skewed = [&](double lo, double hi) { return lo + (hi - lo) * std::pow(rng_.uniform(), 1.2); };
+    if (type == "bathroom") { W_ = rng_.uniform(2.0, 3.2); L_ = rng_.uniform(2.5, 3.8); }
+    else if (type == "kitchen") { W_ = rng_.uniform(2.6, 5.5); L_ = skewed(3.0, 6.5); }
+    else if (type == "living_room") { W_ = skewed(3.5, 8.0); L_ = skewed(4.0, 12.0); }
+    else if (type == "office") { W_ = skewed(3.0, 8.0); L_ = skewed(3.5, 10.0); }
+    else if (type == "dining_room") { W_ = rng_.uniform(3.0, 6.0); L_ = skewed(3.5, 7.0); }
+    else if (type == "kids_room") { W_ = rng_.uniform(2.8, 4.5); L_ = rng_.uniform(3.0, 4.5); }
+    else { W_ = rng_.uniform(2.8, 5.0); L_ = skewed(3.0, 6.5); }
+    if (rng_.chance(0.5)) std::swap(W_, L_);
+    H_ = skewed(2.4, 3.2);
     sc_.roomW = W_; sc_.roomL = L_; sc_.roomH = H_;
+    texSeed_ = rng_.next();
     walls_ = wallDefs(W_, L_);
     addOpenings(1 + (rng_.chance(0.15) ? 1 : 0), type == "bathroom" ? rng_.randint(2) : 1 + rng_.randint(2) - (rng_.chance(0.15) ? 1 : 0));
+    addSpaces(type);
     furnish(type);
+    for (const SpacePlan& sp : spaces_) furnishSpace(sp);
+    clutter(type);
     decorate(type);
     shell();
     lights();
@@ -1003,10 +1134,24 @@ Mat4 cameraPose(const Vec3& p, double yaw, double pitch, double roll) {
     return Mat4(xr[0], yr[0], f[0], p[0], xr[1], yr[1], f[1], p[1], xr[2], yr[2], f[2], p[2], 0, 0, 0, 1);
 }
 
+// NYU's hand-held Kinect: 0.9-1.8 m high, pitch -35..+10 degrees, roll within +-5 degrees. 60 %
+// of the poses stand near a wall looking across the room (as a person filming a room does); half of
+// the poses in a room with a space beyond an opening look into that space.
 Mat4 sampleCameraPose(const Scene& s, Rng& rng) {
+    const double maxPitch = 10.0 * CV_PI / 180, minPitch = -35.0 * CV_PI / 180, maxRoll = 5.0 * CV_PI / 180;
     for (int t = 0; t < 100; ++t) {
         const double m = 0.35;
-        Vec3 p(rng.uniform(m, s.roomW - m), rng.uniform(m, s.roomL - m), rng.uniform(0.9, 1.7));
+        Vec3 p(rng.uniform(m, s.roomW - m), rng.uniform(m, s.roomL - m), rng.uniform(0.9, 1.8));
+        Vec3 target(rng.uniform(0.2, s.roomW - 0.2), rng.uniform(0.2, s.roomL - 0.2), rng.uniform(0.2, 1.1));
+        if (rng.chance(0.6)) {  // near one wall, looking at the far half of the room
+            const int w = rng.randint(4);
+            const double d = rng.uniform(m, std::min(1.2, 0.5 * std::min(s.roomW, s.roomL)));
+            const double fx = rng.uniform(0.5, 1.0) * s.roomW - 0.2, fy = rng.uniform(0.5, 1.0) * s.roomL - 0.2;
+            if (w == 0) { p[1] = d; target[1] = fy; }
+            else if (w == 1) { p[0] = s.roomW - d; target[0] = s.roomW - fx; }
+            else if (w == 2) { p[1] = s.roomL - d; target[1] = s.roomL - fy; }
+            else { p[0] = d; target[0] = fx; }
+        }
         bool inside = false;
         for (const Instance& in : s.instances) {
             if (in.item < 0 || in.label == "rug" || in.label == "door" || in.label == "window") continue;
@@ -1016,15 +1161,18 @@ Mat4 sampleCameraPose(const Scene& s, Rng& rng) {
                 inside = true;
         }
         if (inside) continue;
-        // Look towards a point in the far part of the room (NYU: standing at a side, looking in).
-        Vec3 target(rng.uniform(0.2, s.roomW - 0.2), rng.uniform(0.2, s.roomL - 0.2), rng.uniform(0.2, 1.1));
+        if (!s.spaces.empty() && rng.chance(0.5)) {  // through an opening, at a point inside the space
+            const Scene::Space& sp = s.spaces[size_t(rng.randint(int(s.spaces.size())))];
+            target = Vec3(sp.plan.x + sp.plan.width * rng.uniform(0.25, 0.75), sp.plan.y + sp.plan.height * rng.uniform(0.25, 0.75),
+                          rng.uniform(0.4, 1.4));
+        }
         Vec3 d = target - p;
         double horiz = std::hypot(d[0], d[1]);
         if (horiz < 1.5) continue;
         double yaw = std::atan2(d[1], d[0]) + rng.uniform(-0.15, 0.15);
-        double pitch = std::atan2(d[2], horiz) + rng.uniform(-0.08, 0.08);
-        pitch = std::clamp(pitch, -0.6, 0.05);
-        double roll = rng.normal() * 0.035;
+        double pitch = std::atan2(d[2], horiz) + rng.uniform(-0.12, 0.12);
+        pitch = std::clamp(pitch, minPitch, maxPitch);
+        double roll = std::clamp(rng.normal() * 0.035, -maxRoll, maxRoll);
         return cameraPose(p, yaw, pitch, roll);
     }
     return cameraPose(Vec3(0.4, 0.4, 1.3), std::atan2(s.roomL, s.roomW), -0.2, 0);

@@ -120,8 +120,15 @@ struct AssetPaths {
     std::vector<std::string> furniture;  // .sh3f files
     std::string jar;                     // sweethome3d.jar (textures); may be empty
     std::vector<std::string> hdris;      // equirectangular .exr window views; may be empty
+    std::vector<std::string> photos;     // wallpaper photographs (posters, photo prints); may be empty
+    std::string photoTextures;           // ufoai-textures' 0textures.pk3 (a zip of photo-derived textures); may be empty
     static AssetPaths discover(const std::string& furnitureDir = "/usr/share/sweethome3d/furniture");
+    // The optional asset packages that are missing, as "what (Debian package)" lines; empty when all are there.
+    std::vector<std::string> missingOptional() const;
 };
+
+// Photo-derived surface texture from ufoai-textures, by use.
+enum class PhotoSurface { Floor, Wall, Ceiling };
 
 // ---------------------------------------------------------------------------------------------
 // Meshes.
@@ -159,6 +166,7 @@ struct Instance {
     double yaw = 0;
     bool castShadow = true;
 };
+constexpr int kMaxLights = 4;  // lights the renderer shades (each with a shadow map); the rest are ignored
 struct Light {
     Vec3 position{0, 0, 2.5};
     cv::Vec3f color{1, 1, 1};
@@ -175,6 +183,11 @@ struct Scene {
     double hdriYaw = 0;
     cv::Vec3f skyColor{0.6f, 0.7f, 0.9f};
     std::vector<cv::Rect2d> openings;  // unused by the renderer, for metadata
+    // Spaces beyond the room's walls, seen through openings: a corridor, a neighbouring room, or
+    // the other wing of an open-plan (L-shaped) space. Plan boxes in world metres.
+    struct Space { std::string kind; cv::Rect2d plan; Vec3 doorway; };
+    std::vector<Space> spaces;
+    std::vector<std::string> assetCredits;  // attribution lines of the photos / textures this scene uses
 };
 
 // Library: catalogs + lazily loaded meshes, textures and HDRIs (single-threaded use).
@@ -183,6 +196,11 @@ public:
     explicit Library(const AssetPaths& paths);
     std::vector<FurnitureItem> items;
     std::vector<TextureItem> floorTextures, wallTextures;
+    std::vector<TextureItem> photoFloors, photoWalls, photoCeilings;  // ufoai-textures entries
+    size_t photoCount() const { return paths_.photos.size(); }
+    const std::string& photoPath(int i) const { return paths_.photos[size_t(i)]; }
+    cv::Mat photo(int i);                   // 8-bit BGR, at most 1024 px wide, cached
+    static std::string photoCredit(const std::string& path);  // attribution line of a wallpaper photo
     std::vector<std::vector<int>> byRole;  // Role -> item indices
     std::shared_ptr<Mesh> mesh(int item);
     cv::Mat texture(const TextureItem& t);  // decoded, cached
@@ -196,7 +214,9 @@ private:
     std::map<int, std::shared_ptr<Mesh>> meshes_;
     std::map<std::string, cv::Mat> textures_;
     std::map<int, cv::Mat> hdris_;
+    std::map<int, cv::Mat> photos_;
     const ZipArchive& zip(const std::string& path);
+    void classifyPhotoTextures(const ZipArchive& pk3);
 };
 
 struct SceneOptions {
