@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <iostream>
 #include <set>
 #include <sstream>
@@ -57,10 +58,15 @@ cv::Mat toneMap(const cv::Mat& lin, Rng& rng, double sensorNoise, bool blur) {
         }
     }
     double logAvg = std::exp(sumLog / std::max<size_t>(n, 1));
-    double key = 0.30 * std::exp(rng.normal() * 0.15);
+    double key = 0.30 * std::exp(rng.normal() * 0.25);
     double exposure = key / std::max(logAvg, 1e-4);
+    // Auto white balance: a camera corrects the lamps' colour temperature towards grey, but only in
+    // part (strength 0.4-0.9 of a grey-world correction), then leaves a small random cast.
+    cv::Scalar mean = cv::mean(lin);
+    const double grey = (mean[0] + mean[1] + mean[2]) / 3, awb = rng.uniform(0.4, 0.9);
     cv::Vec3d cast(1 + 0.035 * rng.normal(), 1 + 0.02 * rng.normal(), 1 + 0.035 * rng.normal());
-    const double vign = rng.uniform(0.05, 0.25);
+    for (int c = 0; c < 3; ++c) cast[c] *= std::pow(std::clamp(grey / std::max(mean[c], 1e-6), 0.25, 4.0), awb);
+    const double vign = rng.uniform(0.05, 0.35);
     const double cxn = lin.cols * 0.5, cyn = lin.rows * 0.5, rmax2 = cxn * cxn + cyn * cyn;
     // 1024-entry LUT for the filmic curve + sRGB (input clamped to 16x white).
     std::vector<float> lut(4097);
@@ -89,6 +95,15 @@ cv::Mat toneMap(const cv::Mat& lin, Rng& rng, double sensorNoise, bool blur) {
     if (blur) {
         double s = rng.uniform(0.45, 0.8);
         cv::GaussianBlur(f, f, cv::Size(0, 0), s, s, cv::BORDER_REPLICATE);
+        if (rng.chance(0.15)) {  // hand shake: a short linear motion blur
+            const int len = 2 + rng.randint(5);
+            const double ang = rng.uniform(0, CV_PI);
+            cv::Mat k = cv::Mat::zeros(2 * len + 1, 2 * len + 1, CV_32F);
+            cv::line(k, cv::Point(int(len - len * std::cos(ang)), int(len - len * std::sin(ang))),
+                     cv::Point(int(len + len * std::cos(ang)), int(len + len * std::sin(ang))), cv::Scalar(1), 1, cv::LINE_AA);
+            k /= cv::sum(k)[0];
+            cv::filter2D(f, f, -1, k, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+        }
     }
     if (sensorNoise > 0) {
         cv::Mat noise(f.size(), CV_32FC3);
@@ -266,31 +281,256 @@ cv::Mat contactSheet(const std::string& dir, int maxFrames, int pairsPerRow) {
     return sheet;
 }
 
+namespace {
+
+std::atomic<bool> gStop{false};
+
+// list.txt, written as frames finish: a row is appended (and flushed) only once its frame's files
+// are on disk and every earlier frame's row is, so an interrupted run leaves a valid list of the
+// frames written so far, in frame order.
+class FrameList {
+public:
+    FrameList(const fs::path& path, bool append) : path_(path), out_(path, append ? std::ios::app : std::ios::trunc) {
+        if (!out_) throw std::runtime_error("cannot write " + path.string() + ": choose a writable --output folder");
+    }
+    void add(int frame, const std::string& rgb, const std::string& depth) {
+        std::lock_guard<std::mutex> lk(mu_);
+        if (first_ < 0) first_ = frame;
+        rows_[frame] = rgb + " " + depth + "\n";
+    }
+    void done(int frame) {
+        std::lock_guard<std::mutex> lk(mu_);
+        finished_.insert(frame);
+        while (first_ >= 0 && finished_.count(first_)) {
+            out_ << rows_[first_];
+            rows_.erase(first_);
+            finished_.erase(first_);
+            ++first_;
+        }
+        out_.flush();
+        if (!out_) throw std::runtime_error("cannot write " + path_.string() + " (disk full?)");
+    }
+private:
+    fs::path path_;
+    std::ofstream out_;
+    std::mutex mu_;
+    std::map<int, std::string> rows_;
+    std::set<int> finished_;
+    int first_ = -1;
+};
+
+// Everything that changes the frames except --count (a longer run starts with the same frames).
+std::string optionsKey(const GeneratorOptions& o) {
+    std::ostringstream s;
+    s << "world=indoor-v2 seed=" << o.seed << " size=" << o.height << "x" << o.width << " views=" << o.viewsPerScene
+      << " jpeg=" << o.jpeg << " kinect=" << o.kinectNoise << " noise=" << num(o.sensorNoise) << " blur=" << o.blur
+      << " room=" << (o.roomType.empty() ? "any" : o.roomType) << " msaa=" << o.render.msaa << " shadows=" << o.render.shadows
+      << " shadow_size=" << o.render.shadowSize << " ssao=" << o.render.ssao << " assets=" << (o.allowMissingAssets ? "any" : "all");
+    return s.str();
+}
+
+void writeInfo(const fs::path& dir, const GeneratorOptions& opt, const Intrinsics& K, int frames) {
+    std::ofstream inf(dir / "info.json");
+    inf << "{\"generator\": \"tstdepth_synth\", \"world\": \"indoor-v2\", \"seed\": " << opt.seed << ", \"count\": " << opt.count
+        << ", \"frames\": " << frames << ", \"views_per_scene\": " << opt.viewsPerScene << ", \"width\": " << K.width << ", \"height\": " << K.height
+        << ", \"fx\": " << num(K.fx) << ", \"fy\": " << num(K.fy) << ", \"cx\": " << num(K.cx) << ", \"cy\": " << num(K.cy)
+        << ", \"depth_unit\": \"mm\", \"kinect_noise\": " << (opt.kinectNoise ? "true" : "false") << ", \"options\": \"" << jsonEscape(optionsKey(opt))
+        << "\"}\n";
+}
+
+// Where an interrupted run stopped: the frames listed, and the scene and view of the last one.
+struct ResumePoint {
+    int frames = 0;           // rows in list.txt
+    int sceneIndex = 0;       // scene of the last listed frame
+    int lastView = -1;        // its view index
+    int sceneFirstFrame = 0;  // the frame count when that scene began
+};
+
+std::string readMetaString(const cv::FileStorage& fsr, const char* key) {
+    cv::FileNode n = fsr[key];
+    return n.isString() ? std::string(n) : std::string();
+}
+
+ResumePoint findResumePoint(const fs::path& dir, const GeneratorOptions& opt, std::map<std::string, std::string>& credits) {
+    ResumePoint rp;
+    const fs::path info = dir / "info.json";
+    if (!fs::exists(info)) return rp;  // nothing written yet: start afresh
+    {
+        cv::FileStorage fsr(info.string(), cv::FileStorage::READ | cv::FileStorage::FORMAT_JSON);
+        if (!fsr.isOpened()) throw std::runtime_error(info.string() + " is not readable JSON: remove the folder or choose another --output");
+        const std::string was = readMetaString(fsr, "options");
+        if (was != optionsKey(opt))
+            throw std::runtime_error("--resume: " + dir.string() + " was made with other options (" + (was.empty() ? "unknown" : was) +
+                                     "), not " + optionsKey(opt) + ": repeat the first run's options");
+    }
+    // Rows up to the last complete line (a kill -9 can leave a partial last line).
+    std::ifstream lf(dir / "list.txt", std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(lf)), std::istreambuf_iterator<char>());
+    text.resize(text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
+    std::vector<std::string> rows;
+    std::istringstream ss(text);
+    for (std::string line; std::getline(ss, line);)
+        if (!line.empty()) rows.push_back(line);
+    std::ofstream(dir / "list.txt", std::ios::binary | std::ios::trunc) << text;
+    rp.frames = int(rows.size());
+    std::string lastScene;
+    int lastSceneFrames = 0;
+    for (size_t i = 0; i < rows.size(); ++i) {
+        const std::string rgb = rows[i].substr(0, rows[i].find(' '));
+        const std::string scene = rgb.substr(0, rgb.find('/'));
+        const std::string stem = rgb.substr(rgb.find("rgb_") + 4, 5);
+        cv::FileStorage meta((dir / scene / ("meta_" + stem + ".json")).string(), cv::FileStorage::READ | cv::FileStorage::FORMAT_JSON);
+        if (!meta.isOpened()) throw std::runtime_error("--resume: the metadata of listed frame " + rgb + " is missing: the folder is damaged");
+        for (const char* key : {"credits", "asset_credits"})
+            for (const auto& n : meta[key])
+                if (n.isString()) credits[std::string(n)] = std::string(n);
+        lastSceneFrames = scene == lastScene ? lastSceneFrames + 1 : 1;
+        lastScene = scene;
+        if (i + 1 == rows.size()) {
+            rp.sceneIndex = int(meta["scene_index"]);
+            rp.lastView = int(meta["view"]);
+        }
+    }
+    rp.sceneFirstFrame = rp.frames - lastSceneFrames;
+    return rp;
+}
+
+// Camera height, pitch and roll (degrees) of a pose from cameraPose().
+cv::Vec3d poseAngles(const Mat4& T) {
+    const Vec3 f(T(0, 2), T(1, 2), T(2, 2)), x(T(0, 0), T(1, 0), T(2, 0));
+    Vec3 h = f.cross(Vec3(0, 0, 1));
+    h /= std::max(1e-12, cv::norm(h));
+    const Vec3 y0 = f.cross(h);
+    return {T(2, 3), std::asin(std::clamp(f[2], -1.0, 1.0)) * 180 / CV_PI, std::atan2(x.dot(y0), x.dot(h)) * 180 / CV_PI};
+}
+
+// The per-frame metadata (meta_*.json); fills `creditLines` with the attributions the frame needs.
+std::string frameMetadata(const Scene& scene, Library& lib, const Intrinsics& K, const GeneratorOptions& opt, const Mat4& pose,
+                          const cv::Mat& instance, int frame, int sceneIndex, int view, const std::string& sceneName,
+                          const std::string& rgbRel, const std::string& depthRel, const std::string& instName,
+                          std::vector<std::string>& creditLines) {
+    std::map<int, int> pix;
+    for (int y = 0; y < instance.rows; ++y) {
+        const int* p = instance.ptr<int>(y);
+        for (int x = 0; x < instance.cols; ++x) ++pix[p[x]];
+    }
+    const cv::Vec3d hpr = poseAngles(pose);
+    std::ostringstream js;
+    js << "{\n  \"frame\": " << frame << ",\n  \"scene\": \"" << sceneName << "\",\n  \"scene_index\": " << sceneIndex << ",\n  \"view\": " << view
+       << ",\n  \"world\": \"indoor-v2\",\n  \"room_type\": \"" << scene.roomType << "\",\n  \"room_size_m\": [" << num(scene.roomW, 4) << ", "
+       << num(scene.roomL, 4) << ", " << num(scene.roomH, 4) << "],\n";
+    js << "  \"spaces\": [";
+    for (size_t i = 0; i < scene.spaces.size(); ++i) {
+        const Scene::Space& s = scene.spaces[i];
+        js << (i ? ", " : "") << "{\"kind\": \"" << s.kind << "\", \"plan_m\": [" << num(s.plan.x, 4) << ", " << num(s.plan.y, 4) << ", "
+           << num(s.plan.width, 4) << ", " << num(s.plan.height, 4) << "]}";
+    }
+    js << "],\n";
+    js << "  \"rgb\": \"" << rgbRel << "\",\n  \"depth\": \"" << depthRel << "\",\n  \"depth_unit\": \"millimetre, z along the optical axis, 0 = invalid\",\n";
+    js << "  \"depth_noise\": \"" << (opt.kinectNoise ? "kinect" : "none") << "\",\n";
+    js << "  \"instance\": \"" << instName << "\",\n  \"instance_encoding\": \"uint16 id, 0 = background/outside, 1 floor, 2 ceiling, 3-6 walls, 7 baseboard, 8 corridor, >= 10 objects\",\n";
+    js << "  \"intrinsics\": {\"width\": " << K.width << ", \"height\": " << K.height << ", \"fx\": " << num(K.fx) << ", \"fy\": " << num(K.fy)
+       << ", \"cx\": " << num(K.cx) << ", \"cy\": " << num(K.cy) << "},\n";
+    js << "  \"camera_height_m\": " << num(hpr[0], 4) << ",\n  \"camera_pitch_deg\": " << num(hpr[1], 3) << ",\n  \"camera_roll_deg\": " << num(hpr[2], 3) << ",\n";
+    js << "  \"camera_frame\": \"OpenCV: x right, y down, z forward\",\n  \"world_frame\": \"metres, z up, floor at z = 0, room spans [0, W] x [0, L]\",\n";
+    js << "  \"camera_to_world\": [";
+    for (int r = 0; r < 4; ++r) {
+        js << (r ? ", " : "") << "[";
+        for (int c = 0; c < 4; ++c) js << (c ? ", " : "") << num(pose(r, c), 7);
+        js << "]";
+    }
+    js << "],\n  \"lights\": [";
+    for (size_t i = 0; i < scene.lights.size(); ++i) {
+        const Light& L = scene.lights[i];
+        js << (i ? ", " : "") << "{\"position\": [" << num(L.position[0], 4) << ", " << num(L.position[1], 4) << ", " << num(L.position[2], 4)
+           << "], \"color\": [" << num(L.color[0], 3) << ", " << num(L.color[1], 3) << ", " << num(L.color[2], 3) << "], \"intensity\": " << num(L.intensity, 3) << "}";
+    }
+    js << "],\n  \"window_view\": \"" << (scene.hdri >= 0 ? fs::path(lib.hdriPath(scene.hdri)).filename().string() + " (Blender studio light, CC0, Greg Zaal / HDRI Haven)" : std::string("none")) << "\",\n";
+    js << "  \"objects\": [\n";
+    bool first = true;
+    for (const Instance& in : scene.instances) {
+        if (in.item < 0) continue;
+        const FurnitureItem& f = lib.items[size_t(in.item)];
+        int px = pix.count(int(in.id)) ? pix[int(in.id)] : 0;
+        js << (first ? "" : ",\n") << "    {\"id\": " << in.id << ", \"label\": \"" << jsonEscape(in.label) << "\", \"name\": \"" << jsonEscape(f.name)
+           << "\", \"catalog\": \"" << jsonEscape(f.catalog) << "\", \"category\": \"" << jsonEscape(f.category) << "\", \"creator\": \""
+           << jsonEscape(f.creator) << "\", \"license\": \"" << jsonEscape(f.license) << "\", \"position\": [" << num(in.center[0], 4) << ", "
+           << num(in.center[1], 4) << ", " << num(in.center[2], 4) << "], \"yaw\": " << num(in.yaw, 4) << ", \"size\": [" << num(in.size[0], 4)
+           << ", " << num(in.size[1], 4) << ", " << num(in.size[2], 4) << "], \"pixels\": " << px << "}";
+        first = false;
+        std::string line = f.name + " by " + (f.creator.empty() ? std::string("unknown") : f.creator) + " (" + f.catalog + "; " + f.license + ")";
+        if (f.ccBy() && std::find(creditLines.begin(), creditLines.end(), line) == creditLines.end()) creditLines.push_back(line);
+    }
+    js << "\n  ],\n  \"credits\": [";
+    for (size_t i = 0; i < creditLines.size(); ++i) js << (i ? ", " : "") << "\"" << jsonEscape(creditLines[i]) << "\"";
+    js << "],\n  \"asset_credits\": [";
+    std::vector<std::string> assets;
+    for (const std::string& a : scene.assetCredits)
+        if (std::find(assets.begin(), assets.end(), a) == assets.end()) assets.push_back(a);
+    for (size_t i = 0; i < assets.size(); ++i) js << (i ? ", " : "") << "\"" << jsonEscape(assets[i]) << "\"";
+    js << "]\n}\n";
+    creditLines.insert(creditLines.end(), assets.begin(), assets.end());
+    return js.str();
+}
+
+}  // namespace
+
+void requestStop() { gStop = true; }
+bool stopRequested() { return gStop; }
+
 GeneratorStats runGenerator(const GeneratorOptions& opt) {
     if (opt.output.empty()) throw std::runtime_error("--output=DIR is required");
+    if (opt.count < 1) throw std::runtime_error("--count must be at least 1");
+    if (opt.width < 16 || opt.height < 16 || opt.width > 8192 || opt.height > 8192)
+        throw std::runtime_error("--size must be HxW with both sides in [16, 8192], e.g. 240x320");
     const auto t0 = std::chrono::steady_clock::now();
     AssetPaths paths = AssetPaths::discover(opt.furnitureDir);
     if (paths.furniture.empty())
         throw std::runtime_error("no Sweet Home 3D furniture catalogs (*.sh3f) in " + opt.furnitureDir +
                                  ": install the Debian package sweethome3d-furniture");
+    const std::vector<std::string> missing = paths.missingOptional();
+    if (!missing.empty()) {
+        std::string list;
+        for (const std::string& m : missing) list += "\n  " + m;
+        if (!opt.allowMissingAssets)
+            throw std::runtime_error("asset packages missing (install them with apt-get, or pass --allow-missing-assets for frames "
+                                     "without them):" + list);
+        if (opt.progress) std::cerr << "tstdepth_synth: rendering without:" << list << "\n";
+    }
     Library lib(paths);
     if (lib.items.empty()) throw std::runtime_error("furniture catalogs could not be parsed");
-    if (paths.jar.empty() && opt.progress)
-        std::cerr << "tstdepth_synth: sweethome3d.jar not found (package sweethome3d): using procedural floor/wall textures only\n";
     const Intrinsics K = Intrinsics::nyu().scaled(opt.width, opt.height);
-    Renderer R(K, opt.render);
-    if (opt.progress) std::cerr << "tstdepth_synth: " << lib.items.size() << " furniture models, renderer " << R.glRenderer() << "\n";
 
-    fs::create_directories(opt.output);
-    GeneratorStats st;
-    struct Row { std::string rgb, depth; };
-    std::vector<Row> rows;
+    const fs::path dir = fs::path(opt.output);
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir)) throw std::runtime_error("cannot create the output folder " + dir.string() + ": " + ec.message());
+    {
+        const fs::path probe = dir / ".tstdepth_synth_write_test";
+        if (!std::ofstream(probe)) throw std::runtime_error("the output folder " + dir.string() + " is not writable: choose another --output");
+        fs::remove(probe, ec);
+    }
     std::mutex creditsMu;
     std::map<std::string, std::string> credits;  // key -> line
+    ResumePoint rp;
+    if (opt.resume) rp = findResumePoint(dir, opt, credits);
+    else if (fs::exists(dir / "list.txt") && fs::file_size(dir / "list.txt", ec) > 0)
+        throw std::runtime_error(dir.string() + " already holds frames (list.txt): pass --resume to continue that run, or choose an empty --output");
+    GeneratorStats st;
+    st.frames = rp.frames;
+    if (st.frames >= opt.count) {
+        if (opt.progress) std::cerr << "tstdepth_synth: " << dir.string() << " already has " << st.frames << " frames\n";
+        return st;
+    }
+    writeInfo(dir, opt, K, st.frames);
+    FrameList list(dir / "list.txt", rp.frames > 0);
+
+    Renderer R(K, opt.render);
+    if (opt.progress) std::cerr << "tstdepth_synth: " << lib.items.size() << " furniture models, renderer " << R.glRenderer() << "\n";
     WorkQueue pool(std::max(1, opt.threads));
     const std::string ext = opt.jpeg ? ".jpg" : ".png";
-    int sceneIdx = 0, emptyScenes = 0;
-    while (st.frames < opt.count) {
+    int sceneIdx = rp.sceneIndex, emptyScenes = 0, firstView = rp.lastView + 1, sceneFirstFrame = rp.frames > 0 ? rp.sceneFirstFrame : 0;
+    while (st.frames < opt.count && !gStop) {
         const uint64_t sceneSeed = hashCombine(opt.seed, uint64_t(sceneIdx));
         SceneOptions so;
         so.roomType = opt.roomType;
@@ -298,13 +538,15 @@ GeneratorStats runGenerator(const GeneratorOptions& opt) {
         char sname[96];
         std::snprintf(sname, sizeof(sname), "%s_%04d", scene->roomType.c_str(), sceneIdx);
         const std::string sceneName = sname;
-        ++sceneIdx;
+        const int thisScene = sceneIdx++;
         R.setScene(*scene, &lib);
         int objectsInScene = 0;
         for (const Instance& in : scene->instances) if (in.id >= 10 && in.label != "door" && in.label != "window") ++objectsInScene;
         int made = 0;
-        const int views = std::min(opt.viewsPerScene, opt.count - st.frames);
-        for (int v = 0; v < views; ++v) {
+        // The number of views a scene gets depends on the frames made before it, so that a resumed
+        // run walks the same views as an uninterrupted one.
+        const int views = std::min(opt.viewsPerScene, opt.count - sceneFirstFrame);
+        for (int v = firstView; v < views && st.frames < opt.count && !gStop; ++v) {
             Rng vr(hashCombine(sceneSeed, 1000 + uint64_t(v)));
             RenderOutput out;
             Mat4 pose;
@@ -321,110 +563,68 @@ GeneratorStats runGenerator(const GeneratorOptions& opt) {
             ++made;
             char fn[64];
             std::snprintf(fn, sizeof(fn), "%05d", frame);
-            Row row{sceneName + "/rgb_" + fn + ext, sceneName + "/sync_depth_" + fn + ".png"};
-            rows.push_back(row);
-            fs::create_directories(fs::path(opt.output) / sceneName);
+            const std::string rgbRel = sceneName + "/rgb_" + fn + ext, depthRel = sceneName + "/sync_depth_" + fn + ".png";
+            list.add(frame, rgbRel, depthRel);
+            fs::create_directories(dir / sceneName);
             const uint64_t frameSeed = hashCombine(sceneSeed, 5000 + uint64_t(v));
-            auto job = [&, scene, out, pose, row, frame, frameSeed, sceneName, fnS = std::string(fn)]() {
+            auto job = [&, scene, out, pose, rgbRel, depthRel, frame, frameSeed, sceneName, thisScene, v, fnS = std::string(fn)]() {
                 Rng fr(frameSeed);
                 cv::Mat rgb = toneMap(out.color, fr, opt.sensorNoise, opt.blur);
                 cv::Mat depthM = opt.kinectNoise ? kinectDepth(out.depth, out.instance, fr) : out.depth;
                 cv::Mat mm = depthToMillimetres(depthM);
                 cv::Mat ids;
                 out.instance.convertTo(ids, CV_16U);
-                const fs::path dir = fs::path(opt.output);
                 std::vector<int> params;
                 if (opt.jpeg) params = {cv::IMWRITE_JPEG_QUALITY, 95};
                 else params = {cv::IMWRITE_PNG_COMPRESSION, 1};
-                if (!cv::imwrite((dir / row.rgb).string(), rgb, params)) throw std::runtime_error("cannot write " + row.rgb);
+                if (!cv::imwrite((dir / rgbRel).string(), rgb, params)) throw std::runtime_error("cannot write " + rgbRel);
                 const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, 1};
-                if (!cv::imwrite((dir / row.depth).string(), mm, png)) throw std::runtime_error("cannot write " + row.depth);
+                if (!cv::imwrite((dir / depthRel).string(), mm, png)) throw std::runtime_error("cannot write " + depthRel);
                 const std::string instName = sceneName + "/instance_" + fnS + ".png";
-                cv::imwrite((dir / instName).string(), ids, png);
-                // Metadata.
-                std::map<int, int> pix;
-                for (int y = 0; y < out.instance.rows; ++y) {
-                    const int* p = out.instance.ptr<int>(y);
-                    for (int x = 0; x < out.instance.cols; ++x) ++pix[p[x]];
-                }
-                std::ostringstream js;
-                js << "{\n  \"frame\": " << frame << ",\n  \"scene\": \"" << sceneName << "\",\n  \"room_type\": \"" << scene->roomType
-                   << "\",\n  \"room_size_m\": [" << num(scene->roomW, 4) << ", " << num(scene->roomL, 4) << ", " << num(scene->roomH, 4) << "],\n";
-                js << "  \"rgb\": \"" << row.rgb << "\",\n  \"depth\": \"" << row.depth << "\",\n  \"depth_unit\": \"millimetre, z along the optical axis, 0 = invalid\",\n";
-                js << "  \"depth_noise\": \"" << (opt.kinectNoise ? "kinect" : "none") << "\",\n";
-                js << "  \"instance\": \"" << instName << "\",\n  \"instance_encoding\": \"uint16 id, 0 = background/outside, 1 floor, 2 ceiling, 3-6 walls, 7 baseboard, 8 corridor, >= 10 objects\",\n";
-                js << "  \"intrinsics\": {\"width\": " << K.width << ", \"height\": " << K.height << ", \"fx\": " << num(K.fx) << ", \"fy\": " << num(K.fy)
-                   << ", \"cx\": " << num(K.cx) << ", \"cy\": " << num(K.cy) << "},\n";
-                js << "  \"camera_frame\": \"OpenCV: x right, y down, z forward\",\n  \"world_frame\": \"metres, z up, floor at z = 0, room spans [0, W] x [0, L]\",\n";
-                js << "  \"camera_to_world\": [";
-                for (int r = 0; r < 4; ++r) {
-                    js << (r ? ", " : "") << "[";
-                    for (int c = 0; c < 4; ++c) js << (c ? ", " : "") << num(pose(r, c), 7);
-                    js << "]";
-                }
-                js << "],\n  \"lights\": [";
-                for (size_t i = 0; i < scene->lights.size(); ++i) {
-                    const Light& L = scene->lights[i];
-                    js << (i ? ", " : "") << "{\"position\": [" << num(L.position[0], 4) << ", " << num(L.position[1], 4) << ", " << num(L.position[2], 4)
-                       << "], \"color\": [" << num(L.color[0], 3) << ", " << num(L.color[1], 3) << ", " << num(L.color[2], 3) << "], \"intensity\": " << num(L.intensity, 3) << "}";
-                }
-                js << "],\n  \"window_view\": \"" << (scene->hdri >= 0 ? fs::path(lib.hdriPath(scene->hdri)).filename().string() + " (Blender studio light, CC0, Greg Zaal / HDRI Haven)" : std::string("none")) << "\",\n";
-                js << "  \"objects\": [\n";
+                if (!cv::imwrite((dir / instName).string(), ids, png)) throw std::runtime_error("cannot write " + instName);
                 std::vector<std::string> creditLines;
-                bool first = true;
-                for (const Instance& in : scene->instances) {
-                    if (in.item < 0) continue;
-                    const FurnitureItem& f = lib.items[size_t(in.item)];
-                    int px = pix.count(int(in.id)) ? pix[int(in.id)] : 0;
-                    js << (first ? "" : ",\n") << "    {\"id\": " << in.id << ", \"label\": \"" << jsonEscape(in.label) << "\", \"name\": \"" << jsonEscape(f.name)
-                       << "\", \"catalog\": \"" << jsonEscape(f.catalog) << "\", \"category\": \"" << jsonEscape(f.category) << "\", \"creator\": \""
-                       << jsonEscape(f.creator) << "\", \"license\": \"" << jsonEscape(f.license) << "\", \"position\": [" << num(in.center[0], 4) << ", "
-                       << num(in.center[1], 4) << ", " << num(in.center[2], 4) << "], \"yaw\": " << num(in.yaw, 4) << ", \"size\": [" << num(in.size[0], 4)
-                       << ", " << num(in.size[1], 4) << ", " << num(in.size[2], 4) << "], \"pixels\": " << px << "}";
-                    first = false;
-                    std::string line = f.name + " by " + (f.creator.empty() ? std::string("unknown") : f.creator) + " (" + f.catalog + "; " + f.license + ")";
-                    if (f.ccBy() && std::find(creditLines.begin(), creditLines.end(), line) == creditLines.end()) creditLines.push_back(line);
+                const std::string js = frameMetadata(*scene, lib, K, opt, pose, out.instance, frame, thisScene, v, sceneName, rgbRel, depthRel,
+                                                     instName, creditLines);
+                const fs::path metaPath = dir / (sceneName + "/meta_" + fnS + ".json");
+                std::ofstream mf(metaPath);
+                mf << js;
+                mf.close();
+                if (!mf) throw std::runtime_error("cannot write " + metaPath.string());
+                {
+                    std::lock_guard<std::mutex> lk(creditsMu);
+                    for (const std::string& l : creditLines) credits[l] = l;
                 }
-                js << "\n  ],\n  \"credits\": [";
-                for (size_t i = 0; i < creditLines.size(); ++i) js << (i ? ", " : "") << "\"" << jsonEscape(creditLines[i]) << "\"";
-                js << "]\n}\n";
-                std::ofstream(dir / (sceneName + "/meta_" + fnS + ".json")) << js.str();
-                std::lock_guard<std::mutex> lk(creditsMu);
-                for (const std::string& l : creditLines) credits[l] = l;
+                list.done(frame);
             };
             pool.push(job);
             if (opt.progress) {
                 double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                 int w = 30, fill = int(w * double(st.frames) / opt.count);
                 std::fprintf(stderr, "\r[%s%s] %d/%d frames, %d scenes, %.2f frames/s ", std::string(size_t(fill), '#').c_str(),
-                             std::string(size_t(w - fill), ' ').c_str(), st.frames, opt.count, sceneIdx, st.frames / std::max(sec, 1e-9));
+                             std::string(size_t(w - fill), ' ').c_str(), st.frames, opt.count, sceneIdx,
+                             (st.frames - rp.frames) / std::max(sec, 1e-9));
                 std::fflush(stderr);
             }
         }
+        firstView = 0;
+        sceneFirstFrame = st.frames;
         if (made == 0 && ++emptyScenes > 50 + opt.count)
             throw std::runtime_error("no acceptable views found; the scene grammar or assets look broken");
     }
     pool.finish();
     if (opt.progress) std::fprintf(stderr, "\n");
-    st.scenes = sceneIdx;
+    st.scenes = sceneIdx - rp.sceneIndex;
+    st.interrupted = st.frames < opt.count;
     {
-        std::ofstream lf(fs::path(opt.output) / "list.txt");
-        for (const Row& r : rows) lf << r.rgb << " " << r.depth << "\n";
-    }
-    {
-        std::ofstream cf(fs::path(opt.output) / "CREDITS.txt");
-        cf << "Furniture models from the Sweet Home 3D catalogs (Debian package sweethome3d-furniture).\n"
-              "CC-BY 3.0 models used in this data set (attribution required):\n";
+        std::ofstream cf(dir / "CREDITS.txt");
+        cf << "Attribution for the assets in this data set (tstdepth_synth):\n"
+              "  furniture: Sweet Home 3D catalogs (Debian package sweethome3d-furniture); CC0 models (BlendSwap-CC-0) need no credit;\n"
+              "  window views and some prints: Blender studio-light HDRIs (blender-data; CC0, Greg Zaal, HDRI Haven);\n"
+              "  floor/wall textures: Sweet Home 3D default textures (sweethome3d; eTeks, GPL / CC-BY 3.0) where used.\n"
+              "Models, photos and textures used (attribution required):\n";
         for (auto& kv : credits) cf << "  " << kv.first << "\n";
-        cf << "CC0 models (BlendSwap-CC-0) need no credit. Window views: Blender studio-light HDRIs (CC0, Greg Zaal, HDRI Haven).\n"
-              "Floor/wall textures: Sweet Home 3D default textures (eTeks, GPL / CC-BY 3.0) where used.\n";
     }
-    {
-        std::ofstream inf(fs::path(opt.output) / "info.json");
-        inf << "{\"generator\": \"tstdepth_synth\", \"seed\": " << opt.seed << ", \"count\": " << opt.count << ", \"views_per_scene\": " << opt.viewsPerScene
-            << ", \"width\": " << K.width << ", \"height\": " << K.height << ", \"fx\": " << num(K.fx) << ", \"fy\": " << num(K.fy) << ", \"cx\": " << num(K.cx)
-            << ", \"cy\": " << num(K.cy) << ", \"depth_unit\": \"mm\", \"kinect_noise\": " << (opt.kinectNoise ? "true" : "false") << "}\n";
-    }
+    writeInfo(dir, opt, K, st.frames);
     st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return st;
 }

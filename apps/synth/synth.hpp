@@ -282,10 +282,17 @@ struct GeneratorOptions {
     std::string roomType;     // force a room type
     int maxScenesPerRoomType = 0;
     std::string furnitureDir = "/usr/share/sweethome3d/furniture";
+    bool resume = false;             // continue the run in `output` (same options) instead of refusing a used folder
+    bool allowMissingAssets = false; // render without the optional photo / texture / HDRI packages
     RenderSettings render;
 };
-struct GeneratorStats { int frames = 0, scenes = 0, rejected = 0; double seconds = 0; };
+struct GeneratorStats { int frames = 0, scenes = 0, rejected = 0; double seconds = 0; bool interrupted = false; };
+// Throws std::runtime_error with a message that names the fix (bad options, missing packages, an
+// unwritable folder). Stops after the frame in progress once requestStop() is called (a signal
+// handler may call it); list.txt then lists every frame written, and `resume` continues.
 GeneratorStats runGenerator(const GeneratorOptions& opt);
+void requestStop();
+bool stopRequested();
 
 // Contact sheet of the first frames of a generated folder: RGB | depth (turbo, 0-8 m) pairs.
 cv::Mat contactSheet(const std::string& dir, int maxFrames = 12, int pairsPerRow = 2);

@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 #include <zip.h>
 
+#include <csignal>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -331,4 +335,169 @@ TEST(SynthEndToEnd, FewFramesListAndDeterminism) {
     std::string rgbA, depthA;
     la >> rgbA >> depthA;
     EXPECT_NE(readFile(a / rgbA), readFile(c / rgbC));
+}
+
+// ---------------------------------------------------------------------------------------------
+// The v2 world's guarantees: NYU-like depth statistics, stop/resume, clear errors.
+
+namespace {
+
+struct RunResult { int code; std::string err; };
+RunResult runSynthErr(const std::string& args) {
+    static int n = 0;
+    const fs::path err = fs::temp_directory_path() / ("tstdepth_synth_err_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
+    const std::string cmd = std::string(TSTDEPTH_SYNTH_BIN) + " " + args + " --quiet 2> " + err.string();
+    const int st = std::system(cmd.c_str());
+    RunResult r{WIFEXITED(st) ? WEXITSTATUS(st) : -1, readFile(err)};
+    fs::remove(err);
+    return r;
+}
+
+std::vector<std::string> listRows(const fs::path& dir) {
+    std::ifstream f(dir / "list.txt");
+    std::vector<std::string> rows;
+    for (std::string line; std::getline(f, line);) rows.push_back(line);
+    return rows;
+}
+
+// Every regular file under a, byte for byte equal under b, and the same file set.
+void expectSameTree(const fs::path& a, const fs::path& b) {
+    int files = 0;
+    for (auto& e : fs::recursive_directory_iterator(a)) {
+        if (!e.is_regular_file()) continue;
+        const fs::path rel = fs::relative(e.path(), a);
+        ASSERT_TRUE(fs::exists(b / rel)) << rel;
+        EXPECT_EQ(readFile(e.path()), readFile(b / rel)) << "differs: " << rel;
+        ++files;
+    }
+    for (auto& e : fs::recursive_directory_iterator(b))
+        if (e.is_regular_file()) EXPECT_TRUE(fs::exists(a / fs::relative(e.path(), b))) << "extra: " << fs::relative(e.path(), b);
+    EXPECT_GT(files, 0);
+}
+
+bool assetsComplete() { return AssetPaths::discover(kFurnitureDir).missingOptional().empty() && fs::exists(kFurnitureDir); }
+
+}  // namespace
+
+TEST(SynthWorld, DepthStatisticsLikeNyu) {
+    // The generator's default frames must see as far as NYU's rooms do: per-frame median depths
+    // centred on 2.2-3.5 m and at least 15 % of frames reaching beyond 6 m (99th percentile of the
+    // frame's depths). 40 frames of one seed, at a small size (the statistics do not depend on it).
+    REQUIRE_GL();
+    if (!assetsComplete()) GTEST_SKIP() << "asset packages missing (scripts/install_deps.sh installs them)";
+    const fs::path d = tempDir("stats");
+    ASSERT_EQ(runSynth("--output=" + d.string() + " --count=40 --views-per-scene=2 --seed=31 --size=120x160"), 0);
+    std::vector<double> medians;
+    int far = 0;
+    for (const std::string& row : listRows(d)) {
+        cv::Mat mm = cv::imread((d / row.substr(row.find(' ') + 1)).string(), cv::IMREAD_UNCHANGED);
+        ASSERT_EQ(mm.type(), CV_16U) << row;
+        std::vector<uint16_t> v;
+        for (auto it = mm.begin<uint16_t>(); it != mm.end<uint16_t>(); ++it) if (*it) v.push_back(*it);
+        ASSERT_FALSE(v.empty());
+        std::sort(v.begin(), v.end());
+        medians.push_back(v[v.size() / 2] / 1000.0);
+        if (v[size_t(0.99 * double(v.size() - 1))] > 6000) ++far;
+    }
+    ASSERT_EQ(medians.size(), 40u);
+    std::sort(medians.begin(), medians.end());
+    const double medianOfMedians = medians[medians.size() / 2];
+    EXPECT_GE(medianOfMedians, 2.2);
+    EXPECT_LE(medianOfMedians, 3.5);
+    EXPECT_GE(far, 6) << "frames seeing beyond 6 m";
+}
+
+TEST(SynthWorld, ResumeAfterStopGivesTheSameFrames) {
+    REQUIRE_GL();
+    if (!assetsComplete()) GTEST_SKIP() << "asset packages missing (scripts/install_deps.sh installs them)";
+    const std::string opts = " --views-per-scene=2 --seed=41 --size=60x80 --threads=2";
+    const fs::path whole = tempDir("resume_whole"), parts = tempDir("resume_parts");
+    ASSERT_EQ(runSynth("--output=" + whole.string() + " --count=5" + opts), 0);
+    // A first run that stopped after 3 frames (mid-scene: 2 views per scene), its list.txt ending
+    // in a half-written line as a kill -9 can leave it.
+    ASSERT_EQ(runSynth("--output=" + parts.string() + " --count=3" + opts), 0);
+    ASSERT_EQ(listRows(parts).size(), 3u);
+    std::ofstream(parts / "list.txt", std::ios::app) << "bedroom_0009/rgb_000";
+    // Without --resume a used folder is refused; with other options too.
+    RunResult again = runSynthErr("--output=" + parts.string() + " --count=5" + opts);
+    EXPECT_NE(again.code, 0);
+    EXPECT_NE(again.err.find("--resume"), std::string::npos) << again.err;
+    RunResult other = runSynthErr("--output=" + parts.string() + " --count=5 --resume --views-per-scene=3 --seed=41 --size=60x80");
+    EXPECT_NE(other.code, 0);
+    EXPECT_NE(other.err.find("other options"), std::string::npos) << other.err;
+    ASSERT_EQ(runSynth("--output=" + parts.string() + " --count=5 --resume" + opts), 0);
+    expectSameTree(whole, parts);
+}
+
+TEST(SynthWorld, SigtermLeavesAValidListAndResumes) {
+    REQUIRE_GL();
+    if (!assetsComplete()) GTEST_SKIP() << "asset packages missing (scripts/install_deps.sh installs them)";
+    const std::string opts = " --views-per-scene=3 --seed=43 --size=60x80 --threads=2";
+    const fs::path whole = tempDir("term_whole"), parts = tempDir("term_parts");
+    ASSERT_EQ(runSynth("--output=" + whole.string() + " --count=16" + opts), 0);
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        const std::string out = "--output=" + parts.string();
+        ::execl(TSTDEPTH_SYNTH_BIN, TSTDEPTH_SYNTH_BIN, out.c_str(), "--count=16", "--views-per-scene=3", "--seed=43", "--size=60x80",
+                "--threads=2", "--quiet", static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    for (int i = 0; i < 600 && listRows(parts).size() < 2; ++i) ::usleep(20000);
+    ::kill(pid, SIGTERM);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status));
+    const std::vector<std::string> rows = listRows(parts);
+    if (WEXITSTATUS(status) == 0) {
+        EXPECT_EQ(rows.size(), 16u) << "finished before the signal";
+    } else {
+        EXPECT_EQ(WEXITSTATUS(status), 3);
+        EXPECT_LT(rows.size(), 16u);
+    }
+    for (const std::string& row : rows) {  // every listed frame is complete on disk
+        EXPECT_FALSE(cv::imread((parts / row.substr(0, row.find(' '))).string()).empty()) << row;
+        EXPECT_FALSE(cv::imread((parts / row.substr(row.find(' ') + 1)).string(), cv::IMREAD_UNCHANGED).empty()) << row;
+    }
+    ASSERT_EQ(runSynth("--output=" + parts.string() + " --count=16 --resume" + opts), 0);
+    expectSameTree(whole, parts);
+}
+
+TEST(SynthWorld, BadInputGivesAClearMessage) {
+    const fs::path d = tempDir("bad");
+    struct Case { std::string args, says; };
+    const std::vector<Case> cases = {
+        {"--output=" + d.string() + "/a --count=0", "--count must be at least 1"},
+        {"--output=" + d.string() + "/a --count=-3", "--count must be at least 1"},
+        {"--output=" + d.string() + "/a --size=abc", "expected HxW"},
+        {"--output=" + d.string() + "/a --size=240x", "expected HxW"},
+        {"--output=" + d.string() + "/a --size=240x320x3", "expected HxW"},
+        {"--output=" + d.string() + "/a --size=8x8", "--size must be HxW"},
+        {"--count=3", "--output=DIR is required"},
+        {"--output=" + d.string() + "/a --furniture-dir=" + d.string() + "/none", "sweethome3d-furniture"},
+    };
+    for (const Case& c : cases) {
+        RunResult r = runSynthErr(c.args);
+        EXPECT_NE(r.code, 0) << c.args;
+        EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << " said: " << r.err;
+    }
+    if (::geteuid() != 0) {  // root writes anywhere; a read-only folder then proves nothing
+        fs::create_directories(d / "ro");
+        fs::permissions(d / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+        RunResult r = runSynthErr("--output=" + (d / "ro" / "x").string() + " --count=1");
+        EXPECT_NE(r.code, 0);
+        EXPECT_NE(r.err.find("output folder"), std::string::npos) << r.err;
+    }
+    std::ofstream(d / "file") << "not a folder";
+    RunResult r = runSynthErr("--output=" + (d / "file").string() + " --count=1");
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.err.find("output folder"), std::string::npos) << r.err;
+}
+
+TEST(SynthWorld, MissingAssetPackagesAreNamed) {
+    AssetPaths none;
+    std::string all;
+    for (const std::string& m : none.missingOptional()) all += m + "\n";
+    for (const char* pkg : {"sweethome3d", "blender-data", "lomiri-wallpapers-16.04", "mate-backgrounds", "ufoai-textures"})
+        EXPECT_NE(all.find(pkg), std::string::npos) << pkg << " not named in:\n" << all;
 }
