@@ -26,7 +26,7 @@ for size in 240x320 480x640; do
   split=$synth/test_${seed}_$size
   if [ ! -f "$split/list.txt" ] || [ "$(wc -l < "$split/list.txt")" -ne "$count" ]; then
     echo "rendering $count held-out frames (seed $seed) at $size into $split"
-    "$build/bin/tstdepth_synth" --output="$split" --count="$count" --seed="$seed" --size="$size" --quiet
+    "$build/bin/tstdepth_synth" --output="$split" --count="$count" --seed="$seed" --size="$size" --resume --quiet
   fi
 done
 

@@ -18,6 +18,8 @@ packages=(
   # The synthetic RGB-D generator (apps/synth): real furniture models, mesh loading, headless
   # OpenGL on Mesa's llvmpipe through EGL.
   sweethome3d-furniture sweethome3d blender-data libassimp-dev libzip-dev
+  # ... its real photographs (posters, prints) and photo-derived floor / wall / ceiling textures.
+  lomiri-wallpapers-16.04 lomiri-wallpapers-20.04 mate-backgrounds ufoai-textures
   libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
 )
 # Node.js runs ONNX Runtime (npm onnxruntime-node) for the standard-op export check; keep a newer

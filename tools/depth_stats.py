@@ -6,6 +6,10 @@ Prints, per data set, the histogram of the per-frame median depth and of the per
 frames whose far depth is beyond 6 m, and the per-pixel depth histogram, as Markdown tables:
 
     /usr/bin/python3 tools/depth_stats.py --split v2=DIR [--split v1=DIR2] [--real ../shared/data/real] [--json OUT]
+                                          [--sheet OUT.png --sheet-frames 12]
+
+--sheet writes a contact sheet: the real indoor frames first, then the first frames of the first
+split, each as colour | depth (turbo colour map, 0-8 m, black = no depth).
 
 DIR holds a tstdepth_synth list.txt ('rgb depth' lines, 16-bit millimetre PNGs). The real frames
 are the five indoor frames of ../shared/data/real (NYU x2, TUM, SUN RGB-D x2), decoded as their
@@ -35,28 +39,64 @@ def read_u16(path):
     return img
 
 
-def real_indoor_frames(real_dir):
-    """(name, depth in metres, 0 = invalid) for the real indoor frames that exist under real_dir."""
+def _nyu_raw(p):
+    d = read_u16(p).byteswap().astype(np.float64)  # stored little-endian against the PGM spec
+    return np.where(d < 2047, 351.3 / np.maximum(1092.5 - d, 1e-6), 0.0)
+
+
+def _sun_open3d(p):
+    d = read_u16(p).astype(np.uint32)
+    return (((d >> 3) | (d << 13)) & 0xFFFF).astype(np.float64) / 1000.0
+
+
+# name, colour image, depth file, decoder to metres (0 = invalid): the encodings of the real
+# frames' README.
+REAL_INDOOR = [
+    ("NYU (FastDepth val. frame)", "nyu_fastdepth/rgb.png", "nyu_fastdepth/depth.npy", lambda p: np.load(p).astype(np.float64)),
+    ("NYU raw (Open3D)", "open3d_other_formats/NYU_color.ppm", "open3d_other_formats/NYU_depth.pgm", _nyu_raw),
+    ("TUM RGB-D (Open3D)", "open3d_other_formats/TUM_color.png", "open3d_other_formats/TUM_depth.png",
+     lambda p: read_u16(p).astype(np.float64) / 5000.0),
+    ("SUN RGB-D (Open3D)", "open3d_other_formats/SUN_color.jpg", "open3d_other_formats/SUN_depth.png", _sun_open3d),
+    ("SUN RGB-D (ESANet)", "sunrgbd_esanet/sample_rgb.png", "sunrgbd_esanet/sample_depth.png",
+     lambda p: read_u16(p).astype(np.float64) / 10000.0),
+]
+
+
+def real_indoor_frames(real_dir, with_rgb=False):
+    """(name, depth in metres, 0 = invalid[, colour path]) for the real indoor frames under real_dir."""
     out = []
-    p = os.path.join(real_dir, "nyu_fastdepth", "depth.npy")
-    if os.path.exists(p):
-        out.append(("NYU (FastDepth val. frame)", np.load(p).astype(np.float64)))
-    p = os.path.join(real_dir, "open3d_other_formats", "NYU_depth.pgm")
-    if os.path.exists(p):
-        d = read_u16(p).byteswap().astype(np.float64)  # stored little-endian against the PGM spec
-        m = np.where(d < 2047, 351.3 / np.maximum(1092.5 - d, 1e-6), 0.0)
-        out.append(("NYU raw (Open3D)", m))
-    p = os.path.join(real_dir, "open3d_other_formats", "TUM_depth.png")
-    if os.path.exists(p):
-        out.append(("TUM RGB-D (Open3D)", read_u16(p).astype(np.float64) / 5000.0))
-    p = os.path.join(real_dir, "open3d_other_formats", "SUN_depth.png")
-    if os.path.exists(p):
-        d = read_u16(p).astype(np.uint32)
-        out.append(("SUN RGB-D (Open3D)", (((d >> 3) | (d << 13)) & 0xFFFF).astype(np.float64) / 1000.0))
-    p = os.path.join(real_dir, "sunrgbd_esanet", "sample_depth.png")
-    if os.path.exists(p):
-        out.append(("SUN RGB-D (ESANet)", read_u16(p).astype(np.float64) / 10000.0))
+    for name, rgb, depth, decode in REAL_INDOOR:
+        p = os.path.join(real_dir, depth)
+        if os.path.exists(p):
+            out.append((name, decode(p)) + ((os.path.join(real_dir, rgb),) if with_rgb else ()))
     return out
+
+
+def contact_sheet(path, real_dir, split_dir, frames, tile=(320, 240)):
+    cv2 = _cv2()
+
+    def pair(rgb_path, depth_m):
+        rgb = cv2.imread(rgb_path, cv2.IMREAD_COLOR)
+        if rgb is None:
+            raise ValueError("cannot read %s" % rgb_path)
+        d8 = np.clip(depth_m / 8.0 * 255.0, 0, 255).astype(np.uint8)
+        dc = cv2.applyColorMap(d8, cv2.COLORMAP_TURBO)
+        dc[depth_m <= 1e-3] = 0
+        return np.hstack([cv2.resize(rgb, tile, interpolation=cv2.INTER_AREA),
+                          cv2.resize(dc, tile, interpolation=cv2.INTER_NEAREST)])
+
+    tiles = [pair(rgb, d) for _, d, rgb in real_indoor_frames(real_dir, with_rgb=True)]
+    n_real = len(tiles)
+    with open(os.path.join(split_dir, "list.txt")) as f:
+        rows = [line.split() for line in f if line.strip()][:frames]
+    tiles += [pair(os.path.join(split_dir, r[0]), read_u16(os.path.join(split_dir, r[1])) / 1000.0) for r in rows]
+    if n_real % 2:  # the synthetic frames start on a row of their own
+        tiles.insert(n_real, np.zeros_like(tiles[0]))
+    if len(tiles) % 2:
+        tiles.append(np.zeros_like(tiles[0]))
+    sheet = np.vstack([np.hstack(tiles[i:i + 2]) for i in range(0, len(tiles), 2)])
+    if not cv2.imwrite(path, sheet):
+        raise ValueError("cannot write %s" % path)
 
 
 def split_frames(folder, limit=None):
@@ -114,6 +154,8 @@ def main(argv=None):
                     help="the real frames' folder (../shared/data/real)")
     ap.add_argument("--limit", type=int, help="at most this many frames per split")
     ap.add_argument("--json", help="also write the numbers here")
+    ap.add_argument("--sheet", help="write a contact sheet (real frames, then the first split's frames) here")
+    ap.add_argument("--sheet-frames", type=int, default=12)
     a = ap.parse_args(argv)
     sets = []
     try:
@@ -146,6 +188,15 @@ def main(argv=None):
         print("Real frames, one by one (median / 99th percentile, m): " +
               "; ".join("%s %.2f / %.2f" % (n, s["median"], s["far"])
                         for (n, _), s in zip(real, sets[-1][1]["per_frame"])))
+    if a.sheet:
+        if not a.split:
+            print("depth_stats: --sheet needs a --split", file=sys.stderr)
+            return 2
+        try:
+            contact_sheet(a.sheet, a.real, a.split[0].split("=", 1)[1], a.sheet_frames)
+        except (ValueError, OSError) as e:
+            print("depth_stats: error: %s" % e, file=sys.stderr)
+            return 2
     if a.json:
         with open(a.json, "w") as f:
             json.dump({name: s for name, s in sets}, f, indent=1)

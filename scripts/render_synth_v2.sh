@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Renders the v2 synthetic indoor training data (tstdepth_synth's default NYU camera, 640x480, JPEG
+# colour): training seeds 101.. (SEEDS, COUNT frames each), the validation split (seed 900001) and
+# the held-out test split (seed 900002, never trained on or used to choose a model), into
+# OUT/train<seed>, OUT/val, OUT/test, and the combined training list OUT/train.txt.
+# Resumable: run it again after an interruption and it continues each split where it stopped
+# (tstdepth_synth --resume); one SIGTERM to this script's process group stops it cleanly.
+#   bash scripts/render_synth_v2.sh [BUILD_DIR=build] [OUT=data/synth_v2]
+# Environment: SEEDS ("101 102 103 104"), COUNT (3000), VAL_COUNT (300), THREADS (2).
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+build=$(cd "${1:-$repo/build}" && pwd)
+out=${2:-$repo/data/synth_v2}
+seeds=${SEEDS:-101 102 103 104}
+count=${COUNT:-3000}
+val_count=${VAL_COUNT:-300}
+threads=${THREADS:-2}
+synth=$build/bin/tstdepth_synth
+mkdir -p "$out"
+render() {  # render FOLDER SEED COUNT
+  "$synth" --output="$out/$1" --seed="$2" --count="$3" --jpeg --threads="$threads" --resume --quiet
+}
+render val 900001 "$val_count"
+render test 900002 "$val_count"
+for s in $seeds; do render "train$s" "$s" "$count"; done
+: > "$out/train.txt.tmp"
+for s in $seeds; do sed "s#^\([^ ]*\) \([^ ]*\)#train$s/\1 train$s/\2#" "$out/train$s/list.txt" >> "$out/train.txt.tmp"; done
+mv "$out/train.txt.tmp" "$out/train.txt"
+echo "render_synth_v2: $(wc -l < "$out/train.txt") training frames in $out/train.txt"
