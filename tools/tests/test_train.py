@@ -235,6 +235,14 @@ class TestAugment(unittest.TestCase):
 
 
 class TestLoss(unittest.TestCase):
+    def test_pixels_beyond_max_depth_are_left_out(self):
+        pred = torch.tensor([[[[2.0, 3.0, 5.0]]]])
+        gt = torch.tensor([[[[2.5, 3.0, 14.0]]]])
+        capped = SiLogLoss(max_depth=10.0)(pred, gt)
+        d = torch.log(torch.tensor([2.5, 3.0])) - torch.log(torch.tensor([2.0, 3.0]))
+        self.assertAlmostEqual(float(capped), math.sqrt(float((d * d).mean() - 0.5 * d.mean() ** 2)), places=6)
+        self.assertGreater(float(SiLogLoss()(pred, gt)), float(capped))
+
     def test_hand_values(self):
         e = math.e
         pred = torch.tensor([1.0, 1.0, 1.0, 5.0]).view(1, 1, 2, 2)
@@ -327,6 +335,97 @@ class TestDatasets(unittest.TestCase):
             np.testing.assert_array_equal(depth, dep[2])
 
 
+class TestSim2Real(unittest.TestCase):
+    """The camera effects added to synthetic frames at training time (Sim2RealConfig)."""
+
+    def img(self, seed=0, h=48, w=64):
+        return np.random.default_rng(seed).random((h, w, 3)).astype(np.float32) * 0.8 + 0.1
+
+    def test_white_balance_gains_have_mean_one(self):
+        rgb = np.full((4, 4, 3), 0.5, np.float32)
+        out = A.white_balance(rgb, [1.2, 1.0, 0.8])
+        np.testing.assert_allclose(out[0, 0], [0.6, 0.5, 0.4], rtol=1e-6)
+
+    def test_vignette_hand_values(self):
+        out = A.vignette(np.ones((5, 7, 3), np.float32), 0.3)
+        np.testing.assert_allclose(out[2, 3], 1.0, rtol=1e-6)        # centre
+        np.testing.assert_allclose(out[0, 0], 0.7, rtol=1e-6)        # corner: 1 - 0.3
+        np.testing.assert_allclose(out[2, 0], 1.0 - 0.3 * 9 / 13, rtol=1e-5)  # (3 / 3)^2 / (9 + 4) * 9
+
+    def test_noise_grows_with_the_signal(self):
+        rng = np.random.default_rng(1)
+        dark = A.sensor_noise(np.full((200, 200, 3), 0.0, np.float32), 0.02, rng)
+        bright = A.sensor_noise(np.full((200, 200, 3), 0.75, np.float32), 0.02, rng)
+        self.assertAlmostEqual(float(dark.std()), 0.02 * 0.5, delta=0.001)    # sqrt(0.25)
+        self.assertAlmostEqual(float(bright.std()), 0.02 * 1.0, delta=0.001)  # sqrt(1.0)
+
+    def test_blur_and_jpeg_keep_the_image(self):
+        rgb = cv2.GaussianBlur(self.img(), (0, 0), 2.0)
+        self.assertAlmostEqual(float(A.blur(rgb, 1.0).mean()), float(rgb.mean()), delta=1e-3)
+        q90, q30 = A.jpeg(rgb, 90), A.jpeg(rgb, 30)
+        self.assertEqual(q90.dtype, np.float32)
+        self.assertEqual(q90.shape, rgb.shape)
+        e90, e30 = np.abs(q90 - rgb).mean(), np.abs(q30 - rgb).mean()
+        self.assertLess(e90, 0.02)
+        self.assertLess(e90, e30)
+
+    def test_pipeline_leaves_depth_alone_and_repeats(self):
+        rgb = self.img(3)
+        depth = np.random.default_rng(4).random((48, 64)).astype(np.float32) * 9 + 0.5
+        cfg = A.AugmentConfig.none()
+        always = A.Sim2RealConfig(p_wb=1, p_noise=1, p_blur=1, p_vignette=1, p_jpeg=1)
+        tf = A.TrainTransform(10.0, config=cfg, sim2real=always)
+        r1, d1 = tf(rgb, depth, np.random.default_rng(9))
+        r2, d2 = tf(rgb, depth, np.random.default_rng(9))
+        np.testing.assert_array_equal(d1, depth)
+        np.testing.assert_array_equal(r1, r2)
+        self.assertGreater(float(np.abs(r1 - rgb).mean()), 0.005)
+        plain, _ = A.TrainTransform(10.0, config=cfg)(rgb, depth, np.random.default_rng(9))
+        np.testing.assert_allclose(plain, rgb, atol=1e-7)  # without sim2real: untouched
+
+
+class TestMultiScale(unittest.TestCase):
+    def test_transform_uses_the_batch_scale(self):
+        rgb = np.random.default_rng(0).random((96, 128, 3)).astype(np.float32)
+        depth = np.random.default_rng(1).random((96, 128)).astype(np.float32) + 1
+        tf = A.TrainTransform(10.0, scales=[((48, 64), (40, 56)), ((96, 128), (80, 112))], config=A.AugmentConfig.none())
+        r0, d0 = tf(rgb, depth, np.random.default_rng(2), scale=0)
+        r1, d1 = tf(rgb, depth, np.random.default_rng(2), scale=1)
+        self.assertEqual((r0.shape, d0.shape), ((40, 56, 3), (40, 56)))
+        self.assertEqual((r1.shape, d1.shape), ((80, 112, 3), (80, 112)))
+        with self.assertRaises(ValueError):
+            A.TrainTransform(10.0, train_size=(48, 64), scales=[((48, 64), None)])
+
+    def test_sampler_one_scale_per_batch_and_resume(self):
+        from tstdepth.train.trainer import EpochSampler
+        s = EpochSampler(64, 4, seed=5, scale_weights=[0.7, 0.3])
+        s.set_epoch(2)
+        items = list(iter(s))
+        batches = [items[i:i + 4] for i in range(0, len(items), 4)]
+        scales = [b[0][2] for b in batches]
+        for b in batches:
+            self.assertEqual(len({k[2] for k in b}), 1)
+            self.assertTrue(all(k[0] == 2 for k in b))
+        self.assertEqual(set(scales), {0, 1})
+        s.set_epoch(2, start_batch=5)  # a resumed epoch sees the same scales for its batches
+        resumed = list(iter(s))
+        self.assertEqual([resumed[i][2] for i in range(0, len(resumed), 4)], scales[5:])
+        many = EpochSampler(4000, 1, seed=1, scale_weights=[3, 1])
+        share = np.mean([k[2] for k in iter(many)])
+        self.assertAlmostEqual(share, 0.25, delta=0.03)
+
+    def test_config_checks(self):
+        with self.assertRaises(SystemExit):
+            parse(["--scales", "48x64,96x128", "--scale-weights", "1,2,3"])
+        with self.assertRaises(SystemExit):
+            parse(["--scale-weights", "1,2"])
+        with self.assertRaises(SystemExit):  # argparse error
+            parse(["--scales", "48x64:oops"])
+        a = parse(["--scales", "48x64:40x56,96x128", "--val-size", "48x64,96x128"])
+        self.assertIsNone(a.crop)
+        self.assertIsNone(a.train_size)
+
+
 class TestTraining(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -345,6 +444,20 @@ class TestTraining(unittest.TestCase):
         x, d, _ = next(iter(t.train_loader))
         losses = [t.train_step(x, d, 1e-3) for _ in range(16)]
         self.assertLess(np.mean(losses[-3:]), 0.8 * losses[0], losses)
+
+    def test_multi_scale_run_validates_at_each_size(self):
+        out = os.path.join(self.tmp, "ms")
+        args = tiny_args(self.tmp, self.train_list, self.val_list,
+                         ["--scales", "32x32:24x24,64x64:48x48", "--val-size", "32x32,64x64", "--epochs", "1",
+                          "--sim2real-augment", "--output", out, "--no-export"])
+        t = Trainer(args, log=lambda *a: None)
+        shapes = {tuple(x.shape[-2:]) for x, _, _ in t.train_loader}
+        self.assertTrue(shapes <= {(24, 24), (48, 48)} and shapes, shapes)
+        self.assertEqual(t.train(), "done")
+        row = t.state["history"][-1]
+        by = row["val"]["by_size"]
+        self.assertEqual(sorted(by), ["32x32", "64x64"])
+        self.assertAlmostEqual(row["d1"], (by["32x32"]["d1"] + by["64x64"]["d1"]) / 2, places=9)
 
     def test_resume_is_exact(self):
         out_a, out_b = os.path.join(self.tmp, "ra"), os.path.join(self.tmp, "rb")

@@ -1,5 +1,7 @@
 """Training augmentations (TST paper §IV-A: h-flip, brightness, contrast, gamma, hue, saturation,
-value, each with p 0.5; vertical CutDepth with p 0.25), random crops and resizing.
+value, each with p 0.5; vertical CutDepth with p 0.25), random crops and resizing, per-batch
+scales, and optional camera effects for synthetic frames (white balance, noise, blur, vignetting,
+JPEG; Sim2RealConfig).
 
 Geometric operations act on the image and the depth identically; photometric ones act on the
 image only, pixel by pixel. Every random draw comes from the ``rng`` (numpy Generator) passed in.
@@ -105,6 +107,50 @@ def value(rgb, delta):
     return _hsv_shift(rgb, dv=delta)
 
 
+def white_balance(rgb, gains):
+    """Per-channel gains (a camera's white balance under another light), mean gain 1."""
+    g = np.asarray(gains, dtype=np.float32)
+    return rgb * (g / g.mean())[None, None, :]
+
+
+def sensor_noise(rgb, sigma, rng):
+    """Gaussian noise whose deviation grows with the signal (shot-like): sigma * sqrt(0.25 + rgb)."""
+    n = rng.standard_normal(rgb.shape).astype(np.float32)
+    return rgb + n * (sigma * np.sqrt(0.25 + np.clip(rgb, 0.0, 1.0)))
+
+
+def blur(rgb, sigma):
+    return cv2.GaussianBlur(rgb, (0, 0), sigma, sigma, borderType=cv2.BORDER_REPLICATE)
+
+
+def vignette(rgb, strength):
+    """Darkens towards the corners: 1 - strength * r^2, r = 1 at the corners."""
+    h, w = rgb.shape[:2]
+    y, x = np.mgrid[0:h, 0:w].astype(np.float32)
+    r2 = ((x - (w - 1) / 2) ** 2 + (y - (h - 1) / 2) ** 2) / (((w - 1) / 2) ** 2 + ((h - 1) / 2) ** 2)
+    return rgb * (1.0 - strength * r2)[:, :, None]
+
+
+def jpeg(rgb, quality):
+    """Re-compresses the image as an 8-bit JPEG of this quality (its blocking and ringing)."""
+    u8 = (np.clip(rgb, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+    ok, buf = cv2.imencode(".jpg", cv2.cvtColor(u8, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, int(quality)])
+    if not ok:
+        raise RuntimeError("JPEG encoding failed")
+    return cv2.cvtColor(cv2.imdecode(buf, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB).astype(np.float32) / 255.0
+
+
+class Sim2RealConfig:
+    """Camera effects added at training time to synthetic frames (doc/training.md, sim-to-real),
+    each with its own probability: white balance (gains 1 +- wb), sensor noise (sigma in
+    noise), blur (sigma in blur), vignetting (strength in vignette), JPEG (quality in jpeg)."""
+
+    def __init__(self, p_wb=0.5, p_noise=0.4, p_blur=0.3, p_vignette=0.3, p_jpeg=0.4, wb=0.15,
+                 noise=(0.005, 0.03), blur=(0.3, 1.2), vignette=(0.1, 0.4), jpeg=(35, 90)):
+        self.__dict__.update(locals())
+        del self.__dict__["self"]
+
+
 class AugmentConfig:
     """Probabilities and ranges. Ranges follow the albumentations defaults GLPDepth trains with
     (RandomBrightnessContrast 0.2 / 0.2, RandomGamma 80..120, HueSaturationValue 20 / 30 / 20 on
@@ -127,19 +173,27 @@ class TrainTransform:
     brightness -> contrast -> gamma -> hue -> saturation -> value -> resize to train_size (optional).
     Returns float32 RGB in [0, 1] and float32 depth (metres)."""
 
-    def __init__(self, max_depth, crop=None, resize=None, train_size=None, config=None):
+    def __init__(self, max_depth, crop=None, resize=None, train_size=None, config=None, scales=None, sim2real=None):
+        """scales: [(resize, crop), ...] for multi-scale training: the caller picks one per batch
+        (``scale`` of __call__) and it replaces resize / crop; train_size must then be None.
+        sim2real: a Sim2RealConfig, or None for the paper's augmentations only."""
         self.max_depth = float(max_depth)
         self.crop, self.resize, self.train_size = crop, resize, train_size
+        self.scales = list(scales) if scales else None
+        if self.scales and train_size:
+            raise ValueError("multi-scale training resizes whole frames: give no train_size")
         self.cfg = config or AugmentConfig()
+        self.sim2real = sim2real
 
-    def __call__(self, rgb, depth, rng):
+    def __call__(self, rgb, depth, rng, scale=0):
         c = self.cfg
         # Draw every random number in a fixed order whatever is applied (stable streams).
         u = rng.random(8)
-        if self.resize:
-            rgb, depth = resize_image(rgb, self.resize), resize_depth(depth, self.resize)
-        if self.crop:
-            rgb, depth = random_crop(rgb, depth, self.crop, rng)
+        resize, crop = self.scales[scale] if self.scales else (self.resize, self.crop)
+        if resize:
+            rgb, depth = resize_image(rgb, resize), resize_depth(depth, resize)
+        if crop:
+            rgb, depth = random_crop(rgb, depth, crop, rng)
         rgb = to_float(rgb)
         if u[0] < c.p_flip:
             rgb, depth = hflip(rgb, depth)
@@ -157,10 +211,28 @@ class TrainTransform:
             rgb = saturation(rgb, rng.uniform(-c.saturation, c.saturation))
         if u[7] < c.p_value:
             rgb = value(rgb, rng.uniform(-c.value, c.value))
+        if self.sim2real is not None:
+            rgb = self._camera_effects(rgb, rng)
         rgb = np.clip(rgb, 0.0, 1.0)
         if self.train_size:
             rgb, depth = resize_image(rgb, self.train_size), resize_depth(depth, self.train_size)
         return np.ascontiguousarray(rgb, dtype=np.float32), np.ascontiguousarray(depth, dtype=np.float32)
+
+
+    def _camera_effects(self, rgb, rng):
+        s = self.sim2real
+        v = rng.random(5)
+        if v[0] < s.p_wb:
+            rgb = white_balance(rgb, 1.0 + rng.uniform(-s.wb, s.wb, 3))
+        if v[1] < s.p_vignette:
+            rgb = vignette(rgb, rng.uniform(*s.vignette))
+        if v[2] < s.p_blur:
+            rgb = blur(rgb, rng.uniform(*s.blur))
+        if v[3] < s.p_noise:
+            rgb = sensor_noise(rgb, rng.uniform(*s.noise), rng)
+        if v[4] < s.p_jpeg:
+            rgb = jpeg(rgb, int(rng.integers(s.jpeg[0], s.jpeg[1] + 1)))
+        return rgb
 
 
 class EvalTransform:

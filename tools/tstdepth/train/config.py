@@ -18,6 +18,37 @@ def _hw(s):
     return s.lower()
 
 
+def _hw_list(s):
+    parts = [_hw(p) for p in str(s).split(",")]
+    if len(parts) > 1 and "none" in parts:
+        raise argparse.ArgumentTypeError("'none' cannot be one of several sizes")
+    return ",".join(parts)
+
+
+def _scales(s):
+    out = []
+    bad = argparse.ArgumentTypeError("expected HxW[:CHxCW],..., e.g. 240x320:224x288,480x640:448x576")
+    for part in str(s).split(","):
+        size, _, crop = part.partition(":")
+        try:
+            if _hw(size) == "none" or (crop and _hw(crop) == "none"):
+                raise bad
+        except argparse.ArgumentTypeError:
+            raise bad
+        out.append(part.lower())
+    return ",".join(out)
+
+
+def _floats(s):
+    try:
+        v = [float(x) for x in str(s).split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError("expected numbers separated by commas, e.g. 0.7,0.3")
+    if any(x < 0 for x in v) or sum(v) <= 0:
+        raise argparse.ArgumentTypeError("weights must be >= 0 and not all 0")
+    return v
+
+
 def build_parser():
     ap = argparse.ArgumentParser(
         prog="tools/train.py", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
@@ -38,7 +69,13 @@ def build_parser():
     g.add_argument("--resize", type=_hw, help="resize the whole frame (and depth) to HxW first (KITTI: 384x1280)")
     g.add_argument("--crop", type=_hw, help="random crop HxW (NYU style 448x576)")
     g.add_argument("--train-size", type=_hw, help="resize the crop to this network input size, e.g. 240x320")
-    g.add_argument("--val-size", type=_hw, help="network input size for validation (default: train size, else the frame)")
+    g.add_argument("--val-size", type=_hw_list, help="network input size(s) for validation, e.g. 240x320,480x640: a model is chosen by the mean d1 over them (default: train size, else the frame)")
+    g.add_argument("--scales", type=_scales, metavar="HxW[:CHxCW],...",
+                   help="multi-scale training: each batch resizes whole frames to one of these sizes and crops "
+                        "CHxCW there, e.g. 240x320:224x288,480x640:448x576 (replaces --resize / --crop / --train-size)")
+    g.add_argument("--scale-weights", type=_floats, help="how often each of --scales is drawn, e.g. 0.7,0.3 (default: equal)")
+    g.add_argument("--sim2real-augment", action="store_true",
+                   help="also add camera effects to the frames (white balance, noise, blur, vignetting, JPEG)")
     g.add_argument("--no-augment", action="store_true", help="no flip / colour / CutDepth (crops stay)")
     g.add_argument("--cutdepth-p", type=float, default=0.25)
     g.add_argument("--workers", type=int, default=2, help="DataLoader worker processes per training process")
@@ -110,6 +147,13 @@ def finalize(args):
     for key in ("crop", "resize", "train_size", "val_size", "export_size"):
         if getattr(args, key) == "none":
             setattr(args, key, None)
+    if args.scales:
+        n = len(args.scales.split(","))
+        if args.scale_weights is not None and len(args.scale_weights) != n:
+            raise SystemExit("--scale-weights needs %d numbers, one per --scales entry" % n)
+        args.resize = args.crop = args.train_size = None
+    elif args.scale_weights is not None:
+        raise SystemExit("--scale-weights needs --scales")
     if args.epochs < 0 or args.constant_epochs < 0:
         raise SystemExit("epochs must be >= 0")
     if args.resume == "auto":

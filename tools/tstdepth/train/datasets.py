@@ -195,10 +195,14 @@ class FrameDataset(torch.utils.data.Dataset):
         return len(self.source)
 
     def __getitem__(self, key):
-        """key: an index (uses ``self.epoch``) or (epoch, index) from trainer.EpochSampler."""
-        epoch, i = key if isinstance(key, tuple) else (self.epoch, key)
+        """key: an index (uses ``self.epoch``), or (epoch, index) or (epoch, index, scale) from
+        trainer.EpochSampler (scale: which of the transform's scales this sample's batch uses)."""
+        epoch, i, scale = (tuple(key) + (None,))[:3] if isinstance(key, tuple) else (self.epoch, key, None)
         rgb, depth = self.source[i]
         rng = np.random.default_rng([self.seed, int(epoch), int(i)])
-        rgb, depth = self.transform(rgb, depth, rng)
+        if scale is None:
+            rgb, depth = self.transform(rgb, depth, rng)
+        else:
+            rgb, depth = self.transform(rgb, depth, rng, scale=int(scale))
         x, d = to_tensor(rgb, depth, self.mean, self.std)
         return x, d, int(i)

@@ -23,7 +23,7 @@ import torch
 from .. import model as tst_model
 from . import checkpoint as ckpt
 from . import distributed as ddp
-from .augment import AugmentConfig, EvalTransform, TrainTransform
+from .augment import AugmentConfig, EvalTransform, Sim2RealConfig, TrainTransform
 from .curves import plot_curves
 from .datasets import FrameDataset, open_dataset
 from .loss import make_loss
@@ -35,11 +35,17 @@ from .schedule import WarmRestartSchedule
 class EpochSampler(torch.utils.data.Sampler):
     """This rank's indices of an epoch: DistributedSampler's permutation for (seed, epoch), padded
     to a multiple of the world size, cut to whole batches; ``start_batch`` skips the batches already
-    done (resume). Yields (epoch, index) so persistent workers know the epoch."""
+    done (resume). Yields (epoch, index) so persistent workers know the epoch; with
+    ``scale_weights`` (multi-scale training) (epoch, index, scale), one scale per batch, drawn from
+    (seed, epoch, batch) so that a resumed epoch repeats it and every rank agrees."""
 
-    def __init__(self, n, batch_size, rank=0, world=1, seed=0, shuffle=True):
+    def __init__(self, n, batch_size, rank=0, world=1, seed=0, shuffle=True, scale_weights=None):
         self.n, self.batch_size, self.rank, self.world = n, batch_size, rank, world
         self.seed, self.shuffle = seed, shuffle
+        self.scale_weights = None
+        if scale_weights is not None:
+            w = np.asarray(scale_weights, dtype=np.float64)
+            self.scale_weights = w / w.sum()
         self.epoch, self.start_batch = 0, 0
         self._base = torch.utils.data.DistributedSampler(range(n), num_replicas=world, rank=rank,
                                                          shuffle=shuffle, seed=seed, drop_last=False)
@@ -55,8 +61,15 @@ class EpochSampler(torch.utils.data.Sampler):
         idx = list(iter(self._base))[:self.batches_per_epoch() * self.batch_size]
         return idx[self.start_batch * self.batch_size:]
 
+    def batch_scale(self, batch):
+        rng = np.random.default_rng([int(self.seed), self.epoch, int(batch), 7])
+        return int(rng.choice(len(self.scale_weights), p=self.scale_weights))
+
     def __iter__(self):
-        return iter([(self.epoch, i) for i in self.indices()])
+        if self.scale_weights is None:
+            return iter([(self.epoch, i) for i in self.indices()])
+        return iter([(self.epoch, i, self.batch_scale(self.start_batch + k // self.batch_size))
+                     for k, i in enumerate(self.indices())])
 
     def __len__(self):
         return (self.batches_per_epoch() - self.start_batch) * self.batch_size
@@ -73,10 +86,24 @@ def _val_collate(batch):
 
 
 def parse_hw(s):
+    """'HxW' -> (H, W); of a list 'HxW,HxW' the first; None / '' -> None."""
     if s is None or s == "" or isinstance(s, tuple):
         return s or None
-    h, w = str(s).lower().split("x")
+    h, w = str(s).lower().split(",")[0].split("x")
     return int(h), int(w)
+
+
+def parse_hw_list(s):
+    return [parse_hw(p) for p in str(s).split(",")] if s else []
+
+
+def parse_scales(s):
+    """'240x320:224x288,480x640' -> [((240, 320), (224, 288)), ((480, 640), None)]."""
+    out = []
+    for part in str(s).split(",") if s else []:
+        size, _, crop = part.partition(":")
+        out.append((parse_hw(size), parse_hw(crop) if crop else None))
+    return out
 
 
 class Trainer:
@@ -111,7 +138,7 @@ class Trainer:
                                           eps=cfg.adam_eps, weight_decay=cfg.weight_decay)
         self.schedule = WarmRestartSchedule(cfg.lr, cfg.constant_epochs, cfg.t0, cfg.t_mult, cfg.gamma,
                                             cfg.min_lr, cfg.warmup_epochs, cfg.lr_step)
-        self.criterion = make_loss(cfg.loss, cfg.loss_lambda, cfg.loss_scale, cfg.loss_min_depth)
+        self.criterion = make_loss(cfg.loss, cfg.loss_lambda, cfg.loss_scale, cfg.loss_min_depth, cfg.max_depth)
 
         self.state = dict(epoch=0, batch=0, global_step=0, loss_sum=0.0, loss_n=0, history=[],
                           best_d1=None, train_seconds=0.0)
@@ -124,10 +151,16 @@ class Trainer:
             src = open_dataset(c.train_list, c.data_root, c.gt_root, c.depth_encoding, c.train_indices)
             aug = AugmentConfig() if not c.no_augment else AugmentConfig.none()
             aug.p_cutdepth = c.cutdepth_p if not c.no_augment else 0.0
+            scales = parse_scales(getattr(c, "scales", None))
             tf = TrainTransform(c.max_depth, crop=parse_hw(c.crop), resize=parse_hw(c.resize),
-                                train_size=parse_hw(c.train_size), config=aug)
+                                train_size=parse_hw(c.train_size), config=aug, scales=scales or None,
+                                sim2real=Sim2RealConfig() if getattr(c, "sim2real_augment", False) else None)
             self.train_set = FrameDataset(src, tf, c.seed)
-            self.sampler = EpochSampler(len(src), c.batch_size, self.dist.rank, self.dist.world, c.seed)
+            weights = None
+            if scales:
+                weights = getattr(c, "scale_weights", None) or [1.0] * len(scales)
+            self.sampler = EpochSampler(len(src), c.batch_size, self.dist.rank, self.dist.world, c.seed,
+                                        scale_weights=weights)
             if self.sampler.batches_per_epoch() == 0:
                 raise ValueError("%d training frames over %d process(es) make no batch of %d"
                                  % (len(src), self.dist.world, c.batch_size))
@@ -138,15 +171,18 @@ class Trainer:
         else:
             self.train_set = self.sampler = self.train_loader = None
         self.val_loader = None
+        self.val_loaders = []  # (size, loader): one per validation size
         if c.val_list:
             vsrc = open_dataset(c.val_list, c.val_data_root or c.data_root, c.val_gt_root or c.gt_root,
                                 c.depth_encoding, c.val_indices)
-            vsize = parse_hw(c.val_size) or parse_hw(c.train_size) or parse_hw(c.resize)
-            vset = FrameDataset(vsrc, EvalTransform(vsize), c.seed)
+            vsizes = parse_hw_list(c.val_size) or [parse_hw(c.train_size) or parse_hw(c.resize)]
             shard = list(range(self.dist.rank, len(vsrc), self.dist.world))
-            self.val_loader = torch.utils.data.DataLoader(
-                torch.utils.data.Subset(vset, shard), batch_size=c.val_batch_size, shuffle=False,
-                num_workers=min(c.workers, 1), collate_fn=_val_collate, worker_init_fn=_worker_init)
+            for vsize in vsizes:
+                vset = FrameDataset(vsrc, EvalTransform(vsize), c.seed)
+                self.val_loaders.append((vsize, torch.utils.data.DataLoader(
+                    torch.utils.data.Subset(vset, shard), batch_size=c.val_batch_size, shuffle=False,
+                    num_workers=min(c.workers, 1), collate_fn=_val_collate, worker_init_fn=_worker_init)))
+            self.val_loader = self.val_loaders[0][1]
             self.val_count = len(vsrc)
 
     @staticmethod
@@ -216,12 +252,23 @@ class Trainer:
 
     @torch.no_grad()
     def validate(self):
-        if self.val_loader is None:
+        """Metrics on the validation frames; with several validation sizes, the mean of each metric
+        over the sizes (what chooses the best model) and the per-size metrics under "by_size"."""
+        if not self.val_loaders:
             return {}
+        if len(self.val_loaders) == 1:
+            return self._validate_at(self.val_loaders[0][1])
+        by = {"%dx%d" % size: self._validate_at(loader, "%dx%d" % size) for size, loader in self.val_loaders}
+        out = {k: float(np.mean([m[k] for m in by.values()])) for k in next(iter(by.values())) if k != "images"}
+        out["images"] = next(iter(by.values()))["images"]
+        out["by_size"] = by
+        return out
+
+    def _validate_at(self, loader, label=""):
         self.model.eval()
         acc = MetricsAccumulator()
-        prog = Progress(len(self.val_loader), "  val", enabled=self.dist.main and self.cfg.progress)
-        for x, depths, _ in self.val_loader:
+        prog = Progress(len(loader), "  val " + label, enabled=self.dist.main and self.cfg.progress)
+        for x, depths, _ in loader:
             pred = self.model(x.to(self.dist.device).contiguous(memory_format=self.memory_format)).float().cpu()
             for p, g in zip(pred, depths):
                 acc.add(image_metrics(p[0], g, self.cfg.eval_protocol, self.cfg.eval_min_depth,
@@ -313,6 +360,8 @@ class Trainer:
         msg = "epoch %d/%d loss %.4f lr %.3g %.1f img/s" % (epoch + 1, c.epochs, loss, row["lr"], row["images_per_s"])
         if "d1" in row:
             msg += " | val d1 %.4f abs_rel %.4f rmse %.4f" % (row["d1"], row["abs_rel"], row["rmse"])
+            for size, m in row["val"].get("by_size", {}).items():
+                msg += " | %s d1 %.4f" % (size, m["d1"])
         self.log(msg)
         self.save()
         if self.dist.main:
