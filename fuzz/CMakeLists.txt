@@ -2,7 +2,7 @@
 #   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 #         -DTSTDEPTH_FUZZ=ON -DTSTDEPTH_BUILD_TESTS=OFF -DTSTDEPTH_BUILD_SAMPLES=OFF -DTSTDEPTH_BUILD_SYNTH=OFF
 #   cmake --build build-fuzz -j2 && bash fuzz/run.sh build-fuzz 30      # 30 s per target
-foreach(target fuzz_model_loading fuzz_layer_params)
+foreach(target fuzz_model_loading fuzz_layer_params fuzz_camera_file)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE opencv_tstdepth)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/modules/tstdepth/src)

@@ -21,8 +21,18 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import torch  # noqa: E402
 
-from tstdepth.export import build_model, export_model, op_histogram  # noqa: E402
+from tstdepth.export import NYU_FOCAL_PER_SIZE, build_model, export_model, op_histogram  # noqa: E402
 from tstdepth.model import TRAIN_SIZE  # noqa: E402
+
+
+def parse_focal(s):
+    try:
+        fx, fy = (float(v) for v in s.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError("expected FXW,FYH (fx / width, fy / height), e.g. 0.8107,1.0822")
+    if not (fx > 0 and fy > 0):
+        raise argparse.ArgumentTypeError("focal lengths must be > 0")
+    return fx, fy
 
 
 def parse_size(s):
@@ -51,6 +61,9 @@ def main(argv=None):
     ap.add_argument("--random-bn-stats", action="store_true")
     ap.add_argument("--max-depth", type=float, default=10.0)
     ap.add_argument("--opset", type=int, default=11, choices=[11, 13])
+    ap.add_argument("--camera-focal", type=parse_focal, default=NYU_FOCAL_PER_SIZE, metavar="FXW,FYH",
+                    help="the training camera's fx / width and fy / height, recorded for DepthEstimator's "
+                         "intrinsics mapping (default: NYU Depth V2's Kinect, %.4f,%.4f)" % NYU_FOCAL_PER_SIZE)
     ap.add_argument("--fused-ops", dest="fused", action="store_true", default=True,
                     help="dnn form: fused InvertedResidual / SelectiveFeatureFusion / DepthHead ops (default)")
     ap.add_argument("--no-fused-ops", dest="fused", action="store_false",
@@ -61,7 +74,7 @@ def main(argv=None):
     model = build_model(args.variant, args.attention, args.max_depth, args.attn_scale, args.checkpoint,
                         args.seed, args.random_bn_stats)
     m = export_model(model, args.output, args.form, args.size, args.opset,
-                     train_size=args.default_size or TRAIN_SIZE, fused=args.fused)
+                     train_size=args.default_size or TRAIN_SIZE, fused=args.fused, focal_per_size=args.camera_focal)
     print("wrote %s (%s, form %s, attention %s, opset %d, %d initializers)"
           % (args.output, args.variant, args.form, args.attention, args.opset, len(m.graph.initializer)))
     print("ops: " + ", ".join("%s x%d" % kv for kv in op_histogram(m).items()))

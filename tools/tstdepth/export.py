@@ -83,7 +83,13 @@ def constants_to_initializers(m):
     return moved
 
 
-def set_metadata(m, model, form, input_size=TRAIN_SIZE, fused=False):
+# The training camera's focal lengths relative to the image size (fx / width, fy / height): NYU
+# Depth V2's Kinect (fx 518.8579, fy 519.4696 at 640x480), the camera of the synthetic indoor data.
+# The C++ estimator reads them to map another camera's images to the model's field of view.
+NYU_FOCAL_PER_SIZE = (518.8579 / 640.0, 519.4696 / 480.0)
+
+
+def set_metadata(m, model, form, input_size=TRAIN_SIZE, fused=False, focal_per_size=NYU_FOCAL_PER_SIZE):
     props = {
         "tstdepth.variant": model.variant,
         "tstdepth.attention": model.attention,
@@ -95,6 +101,8 @@ def set_metadata(m, model, form, input_size=TRAIN_SIZE, fused=False):
         "tstdepth.std": ",".join(str(v) for v in IMAGENET_STD),
         "tstdepth.input_size": "%dx%d" % tuple(input_size),
         "tstdepth.input_order": "RGB",
+        "tstdepth.focal_x_per_width": "%.8f" % focal_per_size[0],
+        "tstdepth.focal_y_per_height": "%.8f" % focal_per_size[1],
     }
     del m.metadata_props[:]
     for k, v in props.items():
@@ -114,7 +122,7 @@ def check_bn_unfolded(m):
 
 
 def export_model(model, path, form="dnn", size=TRAIN_SIZE, opset=DEFAULT_OPSET, batch=1,
-                 train_size=TRAIN_SIZE, fused=False):
+                 train_size=TRAIN_SIZE, fused=False, focal_per_size=NYU_FOCAL_PER_SIZE):
     """Exports ``model`` (a TST) to ``path``; returns the onnx.ModelProto.
 
     form "dnn": custom tstdepth ops, dynamic N/H/W (``size`` is only the tracing size); with
@@ -133,7 +141,7 @@ def export_model(model, path, form="dnn", size=TRAIN_SIZE, opset=DEFAULT_OPSET, 
     replace_identity_initializers(m)
     constants_to_initializers(m)
     replace_identity_initializers(m)
-    set_metadata(m, model, form, train_size, fused)
+    set_metadata(m, model, form, train_size, fused, focal_per_size)
     out_dims = m.graph.output[0].type.tensor_type.shape.dim
     if len(out_dims) == 4 and not out_dims[1].dim_value:
         out_dims[1].Clear()

@@ -27,9 +27,10 @@ static const char* const kKeys =
     "{output o       | <none>  | depth PNG path (single image) or output folder }"
     "{color c        |         | colorized depth PNG path (single image); in folder mode *_color.png are written }"
     "{video          |         | side-by-side (input | colorized depth) video to write, for video/camera input }"
-    "{ply            |         | point cloud PLY path (single image; needs --fx --fy, --cx --cy default to the centre) }"
-    "{fx             | 0       | focal length x in pixels, for --ply }"
-    "{fy             | 0       | focal length y in pixels, for --ply }"
+    "{ply            |         | point cloud PLY path (single image; needs --fx --fy or --camera, --cx --cy default to the centre) }"
+    "{camera         |         | camera intrinsics file (OpenCV YAML/XML/JSON with camera_matrix, as calibrateCamera's sample writes): metric depth for this lens }"
+    "{fx             | 0       | focal length x in pixels of the input images: metric depth for this lens (0: the model's training camera) }"
+    "{fy             | 0       | focal length y in pixels (0: = fx) }"
     "{cx             | -1      | principal point x, for --ply (default: image centre) }"
     "{cy             | -1      | principal point y, for --ply (default: image centre) }"
     "{size s         |         | network input size HxW (default: the model's, e.g. 480x640) }"
@@ -83,8 +84,9 @@ int main(int argc, char** argv)
     const std::string plyPath = parser.get<std::string>("ply");
     const std::string sizeText = parser.get<std::string>("size");
     const std::string precisionText = parser.get<std::string>("precision");
-    const double fx = parser.get<double>("fx"), fy = parser.get<double>("fy");
-    const double cxArg = parser.get<double>("cx"), cyArg = parser.get<double>("cy");
+    const std::string cameraPath = parser.get<std::string>("camera");
+    double fx = parser.get<double>("fx"), fy = parser.get<double>("fy");
+    double cxArg = parser.get<double>("cx"), cyArg = parser.get<double>("cy");
     const int maxFrames = parser.get<int>("frames");
     if (!parser.check())
     {
@@ -96,19 +98,45 @@ int main(int argc, char** argv)
     try
     {
         tstdepth::DepthEstimator::Params params;
+        Size cameraSize;  // the size the camera file's intrinsics belong to (Size(): unknown)
+        if (!cameraPath.empty())
+        {
+            if (fx > 0 || fy > 0)
+                CV_Error(Error::StsBadArg, "give either --camera or --fx/--fy, not both");
+            Matx33d K;
+            tstdepth::readCameraIntrinsics(cameraPath, K, cameraSize);
+            fx = K(0, 0);
+            fy = K(1, 1);
+            if (cxArg < 0) cxArg = K(0, 2);
+            if (cyArg < 0) cyArg = K(1, 2);
+        }
+        if (fx < 0 || fy < 0 || (fy > 0 && !(fx > 0)))
+            CV_Error(Error::StsBadArg, "--fx and --fy are focal lengths in pixels: > 0 (give --fx; --fy defaults to it)");
+        params.fx = fx;
+        params.fy = fy;
         if (!sizeText.empty())
             params.inputSize = tstdepth_samples::parseSizeHxW(sizeText);
         params.precision = tstdepth_samples::parsePrecision(precisionText);
         Ptr<tstdepth::DepthEstimator> estimator = tstdepth::DepthEstimator::create(modelPath, params);
         const Size netSize = estimator->getParams().inputSize;
         std::cout << "model: " << modelPath << " (" << estimator->getMetadata("tstdepth.variant")
-                  << "), network input " << netSize.height << "x" << netSize.width << "\n";
+                  << "), network input " << netSize.height << "x" << netSize.width;
+        if (fx > 0)
+            std::cout << " at the model's focal length (camera fx " << fx << ", fy " << (fy > 0 ? fy : fx)
+                      << " px: the network input follows each image's size)";
+        else
+            std::cout << " (no --fx / --camera: the images are taken to come from the model's training camera)";
+        std::cout << "\n";
 
         Mat depth, color;  // of the last processed image
         int frames = 0;
         auto process = [&](const Mat& image, const std::string& depthOut, const std::string& colorOut,
                            const std::string& label)
         {
+            if (cameraSize != Size() && image.size() != cameraSize)
+                CV_Error(Error::StsBadArg, format("%s is %dx%d (WxH) but the camera file '%s' is for %dx%d images: "
+                         "give images of the calibrated size, or scale the intrinsics", label.c_str(), image.cols,
+                         image.rows, cameraPath.c_str(), cameraSize.width, cameraSize.height));
             estimator->estimate(image, depth);
             double forwardMs, totalMs;
             estimator->getLastTimings(forwardMs, totalMs);
@@ -156,10 +184,10 @@ int main(int argc, char** argv)
                 std::cout << "colorized depth: " << colorPath << "\n";
             if (!plyPath.empty())
             {
-                if (!(fx > 0) || !(fy > 0))
-                    CV_Error(Error::StsBadArg, "--ply needs the camera's focal lengths: --fx and --fy (pixels)");
+                if (!(fx > 0))
+                    CV_Error(Error::StsBadArg, "--ply needs the camera's focal lengths: --fx (and --fy) in pixels, or --camera");
                 const Matx33d K(fx, 0, cxArg >= 0 ? cxArg : image.cols / 2.0,
-                                0, fy, cyArg >= 0 ? cyArg : image.rows / 2.0, 0, 0, 1);
+                                0, fy > 0 ? fy : fx, cyArg >= 0 ? cyArg : image.rows / 2.0, 0, 0, 1);
                 Mat xyz, bgr;
                 tstdepth::depthToPointCloud(depth, K, xyz);
                 if (image.type() == CV_8UC3) bgr = image;

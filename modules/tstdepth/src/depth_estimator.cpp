@@ -29,6 +29,21 @@ Scalar parseTriple(const std::string& text, const Scalar& fallback, const char* 
     return Scalar(a, b, c);
 }
 
+// NYU Depth V2's Kinect (fx 518.8579, fy 519.4696 at 640x480): the camera of models exported
+// before the focal metadata existed (all were trained on NYU-camera frames).
+const double kNyuFocalXPerWidth = 518.8579 / 640.0, kNyuFocalYPerHeight = 519.4696 / 480.0;
+
+double parsePositive(const std::string& text, double fallback, const char* key)
+{
+    if (text.empty())
+        return fallback;
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (end == text.c_str() || *end != '\0' || !(v > 0) || !std::isfinite(v))
+        CV_Error(Error::StsParseError, format("model metadata %s = '%s' is not a positive number", key, text.c_str()));
+    return v;
+}
+
 void checkModelFile(const std::string& path)
 {
     struct stat st;
@@ -113,6 +128,27 @@ public:
     }
 
     Params getParams() const CV_OVERRIDE { return params_; }
+
+    Size getNetworkInputSize(Size imageSize) const CV_OVERRIDE
+    {
+        if (params_.fx <= 0)
+            return params_.inputSize;
+        if (imageSize.width < 1 || imageSize.height < 1)
+            CV_Error(Error::StsBadArg, format("DepthEstimator::getNetworkInputSize: image size %dx%d (WxH) "
+                     "must be positive", imageSize.width, imageSize.height));
+        // Scale the image so that its focal lengths become the model's at inputSize.
+        const double fy = params_.fy > 0 ? params_.fy : params_.fx;
+        const double sx = focalPerSize_[0] * params_.inputSize.width / params_.fx;
+        const double sy = focalPerSize_[1] * params_.inputSize.height / fy;
+        const Size s(std::max(1, (int)std::lround(imageSize.width * sx)), std::max(1, (int)std::lround(imageSize.height * sy)));
+        if (s.width < 16 || s.height < 16 || (double)s.width * s.height > 4096.0 * 4096.0)
+            CV_Error(Error::StsOutOfRange, format("DepthEstimator: with Params::fx = %g, fy = %g a %dx%d image maps to "
+                     "a %dx%d network input (the model's focal length at inputSize %dx%d is %.1f px), outside "
+                     "16x16 .. 4096x4096; check the focal lengths (pixels of the image given to estimate())",
+                     params_.fx, fy, imageSize.width, imageSize.height, s.width, s.height,
+                     params_.inputSize.width, params_.inputSize.height, focalPerSize_[0] * params_.inputSize.width));
+        return s;
+    }
     double getModelMaxDepth() const CV_OVERRIDE { return modelMaxDepth_; }
     String getMetadata(const String& key) const CV_OVERRIDE
     {
@@ -159,6 +195,13 @@ private:
                 CV_Error(Error::StsBadArg, format("DepthEstimator::Params::std[%d] = %g must be > 0", c, params_.std[c]));
         if (params_.interpolation != INTER_LINEAR && params_.interpolation != INTER_NEAREST)
             CV_Error(Error::StsBadArg, "DepthEstimator::Params::interpolation must be INTER_LINEAR or INTER_NEAREST");
+        if (!(params_.fx >= 0) || !(params_.fy >= 0) || !std::isfinite(params_.fx) || !std::isfinite(params_.fy))
+            CV_Error(Error::StsBadArg, format("DepthEstimator::Params::fx = %g, fy = %g: focal lengths are pixels > 0 "
+                     "(or 0: the model's own camera)", params_.fx, params_.fy));
+        if (params_.fy > 0 && params_.fx <= 0)
+            CV_Error(Error::StsBadArg, "DepthEstimator::Params::fy is set but fx is not: give fx (and fy if it differs)");
+        focalPerSize_[0] = parsePositive(getMetadata("tstdepth.focal_x_per_width"), kNyuFocalXPerWidth, "tstdepth.focal_x_per_width");
+        focalPerSize_[1] = parsePositive(getMetadata("tstdepth.focal_y_per_height"), kNyuFocalYPerHeight, "tstdepth.focal_y_per_height");
         const String maxDepth = getMetadata("tstdepth.max_depth");
         modelMaxDepth_ = maxDepth.empty() ? 0.0 : std::atof(maxDepth.c_str());
 
@@ -192,16 +235,16 @@ private:
             CV_Error(Error::StsBadArg, format("DepthEstimator: the model maps a 1x3x%dx%d image to %s, "
                      "not to a 1x1x%dx%d depth map; is it a TST depth model?", s.height, s.width,
                      out.empty() ? "nothing" : dnn::toString(out[0]).c_str(), s.height, s.width));
-        checkMemoryFits();
+        checkMemoryFits(s);
+        checkedSize_ = s;
     }
 
     // The network's buffers grow with Params::inputSize (the attention maps quadratically in the
     // token count): refuse a size whose buffers cannot fit in this machine's RAM, rather than
     // letting the first estimate() be killed by the OOM killer. cv::dnn's estimate sums every
     // blob without reuse, so it is an upper bound (about 2x the real peak at 480x640).
-    void checkMemoryFits()
+    void checkMemoryFits(const Size& s)
     {
-        const Size s = params_.inputSize;
         size_t weights = 0, blobs = 0;
         try
         {
@@ -248,10 +291,21 @@ private:
         const int64 t0 = getTickCount();
         // normalised RGB planes at the network size, straight into the blob; the blob and the
         // buffers are members, so that their memory is reused from frame to frame (see toNetworkInput)
-        const int blobShape[4] = { (int)images.size(), 3, params_.inputSize.height, params_.inputSize.width };
+        const Size netSize = getNetworkInputSize(images[0].size());
+        for (size_t i = 1; i < images.size(); i++)
+            if (params_.fx > 0 && images[i].size() != images[0].size())
+                CV_Error(Error::StsBadArg, format("DepthEstimator::estimateBatch: with Params::fx (one camera) all "
+                         "images must have the same size; image %d is %dx%d, image 0 %dx%d", (int)i,
+                         images[i].cols, images[i].rows, images[0].cols, images[0].rows));
+        if (netSize != checkedSize_)
+        {
+            checkMemoryFits(netSize);
+            checkedSize_ = netSize;
+        }
+        const int blobShape[4] = { (int)images.size(), 3, netSize.height, netSize.width };
         blob_.create(4, blobShape, CV_32F);
         for (size_t i = 0; i < images.size(); i++)
-            toNetworkInput(images[i], params_.inputSize, params_.mean, params_.std,
+            toNetworkInput(images[i], netSize, params_.mean, params_.std,
                            format("image %d", (int)i), buffers_, blob_.ptr<float>((int)i));
 
         net_.setInput(blob_);
@@ -263,9 +317,9 @@ private:
             CV_Error(Error::StsInternal, format("DepthEstimator: the network returned %s (type %d) "
                      "for %d images; expected N x 1 x H x W float", dnn::toString(dnn::shape(out)).c_str(),
                      out.type(), (int)images.size()));
-        const Size netSize(out.size[3], out.size[2]);
+        const Size outSize(out.size[3], out.size[2]);
         for (size_t i = 0; i < images.size(); i++)
-            sink(i, Mat(netSize, CV_32F, (void*)out.ptr<float>((int)i)));
+            sink(i, Mat(outSize, CV_32F, (void*)out.ptr<float>((int)i)));
         lastTotalMs_ = (getTickCount() - t0) * 1000.0 / getTickFrequency();
     }
 
@@ -274,6 +328,8 @@ private:
     Mat blob_;
     dnn::Net net_;
     Params params_;
+    Vec2d focalPerSize_;  // the training camera's fx / width, fy / height
+    Size checkedSize_;    // the last network input size checkMemoryFits() accepted
     std::map<std::string, std::string> metadata_;
     double modelMaxDepth_ = 0;
     double lastForwardMs_ = 0, lastTotalMs_ = 0;

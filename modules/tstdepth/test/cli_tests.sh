@@ -44,6 +44,28 @@ expect estimate_missing_image 1 "cannot" -- "$bin/tstdepth_estimate" --model="$m
 expect estimate_unwritable_output 1 "cannot write" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output=/nonexistent/dir/d.png --size=240x320
 expect estimate_bad_size 1 "size" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/x.png" --size=0x320
 expect estimate_ply_without_focal 1 "fx" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/x.png" --ply="$tmp/p2.ply" --size=240x320
+# A camera file as OpenCV's calibration sample writes it: the intrinsics give the network input size.
+cat > "$tmp/camera.yml" <<'YML'
+%YAML:1.0
+---
+image_width: 640
+image_height: 480
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 1037.7158, 0., 319.5, 0., 1038.9392, 239.5, 0., 0., 1. ]
+YML
+expect estimate_camera_file 0 "camera fx 1037.72" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" \
+  --output="$tmp/cam.png" --camera="$tmp/camera.yml" --ply="$tmp/cam.ply"
+expect estimate_fx 0 "at the model's focal length" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/fx.png" --fx=518.86
+expect estimate_camera_and_fx 1 "not both" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/x.png" --camera="$tmp/camera.yml" --fx=500
+expect estimate_negative_fx 1 "focal lengths in pixels" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/x.png" --fx=-5
+expect estimate_missing_camera 1 "cannot open camera file" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/x.png" --camera="$tmp/none.yml"
+printf '%%YAML:1.0\n---\ncamera_matrix: [1, 2\n' > "$tmp/broken.yml"
+expect estimate_broken_camera 1 "camera file" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/x.png" --camera="$tmp/broken.yml"
+sed 's/image_width: 640/image_width: 1280/' "$tmp/camera.yml" > "$tmp/other_size.yml"
+expect estimate_camera_size_mismatch 1 "calibrated size" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/x.png" --camera="$tmp/other_size.yml"
 expect estimate_bad_precision 1 "expected fp32 or bf16" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/x.png" --precision=fp16
 if grep -q avx512_bf16 /proc/cpuinfo && [ "${TSTDEPTH_DISABLE_AVX512:-0}" = 0 ]; then
   expect estimate_bf16 0 "depth (16-bit PNG" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" \

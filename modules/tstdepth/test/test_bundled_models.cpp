@@ -138,4 +138,37 @@ static void expectBf16KeepsDelta1(const std::string& model)
 TEST(Tstdepth_BundledModels, tst_bf16_keeps_heldout_delta1) { expectBf16KeepsDelta1("tst.onnx"); }
 TEST(Tstdepth_BundledModels, tst_s_bf16_keeps_heldout_delta1) { expectBf16KeepsDelta1("tst-s.onnx"); }
 
+// Two focal lengths of one scene: a central crop of a frame is what a camera with the same focal
+// length but a narrower field of view sees. Told the crop's focal length (Params::fx), the
+// estimator shows the network the crop at the model's focal length, and the depth over the crop
+// agrees with the whole frame's; without it the crop is enlarged to the input size, everything
+// looks twice as large, and the depth comes out far too near.
+TEST(Tstdepth_BundledModels, tst_depth_is_the_same_through_two_focal_lengths)
+{
+    const std::string model = cvtest::findDataFile("../models/tst.onnx");
+    const std::vector<HeldoutFrame> frames = loadHeldoutFrames();
+    tstdepth::DepthEstimator::Params withFx;
+    withFx.fx = 518.8579 * 320 / 640;  // the 240x320 frames' focal length (NYU's camera)
+    Ptr<tstdepth::DepthEstimator> plain = tstdepth::DepthEstimator::create(model);
+    Ptr<tstdepth::DepthEstimator> told = tstdepth::DepthEstimator::create(model, withFx);
+    double ratioTold = 0, ratioPlain = 0;
+    for (const HeldoutFrame& f : frames)
+    {
+        const Rect crop(f.bgr.cols / 4, f.bgr.rows / 4, f.bgr.cols / 2, f.bgr.rows / 2);
+        Mat whole, cropTold, cropPlain;
+        plain->estimate(f.bgr, whole);
+        told->estimate(f.bgr(crop).clone(), cropTold);
+        plain->estimate(f.bgr(crop).clone(), cropPlain);
+        ASSERT_EQ(told->getNetworkInputSize(crop.size()), crop.size());
+        ratioTold += mean(cropTold)[0] / mean(whole(crop))[0] / frames.size();
+        ratioPlain += mean(cropPlain)[0] / mean(whole(crop))[0] / frames.size();
+    }
+    std::cout << "crop / whole-frame mean depth: with fx " << ratioTold << ", without " << ratioPlain << "\n";
+    // The crop also loses the room around it, which the network uses, so the bar is "much closer
+    // to 1" (doc/evaluation.md, "Intrinsics" has the measured ratios).
+    EXPECT_NEAR(ratioTold, 1.0, 0.25);
+    EXPECT_LT(ratioPlain, 0.8);
+    EXPECT_LT(std::abs(ratioTold - 1.0), std::abs(ratioPlain - 1.0) - 0.1);
+}
+
 }} // namespace

@@ -218,6 +218,59 @@ TEST(DepthEstimator, bad_params_are_exceptions)
     EXPECT_THROW(tstdepth::DepthEstimator::create(dnn::Net(), identityParams()), cv::Exception);
 }
 
+// With Params::fx the network runs at the size that gives the image the model's focal length
+// (tstdepth.focal_x_per_width x inputSize.width; NYU's 518.8579 / 640 for models without the
+// metadata, as the stand-in network): hand-computed sizes.
+TEST(DepthEstimator, intrinsics_choose_the_network_size_that_matches_the_model_focal_length)
+{
+    tstdepth::DepthEstimator::Params p = identityParams(Size(320, 240));  // model focal 259.43 px
+    Ptr<tstdepth::DepthEstimator> plain = tstdepth::DepthEstimator::create(redChannelNet(), p);
+    EXPECT_EQ(plain->getNetworkInputSize(Size(1280, 720)), Size(320, 240));  // no fx: inputSize
+    p.fx = 518.8579;  // NYU's Kinect at 640x480
+    Ptr<tstdepth::DepthEstimator> nyu = tstdepth::DepthEstimator::create(redChannelNet(), p);
+    EXPECT_EQ(nyu->getNetworkInputSize(Size(640, 480)), Size(320, 240));
+    p.fx = 2 * 518.8579;  // twice the focal length (half the field of view)
+    Ptr<tstdepth::DepthEstimator> tele = tstdepth::DepthEstimator::create(redChannelNet(), p);
+    EXPECT_EQ(tele->getNetworkInputSize(Size(640, 480)), Size(160, 120));
+    EXPECT_EQ(tele->getNetworkInputSize(Size(1280, 720)), Size(320, 180));  // the aspect ratio is kept
+    p.fx = 518.8579;
+    p.fy = 2 * 519.4696;  // non-square pixels: each axis on its own
+    Ptr<tstdepth::DepthEstimator> aniso = tstdepth::DepthEstimator::create(redChannelNet(), p);
+    EXPECT_EQ(aniso->getNetworkInputSize(Size(640, 480)), Size(320, 120));
+    // The depth still comes back at the image's size, unshifted (the ramp of resizing_does_not_shift).
+    Mat depth;
+    const Size imageSize(517, 333);
+    tele->estimate(redRamp(imageSize), depth);
+    ASSERT_EQ(depth.size(), imageSize);
+    double worst = 0;
+    for (int y = 0; y < imageSize.height; y++)
+        for (int x = 20; x < imageSize.width - 20; x++)
+            worst = std::max(worst, std::abs(depth.at<float>(y, x) - (double)x / (imageSize.width - 1)));
+    EXPECT_LT(worst, 3.0 / 255);  // 129 network columns across 517 pixels
+}
+
+TEST(DepthEstimator, bad_intrinsics_are_exceptions)
+{
+    tstdepth::DepthEstimator::Params p = identityParams(Size(320, 240));
+    for (double fx : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
+    {
+        p.fx = fx;
+        EXPECT_THROW(tstdepth::DepthEstimator::create(redChannelNet(), p), cv::Exception) << fx;
+    }
+    p.fx = 0;
+    p.fy = 500;  // fy without fx
+    EXPECT_THROW(tstdepth::DepthEstimator::create(redChannelNet(), p), cv::Exception);
+    p.fy = 0;
+    p.fx = 1e6;  // a 640x480 image would shrink below 16 pixels
+    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(redChannelNet(), p);
+    Mat depth;
+    EXPECT_THROW(est->estimate(redRamp(Size(640, 480)), depth), cv::Exception);
+    p.fx = 518.8579;
+    est = tstdepth::DepthEstimator::create(redChannelNet(), p);
+    std::vector<Mat> two = {redRamp(Size(640, 480)), redRamp(Size(320, 240))}, out;
+    EXPECT_THROW(est->estimateBatch(two, out), cv::Exception);  // one camera: one image size
+}
+
 TEST(DepthEstimator, a_network_that_is_not_a_depth_model_is_rejected)
 {
     dnn::LayerParams conv;

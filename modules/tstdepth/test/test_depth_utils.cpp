@@ -116,3 +116,80 @@ TEST(ColorizeDepth, near_is_warm_and_invalid_is_black)
 }
 
 }} // namespace
+
+namespace opencv_test { namespace {
+
+static std::string writeText(const std::string& name, const std::string& text)
+{
+    const std::string path = cv::tempfile(name.c_str());
+    std::ofstream(path) << text;
+    return path;
+}
+
+static const char* const kCalibrationYaml =
+    "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n"
+    "   rows: 3\n   cols: 3\n   dt: d\n   data: [ 518.8579, 0., 325.5824, 0., 519.4696, 253.7362, 0., 0., 1. ]\n";
+
+TEST(CameraIntrinsics, reads_what_the_calibration_sample_writes)
+{
+    Matx33d K;
+    Size size;
+    tstdepth::readCameraIntrinsics(writeText(".yml", kCalibrationYaml), K, size);
+    EXPECT_EQ(K(0, 0), 518.8579);
+    EXPECT_EQ(K(1, 1), 519.4696);
+    EXPECT_EQ(K(0, 2), 325.5824);
+    EXPECT_EQ(K(1, 2), 253.7362);
+    EXPECT_EQ(size, Size(640, 480));
+    // The same written by FileStorage itself, in JSON and XML, without an image size.
+    for (const char* ext : {".json", ".xml"})
+    {
+        const std::string path = cv::tempfile(ext);
+        {
+            FileStorage fs(path, FileStorage::WRITE);
+            fs << "camera_matrix" << Mat(Matx33d(600, 0.5, 320, 0, 610, 240, 0, 0, 1));
+        }
+        tstdepth::readCameraIntrinsics(path, K, size);
+        EXPECT_EQ(K, Matx33d(600, 0.5, 320, 0, 610, 240, 0, 0, 1)) << ext;
+        EXPECT_EQ(size, Size()) << ext;
+    }
+}
+
+TEST(CameraIntrinsics, bad_files_are_clear_exceptions)
+{
+    Matx33d K;
+    Size size;
+    const std::string header = "%YAML:1.0\n---\n";
+    auto matrix = [&](const std::string& rows, const std::string& cols, const std::string& data) {
+        return header + "camera_matrix: !!opencv-matrix\n   rows: " + rows + "\n   cols: " + cols + "\n   dt: d\n   data: [ " + data + " ]\n";
+    };
+    struct Case { std::string text, says; };
+    const std::vector<Case> cases = {
+        {header + "focal: 500\n", "no camera_matrix"},
+        {matrix("2", "3", "500, 0, 320, 0, 500, 240"), "3x3"},
+        {matrix("3", "3", "500, 0, 320, 0, .nan, 240, 0, 0, 1"), "NaN or Inf"},
+        {matrix("3", "3", "-500, 0, 320, 0, 500, 240, 0, 0, 1"), "must be > 0"},
+        {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0, 2"), "not an intrinsics matrix"},
+        {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0, 1") + "image_width: 640\n", "both"},
+        {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0, 1") + "image_width: 0\nimage_height: 480\n", "positive"},
+        {header + "camera_matrix: \"a string\"\n", "camera_matrix"},
+        {header + "camera_matrix: [1, 2\n", "camera file"},
+        {std::string("\x89PNG\r\n\x1a\n\0\0\0 binary", 20), "camera file"},
+    };
+    for (const Case& c : cases)
+    {
+        const std::string path = writeText(".yml", c.text);
+        try
+        {
+            tstdepth::readCameraIntrinsics(path, K, size);
+            ADD_FAILURE() << "no exception for:\n" << c.text;
+        }
+        catch (const cv::Exception& e)
+        {
+            EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << "the message names the file: " << e.what();
+        }
+    }
+    EXPECT_THROW(tstdepth::readCameraIntrinsics(cv::tempfile(".yml"), K, size), cv::Exception);  // missing
+}
+
+}} // namespace

@@ -15,5 +15,6 @@ custom cv::dnn layers (see tstdepth/layers.hpp) that an exported ONNX model disp
 #include "opencv2/tstdepth/depth_estimator.hpp"
 #include "opencv2/tstdepth/evaluation.hpp"
 #include "opencv2/tstdepth/datasets.hpp"
+#include "opencv2/tstdepth/camera.hpp"
 
 #endif

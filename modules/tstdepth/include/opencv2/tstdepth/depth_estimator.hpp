@@ -57,6 +57,19 @@ public:
             (layers.hpp: the convolutions' GEMMs in bfloat16, 1.1-1.24x faster here on AVX512-BF16;
             create() throws where isPrecisionSupported() is false). */
         CV_PROP_RW int precision = PRECISION_FP32;
+        /** The camera's focal lengths in pixels of the images given to estimate() (fy <= 0: fy = fx;
+            from a camera matrix: fx = K(0,0), fy = K(1,1)). A monocular network judges distance by
+            the apparent size of things, so its metric scale holds only for the field of view it
+            was trained with (the model's tstdepth.focal_x_per_width / _y_per_height metadata; NYU
+            Depth V2's Kinect, fx = 0.8107 x width, for models without it).
+            0 (default): the image is assumed to come from that camera and is resized to inputSize
+            whatever its aspect ratio.
+            > 0: the image is resized so that its focal lengths become the model's at inputSize
+            (focal_x_per_width x inputSize.width pixels), the network runs at that size (see
+            getNetworkInputSize()), and the depth comes back at the image's size: metric depth for
+            any lens, and an image of another aspect ratio is not squashed. */
+        CV_PROP_RW double fx = 0;
+        CV_PROP_RW double fy = 0;
         CV_PROP_RW int backend = dnn::DNN_BACKEND_OPENCV;
         CV_PROP_RW int target = dnn::DNN_TARGET_CPU;
     };
@@ -84,6 +97,10 @@ public:
 
     //! The parameters in effect (with the defaults resolved from the model).
     CV_WRAP virtual Params getParams() const = 0;
+    /** @brief The network input size (width x height) estimate() uses for an image of this size:
+    Params::inputSize, or with Params::fx the size that gives the image the model's focal length.
+    Throws cv::Exception where that size is out of the range the network can run. */
+    CV_WRAP virtual Size getNetworkInputSize(Size imageSize) const = 0;
     //! The network's own depth range: depth = sigmoid(.) * maxDepth (tstdepth.max_depth metadata).
     CV_WRAP virtual double getModelMaxDepth() const = 0;
     //! A metadata value stored in the model by tools/export_onnx.py ("" if absent), e.g. "tstdepth.variant".
