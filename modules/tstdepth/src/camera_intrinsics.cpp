@@ -8,7 +8,7 @@
 
 namespace cv { namespace tstdepth {
 
-void readCameraIntrinsics(const String& path, Matx33d& cameraMatrix, Size& imageSize)
+static void parseCameraFile(const String& path, Matx33d& cameraMatrix, Size& imageSize)
 {
     FileStorage fs;
     try
@@ -26,21 +26,28 @@ void readCameraIntrinsics(const String& path, Matx33d& cameraMatrix, Size& image
     if (node.empty())
         CV_Error(Error::StsParseError, "camera file '" + path + "' has no camera_matrix (the 3x3 intrinsics "
                                        "calibrateCamera() returns)");
-    Mat K;
-    try
+    // Read the nine numbers from the node itself: `node >> Mat` would allocate rows x cols before
+    // looking at the data, so a file declaring a huge matrix could exhaust the memory.
+    FileNode data = node;
+    if (node.isMap())
     {
-        node >> K;
+        const FileNode rows = node["rows"], cols = node["cols"];
+        if (!rows.isInt() || !cols.isInt() || (int)rows != 3 || (int)cols != 3)
+            CV_Error(Error::StsParseError, "camera file '" + path + "': camera_matrix must be a 3x3 matrix "
+                                           "(rows: 3, cols: 3)");
+        data = node["data"];
     }
-    catch (const cv::Exception& e)
+    if (!data.isSeq() || data.size() != 9)
+        CV_Error(Error::StsParseError, "camera file '" + path + "': camera_matrix must be a 3x3 matrix of numbers "
+                                       "(an opencv-matrix, or a list of 9 numbers)");
+    Matx33d M;
+    for (int i = 0; i < 9; i++)
     {
-        CV_Error(Error::StsParseError, "camera file '" + path + "': camera_matrix is not a matrix: " + e.msg);
+        const FileNode v = data[i];
+        if (!v.isReal() && !v.isInt())
+            CV_Error(Error::StsParseError, "camera file '" + path + "': camera_matrix must be a 3x3 matrix of numbers");
+        M.val[i] = (double)v;
     }
-    if (K.empty() || K.rows != 3 || K.cols != 3 || K.channels() != 1 || K.depth() > CV_64F)
-        CV_Error(Error::StsParseError, format("camera file '%s': camera_matrix must be a 3x3 matrix of numbers, "
-                 "got %dx%d with %d channel(s)", path.c_str(), K.rows, K.cols, K.channels()));
-    Mat Kd;
-    K.convertTo(Kd, CV_64F);
-    const Matx33d M = Kd;
     for (int i = 0; i < 9; i++)
         if (!std::isfinite(M.val[i]))
             CV_Error(Error::StsParseError, "camera file '" + path + "': camera_matrix holds a NaN or Inf");
@@ -64,6 +71,23 @@ void readCameraIntrinsics(const String& path, Matx33d& cameraMatrix, Size& image
     }
     cameraMatrix = M;
     imageSize = size;
+}
+
+void readCameraIntrinsics(const String& path, Matx33d& cameraMatrix, Size& imageSize)
+{
+    try
+    {
+        parseCameraFile(path, cameraMatrix, imageSize);
+    }
+    catch (const cv::Exception&)
+    {
+        throw;
+    }
+    catch (const std::exception& e)  // OpenCV 4.6's parsers let std::length_error out of malformed files
+    {
+        CV_Error(Error::StsParseError, "camera file '" + path + "' is not a readable OpenCV YAML / XML / JSON "
+                                       "file (" + e.what() + ")");
+    }
 }
 
 }} // namespace cv::tstdepth

@@ -152,6 +152,9 @@ TEST(CameraIntrinsics, reads_what_the_calibration_sample_writes)
         EXPECT_EQ(K, Matx33d(600, 0.5, 320, 0, 610, 240, 0, 0, 1)) << ext;
         EXPECT_EQ(size, Size()) << ext;
     }
+    // A plain list of nine numbers (hand-written JSON).
+    tstdepth::readCameraIntrinsics(writeText(".json", "{ \"camera_matrix\": [700, 0, 300, 0, 700, 200, 0, 0, 1] }"), K, size);
+    EXPECT_EQ(K, Matx33d(700, 0, 300, 0, 700, 200, 0, 0, 1));
 }
 
 TEST(CameraIntrinsics, bad_files_are_clear_exceptions)
@@ -172,6 +175,12 @@ TEST(CameraIntrinsics, bad_files_are_clear_exceptions)
         {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0, 1") + "image_width: 640\n", "both"},
         {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0, 1") + "image_width: 0\nimage_height: 480\n", "positive"},
         {header + "camera_matrix: \"a string\"\n", "camera_matrix"},
+        // Found by fuzz_camera_file: a declared size that the reader must not allocate.
+        {matrix("2000000000", "3", "1"), "3x3"},
+        // Found by fuzz_camera_file: OpenCV's YAML parser throws std::length_error on this one.
+        {header + "camera_matrix: !!opencv-matrix\n   rows: 3\n   : [ 6 3\n   dt: d\n   data: [ 518.8579, 0\"type_id\": \"x\",\n        \"r.\xff\xfe0., 1. ]\n", "camera file"},
+        {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0"), "3x3"},
+        {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0, \"one\""), "numbers"},
         {header + "camera_matrix: [1, 2\n", "camera file"},
         {std::string("\x89PNG\r\n\x1a\n\0\0\0 binary", 20), "camera file"},
     };

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Fine-tunes a bundled model on the v2 synthetic frames at both NYU sizes (doc/training.md §10):
+# multi-scale batches (whole frames at 240x320 with 224x288 crops, or 480x640 with 384x512 crops,
+# half each), the sim-to-real camera effects, validation at both sizes (the mean d1 chooses the
+# model), a compressed cosine cycle from the bundled weights. Resumable: run it again and it
+# continues from OUT/last.pt; one SIGTERM to its process group stops it with a checkpoint.
+#   bash scripts/train_v2.sh VARIANT(TST|TST-S) TRAIN_LIST [OUT=runs/<variant>_v2]
+# Environment: EPOCHS (8), LR (1e-4), VAL (data/synth_v2/val/list.txt), INIT (models/<variant>.pt).
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+variant=$1; list=$2
+name=$(echo "$variant" | tr 'A-Z' 'a-z')
+out=${3:-$repo/runs/${name}_v2}
+val=${VAL:-$repo/data/synth_v2/val/list.txt}
+exec /usr/bin/python3 "$repo/tools/train.py" --dataset synth --variant "$variant" \
+  --train-list "$list" --data-root "$(dirname "$list")" --val-list "$val" --val-data-root "$(dirname "$val")" \
+  --scales 240x320:224x288,480x640:384x512 --scale-weights 0.5,0.5 --val-size 240x320,480x640 \
+  --sim2real-augment --batch-size 8 --workers 1 --threads 2 \
+  --epochs "${EPOCHS:-8}" --constant-epochs 0 --t0 "${EPOCHS:-8}" --lr "${LR:-1e-4}" --min-lr 1e-6 \
+  --channels-last --keep-every 1 --init-weights "${INIT:-$repo/models/$name.pt}" --export-size 480x640 \
+  --resume auto --no-progress --output "$out"
