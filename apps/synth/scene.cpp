@@ -367,6 +367,21 @@ private:
     Surface textureSurface(const TextureItem& t, double scale);
     RoomSurfaces pickSurfaces();
     void addShellInstance(std::shared_ptr<Mesh> m, const std::string& label, uint32_t id);
+    // An object instance with the next id; `item` is its catalog entry (-1: procedural).
+    Instance& addObject(std::shared_ptr<Mesh> m, const Mat4& model, const std::string& label, const Vec3& center,
+                        const Vec3& size, double yaw, int item = -1) {
+        Instance in;
+        in.mesh = std::move(m);
+        in.model = model;
+        in.id = nextId_++;
+        in.label = label;
+        in.item = item;
+        in.center = center;
+        in.size = size;
+        in.yaw = yaw;
+        sc_.instances.push_back(in);
+        return sc_.instances.back();
+    }
     void decorate(const std::string& type);
     cv::Mat pictureImage();
     void furnish(const std::string& type);
@@ -554,16 +569,9 @@ void Builder::bookStack(int parent) {
         const double w = bw * rng_.uniform(0.85, 1.1), dd = bd * rng_.uniform(0.85, 1.05), h = rng_.uniform(0.015, 0.055);
         Surface cover;
         cover.texture = paintTexture(covers[rng_.randint(10)] * rng_.uniform(0.7, 1.2), 0.04, 1.0, texSeed_++, 16);
-        Instance in;
-        in.mesh = boxMesh(cover, Vec3(-w / 2, -dd / 2, 0), Vec3(w / 2, dd / 2, h));
         const Vec3 pos(base[0], base[1], z);
-        in.model = placeMatrix(pos, yaw + rng_.uniform(-0.25, 0.25));
-        in.id = nextId_++;
-        in.label = "books";
-        in.center = pos;
-        in.size = Vec3(w, dd, h);
-        in.yaw = yaw;
-        sc_.instances.push_back(in);
+        addObject(boxMesh(cover, Vec3(-w / 2, -dd / 2, 0), Vec3(w / 2, dd / 2, h)), placeMatrix(pos, yaw + rng_.uniform(-0.25, 0.25)),
+                  "books", pos, Vec3(w, dd, h), yaw);
         z += h;
     }
 }
@@ -798,15 +806,7 @@ void Builder::decorate(const std::string& type) {
             m->groups.push_back({0, first, 0});
             m->groups.push_back({first, uint32_t(m->indices.size()) - first, 1});
             m->computeBounds();
-            Instance in;
-            in.mesh = m;
-            in.model = placeMatrix(pos, yaw);
-            in.id = nextId_++;
-            in.label = "picture";
-            in.center = pos;
-            in.size = Vec3(pw, depth, ph);
-            in.yaw = yaw;
-            sc_.instances.push_back(in);
+            addObject(m, placeMatrix(pos, yaw), "picture", pos, Vec3(pw, depth, ph), yaw);
             break;
         }
     }

@@ -284,6 +284,9 @@ class TestExport(unittest.TestCase):
             self.assertEqual(meta["tstdepth.input_size"], "480x640")
             self.assertEqual(meta["tstdepth.input_order"], "RGB")
             self.assertEqual(float(meta["tstdepth.max_depth"]), 10.0)
+            # NYU's Kinect: fx 518.8579 at 640 wide, fy 519.4696 at 480 high
+            self.assertAlmostEqual(float(meta["tstdepth.focal_x_per_width"]), 518.8579 / 640, places=7)
+            self.assertAlmostEqual(float(meta["tstdepth.focal_y_per_height"]), 519.4696 / 480, places=7)
             self.assertEqual([i.name for i in m.graph.input], ["image"])
             self.assertEqual([o.name for o in m.graph.output], ["depth"])
         dims = [d.dim_param or d.dim_value for d in self.dnn.graph.input[0].type.tensor_type.shape.dim]
@@ -301,6 +304,13 @@ class TestExport(unittest.TestCase):
         meta = {p.key: p.value for p in self.onnx.load(path).metadata_props}
         self.assertEqual(meta["tstdepth.input_size"], "240x320")
         self.assertEqual(meta["tstdepth.fused_ops"], "1")
+        # --camera-focal: another training camera (a KITTI-like one: 721.5 px at 1242 x 375)
+        with contextlib.redirect_stdout(io.StringIO()):
+            self.assertEqual(export_onnx.main(["--variant", "TST-S", "--output", path, "--camera-focal", "0.581,1.924"]), 0)
+        meta = {p.key: p.value for p in self.onnx.load(path).metadata_props}
+        self.assertEqual((meta["tstdepth.focal_x_per_width"], meta["tstdepth.focal_y_per_height"]), ("0.58100000", "1.92400000"))
+        with self.assertRaises(SystemExit), contextlib.redirect_stderr(io.StringIO()):
+            export_onnx.main(["--variant", "TST-S", "--output", path, "--camera-focal", "0.5"])
 
     def test_standard_form_ops(self):
         self.assertTrue(all(n.domain in ("", "ai.onnx") for n in self.std.graph.node))
