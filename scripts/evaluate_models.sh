@@ -7,7 +7,7 @@
 # then tools/eval_report.py writes OUT/report.md (tables) and OUT/real_frames.png (input /
 # prediction / ground truth).
 #   bash scripts/evaluate_models.sh [BUILD_DIR=build] [OUT=BUILD_DIR/evaluation]
-# Environment: MODELS ("tst tst-s"), REAL_DIR (../shared/data/real), SYNTH_DIR (OUT/synth),
+# Environment: MODELS ("tst tst-s"), MODELS_DIR (models/: MODEL.onnx for each), REAL_DIR (../shared/data/real), SYNTH_DIR (OUT/synth),
 # TEST_SEED (900002), TEST_COUNT (200).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
@@ -15,6 +15,7 @@ build=$(cd "${1:-$repo/build}" && pwd)
 out=${2:-$build/evaluation}
 mkdir -p "$out"; out=$(cd "$out" && pwd)
 models=${MODELS:-tst tst-s}
+models_dir=${MODELS_DIR:-$repo/models}
 real=${REAL_DIR:-$repo/../shared/data/real}
 synth=${SYNTH_DIR:-$out/synth}
 seed=${TEST_SEED:-900002}
@@ -33,7 +34,7 @@ done
 run_eval() {  # run_eval JSON_NAME MODEL LIST SIZE DATASET ENCODING [extra args...]
   local json=$1 model=$2 list=$3 size=$4 dataset=$5 encoding=$6; shift 6
   mkdir -p "$(dirname "$out/$json")"
-  "$eval_bin" --model="$repo/models/$model.onnx" --list="$list" --size="$size" --dataset="$dataset" \
+  "$eval_bin" --model="$models_dir/$model.onnx" --list="$list" --size="$size" --dataset="$dataset" \
       --depth-encoding="$encoding" --json="$out/$json" --progress=false "$@" > "$out/${json%.json}.txt"
   echo "$json: $(tail -n 1 "$out/${json%.json}.txt")"
 }
@@ -55,6 +56,12 @@ real_sets=(
   "sun_open3d       open3d_other_formats SUN_color.jpg          SUN_depth.png       sun      none       240x320"
   "sun_esanet       sunrgbd_esanet       sample_rgb.png         sample_depth.png    tenth_mm none       256x320"
   "kitti            kitti_object         image_2/%s.png         velodyne/%s.bin     velodyne kitti_garg 192x640"
+  # the indoor frames again at twice the pixel scale (480x640 for 640x480 frames: NYU's full size)
+  "nyu_fastdepth_2x nyu_fastdepth        rgb.png                depth.npy           metres   none       448x448"
+  "nyu_raw_2x       open3d_other_formats NYU_color.ppm          NYU_depth.pgm       nyu_raw  nyu        480x640"
+  "tum_2x           open3d_other_formats TUM_color.png          TUM_depth.png       tum      none       480x640"
+  "sun_open3d_2x    open3d_other_formats SUN_color.jpg          SUN_depth.png       sun      none       480x640"
+  "sun_esanet_2x    sunrgbd_esanet       sample_rgb.png         sample_depth.png    tenth_mm none       512x640"
 )
 for line in "${real_sets[@]}"; do
   read -r name folder image depth encoding protocol size <<< "$line"

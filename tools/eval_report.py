@@ -16,6 +16,16 @@ NAMES = {"nyu_fastdepth": "NYU Depth V2 (FastDepth's val. frame)", "nyu_raw": "N
          "tum": "TUM RGB-D (Open3D)", "sun_open3d": "SUN RGB-D (Open3D)", "sun_esanet": "SUN RGB-D (ESANet)",
          "kitti": "KITTI object (Velodyne)"}
 MODEL_NAMES = {"tst": "TST", "tst-s": "TST-S"}
+INDOOR = ("nyu_fastdepth", "nyu_raw", "tum", "sun_open3d", "sun_esanet")
+HI = "_2x"  # a real set run at twice the pixel scale (480x640 for the 640x480 frames)
+
+
+def model_name(m):
+    return MODEL_NAMES.get(m, m)
+
+
+def set_name(name):
+    return NAMES.get(name[:-len(HI)] if name.endswith(HI) else name, name)
 
 
 def load(path):
@@ -42,7 +52,7 @@ def tables(out, models):
     for m in models:
         for size in ("240x320", "480x640"):
             j = load(os.path.join(out, m, "synth_%s.json" % size))
-            lines.append("| %s | %s | %d | %s |" % (MODEL_NAMES[m], size, j["images"], row(j)))
+            lines.append("| %s | %s | %d | %s |" % (model_name(m), size, j["images"], row(j)))
     lines += ["", "### Real frames (`../shared/data/real/`; a handful of frames, not a benchmark)", "",
               "| frames | protocol | net input | model | d1 | AbsRel | RMSE (m) | median-scaled d1 | AbsRel | RMSE (m) | scale |",
               "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -51,7 +61,21 @@ def tables(out, models):
             a = load(os.path.join(out, m, "real_%s.json" % name))
             b = load(os.path.join(out, m, "real_%s_median.json" % name))
             lines.append("| %s (%d) | %s | %s | %s | %s | %s | %.2f |" % (
-                NAMES.get(name, name), a["images"], protocol, size, MODEL_NAMES[m], row(a), row(b), b["meanScale"]))
+                set_name(name), a["images"], protocol, size, model_name(m), row(a), row(b), b["meanScale"]))
+    lines += ["", "### The five real indoor frames, summarised (the sim-to-real goals)", "",
+              "| model | pixel scale | raw d1 mean | median-scaled d1 mean | median scale, min-max |",
+              "|---|---|---|---|---|"]
+    sets = {n for n, _, _ in real_sets(out)}
+    for m in models:
+        for suffix, label in (("", "1x (e.g. 240x320)"), (HI, "2x (e.g. 480x640)")):
+            names = [n + suffix for n in INDOOR if n + suffix in sets]
+            if not names:
+                continue
+            raw = [load(os.path.join(out, m, "real_%s.json" % n))["delta1"] for n in names]
+            med = [load(os.path.join(out, m, "real_%s_median.json" % n)) for n in names]
+            scales = [j["meanScale"] for j in med]
+            lines.append("| %s | %s | %.3f | %.3f | %.2f-%.2f |" % (model_name(m), label, np.mean(raw),
+                                                                    np.mean([j["delta1"] for j in med]), min(scales), max(scales)))
     return "\n".join(lines) + "\n"
 
 
@@ -70,6 +94,8 @@ def fit(img, w):
 def figure(out, model, path, width=240):
     rows = []
     for name, _, _ in real_sets(out):
+        if name.endswith(HI):
+            continue
         lists = os.path.join(out, "real_lists", name)
         first = open(os.path.join(lists, "list.txt")).readline().split()
         frame = os.path.splitext(first[0])[0]
@@ -86,7 +112,7 @@ def figure(out, model, path, width=240):
                  fit(colorize(gt, lo, hi, valid), width)]
         h = tiles[0].shape[0]
         strip = np.concatenate([np.concatenate([t, np.full((h, 6, 3), 255, np.uint8)], 1) for t in tiles], 1)
-        label = "%s   colour range %.1f-%.1f m, median scale %.2f" % (NAMES.get(name, name), lo, hi, scale)
+        label = "%s   colour range %.1f-%.1f m, median scale %.2f" % (set_name(name), lo, hi, scale)
         band = np.full((22, strip.shape[1], 3), 255, np.uint8)
         cv2.putText(band, label, (4, 16), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 1, cv2.LINE_AA)
         rows.append(np.concatenate([band, strip], 0))
@@ -94,7 +120,7 @@ def figure(out, model, path, width=240):
     rows = [np.pad(r, ((0, 0), (0, width - r.shape[1]), (0, 0)), constant_values=255) for r in rows]
     head = np.full((26, width, 3), 255, np.uint8)
     cv2.putText(head, "input | %s prediction (trained on synthetic scenes only) | x median scale | ground truth"
-                % MODEL_NAMES[model], (4, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
+                % model_name(model), (4, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
     cv2.imwrite(path, np.concatenate([head] + rows, 0))
 
 
