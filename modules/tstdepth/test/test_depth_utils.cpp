@@ -182,7 +182,7 @@ TEST(CameraIntrinsics, bad_files_are_clear_exceptions)
         {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0"), "3x3"},
         {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0, \"one\""), "numbers"},
         {header + "camera_matrix: [1, 2\n", "camera file"},
-        {std::string("\x89PNG\r\n\x1a\n\0\0\0 binary", 20), "camera file"},
+        {std::string("\x89PNG\r\n\x1a\n\0\0\0 binary", 18), "camera file"},
     };
     for (const Case& c : cases)
     {
