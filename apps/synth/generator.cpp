@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
@@ -45,15 +46,21 @@ static inline double srgbEncode(double v) {
 
 cv::Mat toneMap(const cv::Mat& lin, Rng& rng, double sensorNoise, bool blur) {
     CV_Assert(lin.type() == CV_32FC3);
-    // Auto-exposure on the log-average luminance (camera-like, with a little random bias).
+    // Auto-exposure on the log-average luminance (camera-like, with a little random bias), and the
+    // channel means for the white balance, from one pass over every other pixel. Values that are
+    // NaN, infinite or negative (degenerate model normals) count as 0: one such pixel must not
+    // turn the whole frame's exposure or balance into NaN (a black frame).
     double sumLog = 0;
+    cv::Vec3d sumRgb(0, 0, 0);
     size_t n = 0;
     for (int y = 0; y < lin.rows; y += 2) {
         const cv::Vec3f* p = lin.ptr<cv::Vec3f>(y);
         for (int x = 0; x < lin.cols; x += 2) {
             double Y = 0.2126 * p[x][0] + 0.7152 * p[x][1] + 0.0722 * p[x][2];
-            if (!(Y >= 0)) Y = 0;  // NaN / negative from degenerate model normals
+            if (!(Y >= 0)) Y = 0;
             sumLog += std::log(1e-4 + std::min(Y, 50.0));
+            for (int c = 0; c < 3; ++c)
+                if (std::isfinite(p[x][c]) && p[x][c] > 0) sumRgb[c] += std::min(double(p[x][c]), 50.0);
             ++n;
         }
     }
@@ -62,7 +69,7 @@ cv::Mat toneMap(const cv::Mat& lin, Rng& rng, double sensorNoise, bool blur) {
     double exposure = key / std::max(logAvg, 1e-4);
     // Auto white balance: a camera corrects the lamps' colour temperature towards grey, but only in
     // part (strength 0.4-0.9 of a grey-world correction), then leaves a small random cast.
-    cv::Scalar mean = cv::mean(lin);
+    const cv::Vec3d mean = sumRgb * (1.0 / double(std::max<size_t>(n, 1)));
     const double grey = (mean[0] + mean[1] + mean[2]) / 3, awb = rng.uniform(0.4, 0.9);
     cv::Vec3d cast(1 + 0.035 * rng.normal(), 1 + 0.02 * rng.normal(), 1 + 0.035 * rng.normal());
     for (int c = 0; c < 3; ++c) cast[c] *= std::pow(std::clamp(grey / std::max(mean[c], 1e-6), 0.25, 4.0), awb);

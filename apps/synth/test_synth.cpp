@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -500,4 +501,17 @@ TEST(SynthWorld, MissingAssetPackagesAreNamed) {
     for (const std::string& m : none.missingOptional()) all += m + "\n";
     for (const char* pkg : {"sweethome3d", "blender-data", "lomiri-wallpapers-16.04", "mate-backgrounds", "ufoai-textures"})
         EXPECT_NE(all.find(pkg), std::string::npos) << pkg << " not named in:\n" << all;
+}
+
+TEST(SynthDepth, ToneMapSurvivesANonFinitePixel) {
+    // Degenerate model normals can shade a pixel NaN; exposure and white balance must ignore it
+    // (a NaN channel mean once made such frames black).
+    cv::Mat lin(48, 64, CV_32FC3, cv::Scalar(0.2, 0.3, 0.4));
+    lin.at<cv::Vec3f>(10, 10) = cv::Vec3f(std::numeric_limits<float>::quiet_NaN(), 1.f, -5.f);
+    lin.at<cv::Vec3f>(20, 20) = cv::Vec3f(std::numeric_limits<float>::infinity(), 0.3f, 0.4f);
+    Rng rng(7);
+    cv::Mat out = toneMap(lin, rng, 0.0, false);
+    ASSERT_EQ(out.type(), CV_8UC3);
+    const cv::Scalar m = cv::mean(out);
+    for (int c = 0; c < 3; ++c) EXPECT_GT(m[c], 40.0) << "channel " << c;
 }
