@@ -297,22 +297,17 @@ std::atomic<bool> gStop{false};
 // frames written so far, in frame order.
 class FrameList {
 public:
-    FrameList(const fs::path& path, bool append) : path_(path), out_(path, append ? std::ios::app : std::ios::trunc) {
+    FrameList(const fs::path& path, bool append, int firstFrame)
+        : path_(path), out_(path, append ? std::ios::app : std::ios::trunc), next_(firstFrame) {
         if (!out_) throw std::runtime_error("cannot write " + path.string() + ": choose a writable --output folder");
     }
-    void add(int frame, const std::string& rgb, const std::string& depth) {
+    // Frame `frame`'s files are on disk: its row, and those of the finished frames after it, go out in order.
+    void done(int frame, const std::string& rgb, const std::string& depth) {
         std::lock_guard<std::mutex> lk(mu_);
-        if (first_ < 0) first_ = frame;
-        rows_[frame] = rgb + " " + depth + "\n";
-    }
-    void done(int frame) {
-        std::lock_guard<std::mutex> lk(mu_);
-        finished_.insert(frame);
-        while (first_ >= 0 && finished_.count(first_)) {
-            out_ << rows_[first_];
-            rows_.erase(first_);
-            finished_.erase(first_);
-            ++first_;
+        waiting_[frame] = rgb + " " + depth + "\n";
+        for (auto it = waiting_.find(next_); it != waiting_.end(); it = waiting_.find(++next_)) {
+            out_ << it->second;
+            waiting_.erase(it);
         }
         out_.flush();
         if (!out_) throw std::runtime_error("cannot write " + path_.string() + " (disk full?)");
@@ -321,9 +316,8 @@ private:
     fs::path path_;
     std::ofstream out_;
     std::mutex mu_;
-    std::map<int, std::string> rows_;
-    std::set<int> finished_;
-    int first_ = -1;
+    std::map<int, std::string> waiting_;  // finished frames whose predecessors are not yet all written
+    int next_;                            // the next frame list.txt needs
 };
 
 // Everything that changes the frames except --count (a longer run starts with the same frames).
@@ -483,7 +477,6 @@ std::string frameMetadata(const Scene& scene, Library& lib, const Intrinsics& K,
 }  // namespace
 
 void requestStop() { gStop = true; }
-bool stopRequested() { return gStop; }
 
 GeneratorStats runGenerator(const GeneratorOptions& opt) {
     if (opt.output.empty()) throw std::runtime_error("--output=DIR is required");
@@ -530,7 +523,7 @@ GeneratorStats runGenerator(const GeneratorOptions& opt) {
         return st;
     }
     writeInfo(dir, opt, K, st.frames);
-    FrameList list(dir / "list.txt", rp.frames > 0);
+    FrameList list(dir / "list.txt", rp.frames > 0, rp.frames);
 
     Renderer R(K, opt.render);
     if (opt.progress) std::cerr << "tstdepth_synth: " << lib.items.size() << " furniture models, renderer " << R.glRenderer() << "\n";
@@ -571,7 +564,6 @@ GeneratorStats runGenerator(const GeneratorOptions& opt) {
             char fn[64];
             std::snprintf(fn, sizeof(fn), "%05d", frame);
             const std::string rgbRel = sceneName + "/rgb_" + fn + ext, depthRel = sceneName + "/sync_depth_" + fn + ".png";
-            list.add(frame, rgbRel, depthRel);
             fs::create_directories(dir / sceneName);
             const uint64_t frameSeed = hashCombine(sceneSeed, 5000 + uint64_t(v));
             auto job = [&, scene, out, pose, rgbRel, depthRel, frame, frameSeed, sceneName, thisScene, v, fnS = std::string(fn)]() {
@@ -601,7 +593,7 @@ GeneratorStats runGenerator(const GeneratorOptions& opt) {
                     std::lock_guard<std::mutex> lk(creditsMu);
                     for (const std::string& l : creditLines) credits[l] = l;
                 }
-                list.done(frame);
+                list.done(frame, rgbRel, depthRel);
             };
             pool.push(job);
             if (opt.progress) {

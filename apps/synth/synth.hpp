@@ -127,8 +127,6 @@ struct AssetPaths {
     std::vector<std::string> missingOptional() const;
 };
 
-// Photo-derived surface texture from ufoai-textures, by use.
-enum class PhotoSurface { Floor, Wall, Ceiling };
 
 // ---------------------------------------------------------------------------------------------
 // Meshes.
@@ -292,7 +290,6 @@ struct GeneratorStats { int frames = 0, scenes = 0, rejected = 0; double seconds
 // handler may call it); list.txt then lists every frame written, and `resume` continues.
 GeneratorStats runGenerator(const GeneratorOptions& opt);
 void requestStop();
-bool stopRequested();
 
 // Contact sheet of the first frames of a generated folder: RGB | depth (turbo, 0-8 m) pairs.
 cv::Mat contactSheet(const std::string& dir, int maxFrames = 12, int pairsPerRow = 2);

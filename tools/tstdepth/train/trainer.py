@@ -170,7 +170,6 @@ class Trainer:
                 persistent_workers=c.workers > 0, collate_fn=self._train_collate)
         else:
             self.train_set = self.sampler = self.train_loader = None
-        self.val_loader = None
         self.val_loaders = []  # (size, loader): one per validation size
         if c.val_list:
             vsrc = open_dataset(c.val_list, c.val_data_root or c.data_root, c.val_gt_root or c.gt_root,
@@ -182,7 +181,6 @@ class Trainer:
                 self.val_loaders.append((vsize, torch.utils.data.DataLoader(
                     torch.utils.data.Subset(vset, shard), batch_size=c.val_batch_size, shuffle=False,
                     num_workers=min(c.workers, 1), collate_fn=_val_collate, worker_init_fn=_worker_init)))
-            self.val_loader = self.val_loaders[0][1]
             self.val_count = len(vsrc)
 
     @staticmethod
@@ -350,7 +348,7 @@ class Trainer:
         row = {"epoch": epoch + 1, "loss": loss, "lr": self.optimizer.param_groups[0]["lr"],
                "images_per_s": imgs / max(1e-9, seconds), "seconds": seconds}
         last = epoch + 1 == c.epochs
-        if self.val_loader is not None and ((epoch + 1) % c.val_every == 0 or last):
+        if self.val_loaders and ((epoch + 1) % c.val_every == 0 or last):
             m = self.validate()
             row.update({k: m[k] for k in ("d1", "abs_rel", "rmse") if k in m})
             row["val"] = m
