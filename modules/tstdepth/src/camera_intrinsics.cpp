@@ -4,16 +4,93 @@
 #include "precomp.hpp"
 #include "opencv2/tstdepth/camera.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 
 namespace cv { namespace tstdepth {
 
+// Calibration files are a few hundred bytes; anything this large is not one.
+static const size_t kMaxCameraFileBytes = 1 << 20;
+
+static String readCameraFileText(const String& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        CV_Error(Error::StsError, "cannot open camera file '" + path + "' (missing or unreadable)");
+    std::string text;
+    char chunk[4096];
+    while (in.read(chunk, sizeof(chunk)) || in.gcount() > 0)
+    {
+        text.append(chunk, (size_t)in.gcount());
+        if (text.size() > kMaxCameraFileBytes)
+            CV_Error(Error::StsParseError, "camera file '" + path + "' is larger than 1 MiB: not a calibration file");
+    }
+    if (text.size() >= 2 && (unsigned char)text[0] == 0x1f && (unsigned char)text[1] == 0x8b)
+        CV_Error(Error::StsParseError, "camera file '" + path + "' is gzip-compressed: decompress it first");
+    if (text.find('\0') != std::string::npos)
+        CV_Error(Error::StsParseError, "camera file '" + path + "' holds NUL bytes: not a YAML / XML / JSON text file");
+    return text;
+}
+
+static bool startsWith(const std::string& s, size_t pos, const char* prefix)
+{
+    return s.compare(pos, std::strlen(prefix), prefix) == 0;
+}
+
+// OpenCV 4.6's YAML parser never returns when its first document ends before the file does and
+// what follows is not a '---' document start (a line indented less than the first key, text
+// after a '...' end marker, a flow collection as the root): it keeps looking at the same '-'.
+// A calibration file is one block map whose first key sits at column 0, which can only end with
+// the file, so that is the only YAML shape accepted: directives, comments and one '---' line,
+// then keys at column 0 and no further '---' or '...'.
+static void checkYamlIsOneBlockMap(const String& path, const std::string& text, size_t start)
+{
+    bool inDocument = false, sawDocumentStart = false;
+    for (size_t lineStart = start; lineStart < text.size();)
+    {
+        size_t lineEnd = text.find('\n', lineStart);
+        if (lineEnd == std::string::npos)
+            lineEnd = text.size();
+        const size_t first = text.find_first_not_of(" \r", lineStart);
+        const bool blank = first == std::string::npos || first >= lineEnd || text[first] == '#';
+        const bool marker = startsWith(text, lineStart, "---") || startsWith(text, lineStart, "...");
+        if (blank || (!inDocument && text[lineStart] == '%'))
+            ;  // comments and directives
+        else if (inDocument && marker)
+            CV_Error(Error::StsParseError, "camera file '" + path + "' holds more than one YAML document ('---' or "
+                                           "'...' after the first key): keep the camera's one");
+        else if (!inDocument && startsWith(text, lineStart, "---") && !sawDocumentStart)
+        {
+            const size_t after = text.find_first_not_of(" \r", lineStart + 3);
+            if (after < lineEnd && text[after] != '#')
+                CV_Error(Error::StsParseError, "camera file '" + path + "': put the first key on its own line after '---'");
+            sawDocumentStart = true;
+        }
+        else if (!inDocument)
+        {
+            const unsigned char c = (unsigned char)text[lineStart];
+            if (!(std::isalnum(c) || c == '_'))
+                CV_Error(Error::StsParseError, "camera file '" + path + "': a YAML camera file is one map whose keys "
+                                               "start at column 0 (as FileStorage writes it)");
+            inDocument = true;
+        }
+        lineStart = lineEnd + 1;
+    }
+}
+
 static void parseCameraFile(const String& path, Matx33d& cameraMatrix, Size& imageSize)
 {
+    const std::string text = readCameraFileText(path);
+    // FileStorage picks the parser by the first bytes (after a UTF-8 byte order mark).
+    const size_t bom = startsWith(text, 0, "\xEF\xBB\xBF") ? 3 : 0;
+    if (startsWith(text, bom, "%YAML"))
+        checkYamlIsOneBlockMap(path, text, bom);
     FileStorage fs;
     try
     {
-        fs.open(path, FileStorage::READ);
+        fs.open(text, FileStorage::READ | FileStorage::MEMORY);
     }
     catch (const cv::Exception& e)
     {
@@ -21,7 +98,8 @@ static void parseCameraFile(const String& path, Matx33d& cameraMatrix, Size& ima
                                        "file: " + e.msg);
     }
     if (!fs.isOpened())
-        CV_Error(Error::StsError, "cannot open camera file '" + path + "' (missing, or not YAML / XML / JSON)");
+        CV_Error(Error::StsParseError, "camera file '" + path + "' is not an OpenCV YAML / XML / JSON file "
+                                       "(it must start with %YAML, <?xml or {)");
     const FileNode node = fs["camera_matrix"];
     if (node.empty())
         CV_Error(Error::StsParseError, "camera file '" + path + "' has no camera_matrix (the 3x3 intrinsics "

@@ -5,6 +5,8 @@
 // tiny files the same script generates (values noted next to each check).
 #include "test_precomp.hpp"
 
+#include <fstream>
+
 namespace opencv_test { namespace {
 using namespace cv::tstdepth;
 
@@ -121,6 +123,49 @@ TEST(Dataset_Encodings, npy_roundtrip_with_test_reader)
     const Mat ts = cvtest::readNpy(path);
     EXPECT_EQ(3, ts.dims);
     std::remove(path.c_str());
+}
+
+// A version-1 .npy file with the given header dict and payload (the header padded as NumPy pads).
+static std::string writeNpy(const std::string& dict, const std::string& payload, int headerLenOverride = -1)
+{
+    std::string header = dict;
+    header.append((64 - (10 + header.size() + 1) % 64) % 64, ' ');
+    header.push_back('\n');
+    const size_t len = headerLenOverride >= 0 ? (size_t)headerLenOverride : header.size();
+    const std::string path = cv::tempfile(".npy");
+    std::ofstream f(path, std::ios::binary);
+    f.write("\x93NUMPY\x01\x00", 8);
+    f.put((char)(len & 0xff));
+    f.put((char)((len >> 8) & 0xff));
+    f << header << payload;
+    return path;
+}
+
+TEST(Dataset_Encodings, npy_bad_headers_are_clear_exceptions)
+{
+    const std::string four(16, '\0');  // four float32 zeros
+    EXPECT_EQ(Size(2, 2), loadNpy(writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2), }", four)).size());
+    struct Case { std::string dict, payload, says; };
+    const std::vector<Case> cases = {
+        {"{'descr': '<f4', 'fortran_order': False, 'shape': (2, x), }", four, "non-negative integers"},
+        {"{'descr': '<f4', 'fortran_order': False, 'shape': (2, -2), }", four, "non-negative integers"},
+        {"{'descr': '<f4', 'fortran_order': False, 'shape': (2, 99999999999), }", four, "non-negative integers"},
+        {"{'descr': '<f4', 'fortran_order': False, 'shape': , }", four, "not a tuple"},
+        // A shape whose payload would be 2^62 bytes: refused before allocating, from the file size.
+        {"{'descr': '<f4', 'fortran_order': False, 'shape': (2147483647, 2147483647), }", four, "needs more"},
+        {"{'descr': '<f4', 'fortran_order': False, 'shape': (3, 2), }", four, "needs more"},
+        {"{'descr': '>f4', 'fortran_order': False, 'shape': (2, 2), }", four, "not supported"},
+        {"{'descr': '<f4', 'fortran_order': True, 'shape': (2, 2), }", four, "Fortran"},
+        {"{'descr': '<f4', 'shape': (2, 2), }", four, "fortran_order"},
+    };
+    for (const Case& c : cases)
+    {
+        SCOPED_TRACE(c.dict);
+        EXPECT_CV_ERROR(loadNpy(writeNpy(c.dict, c.payload)), c.says);
+    }
+    // A header length past the end of the file.
+    EXPECT_CV_ERROR(loadNpy(writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2), }", four, 60000)),
+                    "truncated header");
 }
 
 TEST(Dataset_Encodings, errors)

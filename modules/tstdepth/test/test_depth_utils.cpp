@@ -152,6 +152,9 @@ TEST(CameraIntrinsics, reads_what_the_calibration_sample_writes)
         EXPECT_EQ(K, Matx33d(600, 0.5, 320, 0, 610, 240, 0, 0, 1)) << ext;
         EXPECT_EQ(size, Size()) << ext;
     }
+    // With a UTF-8 byte order mark, as some editors save it.
+    tstdepth::readCameraIntrinsics(writeText(".yml", std::string("\xEF\xBB\xBF") + kCalibrationYaml), K, size);
+    EXPECT_EQ(K(0, 0), 518.8579);
     // A plain list of nine numbers (hand-written JSON).
     tstdepth::readCameraIntrinsics(writeText(".json", "{ \"camera_matrix\": [700, 0, 300, 0, 700, 200, 0, 0, 1] }"), K, size);
     EXPECT_EQ(K, Matx33d(700, 0, 300, 0, 700, 200, 0, 0, 1));
@@ -178,11 +181,18 @@ TEST(CameraIntrinsics, bad_files_are_clear_exceptions)
         // Found by fuzz_camera_file: a declared size that the reader must not allocate.
         {matrix("2000000000", "3", "1"), "3x3"},
         // Found by fuzz_camera_file: OpenCV's YAML parser throws std::length_error on this one.
-        {header + "camera_matrix: !!opencv-matrix\n   rows: 3\n   : [ 6 3\n   dt: d\n   data: [ 518.8579, 0\"type_id\": \"x\",\n        \"r.\xff\xfe0., 1. ]\n", "camera file"},
+        {header + "camera_matrix: !!opencv-matrix\n   rows: 3\n   : [ 6 3\n   dt: d\n   data: [ 518.8579, 0\"type_id\": \"x\",\n        \"r.\xff\xfe" "0., 1. ]\n", "camera file"},
         {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0"), "3x3"},
         {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0, \"one\""), "numbers"},
         {header + "camera_matrix: [1, 2\n", "camera file"},
-        {std::string("\x89PNG\r\n\x1a\n\0\0\0 binary", 18), "camera file"},
+        {std::string("\x89PNG\r\n\x1a\n\0\0\0 binary", 18), "NUL bytes"},
+        {std::string("\x1f\x8b\x08\x00 compressed", 15), "gzip"},
+        // OpenCV 4.6's YAML parser loops forever on these (found by fuzz_camera_file): a document
+        // that ends at a de-indented line, and text after a '...' end marker.
+        {"%YAML:1.0\n   camera_matrix: 3\na  -\n", "column 0"},
+        {"%YAML:1.0\ncamera_matrix: 1\n...-\n", "more than one YAML document"},
+        {"%YAML:1.0\n--- camera_matrix: 1\n", "own line"},
+        {"%YAML:1.0\n{camera_matrix: 1}\n", "column 0"},
     };
     for (const Case& c : cases)
     {

@@ -45,6 +45,24 @@ std::string dictValue(const std::string& header, const std::string& key, const s
     return header.substr(p, e - p);
 }
 
+const uint32_t kMaxHeaderBytes = 1u << 20;
+
+// One entry of the shape tuple: a non-negative decimal integer that fits an int.
+int parseDimension(const std::string& item, const std::string& shapeText, const std::string& path)
+{
+    const size_t b = item.find_first_not_of(' '), e = item.find_last_not_of(' ');
+    long long v = 0;
+    for (size_t i = b; i <= e; i++)
+    {
+        if (item[i] < '0' || item[i] > '9' || v > INT32_MAX)
+            npyError(path, "shape " + shapeText + " is not a tuple of non-negative integers");
+        v = v * 10 + (item[i] - '0');
+    }
+    if (v > INT32_MAX)
+        npyError(path, "shape " + shapeText + " has a dimension larger than 2^31 - 1");
+    return (int)v;
+}
+
 int depthFromDescr(const std::string& d, const std::string& path)
 {
     // Byte-order free (1-byte) or little-endian only: this library runs on little-endian hosts.
@@ -100,6 +118,12 @@ Mat loadNpy(const String& path)
     }
     else
         npyError(path, format("format version %d is not supported", (int)magic[6]));
+    if (!f)
+        npyError(path, "truncated header");
+    // NumPy writes headers of a few hundred bytes; a larger length is a corrupt file, not a
+    // reason to allocate gigabytes.
+    if (headerLen > kMaxHeaderBytes)
+        npyError(path, format("header length %u is implausible (NumPy writes < %u bytes)", headerLen, kMaxHeaderBytes));
     std::string header(headerLen, '\0');
     f.read(&header[0], headerLen);
     if (!f)
@@ -109,6 +133,8 @@ Mat loadNpy(const String& path)
     if (dictValue(header, "fortran_order", path) != "False")
         npyError(path, "Fortran-ordered arrays are not supported (save with np.ascontiguousarray)");
     std::string shapeText = dictValue(header, "shape", path);
+    if (shapeText.size() < 2 || shapeText.front() != '(' || shapeText.back() != ')')
+        npyError(path, "shape " + shapeText + " is not a tuple");
     std::vector<int> shape;
     {
         std::string inner = shapeText.substr(1, shapeText.size() - 2);
@@ -118,10 +144,7 @@ Mat loadNpy(const String& path)
         {
             if (item.find_first_not_of(' ') == std::string::npos)
                 continue;
-            long long v = std::stoll(item);
-            if (v < 0 || v > INT32_MAX)
-                npyError(path, "bad shape " + shapeText);
-            shape.push_back((int)v);
+            shape.push_back(parseDimension(item, shapeText, path));
         }
     }
     // (1, 1, h, w) as PyTorch tensors are often saved: leading singleton dimensions carry nothing.
@@ -138,6 +161,15 @@ Mat loadNpy(const String& path)
         npyError(path, "shape " + shapeText + " is not supported (1-D, 2-D, H x W x C with C <= 4, or "
                        "those with leading dimensions of size 1)");
 
+    // Check the payload's size against the file before allocating: a corrupt shape must not
+    // allocate (or overflow to) more than the file holds.
+    const std::streamoff payloadStart = f.tellg();
+    f.seekg(0, std::ios::end);
+    const std::streamoff available = f.tellg() - payloadStart;
+    f.seekg(payloadStart);
+    const uint64_t elemBytes = (uint64_t)CV_ELEM_SIZE(CV_MAKETYPE(depth, cn));
+    if ((uint64_t)rows * (uint64_t)cols > (uint64_t)available / elemBytes)
+        npyError(path, format("payload is %lld bytes, shape %s needs more", (long long)available, shapeText.c_str()));
     Mat m(rows, cols, CV_MAKETYPE(depth, cn));
     const size_t bytes = m.total() * m.elemSize();
     f.read((char*)m.data, (std::streamsize)bytes);
