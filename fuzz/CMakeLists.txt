@@ -1,8 +1,9 @@
-# libFuzzer targets (issue 9, doc/reliability.md). Configured by the top-level TSTDEPTH_FUZZ=ON:
+# libFuzzer targets (doc/reliability.md). Configured by the top-level TSTDEPTH_FUZZ=ON:
 #   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 #         -DTSTDEPTH_FUZZ=ON -DTSTDEPTH_BUILD_TESTS=OFF -DTSTDEPTH_BUILD_SAMPLES=OFF -DTSTDEPTH_BUILD_SYNTH=OFF
 #   cmake --build build-fuzz -j2 && bash fuzz/run.sh build-fuzz 30      # 30 s per target
-foreach(target fuzz_model_loading fuzz_layer_params fuzz_camera_file)
+foreach(target fuzz_model_loading fuzz_layer_params fuzz_camera_file fuzz_npy_file fuzz_kitti_files
+               fuzz_dataset_list fuzz_nyu_raw_pgm)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE opencv_tstdepth)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/modules/tstdepth/src)

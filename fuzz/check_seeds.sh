@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every seed of fuzz/corpus/layer_params/ must build a valid layer that reaches the end of
-# forward(): a seed that stops at a check (a corpus encoding bug) would leave that layer's
-# arithmetic unfuzzed. fuzz/make_seeds.py writes the seeds.
+# forward(), and every seed of the file readers' corpora must be accepted by its reader: a seed
+# that stops at a check (a corpus encoding bug) would leave what follows the check unfuzzed.
+# fuzz/make_seeds.py writes the seeds.
 #   bash fuzz/check_seeds.sh BUILD_DIR
 set -euo pipefail
 build=$1
@@ -15,5 +16,16 @@ for seed in "$repo"/fuzz/corpus/layer_params/*; do
   else
     echo "FAIL $(basename "$seed"): ${trace:-no trace}"; bad=1
   fi
+done
+for t in camera_file npy_file kitti_files dataset_list nyu_raw_pgm; do
+  for seed in "$repo"/fuzz/corpus/$t/*; do
+    trace=$(TSTDEPTH_FUZZ_TRACE=1 ASAN_OPTIONS=detect_leaks=0 "$build/bin/fuzz_$t" "$seed" 2>&1 |
+            grep "^fuzz_$t: " | head -n 1)
+    if [[ "$trace" == "fuzz_$t: accepted" ]]; then
+      echo "ok   $t/$(basename "$seed")"
+    else
+      echo "FAIL $t/$(basename "$seed"): ${trace:-no trace}"; bad=1
+    fi
+  done
 done
 exit $bad

@@ -6,7 +6,8 @@
 #   bash fuzz/run.sh BUILD_DIR SECONDS [target...]
 set -euo pipefail
 build=$1; seconds=$2; shift 2
-targets=("$@"); [ ${#targets[@]} -gt 0 ] || targets=(model_loading layer_params camera_file)
+targets=("$@"); [ ${#targets[@]} -gt 0 ] ||
+  targets=(model_loading layer_params camera_file npy_file kitti_files dataset_list nyu_raw_pgm)
 repo=$(cd "$(dirname "$0")/.." && pwd)
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$repo/fuzz/lsan.supp}

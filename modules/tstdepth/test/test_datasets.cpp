@@ -168,6 +168,20 @@ TEST(Dataset_Encodings, npy_bad_headers_are_clear_exceptions)
                     "truncated header");
 }
 
+TEST(Dataset_Encodings, nyu_raw_pgm_declaring_more_than_it_holds)
+{
+    // (2^31 - 1)^2 samples declared, 8 bytes present: refused before allocating 2^63 bytes.
+    const std::string path = cv::tempfile(".pgm");
+    std::ofstream(path, std::ios::binary) << "P5\n2147483647 2147483647\n65535\n" << std::string(8, '\x01');
+    EXPECT_CV_ERROR(readDepth(path, DEPTH_NYU_RAW_DISPARITY), "truncated PGM payload");
+    // A width past int (2^32 + 1) must not wrap to a 1 x 1 frame read from the first two bytes.
+    std::ofstream(path, std::ios::binary) << "P5\n4294967297 1\n65535\n" << std::string(8, '\x01');
+    EXPECT_CV_ERROR(readDepth(path, DEPTH_NYU_RAW_DISPARITY), "truncated PGM payload");
+    std::ofstream(path, std::ios::binary) << "P5\n2 2\n65535";   // no byte after maxval
+    EXPECT_CV_ERROR(readDepth(path, DEPTH_NYU_RAW_DISPARITY), "truncated PGM payload");
+    std::remove(path.c_str());
+}
+
 TEST(Dataset_Encodings, errors)
 {
     EXPECT_THROW(readDepth(evalData("list") + "/no_such.png"), cv::Exception);

@@ -86,4 +86,26 @@ TEST(Dataset_Kitti, errors)
     std::remove(bin.c_str());
 }
 
+TEST(Dataset_Kitti, non_finite_calibration_and_depth_beyond_float_are_refused)
+{
+    const std::string calib = cv::tempfile(".txt");
+    std::ofstream(calib) << "P2: 7 0 4 0 0 7 3 0 0 0 1 0\nR0_rect: 1 0 0 0 1 0 0 0 nan\n"
+                            "Tr_velo_to_cam: 0 -1 0 0 0 0 -1 0 1 0 0 0\n";
+    EXPECT_CV_ERROR(readKittiCalibration(calib), "NaN or Inf");
+    // A finite calibration can still put a point at a depth no float holds (z = 1e300 m): that
+    // pixel has no point, not an infinite depth. P = [1 0 0.5 0; 0 1 0.5 0; 0 0 1 0], camera = Velodyne.
+    KittiCalibration c;
+    c.P = (Mat_<double>(3, 4) << 1, 0, 0.5, 0, 0, 1, 0.5, 0, 0, 0, 1, 0);
+    c.R_rect = Mat::eye(3, 3, CV_64F);
+    c.Tr_velo_to_cam = (Mat_<double>(3, 4) << 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0);
+    // (x, y, z) = (1e300, 1e300, 1e300) lands on u = v = 1.5 -> pixel (1, 1) after rounding - 1;
+    // (1, 1, 2) on u = v = 1 -> pixel (0, 0) at 2 m.
+    const Mat pts = (Mat_<double>(2, 3) << 1e300, 1e300, 1e300, 1, 1, 2);
+    Mat d;
+    projectVelodyne(pts, c, Size(3, 3), d);
+    EXPECT_EQ(0.f, d.at<float>(1, 1));
+    EXPECT_EQ(2.f, d.at<float>(0, 0));
+    EXPECT_EQ(1, countNonZero(d));
+}
+
 }} // namespace

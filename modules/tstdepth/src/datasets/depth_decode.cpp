@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <climits>
 #include <cmath>
 #include <fstream>
 
@@ -93,6 +94,16 @@ Mat readLittleEndianPgm(const std::string& path)
         CV_Error(Error::StsParseError, "'" + path + "' is not a 16-bit binary PGM (P5, maxval > 255) as "
                                        "NYU's raw depth frames are");
     f.get();   // the single whitespace byte after maxval
+    if (!f)
+        CV_Error(Error::StsParseError, "'" + path + "': truncated PGM payload");
+    // Check the declared size against the bytes the file holds before allocating it.
+    const std::streamoff payloadStart = f.tellg();
+    f.seekg(0, std::ios::end);
+    const std::streamoff available = f.tellg() - payloadStart;
+    f.seekg(payloadStart);
+    if (w > INT_MAX || h > INT_MAX || (unsigned long long)w * (unsigned long long)h > (unsigned long long)available / 2)
+        CV_Error(Error::StsParseError, format("'%s': truncated PGM payload (%ld x %ld samples declared, %lld bytes "
+                                              "present)", path.c_str(), w, h, (long long)available));
     Mat raw((int)h, (int)w, CV_16U);
     f.read((char*)raw.data, (std::streamsize)(raw.total() * 2));
     if ((size_t)f.gcount() != raw.total() * 2)

@@ -6,6 +6,8 @@
 #include "opencv2/tstdepth/datasets.hpp"
 #include "path_utils.hpp"
 
+#include <cfloat>
+#include <climits>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -58,6 +60,10 @@ Mat entryAsMat(const CalibEntries& e, const std::string& key, int rows, int cols
     if (it == e.end() || (int)it->second.size() != rows * cols)
         CV_Error(Error::StsParseError, format("KITTI calibration '%s' has no %d-value '%s' entry",
                                               path.c_str(), rows * cols, key.c_str()));
+    for (double v : it->second)
+        if (!std::isfinite(v))
+            CV_Error(Error::StsParseError, format("KITTI calibration '%s': '%s' holds a NaN or Inf",
+                                                  path.c_str(), key.c_str()));
     return Mat(rows, cols, CV_64F, (void*)it->second.data()).clone();
 }
 
@@ -96,7 +102,7 @@ Mat readVelodyneScan(const String& path)
     if (!f)
         CV_Error(Error::StsObjectNotFound, "Velodyne scan not found: '" + path + "'");
     const std::streamoff bytes = f.tellg();
-    if (bytes <= 0 || bytes % 16)
+    if (bytes <= 0 || bytes % 16 || bytes / 16 > INT_MAX)
         CV_Error(Error::StsParseError, format("'%s' is %lld bytes, not a whole number of (x, y, z, "
                                               "reflectance) float32 points", path.c_str(), (long long)bytes));
     Mat pts((int)(bytes / 16), 4, CV_32F);
@@ -155,7 +161,7 @@ void projectVelodyne(InputArray _points, const KittiCalibration& calib, Size ima
         const double* s = depthD.ptr<double>(y);
         float* o = depth.ptr<float>(y);
         for (int x = 0; x < depth.cols; x++)
-            o[x] = (std::isnan(s[x]) || s[x] < 0) ? 0.f : (float)s[x];
+            o[x] = (std::isnan(s[x]) || s[x] < 0 || s[x] > FLT_MAX) ? 0.f : (float)s[x];  // no float: no point
     }
 }
 
