@@ -29,7 +29,7 @@ add_compile_definitions($<$<BOOL:${OpenCV_hdf_FOUND}>:TSTDEPTH_HAVE_HDF>)  # NYU
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
-# ---- Reliability builds (issue 9, doc/reliability.md) -------------------------------------------
+# ---- Reliability builds (doc/reliability.md) -------------------------------------------
 # TSTDEPTH_SANITIZE: library, tests and samples with AddressSanitizer + UndefinedBehaviorSanitizer
 #   (any UB aborts). Use a separate build dir, e.g. build-asan.
 # TSTDEPTH_FUZZ: the libFuzzer targets in fuzz/ (clang only; the library gets fuzzer coverage
@@ -56,7 +56,7 @@ if(TSTDEPTH_BUILD_TESTS)
   add_subdirectory(ts)
 endif()
 add_subdirectory(modules/tstdepth)
-if(TSTDEPTH_FUZZ)  # reliability (issue 9)
+if(TSTDEPTH_FUZZ)  # reliability (doc/reliability.md)
   add_subdirectory(fuzz)
 endif()
 

@@ -100,7 +100,7 @@ if(TSTDEPTH_BUILD_TESTS)
                          FIXTURES_REQUIRED tstdepth_models)
     # check_ort.py says SKIP (and exits 0) only where Node.js or onnxruntime-node is missing.
     set_tests_properties(onnxruntime_standard_form PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP")
-    if(TSTDEPTH_BUILD_SAMPLES)  # the peers benchmark (issue 8) end to end, one tiny case
+    if(TSTDEPTH_BUILD_SAMPLES)  # the peers benchmark end to end, one tiny case
       add_test(NAME compare_peers_smoke
                COMMAND bash ${PROJECT_SOURCE_DIR}/perf/smoke_compare_peers.sh ${CMAKE_BINARY_DIR})
     endif()

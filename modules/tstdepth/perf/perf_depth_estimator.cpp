@@ -77,7 +77,7 @@ PERF_TEST_P(TstModel_Size, network_forward, testing::Combine(testing::Values("TS
     SANITY_CHECK_NOTHING();
 }
 
-// The same at PRECISION_BF16 (issue 8's stretch: the convolutions' GEMMs in bfloat16).
+// The same at PRECISION_BF16 (the speed work's stretch goal: the convolutions' GEMMs in bfloat16).
 PERF_TEST_P(TstModel_Size, network_forward_bf16, testing::Combine(testing::Values("TST", "TST-S"),
                                                                   testing::Values(0, 1, 2, 3)))
 {

@@ -81,7 +81,7 @@ expect info_missing_model 1 "error" -- "$bin/tstdepth_info" --model="$tmp/none.o
 expect info_bad_size 1 "HxW" -- "$bin/tstdepth_info" --model="$model" --size=big
 expect info_crashing_importer_input 1 "no graph input, initializer" -- "$bin/tstdepth_info" --model="$repo/testdata/bad/fuzz_conv_inputs_name_nothing.onnx"
 
-# ---- reliability (issue 9, doc/reliability.md): bad models, odd images, bad datasets ----
+# ---- reliability (doc/reliability.md): bad models, odd images, bad datasets ----
 bad=$repo/testdata/bad
 : > "$tmp/empty.onnx"
 head -c 4096 /dev/urandom > "$tmp/random.onnx"

@@ -1,6 +1,6 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// The shipped default models (models/, trained on synthetic scenes only; issue 7, README
+// The shipped default models (models/, trained on synthetic scenes only; README
 // "Accuracy") keep what they were shipped for. testdata/heldout_synth/ holds 10 held-out frames:
 // every 20th frame of tstdepth_synth --seed=900002 --size=240x320, a seed never trained or
 // validated on. A constant depth equal to each frame's ground-truth median (an oracle no model
@@ -120,7 +120,7 @@ static double heldoutMeanDelta1(const std::string& model, int precision)
     return mean;
 }
 
-// Issue 8's bar for a reduced-precision path: a d1 loss <= 0.005 against float32. Here on the 10 bundled
+// The speed work's bar for a reduced-precision path: a d1 loss <= 0.005 against float32. Here on the 10 bundled
 // held-out frames; scripts/evaluate_models.sh measures the 200-frame split (README).
 static void expectBf16KeepsDelta1(const std::string& model)
 {

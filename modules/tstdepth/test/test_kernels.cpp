@@ -226,7 +226,7 @@ typedef testing::TestWithParam<std::tuple<int, int, int, int, int>> Kernels_Wino
 
 // Winograd trades multiplications for a transform whose rounding error is a few times float32's:
 // measured 3e-6 .. 1.1e-5 relative to the output's scale on TST's shapes. The bound is the one
-// every optimised kernel keeps (issue 8: 1e-4); a wrong transform coefficient, tile offset or
+// every optimised kernel keeps (1e-4, the speed work's bar); a wrong transform coefficient, tile offset or
 // edge mask gives errors of order 1.
 TEST_P(Kernels_Winograd3x3, matches_double_precision_reference)
 {

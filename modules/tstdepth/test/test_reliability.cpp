@@ -1,6 +1,6 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// Reliability (issue 9, doc/reliability.md): odd images through the real bundled model, huge
+// Reliability (doc/reliability.md): odd images through the real bundled model, huge
 // images in bounded memory, models that parse but are wrong (testdata/bad/, made by
 // tools/make_bad_fixtures.py), threads, and memory that must not grow over many calls.
 #include "test_precomp.hpp"

@@ -6,7 +6,7 @@
 // linker cannot hand the AVX-512 code to a CPU without it. The includer defines
 // TSTDEPTH_DW_FLOATS (8 or 16) and includes <immintrin.h> first where the ISA has it.
 //
-// Why it is shaped like this (issue 8, perf/NOTES.md): a depthwise output costs k*k FMAs on data
+// Why it is shaped like this (perf/NOTES.md): a depthwise output costs k*k FMAs on data
 // already in cache, so the limits are the FMA latency chain and the loads. Each block of outputs
 // works on blocks of 4 output rows x 2 vectors (each input vector loaded once for all the rows it
 // reaches; 8 independent accumulators), the kernel size and stride are template parameters so

@@ -4,7 +4,7 @@
 // file (and the other *_avx512.cpp) compiled with -mavx512f -mavx512bw -mavx512vl -mavx512dq,
 // picked at run time by cpuid (cpu_dispatch.cpp); avx512KernelsBuilt() answers for all of them.
 //
-// Why hand-written (issue 8, perf/NOTES.md): the network's GEMMs are 1x1 convolutions with few
+// Why hand-written (perf/NOTES.md): the network's GEMMs are 1x1 convolutions with few
 // rows and a small inner dimension (cin 16..960; im2col'd 3x3s up to 1152) on channel-major
 // planes. Eigen packs both operands for every call and stores the raw product, and a second
 // pass added bias / residual / activation. Here the planes are used in place: a micro-kernel of

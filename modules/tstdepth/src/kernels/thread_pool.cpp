@@ -1,6 +1,6 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// Why the module has its own threads (issue 8, perf/NOTES.md change 16): Debian's OpenCV runs
+// Why the module has its own threads (perf/NOTES.md change 16): Debian's OpenCV runs
 // parallel_for_ on TBB. Measured here, TST's forward at 480x640 ran 1.43x faster on 2 threads than
 // on 1 under TBB, 1.76x with this pool; in a standalone test TBB's second thread took none of 400
 // calls of 2 stripes x 22 us, and 7 of 100 calls of 2 x 230 us. TBB gives no say in which thread
