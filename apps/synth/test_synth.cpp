@@ -430,31 +430,33 @@ TEST(SynthWorld, ResumeAfterStopGivesTheSameFrames) {
     expectSameTree(whole, parts);
 }
 
-TEST(SynthWorld, SigtermLeavesAValidListAndResumes) {
-    REQUIRE_GL();
-    if (!assetsComplete()) GTEST_SKIP() << "asset packages missing (scripts/install_deps.sh installs them)";
-    const std::string opts = " --views-per-scene=3 --seed=43 --size=60x80 --threads=2";
-    const fs::path whole = tempDir("term_whole"), parts = tempDir("term_parts");
+// Starts a 16-frame run, stops it with `sig` once two frames are listed, checks that every listed
+// frame is complete on disk, resumes, and compares with an uninterrupted run of the same options.
+static void stopMidRunThenResume(int sig, int seed, const std::string& name) {
+    const std::string opts = " --views-per-scene=3 --seed=" + std::to_string(seed) + " --size=60x80 --threads=2";
+    const fs::path whole = tempDir(name + "_whole"), parts = tempDir(name + "_parts");
     ASSERT_EQ(runSynth("--output=" + whole.string() + " --count=16" + opts), 0);
     const pid_t pid = ::fork();
     ASSERT_GE(pid, 0);
     if (pid == 0) {
-        const std::string out = "--output=" + parts.string();
-        ::execl(TSTDEPTH_SYNTH_BIN, TSTDEPTH_SYNTH_BIN, out.c_str(), "--count=16", "--views-per-scene=3", "--seed=43", "--size=60x80",
-                "--threads=2", "--quiet", static_cast<char*>(nullptr));
+        const std::string out = "--output=" + parts.string(), seedArg = "--seed=" + std::to_string(seed);
+        ::execl(TSTDEPTH_SYNTH_BIN, TSTDEPTH_SYNTH_BIN, out.c_str(), "--count=16", "--views-per-scene=3", seedArg.c_str(),
+                "--size=60x80", "--threads=2", "--quiet", static_cast<char*>(nullptr));
         ::_exit(127);
     }
     for (int i = 0; i < 600 && listRows(parts).size() < 2; ++i) ::usleep(20000);
-    ::kill(pid, SIGTERM);
+    ::kill(pid, sig);
     int status = 0;
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-    ASSERT_TRUE(WIFEXITED(status));
     const std::vector<std::string> rows = listRows(parts);
-    if (WEXITSTATUS(status) == 0) {
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
         EXPECT_EQ(rows.size(), 16u) << "finished before the signal";
-    } else {
+    } else if (sig == SIGTERM) {
+        ASSERT_TRUE(WIFEXITED(status)) << "SIGTERM is handled: the generator exits, it is not killed";
         EXPECT_EQ(WEXITSTATUS(status), 3);
         EXPECT_LT(rows.size(), 16u);
+    } else {
+        EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig);
     }
     for (const std::string& row : rows) {  // every listed frame is complete on disk
         EXPECT_FALSE(cv::imread((parts / row.substr(0, row.find(' '))).string()).empty()) << row;
@@ -462,6 +464,18 @@ TEST(SynthWorld, SigtermLeavesAValidListAndResumes) {
     }
     ASSERT_EQ(runSynth("--output=" + parts.string() + " --count=16 --resume" + opts), 0);
     expectSameTree(whole, parts);
+}
+
+TEST(SynthWorld, SigtermLeavesAValidListAndResumes) {
+    REQUIRE_GL();
+    if (!assetsComplete()) GTEST_SKIP() << "asset packages missing (scripts/install_deps.sh installs them)";
+    stopMidRunThenResume(SIGTERM, 43, "term");
+}
+
+TEST(SynthWorld, KillNineLosesNoListedFrameAndResumes) {
+    REQUIRE_GL();
+    if (!assetsComplete()) GTEST_SKIP() << "asset packages missing (scripts/install_deps.sh installs them)";
+    stopMidRunThenResume(SIGKILL, 47, "kill");
 }
 
 TEST(SynthWorld, BadInputGivesAClearMessage) {
