@@ -79,6 +79,10 @@ expect info_bf16 0 "precision_bf16: $bf16_state" -- "$bin/tstdepth_info" --model
 expect info_counts 0 "params: 1795847" -- "$bin/tstdepth_info" --model="$model" --size=480x640
 expect info_missing_model 1 "error" -- "$bin/tstdepth_info" --model="$tmp/none.onnx"
 expect info_bad_size 1 "HxW" -- "$bin/tstdepth_info" --model="$model" --size=big
+expect soak_no_model 1 "--model is required" -- "$bin/tstdepth_soak" --frames=10
+expect soak_missing_model 1 "does not exist" -- "$bin/tstdepth_soak" --model="$tmp/none.onnx" --frames=10
+expect soak_zero_frames 1 "must be >= 1" -- "$bin/tstdepth_soak" --model="$model" --frames=0
+expect soak_bad_size 1 "HxW" -- "$bin/tstdepth_soak" --model="$model" --size=big
 expect info_crashing_importer_input 1 "no graph input, initializer" -- "$bin/tstdepth_info" --model="$repo/testdata/bad/fuzz_conv_inputs_name_nothing.onnx"
 
 # ---- reliability (doc/reliability.md): bad models, odd images, bad datasets ----
