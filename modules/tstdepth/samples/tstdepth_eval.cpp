@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <map>
 
 namespace td = cv::tstdepth;
@@ -37,6 +38,7 @@ static const char* const kKeys =
     "{json             |        | write the dataset's metrics as JSON to this path }"
     "{csv              |        | write per-image metrics as CSV to this path }"
     "{save-predictions |        | with --model: write each prediction as <DIR>/<name>.npy (reusable with --predictions) }"
+    "{resume           | false  | with --save-predictions: reuse the predictions an interrupted run of the same options saved there }"
     "{save-ground-truth |       | write each decoded ground truth as <DIR>/<name>.npy (float32 m, 0 = invalid; for figures) }"
     "{progress         | true   | show a progress bar on stderr }"
     "{precision        | fp32   | with --model: fp32, or bf16 (the GEMMs in bfloat16, AVX512-BF16 CPUs) }";
@@ -84,11 +86,48 @@ static cv::Mat readPrediction(const std::string& dir, const std::string& name)
 }
 
 // DIR/<name>.npy, creating the sub-folders a frame name carries (names keep the list's layout).
+// Written to a temporary name and renamed, so a run killed mid-write never leaves a partial file
+// that --resume would take for a prediction.
 static void saveFrameNpy(const std::string& dir, const std::string& name, const cv::Mat& m)
 {
-    const std::string out = dir + "/" + name + ".npy";
+    const std::string out = dir + "/" + name + ".npy", part = out + ".part";
     cv::utils::fs::createDirectories(cv::utils::fs::getParent(out));
-    td::saveNpy(out, m);
+    td::saveNpy(part, m);
+    if (std::rename(part.c_str(), out.c_str()) != 0)
+        CV_Error(cv::Error::StsError, "cannot rename '" + part + "' to '" + out + "'");
+}
+
+// --resume: the prediction an earlier run saved for this frame, if it is there and whole.
+static bool readSavedPrediction(const std::string& dir, const std::string& name, cv::Size imageSize, cv::Mat& pred)
+{
+    const std::string path = dir + "/" + name + ".npy";
+    if (!std::ifstream(path).good())
+        return false;
+    try
+    {
+        pred = td::readDepth(path, td::DEPTH_METRES);
+    }
+    catch (const cv::Exception&)
+    {
+        return false;   // unreadable: estimated again and overwritten
+    }
+    return pred.size() == imageSize;
+}
+
+// What makes two runs' predictions the same; --resume refuses a folder saved with other options.
+static void checkResumeStamp(const std::string& dir, const std::string& stamp, bool resume)
+{
+    const std::string path = dir + "/tstdepth_eval_options.txt";
+    std::ifstream in(path);
+    std::string saved((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (resume && in.is_open() && saved != stamp)
+        CV_Error(cv::Error::StsBadArg, "--resume: '" + dir + "' holds predictions of other options:\n" + saved +
+                 "this run:\n" + stamp + "use another --save-predictions folder, or the same options");
+    cv::utils::fs::createDirectories(dir);
+    std::ofstream out(path);
+    out << stamp;
+    if (!out)
+        CV_Error(cv::Error::StsError, "--save-predictions: cannot write '" + path + "'");
 }
 
 static void printProgress(int done, int total, double secondsPerImage)
@@ -155,6 +194,7 @@ int main(int argc, char** argv)
     const std::string saveDir = parser.get<std::string>("save-predictions");
     const std::string saveGtDir = parser.get<std::string>("save-ground-truth");
     const bool progress = parser.get<bool>("progress");
+    const bool resume = parser.get<bool>("resume");
     if (!parser.check())
     {
         parser.printErrors();
@@ -169,6 +209,11 @@ int main(int argc, char** argv)
     if (listPath.empty() == nyuMat.empty())
     {
         std::cerr << "tstdepth_eval: give exactly one of --list and --nyu-mat; see --help\n";
+        return 2;
+    }
+    if (resume && saveDir.empty())
+    {
+        std::cerr << "tstdepth_eval: --resume needs --save-predictions (the folder an interrupted run saved to)\n";
         return 2;
     }
     if (!predDir.empty() && (flip || !saveDir.empty() || !sizeText.empty()))
@@ -198,6 +243,10 @@ int main(int argc, char** argv)
                 params.inputSize = tstdepth_samples::parseSizeHxW(sizeText);
             params.precision = tstdepth_samples::parsePrecision(precisionText);
             estimator = td::DepthEstimator::create(modelPath, params);
+            if (!saveDir.empty())
+                checkResumeStamp(saveDir, cv::format("model: %s\nsize: %s\nprecision: %s\nflip: %d\n",
+                                                     modelPath.c_str(), sizeText.c_str(), precisionText.c_str(),
+                                                     (int)flip), resume);
         }
 
         std::ofstream csv;
@@ -222,7 +271,9 @@ int main(int argc, char** argv)
             try
             {
                 s = dataset->load(i);
-                if (estimator)
+                if (estimator && resume && readSavedPrediction(saveDir, s.name, s.image.size(), pred))
+                    ;   // saved by the interrupted run
+                else if (estimator)
                 {
                     estimator->estimate(s.image, pred);
                     if (flip)

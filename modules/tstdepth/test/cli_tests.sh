@@ -131,5 +131,30 @@ assert pred.shape == (30, 40) and pred.dtype == np.float32 and (pred > 0).all(),
 print("ok   saved: decoded ground truth and prediction at the frame size")
 PY
 
+# tstdepth_eval --resume: stopped (SIGTERM, then SIGKILL) part-way and resumed, the final metrics
+# are those of an uninterrupted run; a damaged saved prediction is estimated again.
+heldout="$repo/testdata/heldout_synth/list.txt"
+eval_args=(--model="$model" --list="$heldout" --size=480x640 --progress=false)
+expect eval_uninterrupted 0 "images: 10" -- "$bin/tstdepth_eval" "${eval_args[@]}" --json="$tmp/whole.json"
+for sig in TERM KILL; do
+  "$bin/tstdepth_eval" "${eval_args[@]}" --save-predictions="$tmp/resume_$sig" >/dev/null 2>&1 &
+  pid=$!   # stopped once three predictions are saved (0.1-0.3 s a frame at 480x640)
+  for _ in $(seq 500); do [ "$(find "$tmp/resume_$sig" -name '*.npy' 2>/dev/null | wc -l)" -ge 3 ] && break; sleep 0.01; done
+  kill -$sig $pid 2>/dev/null; wait $pid 2>/dev/null
+  echo "     eval stopped by SIG$sig with $(find "$tmp/resume_$sig" -name '*.npy' | wc -l) of 10 predictions saved"
+  expect eval_resume_after_$sig 0 "images: 10" -- "$bin/tstdepth_eval" "${eval_args[@]}" --save-predictions="$tmp/resume_$sig" \
+    --resume --json="$tmp/resumed_$sig.json"
+  if cmp -s "$tmp/whole.json" "$tmp/resumed_$sig.json"; then echo "ok   eval_resume_same_metrics_$sig"; passed=$((passed+1));
+  else echo "FAIL eval_resume_same_metrics_$sig"; diff "$tmp/whole.json" "$tmp/resumed_$sig.json"; failures=$((failures+1)); fi
+done
+printf '\x93NUMPY truncated' > "$tmp/resume_TERM/living_room_0000/rgb_00000.npy"
+expect eval_resume_damaged_prediction 0 "images: 10" -- "$bin/tstdepth_eval" "${eval_args[@]}" --save-predictions="$tmp/resume_TERM" \
+  --resume --json="$tmp/damaged.json"
+if cmp -s "$tmp/whole.json" "$tmp/damaged.json"; then echo "ok   eval_resume_damaged_same_metrics"; passed=$((passed+1));
+else echo "FAIL eval_resume_damaged_same_metrics"; failures=$((failures+1)); fi
+expect eval_resume_other_options 1 "other options" -- "$bin/tstdepth_eval" --model="$model" --list="$heldout" --size=64x64 \
+  --progress=false --save-predictions="$tmp/resume_TERM" --resume
+expect eval_resume_needs_folder 2 "needs --save-predictions" -- "$bin/tstdepth_eval" "${eval_args[@]}" --resume
+
 echo "$passed passed, $failures failed"
 [ $failures -eq 0 ]
