@@ -544,6 +544,35 @@ class TestTraining(unittest.TestCase):
         self.assertTrue(os.path.exists(os.path.join(out, "last.pt")))
 
 
+    def test_kill_nine_then_resume_gives_the_same_history(self):
+        # SIGKILL (no handler runs) once the first epoch has ended, then the same command with
+        # --resume auto: the finished run's per-epoch metrics equal those of an uninterrupted run.
+        def cmd(out):
+            return [sys.executable, "-u", os.path.join(TOOLS, "train.py"), "--train-list", self.train_list,
+                    "--output", out, "--crop", "none", "--batch-size", "2", "--workers", "1", "--threads", "1",
+                    "--val-list", self.val_list, "--epochs", "3", "--constant-epochs", "3", "--no-progress",
+                    "--variant", "TST-S", "--resume", "auto", "--no-export"]
+        whole, killed = os.path.join(self.tmp, "k9_whole"), os.path.join(self.tmp, "k9_killed")
+        subprocess.run(cmd(whole), check=True, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+        p = subprocess.Popen(cmd(killed), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True)
+        try:
+            for line in p.stdout:
+                if line.startswith("epoch 2/"):
+                    break
+            p.kill()
+            p.wait(timeout=60)
+        finally:
+            if p.poll() is None:
+                p.kill()
+        self.assertEqual(p.returncode, -signal.SIGKILL)
+        subprocess.run(cmd(killed), check=True, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+
+        def metrics(out):
+            with open(os.path.join(out, "history.json")) as f:
+                return [{k: v for k, v in row.items() if k not in ("images_per_s", "seconds")} for row in json.load(f)]
+        self.assertEqual(len(metrics(whole)), 3)
+        self.assertEqual(metrics(whole), metrics(killed))
+
 @unittest.skipUnless(torch.distributed.is_available() and torch.distributed.is_gloo_available(),
                      "torch.distributed with gloo is not available")
 class TestDistributed(unittest.TestCase):

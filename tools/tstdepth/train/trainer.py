@@ -361,11 +361,13 @@ class Trainer:
             for size, m in row["val"].get("by_size", {}).items():
                 msg += " | %s d1 %.4f" % (size, m["d1"])
         self.log(msg)
+        # best.pt before last.pt: a kill between the two resumes from the previous last.pt and
+        # redoes this epoch (and best.pt) exactly, where the other order could leave best.pt stale.
+        if self.dist.main and "d1" in row and (st["best_d1"] is None or row["d1"] > st["best_d1"]):
+            st["best_d1"] = row["d1"]
+            self.save("best.pt")
         self.save()
         if self.dist.main:
-            if "d1" in row and (st["best_d1"] is None or row["d1"] > st["best_d1"]):
-                st["best_d1"] = row["d1"]
-                self.save("best.pt")
             if c.keep_every and (epoch + 1) % c.keep_every == 0:
                 self.save("epoch_%04d.pt" % (epoch + 1))
             with open(os.path.join(self.out, "history.json"), "w") as f:
