@@ -80,10 +80,10 @@ if(TSTDEPTH_BUILD_TESTS)
   if(TSTDEPTH_BUILD_SAMPLES)
     add_test(NAME sample_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_tests.sh
              ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
-    # The soak benchmark's short form: two estimators on two threads over 300 frames of changing
+    # The soak benchmark's short form: two estimators on two threads over 490 frames of changing
     # sizes and types; fails on any malformed depth map (doc/reliability.md has the long runs).
     add_test(NAME soak_short COMMAND tstdepth_soak --model=${PROJECT_SOURCE_DIR}/models/tst-s.onnx
-             --frames=300 --estimators=2 --sample-every=100)
+             --frames=490 --estimators=2 --sample-every=245)
   endif()
 
   find_program(TSTDEPTH_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

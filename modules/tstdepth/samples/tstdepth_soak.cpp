@@ -3,8 +3,10 @@
 // tstdepth_soak: a long run of the estimator as a camera application uses it, to see that memory
 // stays flat and every output stays well-formed. A generated video (a moving scene whose frame
 // size and pixel type change every few frames: 8-bit colour, grey and BGRA, 16-bit, float) is
-// shared by several estimators, each on its own thread; the process's resident memory is sampled
-// every --sample-every frames. Prints one line per sample and a summary; exits 1 on any malformed
+// shared by several estimators, each on its own thread; every --sample-every frames all threads
+// pause between two frames and the process's resident memory is sampled, so that it measures what
+// the process keeps (caches, arenas, a leak if any) and not which frames happen to be in flight.
+// Prints one line per sample and a summary; exits 1 on any malformed
 // depth map (wrong size or type, non-finite or negative values) or error.
 //   tstdepth_soak --model=models/tst.onnx --frames=10000 --estimators=3 --csv=soak.csv
 // doc/reliability.md ("Soak") has the measured runs.
@@ -17,6 +19,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -48,6 +51,8 @@ long residentKiB()
 // Frame `index` of the generated video: a sky-to-floor gradient with a box that moves and grows,
 // at one of a cycle of sizes and pixel types (a new one every 7 frames, so each estimator sees
 // every combination), like a camera app whose stream is reconfigured.
+const long kVideoCycle = 7 * 7 * 5;   // frames until the sizes and types repeat
+
 cv::Mat videoFrame(long index)
 {
     static const cv::Size sizes[] = {{320, 240}, {640, 480}, {97, 61}, {1280, 720}, {240, 320}, {2, 2}, {500, 375}};
@@ -72,6 +77,33 @@ cv::Mat videoFrame(long index)
     }
     return frame;
 }
+
+// A reusable rendezvous of a fixed number of threads (std::barrier is C++20).
+class Barrier
+{
+public:
+    explicit Barrier(int parties) : parties_(parties) {}
+    void wait()
+    {
+        std::unique_lock<std::mutex> lock(m_);
+        const long generation = generation_;
+        if (++arrived_ == parties_)
+        {
+            arrived_ = 0;
+            generation_++;
+            cv_.notify_all();
+        }
+        else
+            cv_.wait(lock, [&] { return generation_ != generation; });
+    }
+
+private:
+    std::mutex m_;
+    std::condition_variable cv_;
+    const int parties_;
+    int arrived_ = 0;
+    long generation_ = 0;
+};
 
 // Empty when the depth map keeps the estimator's contract for this frame, else what is wrong.
 std::string checkDepth(const cv::Mat& frame, const cv::Mat& depth)
@@ -100,7 +132,7 @@ int main(int argc, char** argv)
         "{estimators    | 3     | estimators, each on its own thread, sharing the video }"
         "{threads       | 1     | cv::setNumThreads (the module's layers share one pool) }"
         "{size s        | 240x320 | network input HxW of every estimator }"
-        "{sample-every  | 500   | frames between two samples of the resident memory }"
+        "{sample-every  | 490   | frames between two samples of the resident memory (a multiple of the video's 245-frame cycle compares like with like) }"
         "{csv           |       | also write the samples as CSV (frames,rss_kib,seconds) }";
     cv::CommandLineParser parser(argc, argv, keys);
     parser.about("Long-run check: memory flat and every output well-formed over a generated video.");
@@ -123,6 +155,9 @@ int main(int argc, char** argv)
         }
         if (model.empty())
             CV_Error(cv::Error::StsBadArg, "--model is required (e.g. --model=models/tst.onnx)");
+        if (sampleEvery % kVideoCycle != 0)
+            std::cout << cv::format("note: --sample-every=%ld is not a multiple of the video's %ld-frame cycle: "
+                                    "samples see different frames in flight", sampleEvery, kVideoCycle) << std::endl;
         if (frames < 1 || estimators < 1 || estimators > 64 || sampleEvery < 1)
             CV_Error(cv::Error::StsBadArg, "--frames and --sample-every must be >= 1, --estimators in [1, 64]");
         cv::setNumThreads(parser.get<int>("threads"));
@@ -142,8 +177,8 @@ int main(int argc, char** argv)
                 CV_Error(cv::Error::StsError, "cannot write --csv file '" + parser.get<std::string>("csv") + "'");
             csv << "frames,rss_kib,seconds\n";
         }
-        std::atomic<long> next(0), done(0);
-        std::atomic<bool> failed(false);
+        std::atomic<long> chunkBegin(0), chunkEnd(0);
+        std::atomic<bool> failed(false), finished(false);
         std::mutex reportMutex;
         std::string failure;
         std::vector<long> rssSamples;
@@ -154,50 +189,69 @@ int main(int argc, char** argv)
         auto sample = [&](long count) {
             const long rss = residentKiB();
             const double s = seconds();
-            std::lock_guard<std::mutex> lock(reportMutex);
             rssSamples.push_back(rss);
-            std::cout << cv::format("frames %7ld  rss %8ld KiB  %7.1f s  %6.1f frames/s", count, rss, s, count / s)
+            std::cout << cv::format("frames %7ld  rss %8ld KiB  %7.1f s  %6.1f frames/s", count, rss, s,
+                                    count / std::max(s, 1e-9))
                       << std::endl;
             if (csv.is_open())
                 csv << count << "," << rss << "," << s << "\n";
         };
-        sample(0);
+        // Frames go out in chunks of --sample-every, estimator e taking frames e, e + E, ... of
+        // each; the workers meet the main thread at the barrier and wait there while it samples.
+        // With chunks of whole video cycles every sample finds the same last frames in the same
+        // estimators, so the retained memory is comparable from sample to sample.
+        Barrier barrier(estimators + 1);
         auto worker = [&](int e) {
             cv::Mat depth;
-            for (long i = next++; i < frames && !failed; i = next++)
+            for (;;)
             {
-                const cv::Mat frame = videoFrame(i);
-                std::string problem;
-                try
-                {
-                    pool[e]->estimate(frame, depth);
-                    problem = checkDepth(frame, depth);
-                }
-                catch (const cv::Exception& ex)
-                {
-                    problem = ex.what();
-                }
-                if (!problem.empty())
-                {
-                    std::lock_guard<std::mutex> lock(reportMutex);
-                    if (!failed.exchange(true))
-                        failure = cv::format("frame %ld (estimator %d): ", i, e) + problem;
+                barrier.wait();   // a chunk is ready, or the run is over
+                if (finished)
                     return;
+                for (long i = chunkBegin + e; i < chunkEnd && !failed; i += estimators)
+                {
+                    const cv::Mat frame = videoFrame(i);
+                    std::string problem;
+                    try
+                    {
+                        pool[e]->estimate(frame, depth);
+                        problem = checkDepth(frame, depth);
+                    }
+                    catch (const cv::Exception& ex)
+                    {
+                        problem = ex.what();
+                    }
+                    if (!problem.empty())
+                    {
+                        std::lock_guard<std::mutex> lock(reportMutex);
+                        if (!failed.exchange(true))
+                            failure = cv::format("frame %ld (estimator %d): ", i, e) + problem;
+                    }
                 }
-                const long count = ++done;
-                if (count % sampleEvery == 0)
-                    sample(count);
+                barrier.wait();   // the chunk is done
             }
         };
         std::vector<std::thread> threads;
         for (int e = 0; e < estimators; e++)
             threads.emplace_back(worker, e);
+        sample(0);
+        long done = 0;
+        for (long begin = 0; begin < frames && !failed; begin += sampleEvery)
+        {
+            chunkBegin = begin;
+            chunkEnd = std::min(frames, begin + sampleEvery);
+            barrier.wait();
+            barrier.wait();
+            done = chunkEnd;
+            if (!failed)
+                sample(done);
+        }
+        finished = true;
+        barrier.wait();
         for (std::thread& t : threads)
             t.join();
         if (failed)
             CV_Error(cv::Error::StsError, failure);
-        if (done % sampleEvery != 0)
-            sample(done);
         // Memory after warm-up: every size and type has been seen once by the second sample.
         long low = -1, high = -1;
         for (size_t i = std::min<size_t>(2, rssSamples.size() - 1); i < rssSamples.size(); i++)
@@ -207,7 +261,7 @@ int main(int argc, char** argv)
         }
         std::cout << cv::format("tstdepth_soak: %ld frames, %d estimators, %.1f frames/s; resident memory "
                                 "after warm-up %ld..%ld KiB (spread %ld KiB)",
-                                done.load(), estimators, done / seconds(), low, high, high - low)
+                                done, estimators, done / seconds(), low, high, high - low)
                   << std::endl;
         return 0;
     }
