@@ -3,6 +3,7 @@
 // DepthEstimator: image in, metric depth out, through an exported TST model in cv::dnn.
 #include "precomp.hpp"
 #include "layers/precision_switch.hpp"
+#include "onnx_dnn_import.hpp"
 #include "onnx_metadata.hpp"
 #include "image_preprocessing.hpp"
 
@@ -61,12 +62,14 @@ void checkModelFile(const std::string& path)
 dnn::Net loadModel(const String& modelPath, std::map<std::string, std::string>* metadata)
 {
     checkModelFile(modelPath);
-    std::map<std::string, std::string> meta = readOnnxMetadata(modelPath);  // also validates
+    const std::string bytes = readModelFileBytes(modelPath);
+    std::map<std::string, std::string> meta = readOnnxMetadataFromBytes(bytes, modelPath);  // also validates
     registerLayers();
     dnn::Net net;
     try
     {
-        net = dnn::readNetFromONNX(modelPath);
+        const std::string forDnn = moveModuleOpsToDefaultDomain(bytes, modelPath);
+        net = dnn::readNetFromONNX(forDnn.data(), forDnn.size());
     }
     catch (const cv::Exception& e)
     {

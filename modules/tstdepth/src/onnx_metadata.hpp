@@ -16,6 +16,12 @@ namespace cv { namespace tstdepth {
  *  file if it is not a well-formed ONNX model. */
 std::map<std::string, std::string> readOnnxMetadata(const std::string& path);
 
+//! The same checks and metadata on a model's bytes; `path` names it in messages.
+std::map<std::string, std::string> readOnnxMetadataFromBytes(const std::string& data, const std::string& path);
+
+//! A model file's bytes; throws cv::Exception naming it when it cannot be read or is empty.
+std::string readModelFileBytes(const std::string& path);
+
 }} // namespace cv::tstdepth
 
 #endif

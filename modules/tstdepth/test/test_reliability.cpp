@@ -6,7 +6,10 @@
 #include "test_precomp.hpp"
 
 #include <opencv2/imgproc.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <atomic>
+#include <cstdio>
+#include <functional>
 #include <cstring>
 #include <fstream>
 #include <thread>
@@ -292,6 +295,44 @@ TEST(Reliability_Model, readModel_checks_what_readNetFromONNX_does_not)
     EXPECT_THROW(tstdepth::readModel("/nonexistent.onnx"), cv::Exception);
     dnn::Net net = tstdepth::readModel(cvtest::findDataFile("bad/tiny_depth.onnx"));
     EXPECT_FALSE(net.empty());
+}
+
+// What `load` writes to this process's stderr (fd 2, where OpenCV's log goes) at OpenCV's default
+// log level.
+static std::string stderrOf(const std::function<void()>& load)
+{
+    const cv::utils::logging::LogLevel level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_WARNING);
+    const std::string path = cv::tempfile(".stderr");
+    std::fflush(stderr);
+    const int saved = ::dup(2);
+    FILE* capture = std::fopen(path.c_str(), "w");
+    ::dup2(::fileno(capture), 2);
+    try { load(); } catch (...) { std::fflush(stderr); ::dup2(saved, 2); ::close(saved); std::fclose(capture); throw; }
+    std::fflush(stderr);
+    ::dup2(saved, 2);
+    ::close(saved);
+    std::fclose(capture);
+    cv::utils::logging::setLogLevel(level);
+    std::ifstream in(path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::remove(path.c_str());
+    return text;
+}
+
+TEST(Reliability_Model, loading_prints_nothing_on_the_host_stderr)
+{
+    // OpenCV 4.6's importer warns once per node of the module's domain (~33 for TST) when it is
+    // given the file as exported; the module's loader hands it the nodes under their layer names.
+    const std::string model = cvtest::findDataFile("bad/tiny_depth.onnx");
+    const std::string plain = stderrOf([&] { dnn::readNetFromONNX(model); });
+    EXPECT_NE(plain.find("missing dispatch map for domain='tstdepth'"), std::string::npos)
+        << "the importer's warning this test guards against no longer appears: " << plain;
+    EXPECT_EQ("", stderrOf([&] { tstdepth::readModel(model); }));
+    Mat depth;
+    EXPECT_EQ("", stderrOf([&] {
+        tstdepth::DepthEstimator::create(model, smallNet(Size(64, 64)))->estimate(Mat(40, 50, CV_8UC3, Scalar::all(90)), depth);
+    }));
+    EXPECT_EQ(Size(50, 40), depth.size());
 }
 
 // Was silently wrong until readConv() required square kernels: W.size[2] * W.size[3] == 9 let a
