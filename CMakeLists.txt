@@ -64,3 +64,8 @@ option(TSTDEPTH_BUILD_SYNTH "Build the synthetic RGB-D generator (needs EGL, ass
 if(TSTDEPTH_BUILD_SYNTH)
   add_subdirectory(apps/synth)
 endif()
+include(cmake/install.cmake)
+if(TSTDEPTH_BUILD_TESTS AND TSTDEPTH_BUILD_SAMPLES)
+  # Install into a temporary prefix, then build and run samples/downstream_cpp against it.
+  add_test(NAME install_downstream COMMAND bash ${PROJECT_SOURCE_DIR}/test/install_downstream.sh ${CMAKE_BINARY_DIR})
+endif()
