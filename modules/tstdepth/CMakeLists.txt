@@ -133,3 +133,28 @@ if(TSTDEPTH_BUILD_SAMPLES)
     target_link_libraries(${sample_name} PRIVATE opencv_tstdepth)
   endforeach()
 endif()
+
+# The Python module `tstdepth` (pybind11; doc/python.md), built into ${CMAKE_BINARY_DIR}/python/.
+# Debian's interpreter: a python3 earlier on PATH (pyenv) may be another build with other headers.
+set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the bindings are built for")
+find_package(pybind11 CONFIG QUIET)
+option(TSTDEPTH_BUILD_PYTHON "Build the Python bindings (needs pybind11-dev)" ${pybind11_FOUND})
+if(NOT pybind11_FOUND)
+  message(STATUS "pybind11 not found (Debian: apt-get install pybind11-dev): the Python module tstdepth is not built")
+elseif(TSTDEPTH_BUILD_PYTHON)
+  file(GLOB python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/*.cpp)
+  pybind11_add_module(tstdepth_python ${python_sources})
+  target_link_libraries(tstdepth_python PRIVATE opencv_tstdepth)
+  target_compile_options(tstdepth_python PRIVATE -Wall -Wextra)
+  set_target_properties(tstdepth_python PROPERTIES OUTPUT_NAME tstdepth
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  if(TSTDEPTH_BUILD_TESTS)
+    # Exits with "No module named pytest" (reported as skipped) where python3-pytest is missing.
+    add_test(NAME python_bindings
+             COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python_bindings PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TSTDEPTH_BUILD_DIR=${CMAKE_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"
+      SKIP_REGULAR_EXPRESSION "No module named pytest")
+  endif()
+endif()
