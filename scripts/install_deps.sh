@@ -13,6 +13,7 @@ packages=(
   libopencv-dev libopencv-contrib-dev libeigen3-dev libgtest-dev
   libopenblas0-pthread
   python3 python3-numpy python3-torch python3-onnx python3-opencv python3-h5py
+  pybind11-dev python3-pytest  # the Python module tstdepth and its tests (doc/python.md)
   # Reliability (doc/reliability.md): clang + compiler-rt for the libFuzzer targets.
   clang libclang-rt-14-dev
   # The synthetic RGB-D generator (apps/synth): real furniture models, mesh loading, headless
