@@ -9,7 +9,6 @@
 #include <opencv2/tstdepth.hpp>
 #include "fuzz_file.hpp"
 
-#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sys/stat.h>
@@ -20,12 +19,9 @@ static std::string g_dir, g_list;
 
 static void checkSample(const tst::DepthSample& s)
 {
-    if (s.image.type() != CV_8UC3 || s.image.empty() || s.depth.type() != CV_32FC1 || s.depth.empty())
+    if (s.image.type() != CV_8UC3 || s.image.empty())
         std::abort();
-    for (int y = 0; y < s.depth.rows; y++)
-        for (int x = 0; x < s.depth.cols; x++)
-            if (!std::isfinite(s.depth.at<float>(y, x)) || s.depth.at<float>(y, x) < 0)
-                std::abort();
+    requireMetres(s.depth);
 }
 
 extern "C" int LLVMFuzzerInitialize(int*, char***)

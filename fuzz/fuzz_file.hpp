@@ -8,6 +8,7 @@
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/core/utility.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -36,6 +37,21 @@ inline void initFuzzTarget()
 {
     cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
     cv::setNumThreads(1);
+}
+
+// The readers' contract for a depth map: CV_32FC1 metres, finite and >= 0 (0 = invalid); a
+// target aborts (a finding) on anything else.
+inline void requireMetres(const cv::Mat& d)
+{
+    if (d.type() != CV_32FC1 || d.empty())
+        std::abort();
+    for (int y = 0; y < d.rows; y++)
+    {
+        const float* p = d.ptr<float>(y);
+        for (int x = 0; x < d.cols; x++)
+            if (!std::isfinite(p[x]) || p[x] < 0)
+                std::abort();
+    }
 }
 
 // TSTDEPTH_FUZZ_TRACE=1 makes a target print how its reader ended ("<target>: accepted" or

@@ -9,7 +9,6 @@
 #include <opencv2/tstdepth.hpp>
 #include "fuzz_file.hpp"
 
-#include <cmath>
 #include <cstdlib>
 #include <sys/stat.h>
 
@@ -23,12 +22,9 @@ static const cv::Size kImage(124, 38);  // KITTI's 1242 x 375 image at a tenth, 
 
 static void checkDepth(const cv::Mat& d)
 {
-    if (d.size() != kImage || d.type() != CV_32FC1)
+    if (d.size() != kImage)
         std::abort();
-    for (int y = 0; y < d.rows; y++)
-        for (int x = 0; x < d.cols; x++)
-            if (!std::isfinite(d.at<float>(y, x)) || d.at<float>(y, x) < 0)
-                std::abort();
+    requireMetres(d);
 }
 
 extern "C" int LLVMFuzzerInitialize(int*, char***)

@@ -7,7 +7,6 @@
 #include <opencv2/tstdepth.hpp>
 #include "fuzz_file.hpp"
 
-#include <cmath>
 #include <cstdlib>
 
 static std::string g_path;
@@ -33,13 +32,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     catch (const cv::Exception& e) { fuzzTrace("fuzz_npy_file", "rejected: " + e.msg); }
     try
     {
-        const cv::Mat d = cv::tstdepth::readDepth(g_path);
-        if (d.type() != CV_32FC1)
-            std::abort();
-        for (int y = 0; y < d.rows; y++)
-            for (int x = 0; x < d.cols; x++)
-                if (!std::isfinite(d.at<float>(y, x)) || d.at<float>(y, x) < 0)
-                    std::abort();  // the contract: metres >= 0, 0 = invalid
+        requireMetres(cv::tstdepth::readDepth(g_path));
     }
     catch (const cv::Exception&) {}
     try

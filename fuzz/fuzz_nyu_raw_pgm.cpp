@@ -7,7 +7,6 @@
 #include <opencv2/tstdepth.hpp>
 #include "fuzz_file.hpp"
 
-#include <cmath>
 #include <cstdlib>
 
 static std::string g_path;
@@ -25,13 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         return 0;
     try
     {
-        const cv::Mat d = cv::tstdepth::readDepth(g_path, cv::tstdepth::DEPTH_NYU_RAW_DISPARITY);
-        if (d.type() != CV_32FC1 || d.empty())
-            std::abort();
-        for (int y = 0; y < d.rows; y++)
-            for (int x = 0; x < d.cols; x++)
-                if (!std::isfinite(d.at<float>(y, x)) || d.at<float>(y, x) < 0)
-                    std::abort();
+        requireMetres(cv::tstdepth::readDepth(g_path, cv::tstdepth::DEPTH_NYU_RAW_DISPARITY));
         fuzzTrace("fuzz_nyu_raw_pgm", "accepted");
     }
     catch (const cv::Exception& e) { fuzzTrace("fuzz_nyu_raw_pgm", "rejected: " + e.msg); }
