@@ -97,10 +97,7 @@ Mat readLittleEndianPgm(const std::string& path)
     if (!f)
         CV_Error(Error::StsParseError, "'" + path + "': truncated PGM payload");
     // Check the declared size against the bytes the file holds before allocating it.
-    const std::streamoff payloadStart = f.tellg();
-    f.seekg(0, std::ios::end);
-    const std::streamoff available = f.tellg() - payloadStart;
-    f.seekg(payloadStart);
+    const long long available = detail::bytesLeft(f);
     if (w > INT_MAX || h > INT_MAX || (unsigned long long)w * (unsigned long long)h > (unsigned long long)available / 2)
         CV_Error(Error::StsParseError, format("'%s': truncated PGM payload (%ld x %ld samples declared, %lld bytes "
                                               "present)", path.c_str(), w, h, (long long)available));

@@ -4,6 +4,7 @@
 // Python); the test framework's cvtest::readNpy is not available to library users.
 #include "precomp.hpp"
 #include "opencv2/tstdepth/datasets.hpp"
+#include "path_utils.hpp"
 
 #include <cstdint>
 #include <cstring>
@@ -163,10 +164,7 @@ Mat loadNpy(const String& path)
 
     // Check the payload's size against the file before allocating: a corrupt shape must not
     // allocate (or overflow to) more than the file holds.
-    const std::streamoff payloadStart = f.tellg();
-    f.seekg(0, std::ios::end);
-    const std::streamoff available = f.tellg() - payloadStart;
-    f.seekg(payloadStart);
+    const long long available = detail::bytesLeft(f);
     const uint64_t elemBytes = (uint64_t)CV_ELEM_SIZE(CV_MAKETYPE(depth, cn));
     if ((uint64_t)rows * (uint64_t)cols > (uint64_t)available / elemBytes)
         npyError(path, format("payload is %lld bytes, shape %s needs more", (long long)available, shapeText.c_str()));

@@ -59,4 +59,13 @@ void requireFile(const std::string& path, const std::string& what)
         CV_Error(Error::StsObjectNotFound, what + " not found: '" + path + "'");
 }
 
+long long bytesLeft(std::istream& in)
+{
+    const std::streamoff here = in.tellg();
+    in.seekg(0, std::ios::end);
+    const std::streamoff end = in.tellg();
+    in.seekg(here);
+    return here < 0 || end < here ? 0 : (long long)(end - here);
+}
+
 }}} // namespace cv::tstdepth::detail

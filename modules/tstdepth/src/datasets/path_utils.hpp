@@ -4,6 +4,7 @@
 #ifndef OPENCV_TSTDEPTH_DATASETS_PATH_UTILS_HPP
 #define OPENCV_TSTDEPTH_DATASETS_PATH_UTILS_HPP
 
+#include <istream>
 #include <string>
 
 namespace cv { namespace tstdepth { namespace detail {
@@ -21,6 +22,9 @@ std::string fileStem(const std::string& path);
 std::string withoutExtension(const std::string& path);
 //! Throws cv::Exception naming `what` and `path` if the file does not exist.
 void requireFile(const std::string& path, const std::string& what);
+//! Bytes from the stream's position to its end (the position is kept): what a header's declared
+//! payload is checked against before anything is allocated for it.
+long long bytesLeft(std::istream& in);
 
 }}} // namespace cv::tstdepth::detail
 
