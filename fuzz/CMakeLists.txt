@@ -10,3 +10,10 @@ foreach(target fuzz_model_loading fuzz_layer_params fuzz_camera_file fuzz_npy_fi
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# NYU's labeled .mat needs OpenCV's hdf module, as the reader does.
+if(OpenCV_hdf_FOUND)
+  add_executable(fuzz_nyu_mat fuzz_nyu_mat.cpp)
+  target_link_libraries(fuzz_nyu_mat PRIVATE opencv_tstdepth opencv_hdf)
+  target_compile_options(fuzz_nyu_mat PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_nyu_mat PRIVATE -fsanitize=fuzzer)
+endif()

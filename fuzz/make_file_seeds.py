@@ -52,9 +52,17 @@ def pgm_seeds():     # NYU's raw Kinect frame layout: P5, 16-bit little-endian d
     write("nyu_raw_pgm", "kinect_4x3.pgm", b"P5\n# NYU raw\n4 3\n65535\n" + v.tobytes())
 
 
+def nyu_mat_seeds():   # fuzz_nyu_mat's encoding: flags, then per dataset rank-2, extents-1, type, data
+    images = bytes([4 - 2, 2 - 1, 3 - 1, 4 - 1, 3 - 1, 0]) + bytes(range(2 * 3 * 4 * 3))   # 2 x 3 x W4 x H3 uint8
+    depths = bytes([3 - 2, 2 - 1, 4 - 1, 3 - 1, 2]) + np.linspace(0.5, 9, 2 * 4 * 3, dtype="<f4").tobytes()
+    write("nyu_mat", "two_frames", bytes([3]) + images + depths)
+    write("nyu_mat", "split_second_frame", bytes([7]) + images + depths + bytes([2]) + b"2 ")
+
+
 if __name__ == "__main__":
     npy_seeds()
     kitti_seeds()
     list_seeds()
     pgm_seeds()
+    nyu_mat_seeds()
     print("wrote the file-reader seeds under", CORPUS)

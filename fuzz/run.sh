@@ -7,12 +7,13 @@
 set -euo pipefail
 build=$1; seconds=$2; shift 2
 targets=("$@"); [ ${#targets[@]} -gt 0 ] ||
-  targets=(model_loading layer_params camera_file npy_file kitti_files dataset_list nyu_raw_pgm)
+  targets=(model_loading layer_params camera_file npy_file kitti_files dataset_list nyu_raw_pgm nyu_mat)
 repo=$(cd "$(dirname "$0")/.." && pwd)
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$repo/fuzz/lsan.supp}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 for t in "${targets[@]}"; do
+  [ -x "$repo/$build/bin/fuzz_$t" ] || { echo "fuzz_$t: not built (fuzz_nyu_mat needs OpenCV's hdf module), skipped"; continue; }
   work=$(mktemp -d "/tmp/tstdepth_fuzz_${t}.XXXXXX")
   cp -r "$repo/fuzz/corpus/$t" "$work/corpus"
   echo "fuzz_$t: ${seconds} s, corpus $(ls "$work/corpus" | wc -l) files, artifacts in $work"

@@ -7,6 +7,7 @@
 #include "test_precomp.hpp"
 
 #include <cstdio>
+#include <limits>
 #include <fstream>
 
 #ifdef TSTDEPTH_HAVE_HDF
@@ -22,7 +23,9 @@ static const int kN = 2, kW = 4, kH = 3;
 static uchar imageValue(int n, int c, int x, int y) { return (uchar)(100 * n + 30 * c + 4 * x + y); }
 static float depthValue(int n, int x, int y) { return 1.f + n + 0.25f * x + 0.01f * y; }
 
-static std::string writeTinyNyuMat()
+// nonFinite: frame 0's depth at (x, y) = (0, 0) is +Inf and at (1, 0) NaN, as a corrupt or
+// hand-made file may hold.
+static std::string writeTinyNyuMat(bool nonFinite = false)
 {
     const std::string path = cv::tempfile(".mat");
     const int isz[4] = {kN, 3, kW, kH}, dsz[3] = {kN, kW, kH};
@@ -39,6 +42,12 @@ static std::string writeTinyNyuMat()
                 const int idx[3] = {n, x, y};
                 depths.at<float>(idx) = depthValue(n, x, y);
             }
+    if (nonFinite)
+    {
+        const int inf[3] = {0, 0, 0}, nan[3] = {0, 1, 0};
+        depths.at<float>(inf) = std::numeric_limits<float>::infinity();
+        depths.at<float>(nan) = std::numeric_limits<float>::quiet_NaN();
+    }
     Ptr<hdf::HDF5> h5 = hdf::open(path);
     h5->dscreate(4, isz, CV_8U, "images");
     h5->dswrite(images, "images");
@@ -94,7 +103,22 @@ TEST(Dataset_NyuMat, split_file)
         f << "1 two\n";
     }
     EXPECT_THROW(DepthDataset::createNyuLabeled(path, split), cv::Exception);
+    {
+        std::ofstream f(split);
+        f << "4294967298\n";   // 2^32 + 2: once cast to int it was frame 2, silently
+    }
+    EXPECT_CV_ERROR(DepthDataset::createNyuLabeled(path, split), "not a 1-based frame index");
     std::remove(split.c_str());
+    std::remove(path.c_str());
+}
+
+TEST(Dataset_NyuMat, non_finite_depth_is_no_depth)
+{
+    const std::string path = writeTinyNyuMat(true);
+    const Mat d = DepthDataset::createNyuLabeled(path)->load(0).depth;
+    EXPECT_EQ(0.f, d.at<float>(0, 0));   // +Inf
+    EXPECT_EQ(0.f, d.at<float>(0, 1));   // NaN
+    EXPECT_FLOAT_EQ(depthValue(0, 2, 0), d.at<float>(0, 2));
     std::remove(path.c_str());
 }
 #else

@@ -7,6 +7,8 @@
 #include "opencv2/tstdepth/datasets.hpp"
 #include "path_utils.hpp"
 
+#include <climits>
+#include <cmath>
 #include <fstream>
 
 #ifdef TSTDEPTH_HAVE_HDF
@@ -43,6 +45,11 @@ public:
             img[2] != dep[1] || img[3] != dep[2])
             CV_Error(Error::StsParseError, "'" + path + "': 'images' must be N x 3 x W x H and "
                      "'depths' N x W x H (MATLAB's H x W x 3 x N and H x W x N as HDF5 stores them)");
+        // NYU's frames are 640 x 480; a frame of more than 2^27 pixels is a corrupt file (and its
+        // 3 * W * H read buffer would not fit an int).
+        if (img[0] < 1 || img[2] < 1 || img[3] < 1 || (int64)img[2] * img[3] > (1 << 27))
+            CV_Error(Error::StsParseError, format("'%s': 'images' of %d frames of %d x %d pixels is not a NYU "
+                     "labeled file (frames must be 1 .. 2^27 pixels)", path.c_str(), img[0], img[3], img[2]));
         count_ = img[0];
         width_ = img[2];
         height_ = img[3];
@@ -93,7 +100,7 @@ public:
             {
                 const size_t k = (size_t)x * height_ + y;
                 o[x] = Vec3b(src[2 * plane + k], src[plane + k], src[k]);   // RGB -> BGR
-                d[x] = dsrc[k] > 0 ? dsrc[k] : 0.f;
+                d[x] = std::isfinite(dsrc[k]) && dsrc[k] > 0 ? dsrc[k] : 0.f;   // 0 = no depth
             }
         }
         return s;
@@ -118,9 +125,14 @@ Ptr<DepthDataset> DepthDataset::createNyuLabeled(const String& matPath, const St
         std::ifstream f(splitPath);
         if (!f)
             CV_Error(Error::StsObjectNotFound, "NYU split file not found: '" + splitPath + "'");
-        long v;
+        long long v;
         while (f >> v)
+        {
+            if (v < 1 || v > INT_MAX)
+                CV_Error(Error::StsOutOfRange, format("NYU split file '%s': index %lld is not a 1-based frame "
+                                                      "index", splitPath.c_str(), v));
             frames.push_back((int)v);
+        }
         if (!f.eof())
             CV_Error(Error::StsParseError, "NYU split file '" + splitPath + "' must hold whitespace-"
                                            "separated 1-based frame indices only");
