@@ -78,7 +78,7 @@ if(TSTDEPTH_BUILD_TESTS)
   set_tests_properties(opencv_test_tstdepth_avx2_kernels PROPERTIES ENVIRONMENT TSTDEPTH_DISABLE_AVX512=1)
 
   if(TSTDEPTH_BUILD_SAMPLES)
-    add_test(NAME sample_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/cli_tests.sh
+    add_test(NAME sample_cli COMMAND bash ${PROJECT_SOURCE_DIR}/test/cli_tests.sh
              ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
     # The soak benchmark's short form: two estimators on two threads over 490 frames of changing
     # sizes and types; fails on any malformed depth map (doc/reliability.md has the long runs).
@@ -151,7 +151,7 @@ elseif(TSTDEPTH_BUILD_PYTHON)
   if(TSTDEPTH_BUILD_TESTS)
     # Exits with "No module named pytest" (reported as skipped) where python3-pytest is missing.
     add_test(NAME python_bindings
-             COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test
+             COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/python
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(python_bindings PROPERTIES
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TSTDEPTH_BUILD_DIR=${CMAKE_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1"

@@ -3,7 +3,7 @@
 tool, numpy and cv2, and values computed by hand.
 
 Run by ctest (python_bindings), which sets PYTHONPATH to build/python and TSTDEPTH_BUILD_DIR, or
-by hand: PYTHONPATH=build/python /usr/bin/python3 -m pytest -q modules/tstdepth/python/test
+by hand: PYTHONPATH=build/python /usr/bin/python3 -m pytest -q test/python
 """
 import gc
 import math
@@ -20,7 +20,7 @@ import pytest
 
 import tstdepth
 
-REPO = Path(__file__).resolve().parents[4]
+REPO = Path(__file__).resolve().parents[2]
 MODEL = str(REPO / "models" / "tst.onnx")
 DEMO = str(REPO / "data" / "demo" / "nyu_119.png")
 BUILD = Path(os.environ.get("TSTDEPTH_BUILD_DIR", REPO / "build"))
@@ -404,7 +404,7 @@ def test_estimate_releases_the_gil(image, depth):
 
 # ---- the Python sample ---------------------------------------------------------------------------
 
-SAMPLE = REPO / "modules" / "tstdepth" / "samples" / "python" / "estimate_folder.py"
+SAMPLE = REPO / "samples" / "python" / "estimate_folder.py"
 
 
 def test_sample_estimates_a_folder(tmp_path, depth):
