@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the build into a temporary prefix, then builds and runs the downstream C++ sample
-# (samples/downstream_cpp) against it with find_package, and checks the pkg-config file: what a
-# user's project does with an installed cv::tstdepth.
+# (samples/downstream_cpp) against it with find_package, checks the pkg-config file, and runs the
+# Python sample (samples/python) on the installed module: what a user's project does with an
+# installed cv::tstdepth.
 #   test/install_downstream.sh BUILD_DIR
 set -euo pipefail
 build=$(cd "$1" && pwd)
@@ -26,14 +27,15 @@ echo "$out"
 cflags=$(PKG_CONFIG_PATH="$(dirname "$(find "$prefix" -name tstdepth.pc)")" pkg-config --cflags --libs tstdepth)
 [[ "$cflags" == *"$prefix"*"opencv4"* && "$cflags" == *"-lopencv_tstdepth"* ]] ||
   { echo "FAIL: pkg-config gives '$cflags'"; exit 1; }
-# The Python module, where it is built, imports from the prefix and runs the installed model.
+# The Python sample, where the module is built, runs on the module and model of the prefix.
 py=$(find "$prefix" -name 'tstdepth*.so' -path '*dist-packages*' | head -n 1)
 if [ -n "$py" ]; then
-  PYTHONPATH=$(dirname "$py") /usr/bin/python3 -c "
-import sys, cv2, tstdepth
-e = tstdepth.DepthEstimator('$prefix/share/tstdepth/models/tst.onnx')
-d = e.estimate(cv2.imread('$repo/data/demo/nyu_119.png'))
-assert d.shape == (480, 640) and d.min() > 0, d.shape
-print('ok   python module from the prefix:', tstdepth.__file__)" || { echo "FAIL: installed python module"; exit 1; }
+  PYTHONPATH=$(dirname "$py") /usr/bin/python3 "$repo/samples/python/estimate_folder.py" \
+    --model "$prefix/share/tstdepth/models/tst.onnx" --input "$repo/data/demo" --output "$tmp/py_out" > "$tmp/py.log" 2>&1 ||
+    { cat "$tmp/py.log"; echo "FAIL: the Python sample against the prefix"; exit 1; }
+  [ -s "$tmp/py_out/nyu_119_depth.png" ] || { cat "$tmp/py.log"; echo "FAIL: the Python sample wrote no depth"; exit 1; }
+  PYTHONPATH=$(dirname "$py") /usr/bin/python3 -c "import tstdepth, sys; assert tstdepth.__file__.startswith(sys.argv[1])" "$prefix" ||
+    { echo "FAIL: python imported tstdepth from outside the prefix"; exit 1; }
+  echo "ok   the Python sample with the module from the prefix"
 fi
 echo "ok   install + find_package app + pkg-config from $prefix"
