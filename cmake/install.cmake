@@ -5,9 +5,10 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set(TSTDEPTH_INSTALL_MODELSDIR ${CMAKE_INSTALL_DATADIR}/tstdepth/models)
 set(TSTDEPTH_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/tstdepth)
-# Installed binaries find the installed library.
 set_target_properties(opencv_tstdepth PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
-set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+# Installed tools find the installed library (the targets exist already, so the property is set on
+# each: CMAKE_INSTALL_RPATH only reaches targets created after it).
+set(TSTDEPTH_TOOLS_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 target_include_directories(opencv_tstdepth PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/opencv4>)
 install(TARGETS opencv_tstdepth EXPORT tstdepthTargets
@@ -19,7 +20,7 @@ install(EXPORT tstdepthTargets NAMESPACE tstdepth:: DESTINATION ${TSTDEPTH_INSTA
 
 foreach(tool tstdepth_estimate tstdepth_eval tstdepth_info tstdepth_soak)
   if(TARGET ${tool})
-    set_target_properties(${tool} PROPERTIES INSTALL_RPATH "${CMAKE_INSTALL_RPATH}")
+    set_target_properties(${tool} PROPERTIES INSTALL_RPATH "${TSTDEPTH_TOOLS_RPATH}")
     install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
 endforeach()
