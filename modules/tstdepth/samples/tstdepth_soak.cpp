@@ -26,6 +26,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -155,11 +156,11 @@ int main(int argc, char** argv)
         }
         if (model.empty())
             CV_Error(cv::Error::StsBadArg, "--model is required (e.g. --model=models/tst.onnx)");
+        if (frames < 1 || estimators < 1 || estimators > 64 || sampleEvery < 1)
+            CV_Error(cv::Error::StsBadArg, "--frames and --sample-every must be >= 1, --estimators in [1, 64]");
         if (sampleEvery % kVideoCycle != 0)
             std::cout << cv::format("note: --sample-every=%ld is not a multiple of the video's %ld-frame cycle: "
                                     "samples see different frames in flight", sampleEvery, kVideoCycle) << std::endl;
-        if (frames < 1 || estimators < 1 || estimators > 64 || sampleEvery < 1)
-            CV_Error(cv::Error::StsBadArg, "--frames and --sample-every must be >= 1, --estimators in [1, 64]");
         cv::setNumThreads(parser.get<int>("threads"));
         cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
 
@@ -181,7 +182,7 @@ int main(int argc, char** argv)
         std::atomic<bool> failed(false), finished(false);
         std::mutex reportMutex;
         std::string failure;
-        std::vector<long> rssSamples;
+        std::vector<std::pair<long, long>> rssSamples;   // (frames done, RSS KiB)
         const auto start = std::chrono::steady_clock::now();
         auto seconds = [&]() {
             return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -189,7 +190,7 @@ int main(int argc, char** argv)
         auto sample = [&](long count) {
             const long rss = residentKiB();
             const double s = seconds();
-            rssSamples.push_back(rss);
+            rssSamples.emplace_back(count, rss);
             std::cout << cv::format("frames %7ld  rss %8ld KiB  %7.1f s  %6.1f frames/s", count, rss, s,
                                     count / std::max(s, 1e-9))
                       << std::endl;
@@ -252,13 +253,15 @@ int main(int argc, char** argv)
             t.join();
         if (failed)
             CV_Error(cv::Error::StsError, failure);
-        // Memory after warm-up: every size and type has been seen once by the second sample.
+        // Memory after warm-up: the samples taken once every size and type has been seen, i.e.
+        // after a whole video cycle (the last sample if the run is shorter).
         long low = -1, high = -1;
-        for (size_t i = std::min<size_t>(2, rssSamples.size() - 1); i < rssSamples.size(); i++)
-        {
-            low = low < 0 ? rssSamples[i] : std::min(low, rssSamples[i]);
-            high = std::max(high, rssSamples[i]);
-        }
+        for (const auto& s : rssSamples)
+            if (s.first >= std::min(kVideoCycle, done))
+            {
+                low = low < 0 ? s.second : std::min(low, s.second);
+                high = std::max(high, s.second);
+            }
         std::cout << cv::format("tstdepth_soak: %ld frames, %d estimators, %.1f frames/s; resident memory "
                                 "after warm-up %ld..%ld KiB (spread %ld KiB)",
                                 done, estimators, done / seconds(), low, high, high - low)

@@ -307,12 +307,15 @@ static std::string stderrOf(const std::function<void()>& load)
     const int saved = ::dup(2);
     FILE* capture = std::fopen(path.c_str(), "w");
     ::dup2(::fileno(capture), 2);
-    try { load(); } catch (...) { std::fflush(stderr); ::dup2(saved, 2); ::close(saved); std::fclose(capture); throw; }
-    std::fflush(stderr);
-    ::dup2(saved, 2);
-    ::close(saved);
-    std::fclose(capture);
-    cv::utils::logging::setLogLevel(level);
+    auto restore = [&] {   // stderr and the log level back as they were, also when load() throws
+        std::fflush(stderr);
+        ::dup2(saved, 2);
+        ::close(saved);
+        std::fclose(capture);
+        cv::utils::logging::setLogLevel(level);
+    };
+    try { load(); } catch (...) { restore(); throw; }
+    restore();
     std::ifstream in(path);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::remove(path.c_str());
