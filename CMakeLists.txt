@@ -32,10 +32,10 @@ find_package(Threads REQUIRED)
 # ---- Reliability builds (doc/reliability.md) -------------------------------------------
 # TSTDEPTH_SANITIZE: library, tests and samples with AddressSanitizer + UndefinedBehaviorSanitizer
 #   (any UB aborts). Use a separate build dir, e.g. build-asan.
-# TSTDEPTH_FUZZ: the libFuzzer targets in fuzz/ (clang only; the library gets fuzzer coverage
+# TSTDEPTH_FUZZ: the libFuzzer targets in test/fuzz/ (clang only; the library gets fuzzer coverage
 #   instrumentation + ASan/UBSan). Use a separate build dir, e.g. build-fuzz.
 option(TSTDEPTH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
-option(TSTDEPTH_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+option(TSTDEPTH_FUZZ "Build the libFuzzer targets in test/fuzz/ (needs clang)" OFF)
 if(TSTDEPTH_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "TSTDEPTH_FUZZ=ON needs clang: -DCMAKE_CXX_COMPILER=clang++")
@@ -53,16 +53,16 @@ endif()
 enable_testing()
 if(TSTDEPTH_BUILD_TESTS)
   find_package(GTest REQUIRED)
-  add_subdirectory(ts)
+  add_subdirectory(test/ts)
 endif()
 add_subdirectory(modules/tstdepth)
 if(TSTDEPTH_FUZZ)  # reliability (doc/reliability.md)
-  add_subdirectory(fuzz)
+  add_subdirectory(test/fuzz)
 endif()
 
 option(TSTDEPTH_BUILD_SYNTH "Build the synthetic RGB-D generator (needs EGL, assimp, libzip)" ON)
 if(TSTDEPTH_BUILD_SYNTH)
-  add_subdirectory(apps/synth)
+  add_subdirectory(tools/synth)
 endif()
 include(cmake/install.cmake)
 if(TSTDEPTH_BUILD_TESTS AND TSTDEPTH_BUILD_SAMPLES)

@@ -7,6 +7,6 @@ bash scripts/install_deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
 mkdir -p out
-build/bin/tstdepth_estimate --model=models/tst.onnx --input=data/demo/nyu_119.png \
+build/bin/tstdepth_estimate --model=models/tst.onnx --input=samples/data/nyu_119.png \
     --output=out/nyu_119_depth.png --color=out/nyu_119_depth_color.png
 echo "demo: depth (16-bit PNG, millimetres) in out/nyu_119_depth.png, colorized in out/nyu_119_depth_color.png"

@@ -16,7 +16,7 @@ packages=(
   pybind11-dev python3-pytest  # the Python module tstdepth and its tests (doc/python.md)
   # Reliability (doc/reliability.md): clang + compiler-rt for the libFuzzer targets.
   clang libclang-rt-14-dev
-  # The synthetic RGB-D generator (apps/synth): real furniture models, mesh loading, headless
+  # The synthetic RGB-D generator (tools/synth): real furniture models, mesh loading, headless
   # OpenGL on Mesa's llvmpipe through EGL.
   sweethome3d-furniture sweethome3d blender-data libassimp-dev libzip-dev
   # ... its real photographs (posters, prints) and photo-derived floor / wall / ceiling textures.

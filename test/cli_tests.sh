@@ -6,7 +6,7 @@ set -u
 bin=$1; repo=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 model=$repo/models/tst.onnx
-image=$repo/data/demo/nyu_119.png
+image=$repo/samples/data/nyu_119.png
 failures=0; passed=0
 
 expect() {  # expect NAME WANT_RC STDERR_FRAGMENT -- command...
@@ -34,7 +34,7 @@ PY
 expect estimate_ply 0 "point cloud" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" \
   --output="$tmp/d2.png" --ply="$tmp/p.ply" --fx=518.86 --fy=519.47 --size=240x320
 expect estimate_folder 0 "wrote 1 depth maps" -- "$bin/tstdepth_estimate" --model="$model" \
-  --input="$repo/data/demo" --output="$tmp/folder" --size=240x320
+  --input="$repo/samples/data" --output="$tmp/folder" --size=240x320
 expect estimate_no_args 2 "model" -- "$bin/tstdepth_estimate"
 expect estimate_missing_model 1 "does not exist" -- "$bin/tstdepth_estimate" --model="$tmp/none.onnx" --input="$image" --output="$tmp/x.png"
 expect estimate_model_is_dir 1 "not a regular file" -- "$bin/tstdepth_estimate" --model="$tmp" --input="$image" --output="$tmp/x.png"
@@ -83,10 +83,10 @@ expect soak_no_model 1 "--model is required" -- "$bin/tstdepth_soak" --frames=10
 expect soak_missing_model 1 "does not exist" -- "$bin/tstdepth_soak" --model="$tmp/none.onnx" --frames=10
 expect soak_zero_frames 1 "must be >= 1" -- "$bin/tstdepth_soak" --model="$model" --frames=0
 expect soak_bad_size 1 "HxW" -- "$bin/tstdepth_soak" --model="$model" --size=big
-expect info_crashing_importer_input 1 "no graph input, initializer" -- "$bin/tstdepth_info" --model="$repo/testdata/bad/fuzz_conv_inputs_name_nothing.onnx"
+expect info_crashing_importer_input 1 "no graph input, initializer" -- "$bin/tstdepth_info" --model="$repo/test/data/bad/fuzz_conv_inputs_name_nothing.onnx"
 
 # ---- reliability (doc/reliability.md): bad models, odd images, bad datasets ----
-bad=$repo/testdata/bad
+bad=$repo/test/data/bad
 : > "$tmp/empty.onnx"
 head -c 4096 /dev/urandom > "$tmp/random.onnx"
 expect estimate_empty_model 1 "is empty" -- "$bin/tstdepth_estimate" --model="$tmp/empty.onnx" --input="$image" --output="$tmp/x.png"
@@ -133,9 +133,15 @@ PY
 
 # tstdepth_eval --resume: stopped (SIGTERM, then SIGKILL) part-way and resumed, the final metrics
 # are those of an uninterrupted run; a damaged saved prediction is estimated again.
-heldout="$repo/testdata/heldout_synth/list.txt"
+heldout="$repo/test/data/heldout_synth/list.txt"
 eval_args=(--model="$model" --list="$heldout" --size=480x640 --progress=false)
 expect eval_uninterrupted 0 "images: 10" -- "$bin/tstdepth_eval" "${eval_args[@]}" --json="$tmp/whole.json"
+# --json is JSON that Python reads, with the run's numbers
+expect eval_json_is_json 0 "json ok" -- /usr/bin/python3 -c 'import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["images"] == 10 and d["protocol"] == "none" and d["medianScaling"] is False, d
+assert 0 < d["delta1"] <= 1 and d["rmse"] > 0, d
+print("json ok")' "$tmp/whole.json"
 for sig in TERM KILL; do
   "$bin/tstdepth_eval" "${eval_args[@]}" --save-predictions="$tmp/resume_$sig" >/dev/null 2>&1 &
   pid=$!   # stopped once three predictions are saved (0.1-0.3 s a frame at 480x640)

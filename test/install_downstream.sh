@@ -19,7 +19,7 @@ info=$("$prefix/bin/tstdepth_info" --model="$prefix/share/tstdepth/models/tst.on
 [[ "$info" == *"params: 1795847"* ]] || { echo "FAIL: installed tstdepth_info: $info"; exit 1; }
 cmake -S "$repo/samples/downstream_cpp" -B "$tmp/app" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > "$tmp/app.log"
 cmake --build "$tmp/app" -j2 >> "$tmp/app.log" || { cat "$tmp/app.log"; exit 1; }
-out=$("$tmp/app/depth_of_image" "$repo/data/demo/nyu_119.png" "$tmp/depth.png")
+out=$("$tmp/app/depth_of_image" "$repo/samples/data/nyu_119.png" "$tmp/depth.png")
 echo "$out"
 [[ "$out" == *"640x480, depth "*" m"* ]] || { echo "FAIL: downstream app output"; exit 1; }
 [ -s "$tmp/depth.png" ] || { echo "FAIL: no depth PNG"; exit 1; }
@@ -31,7 +31,7 @@ cflags=$(PKG_CONFIG_PATH="$(dirname "$(find "$prefix" -name tstdepth.pc)")" pkg-
 py=$(find "$prefix" -name 'tstdepth*.so' -path '*dist-packages*' | head -n 1)
 if [ -n "$py" ]; then
   PYTHONPATH=$(dirname "$py") /usr/bin/python3 "$repo/samples/python/estimate_folder.py" \
-    --model "$prefix/share/tstdepth/models/tst.onnx" --input "$repo/data/demo" --output "$tmp/py_out" > "$tmp/py.log" 2>&1 ||
+    --model "$prefix/share/tstdepth/models/tst.onnx" --input "$repo/samples/data" --output "$tmp/py_out" > "$tmp/py.log" 2>&1 ||
     { cat "$tmp/py.log"; echo "FAIL: the Python sample against the prefix"; exit 1; }
   [ -s "$tmp/py_out/nyu_119_depth.png" ] || { cat "$tmp/py.log"; echo "FAIL: the Python sample wrote no depth"; exit 1; }
   PYTHONPATH=$(dirname "$py") /usr/bin/python3 -c "import tstdepth, sys; assert tstdepth.__file__.startswith(sys.argv[1])" "$prefix" ||

@@ -2,7 +2,7 @@
 """Dev check: import the tstdepth ONNX files into OpenCV (python3-opencv, cv2.dnn) with the
 numpy custom layers of tools/tstdepth/cv2_python_layers.py and compare with the expected outputs.
 
-  /usr/bin/python3 tools/check_cv2_python.py [--layers testdata/layers] [--roundtrip DIR]
+  /usr/bin/python3 tools/check_cv2_python.py [--layers test/data/layers] [--roundtrip DIR]
                                              [--model-check] [--tol-layers 1e-5] [--tol 1e-3]
 
 --layers     every case of a make_layer_fixtures.py directory (max abs error <= --tol-layers)
@@ -106,7 +106,7 @@ def model_check(tol):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--layers", default=os.path.join(HERE, "..", "testdata", "layers"))
+    ap.add_argument("--layers", default=os.path.join(HERE, "..", "test", "data", "layers"))
     ap.add_argument("--roundtrip")
     ap.add_argument("--model-check", action="store_true")
     ap.add_argument("--tol-layers", type=float, default=1e-5)

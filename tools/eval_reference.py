@@ -3,7 +3,7 @@
 
 Run with Debian's interpreter (it has NumPy):  /usr/bin/python3 tools/eval_reference.py [--write]
 
---write (re)creates testdata/eval/ from ../shared/data/real/ (copies and a subsampled KITTI scan).
+--write (re)creates test/data/eval/ from ../shared/data/real/ (copies and a subsampled KITTI scan).
 It then prints the values that modules/tstdepth/test/test_evaluation*.cpp and test_datasets*.cpp
 pin. Everything here is plain NumPy written from the protocol's definition (doc/evaluation.md):
 the BTS compute_errors() formulas, numpy.median, a hand-written half-pixel bilinear upsampling,
@@ -17,7 +17,7 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 REAL = os.path.join(os.path.dirname(ROOT), "shared", "data", "real")
-OUT = os.path.join(ROOT, "testdata", "eval")
+OUT = os.path.join(ROOT, "test", "data", "eval")
 
 
 def metrics(pred, gt, valid, dmin, dmax, median_scaling=False):

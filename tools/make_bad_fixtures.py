@@ -1,13 +1,13 @@
 #!/usr/bin/python3
 """Tiny ONNX files that are wrong in one way each, for the reliability tests (committed).
 
-  /usr/bin/python3 tools/make_bad_fixtures.py [--out testdata/bad]
+  /usr/bin/python3 tools/make_bad_fixtures.py [--out test/data/bad]
 
 Every file is a *valid* ONNX protobuf (onnx.checker passes where the checker knows the ops), so
 what it exercises is cv::tstdepth's and cv::dnn's handling of a model that parses but is not a
 usable TST depth model. Also writes `tiny_depth.onnx`, a minimal *good* depth model (1x3xHxW ->
 1x1xHxW through all four custom ops), the positive control and a fuzzing seed. Deterministic
-(seed 9). See testdata/bad/README.md (written by this script) and doc/reliability.md.
+(seed 9). See test/data/bad/README.md (written by this script) and doc/reliability.md.
 """
 
 import argparse
@@ -106,7 +106,7 @@ def tiny_depth(out, cases, name="tiny_depth", attn_attrs=None, attn_inits=None, 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "testdata", "bad"))
+    ap.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "test", "data", "bad"))
     args = ap.parse_args()
     out = os.path.abspath(args.out)
     os.makedirs(out, exist_ok=True)
@@ -207,7 +207,7 @@ def main():
                    "until readConv required square kernels)", check=False)
 
     # Not generated: fuzz_tensor_shorter_than_dims.onnx is the crash input found by
-    # fuzz/fuzz_model_loading (tiny_depth.onnx with one varint changed), kept as a regression case.
+    # test/fuzz/fuzz_model_loading (tiny_depth.onnx with one varint changed), kept as a regression case.
     cases.append(("fuzz_tensor_shorter_than_dims", "found by fuzz_model_loading (committed as found, not "
                   "generated): an initializer whose raw_data is shorter than its dims declare"))
     cases.append(("fuzz_conv_inputs_name_nothing", "found by fuzz_model_loading (committed as found): "

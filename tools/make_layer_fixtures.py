@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Small per-layer fixtures of the tstdepth custom ops for the C++ layer tests (committed).
 
-  /usr/bin/python3 tools/make_layer_fixtures.py [--out testdata/layers]
+  /usr/bin/python3 tools/make_layer_fixtures.py [--out test/data/layers]
 
 Each case NAME is NAME.onnx (one or a few nodes, weights as initializers following the data
 inputs in doc/custom_ops.md order), NAME.input0.npy, NAME.input1.npy, ... (graph inputs in order)
@@ -248,7 +248,7 @@ def write_readme(out, cases):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--out", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "testdata", "layers"))
+    ap.add_argument("--out", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "test", "data", "layers"))
     args = ap.parse_args(argv)
     cases = make(args.out)
     write_readme(args.out, cases)

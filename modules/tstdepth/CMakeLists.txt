@@ -57,7 +57,7 @@ if(TSTDEPTH_HAVE_AVX512_FLAGS AND NOT TSTDEPTH_CPU_BASELINE STREQUAL "NONE")
 endif()
 
 if(TSTDEPTH_BUILD_TESTS)
-  set(TSTDEPTH_TESTDATA_DIR ${PROJECT_SOURCE_DIR}/testdata)
+  set(TSTDEPTH_TESTDATA_DIR ${PROJECT_SOURCE_DIR}/test/data)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*.cpp)
   add_executable(opencv_test_tstdepth ${test_sources})
   target_link_libraries(opencv_test_tstdepth PRIVATE opencv_tstdepth tstdepth_ts)
@@ -65,7 +65,7 @@ if(TSTDEPTH_BUILD_TESTS)
   target_include_directories(opencv_test_tstdepth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test
                                                           ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_definitions(opencv_test_tstdepth PRIVATE
-    TSTDEPTH_TEST_DATA_DIR="${TSTDEPTH_TESTDATA_DIR}")
+    TSTDEPTH_TEST_DATA_DIR="${TSTDEPTH_TESTDATA_DIR}" TSTDEPTH_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
   # Whole-model tests read fixtures that the PyTorch reference writes at test time (tens of MB,
   # not committed): python3-torch makes them, then the C++ round trip and ONNX Runtime read them.
   set(TSTDEPTH_FIXTURE_DIR ${CMAKE_BINARY_DIR}/tstdepth_fixtures)
@@ -89,7 +89,7 @@ if(TSTDEPTH_BUILD_TESTS)
   find_program(TSTDEPTH_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
   if(TSTDEPTH_PYTHON)
     add_test(NAME python_reference_model
-             COMMAND ${TSTDEPTH_PYTHON} -m unittest discover -s tools/tests
+             COMMAND ${TSTDEPTH_PYTHON} -m unittest discover -s test/tools
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     add_test(NAME roundtrip_fixtures
              COMMAND ${TSTDEPTH_PYTHON} tools/make_roundtrip_fixtures.py --out ${TSTDEPTH_FIXTURE_DIR}
@@ -106,7 +106,7 @@ if(TSTDEPTH_BUILD_TESTS)
     set_tests_properties(onnxruntime_standard_form PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP")
     if(TSTDEPTH_BUILD_SAMPLES)  # the peers benchmark end to end, one tiny case
       add_test(NAME compare_peers_smoke
-               COMMAND bash ${PROJECT_SOURCE_DIR}/perf/smoke_compare_peers.sh ${CMAKE_BINARY_DIR})
+               COMMAND bash ${PROJECT_SOURCE_DIR}/test/smoke_compare_peers.sh ${CMAKE_BINARY_DIR})
     endif()
   else()
     message(WARNING "/usr/bin/python3 not found: the PyTorch reference and round-trip tests are not registered")

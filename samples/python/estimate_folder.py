@@ -6,7 +6,7 @@ For each image NAME.ext it writes NAME_depth.png (16-bit PNG, millimetres, 0 = i
 image's size: the format tstdepth_estimate writes) and NAME_color.png (colour-coded, near = warm).
 
     PYTHONPATH=build/python /usr/bin/python3 samples/python/estimate_folder.py \\
-        --model models/tst.onnx --input data/demo --output out/
+        --model models/tst.onnx --input samples/data --output out/
 
 Exit status: 0 on success, 1 when an image or the model cannot be read or an output cannot be
 written, 2 for bad arguments.

@@ -22,7 +22,7 @@ import tstdepth
 
 REPO = Path(__file__).resolve().parents[2]
 MODEL = str(REPO / "models" / "tst.onnx")
-DEMO = str(REPO / "data" / "demo" / "nyu_119.png")
+DEMO = str(REPO / "samples" / "data" / "nyu_119.png")
 BUILD = Path(os.environ.get("TSTDEPTH_BUILD_DIR", REPO / "build"))
 SIZE = (320, 240)  # network input (width, height): small, to keep the suite short
 
@@ -210,7 +210,7 @@ def test_missing_model_raises_tstdepth_error(tmp_path):
 
 def test_model_that_is_not_a_depth_model_raises():
     with pytest.raises(tstdepth.Error, match="TST depth model"):
-        tstdepth.DepthEstimator(str(REPO / "testdata" / "bad" / "classifier.onnx"))
+        tstdepth.DepthEstimator(str(REPO / "test" / "data" / "bad" / "classifier.onnx"))
 
 
 # ---- depth utilities -----------------------------------------------------------------------------
@@ -409,7 +409,7 @@ SAMPLE = REPO / "samples" / "python" / "estimate_folder.py"
 
 def test_sample_estimates_a_folder(tmp_path, depth):
     out = tmp_path / "out"
-    run = subprocess.run([sys.executable, str(SAMPLE), "--model", MODEL, "--input", str(REPO / "data" / "demo"),
+    run = subprocess.run([sys.executable, str(SAMPLE), "--model", MODEL, "--input", str(REPO / "samples" / "data"),
                           "--output", str(out), "--size", "240x320"], capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr
     mm = cv2.imread(str(out / "nyu_119_depth.png"), cv2.IMREAD_UNCHANGED)
@@ -422,7 +422,7 @@ def test_sample_estimates_a_folder(tmp_path, depth):
 @pytest.mark.parametrize("case", ["missing input", "not a model", "bad size"])
 def test_sample_fails_clearly_on_bad_input(tmp_path, case):
     args = {"missing input": ["--model", MODEL, "--input", str(tmp_path / "nothing")],
-            "not a model": ["--model", str(REPO / "testdata" / "bad" / "classifier.onnx"), "--input", DEMO],
+            "not a model": ["--model", str(REPO / "test" / "data" / "bad" / "classifier.onnx"), "--input", DEMO],
             "bad size": ["--model", MODEL, "--input", DEMO, "--size", "320"]}[case]
     run = subprocess.run([sys.executable, str(SAMPLE), *args, "--output", str(tmp_path / "out")],
                          capture_output=True, text=True, timeout=120)

@@ -10,6 +10,7 @@
 #include <opencv2/core/utils/filesystem.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/tstdepth.hpp>
+#include "json_writer.hpp"
 #include "sample_utils.hpp"
 
 #include <cstdio>
@@ -153,16 +154,21 @@ static std::string csvField(const std::string& s)
 static void writeJson(const std::string& path, const td::DepthMetrics& m, int images, int skipped,
                       const std::string& protocol, bool medianScaling)
 {
-    std::ofstream f(path);
+    using J = tstdepth_samples::JsonWriter;
+    J json;
+    json.beginObject()
+        .value("delta1", J::significant(m.delta1)).value("delta2", J::significant(m.delta2))
+        .value("delta3", J::significant(m.delta3)).value("absRel", J::significant(m.absRel))
+        .value("sqRel", J::significant(m.sqRel)).value("rmse", J::significant(m.rmse))
+        .value("rmseLog", J::significant(m.rmseLog)).value("log10", J::significant(m.log10))
+        .value("silog", J::significant(m.silog)).value("images", images).value("skipped", skipped)
+        .value("validPixels", (long long)m.validPixels).value("meanScale", J::significant(m.scale))
+        .value("protocol", protocol).value("medianScaling", medianScaling)
+        .end();
+    std::ofstream f(path, std::ios::binary);
     if (!f)
         CV_Error(cv::Error::StsError, "--json: cannot write '" + path + "'");
-    f << cv::format("{\n  \"delta1\": %.9g,\n  \"delta2\": %.9g,\n  \"delta3\": %.9g,\n  \"absRel\": %.9g,\n"
-                    "  \"sqRel\": %.9g,\n  \"rmse\": %.9g,\n  \"rmseLog\": %.9g,\n  \"log10\": %.9g,\n"
-                    "  \"silog\": %.9g,\n  \"images\": %d,\n  \"skipped\": %d,\n  \"validPixels\": %lld,\n"
-                    "  \"meanScale\": %.9g,\n  \"protocol\": \"%s\",\n  \"medianScaling\": %s\n}\n",
-                    m.delta1, m.delta2, m.delta3, m.absRel, m.sqRel, m.rmse, m.rmseLog, m.log10, m.silog,
-                    images, skipped, (long long)m.validPixels, m.scale, protocol.c_str(),
-                    medianScaling ? "true" : "false");
+    f << json.str();
     if (!f)
         CV_Error(cv::Error::StsError, "--json: writing '" + path + "' failed");
 }

@@ -28,7 +28,7 @@ int elementBytes(int64 dataType)
 /** A TensorProto's declared shape must agree with the data it holds. OpenCV 4.6's ONNX importer
  *  copies prod(dims) elements out of raw_data / float_data / ... without checking their length,
  *  so a file whose tensor claims more elements than it stores makes cv::dnn read past a heap
- *  buffer (found by fuzz/fuzz_model_loading). Reject such files here, before cv::dnn sees them. */
+ *  buffer (found by test/fuzz/fuzz_model_loading). Reject such files here, before cv::dnn sees them. */
 std::string checkTensor(WireReader tensor)  // returns the tensor's name
 {
     std::string name;
@@ -92,7 +92,7 @@ std::string checkTensor(WireReader tensor)  // returns the tensor's name
 /** Checks every initializer and every tensor-valued node attribute (Constant's "value") of a
  *  graph, and that every node input names a graph input, an initializer or an earlier node's
  *  output (ONNX's topological-order rule). OpenCV 4.6's importer dereferences a null pointer on
- *  a Conv whose weight and bias name nothing (found by fuzz/fuzz_model_loading). */
+ *  a Conv whose weight and bias name nothing (found by test/fuzz/fuzz_model_loading). */
 void checkGraph(WireReader graph)
 {
     enum { kGraphNode = 1, kGraphInitializer = 5, kGraphInput = 11, kNodeInput = 1, kNodeOutput = 2,

@@ -1,7 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
 // The shipped default models (models/, trained on synthetic scenes only; README
-// "Accuracy") keep what they were shipped for. testdata/heldout_synth/ holds 10 held-out frames:
+// "Accuracy") keep what they were shipped for. test/data/heldout_synth/ holds 10 held-out frames:
 // every 20th frame of tstdepth_synth --seed=900002 --size=240x320, a seed never trained or
 // validated on. A constant depth equal to each frame's ground-truth median (an oracle no model
 // has) gets d1 = 0.47 on them; the trained models must be far above it. This catches untrained or
@@ -71,7 +71,7 @@ static Mat medianConstant(const Mat& gt)
 static void expectFollowsHeldoutScenes(const std::string& model, const std::string& variant, double minDelta1)
 {
     Ptr<tstdepth::DepthEstimator> est =
-        tstdepth::DepthEstimator::create(cvtest::findDataFile("../models/" + model));
+        tstdepth::DepthEstimator::create(bundledModelPath(model));
     ASSERT_EQ(est->getMetadata("tstdepth.variant"), variant);
     // The default input size is the training resolution: 480x640 frames of the same scenes score far
     // lower (README), as the network ties depth to the apparent size of things.
@@ -108,7 +108,7 @@ static double heldoutMeanDelta1(const std::string& model, int precision)
     tstdepth::DepthEstimator::Params params;
     params.precision = precision;
     Ptr<tstdepth::DepthEstimator> est =
-        tstdepth::DepthEstimator::create(cvtest::findDataFile("../models/" + model), params);
+        tstdepth::DepthEstimator::create(bundledModelPath(model), params);
     const std::vector<HeldoutFrame> frames = loadHeldoutFrames();
     double mean = 0;
     for (const HeldoutFrame& f : frames)
@@ -145,7 +145,7 @@ TEST(Tstdepth_BundledModels, tst_s_bf16_keeps_heldout_delta1) { expectBf16KeepsD
 // looks twice as large, and the depth comes out far too near.
 TEST(Tstdepth_BundledModels, tst_depth_is_the_same_through_two_focal_lengths)
 {
-    const std::string model = cvtest::findDataFile("../models/tst.onnx");
+    const std::string model = bundledModelPath("tst.onnx");
     const std::vector<HeldoutFrame> frames = loadHeldoutFrames();
     tstdepth::DepthEstimator::Params withFx;
     withFx.fx = 518.8579 * 320 / 640;  // the 240x320 frames' focal length (NYU's camera)

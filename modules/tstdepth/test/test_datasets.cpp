@@ -1,6 +1,6 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// Depth encodings of the real samples (testdata/eval, copied from ../shared/data/real) against the
+// Depth encodings of the real samples (test/data/eval, copied from ../shared/data/real) against the
 // statistics tools/eval_reference.py computes from the raw bytes in NumPy, and the list reader on
 // tiny files the same script generates (values noted next to each check).
 #include "test_precomp.hpp"

@@ -1,7 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
 // KITTI Velodyne projection: a made-up raw-layout frame whose pixels follow by hand from the
-// calibration (testdata/eval/kitti_raw, written by tools/eval_reference.py), and the real KITTI
+// calibration (test/data/eval/kitti_raw, written by tools/eval_reference.py), and the real KITTI
 // frame 000000 (every 10th scan point) against tools/eval_reference.py's NumPy projection.
 #include "test_precomp.hpp"
 

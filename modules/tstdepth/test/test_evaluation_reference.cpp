@@ -1,6 +1,6 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// evaluateDepth() on the real NYU Depth V2 frame of FastDepth's deploy data (testdata/eval/
+// evaluateDepth() on the real NYU Depth V2 frame of FastDepth's deploy data (test/data/eval/
 // nyu_fastdepth: depth.npy = ground truth, pred.npy = FastDepth's own prediction) against numbers
 // computed independently in NumPy by tools/eval_reference.py (`/usr/bin/python3
 // tools/eval_reference.py`; the comment above each table names the case it printed).

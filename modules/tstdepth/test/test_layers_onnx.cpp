@@ -1,6 +1,6 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// Tiny ONNX files with the tstdepth custom ops (testdata/layers, made by
+// Tiny ONNX files with the tstdepth custom ops (test/data/layers, made by
 // tools/make_layer_fixtures.py with a float64 reference of the contract) imported by OpenCV's ONNX
 // importer: checks the node -> layer dispatch, the blob order, attributes and the maths together.
 #include "test_precomp.hpp"

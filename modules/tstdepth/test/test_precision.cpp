@@ -189,7 +189,7 @@ TEST(Kernels_ConvBf16, im2col_within_bf16_rounding_and_winograd_stays_float32)
 
 static dnn::Net bundledNet()
 {
-    return tstdepth::readModel(cvtest::findDataFile("../models/tst.onnx"));
+    return tstdepth::readModel(bundledModelPath("tst.onnx"));
 }
 
 TEST(Tstdepth_Precision, unknown_values_and_empty_networks_are_refused)
@@ -203,7 +203,7 @@ TEST(Tstdepth_Precision, unknown_values_and_empty_networks_are_refused)
     EXPECT_THROW(tstdepth::setPrecision(empty, tstdepth::PRECISION_FP32), cv::Exception);
     tstdepth::DepthEstimator::Params params;
     params.precision = 5;
-    EXPECT_THROW(tstdepth::DepthEstimator::create(cvtest::findDataFile("../models/tst.onnx"), params),
+    EXPECT_THROW(tstdepth::DepthEstimator::create(bundledModelPath("tst.onnx"), params),
                  cv::Exception);
 }
 
@@ -224,7 +224,7 @@ TEST(Kernels_Bf16, refused_with_a_clear_error_where_the_cpu_cannot_run_it)
     }
     tstdepth::DepthEstimator::Params params;
     params.precision = tstdepth::PRECISION_BF16;
-    EXPECT_THROW(tstdepth::DepthEstimator::create(cvtest::findDataFile("../models/tst.onnx"), params),
+    EXPECT_THROW(tstdepth::DepthEstimator::create(bundledModelPath("tst.onnx"), params),
                  cv::Exception);
 }
 
@@ -240,7 +240,7 @@ TEST(Tstdepth_Precision, bf16_network_is_close_to_fp32_and_switches_back_exactly
         for (const Size size : { Size(320, 240), Size(640, 192) })
         {
             SCOPED_TRACE(cv::format("%s %dx%d", model, size.height, size.width));
-            dnn::Net net = tstdepth::readModel(cvtest::findDataFile(std::string("../models/") + model));
+            dnn::Net net = tstdepth::readModel(bundledModelPath(model));
             Mat blob(std::vector<int>{ 1, 3, size.height, size.width }, CV_32F);
             RNG rng(5);
             rng.fill(blob, RNG::UNIFORM, -2, 2);
@@ -269,7 +269,7 @@ TEST(Tstdepth_Precision, estimator_params_select_bf16)
 {
     if (!tstdepth::isPrecisionSupported(tstdepth::PRECISION_BF16))
         GTEST_SKIP() << "this CPU has no AVX512-BF16";
-    const std::string model = cvtest::findDataFile("../models/tst.onnx");
+    const std::string model = bundledModelPath("tst.onnx");
     Mat image(240, 320, CV_8UC3);
     RNG rng(9);
     rng.fill(image, RNG::UNIFORM, 0, 256);

@@ -1,7 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
 // Reliability (doc/reliability.md): odd images through the real bundled model, huge
-// images in bounded memory, models that parse but are wrong (testdata/bad/, made by
+// images in bounded memory, models that parse but are wrong (test/data/bad/, made by
 // tools/make_bad_fixtures.py), threads, and memory that must not grow over many calls.
 #include "test_precomp.hpp"
 
@@ -25,7 +25,7 @@ const bool kSanitized = false;
 
 static std::string bundledModel(const char* name = "tst.onnx")
 {
-    return cvtest::findDataFile(std::string("../models/") + name);
+    return bundledModelPath(name);
 }
 
 static tstdepth::DepthEstimator::Params smallNet(Size s = Size(128, 96))
@@ -223,7 +223,7 @@ TEST(Reliability_Params, a_network_size_whose_buffers_cannot_fit_is_a_clear_erro
     EXPECT_CV_ERROR(tstdepth::DepthEstimator::create(bundledModel(), p), "more than this machine's");
 }
 
-// ---- models that parse but are wrong (testdata/bad/, tools/make_bad_fixtures.py) -----------------
+// ---- models that parse but are wrong (test/data/bad/, tools/make_bad_fixtures.py) -----------------
 
 static std::string createError(const std::string& path)
 {
@@ -247,7 +247,7 @@ TEST(Reliability_Model, the_good_control_loads_and_runs)
     expectPlausibleDepth(depth, Size(50, 40), 10.0, "tiny_depth");
 }
 
-typedef std::pair<std::string, std::string> BadModel;  // file in testdata/bad, message fragment
+typedef std::pair<std::string, std::string> BadModel;  // file in test/data/bad, message fragment
 class Reliability_BadModel : public testing::TestWithParam<BadModel> {};
 
 TEST_P(Reliability_BadModel, is_a_cv_exception_with_a_clear_message)
@@ -278,10 +278,10 @@ INSTANTIATE_TEST_CASE_P(/**/, Reliability_BadModel, testing::Values(
     BadModel("ffn_5x5_depthwise", "k*k = 9"),
     BadModel("ffn_fc2_wrong_hidden", "fc2"),
     BadModel("ffn_fc1_wrong_channels", "channels"),
-    // Found by fuzz/fuzz_model_loading: an initializer whose raw_data is shorter than its dims
+    // Found by test/fuzz/fuzz_model_loading: an initializer whose raw_data is shorter than its dims
     // declare made OpenCV 4.6's importer read past a heap buffer (ASan report); now rejected.
     BadModel("fuzz_tensor_shorter_than_dims", "bytes of raw data"),
-    // Found by fuzz/fuzz_model_loading: a Conv whose weight and bias inputs name no tensor made
+    // Found by test/fuzz/fuzz_model_loading: a Conv whose weight and bias inputs name no tensor made
     // OpenCV 4.6's importer dereference a null pointer (SIGSEGV); now rejected.
     BadModel("fuzz_conv_inputs_name_nothing", "which is no graph input, initializer or earlier node's output")),
     [](const testing::TestParamInfo<BadModel>& info) { return info.param.first; });

@@ -1,0 +1,85 @@
+"""The files in models/ belong together: for each variant the state_dict (.pt), the cv::dnn form
+(.onnx) and the standard-op form (_standard_480x640.onnx) hold the same trained weights, and the
+standard form run by ONNX Runtime gives PyTorch's depth on a real photo. (The cv::dnn form's
+behaviour is pinned by the C++ Tstdepth_BundledModels tests.)
+
+  /usr/bin/python3 -m unittest discover -s test/tools -p 'test_bundled_models.py'
+"""
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+import warnings
+
+warnings.filterwarnings("ignore")
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+TOOLS = os.path.join(ROOT, "tools")
+sys.path.insert(0, TOOLS)
+
+import cv2  # noqa: E402
+import numpy as np  # noqa: E402
+import onnx  # noqa: E402
+import onnx.numpy_helper  # noqa: E402
+import torch  # noqa: E402
+
+from tstdepth.model import IMAGENET_MEAN, IMAGENET_STD, TST  # noqa: E402
+
+MODELS = os.path.join(ROOT, "models")
+VARIANTS = {"TST": "tst", "TST-S": "tst-s"}
+
+
+def photo(h, w):
+    """samples/data/nyu_119.png as the network input: RGB, /255, ImageNet mean / std, 1x3xHxW."""
+    bgr = cv2.resize(cv2.imread(os.path.join(ROOT, "samples", "data", "nyu_119.png")), (w, h),
+                     interpolation=cv2.INTER_AREA)
+    x = (bgr[:, :, ::-1].astype(np.float32) / 255 - np.array(IMAGENET_MEAN, np.float32)) / np.array(IMAGENET_STD, np.float32)
+    return np.ascontiguousarray(x.transpose(2, 0, 1)[None])
+
+
+class TestBundledModels(unittest.TestCase):
+    def load_pt(self, variant):
+        m = TST(variant)
+        m.load_state_dict(torch.load(os.path.join(MODELS, VARIANTS[variant] + ".pt"), map_location="cpu"))
+        return m.eval()
+
+    def test_dnn_form_holds_the_state_dict(self):
+        for variant, stem in VARIANTS.items():
+            sd = self.load_pt(variant).state_dict()
+            m = onnx.load(os.path.join(MODELS, stem + ".onnx"))
+            meta = {p.key: p.value for p in m.metadata_props}
+            self.assertEqual((meta["tstdepth.variant"], meta["tstdepth.form"], meta["tstdepth.fused_ops"],
+                              meta["tstdepth.input_size"]), (variant, "dnn", "1", "240x320"))
+            inits = {i.name: onnx.numpy_helper.to_array(i) for i in m.graph.initializer}
+            shared = [k for k in sd if k in inits]
+            self.assertGreater(len(shared), 100, "initializers no longer carry the state_dict's names")
+            for k in shared:
+                np.testing.assert_array_equal(inits[k], sd[k].numpy(), err_msg="%s %s" % (stem, k))
+
+    def test_standard_form_in_onnx_runtime_matches_pytorch(self):
+        node = shutil.which("node")
+        if node is None or not os.path.isdir(os.path.join(TOOLS, "ort", "node_modules", "onnxruntime-node")):
+            self.skipTest("node / onnxruntime-node missing (cd tools/ort && ONNXRUNTIME_NODE_INSTALL=skip npm ci)")
+        torch.set_num_threads(2)
+        x = photo(480, 640)
+        with tempfile.TemporaryDirectory() as tmp:
+            np.save(os.path.join(tmp, "x.npy"), x)
+            for variant, stem in VARIANTS.items():
+                with torch.no_grad():
+                    ref = self.load_pt(variant)(torch.from_numpy(x)).numpy()
+                out = os.path.join(tmp, stem + "_ort.npy")
+                r = subprocess.run([node, os.path.join(TOOLS, "ort", "run_ort.js"),
+                                    os.path.join(MODELS, stem + "_standard_480x640.onnx"),
+                                    os.path.join(tmp, "x.npy"), out, "--threads", "2"], capture_output=True, text=True)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                y = np.load(out)
+                self.assertEqual(y.shape, ref.shape)
+                self.assertLess(float(np.abs(y - ref).max()), 1e-3, stem)
+                # a trained model on a real room: depth varies across the picture (an untrained
+                # one is nearly flat), inside the 10 m range
+                self.assertGreater(float(ref.max() - ref.min()), 1.0, stem)
+
+
+if __name__ == "__main__":
+    unittest.main()
