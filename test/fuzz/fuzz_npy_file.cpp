@@ -1,8 +1,8 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// libFuzzer target: arbitrary bytes as a NumPy .npy file, read the three ways the library reads
-// one: loadNpy() (the parser), readDepth() (ground truth in metres) and readColorImage() (an RGB
-// image). Each must return a well-formed Mat or throw cv::Exception; anything else (a crash, a
+// libFuzzer target: arbitrary bytes as a NumPy .npy file, read the four ways the library reads
+// one: loadNpy() (image shapes), loadNpyBlob() (any shape), readDepth() (ground truth in metres)
+// and readColorImage() (an RGB image). Each must return a well-formed Mat or throw cv::Exception; anything else (a crash, a
 // sanitizer report, another exception type, a hang, > -rss_limit_mb) is a finding.
 #include <opencv2/tstdepth.hpp>
 #include "fuzz_file.hpp"
@@ -30,6 +30,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         fuzzTrace("fuzz_npy_file", "accepted");
     }
     catch (const cv::Exception& e) { fuzzTrace("fuzz_npy_file", "rejected: " + e.msg); }
+    try
+    {
+        const cv::Mat blob = cv::tstdepth::loadNpyBlob(g_path);
+        if (blob.dims < 2 || blob.channels() != 1 || (!blob.empty() && !blob.data))
+            std::abort();
+    }
+    catch (const cv::Exception&) {}
     try
     {
         requireMetres(cv::tstdepth::readDepth(g_path));

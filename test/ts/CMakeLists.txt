@@ -49,7 +49,6 @@ endif()
 add_library(tstdepth_ts STATIC
   src/ts_data.cpp
   src/ts_mat.cpp
-  src/ts_npy.cpp
   src/ts_options.cpp
   src/ts_main.cpp
   src/perf_stats.cpp

@@ -3,11 +3,11 @@
 // A camera's intrinsics from the calibration file OpenCV's tools write, checked before use.
 #include "precomp.hpp"
 #include "opencv2/tstdepth/camera.hpp"
+#include "file_utils.hpp"
 
 #include <cctype>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 
 namespace cv { namespace tstdepth {
 
@@ -16,17 +16,7 @@ static const size_t kMaxCameraFileBytes = 1 << 20;
 
 static String readCameraFileText(const String& path)
 {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        CV_Error(Error::StsError, "cannot open camera file '" + path + "' (missing or unreadable)");
-    std::string text;
-    char chunk[4096];
-    while (in.read(chunk, sizeof(chunk)) || in.gcount() > 0)
-    {
-        text.append(chunk, (size_t)in.gcount());
-        if (text.size() > kMaxCameraFileBytes)
-            CV_Error(Error::StsParseError, "camera file '" + path + "' is larger than 1 MiB: not a calibration file");
-    }
+    const std::string text = detail::readWholeFile(path, "camera file", kMaxCameraFileBytes, ": not a calibration file");
     if (text.size() >= 2 && (unsigned char)text[0] == 0x1f && (unsigned char)text[1] == 0x8b)
         CV_Error(Error::StsParseError, "camera file '" + path + "' is gzip-compressed: decompress it first");
     if (text.find('\0') != std::string::npos)

@@ -3,14 +3,16 @@
 // The module's ONNX nodes renamed for cv::dnn's importer (see onnx_dnn_import.hpp for why).
 #include "precomp.hpp"
 #include "onnx_dnn_import.hpp"
+#include "onnx_fields.hpp"
 #include "protobuf_wire.hpp"
 
 namespace cv { namespace tstdepth {
 
+using namespace onnx_field;
+
 namespace {
 
 const char* const kModuleDomain = "tstdepth";
-enum { kModelGraph = 7, kGraphNode = 1, kNodeOpType = 4, kNodeDomain = 7 };
 
 std::string nodeDomain(WireReader node)
 {

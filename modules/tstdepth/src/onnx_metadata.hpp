@@ -11,8 +11,7 @@ namespace cv { namespace tstdepth {
  *  tstdepth.variant, tstdepth.max_depth, tstdepth.mean, ...) from an ONNX file.
  *  cv::dnn does not expose them, and the estimator needs the model's normalisation and depth range.
  *  Walks the protobuf wire format with bounds checks, so it also detects a truncated file early,
- *  and checks that every initializer / Constant tensor holds as much data as its dims declare
- *  (OpenCV 4.6's importer does not, and reads past the buffer). Throws cv::Exception naming the
+ *  and runs checkOnnxGraph() (onnx_model_check.hpp) on the graph. Throws cv::Exception naming the
  *  file if it is not a well-formed ONNX model. */
 std::map<std::string, std::string> readOnnxMetadata(const std::string& path);
 

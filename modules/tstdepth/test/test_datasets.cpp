@@ -5,6 +5,7 @@
 // tiny files the same script generates (values noted next to each check).
 #include "test_precomp.hpp"
 
+#include <cstring>
 #include <fstream>
 
 namespace opencv_test { namespace {
@@ -74,13 +75,20 @@ TEST(Dataset_Encodings, sunrgbd_esanet_tenth_mm)
 
 TEST(Dataset_Encodings, npy_metres_and_auto)
 {
+    // Values NumPy reads from these files: depth.npy (224, 224) float32, pred.npy (1, 1, 224, 224).
     const Mat gt = readDepth(evalData("nyu_fastdepth/depth.npy"));   // DEPTH_AUTO: float .npy = metres
-    const Mat ref = cvtest::readNpy(evalData("nyu_fastdepth/depth.npy"));
-    EXPECT_MAT_NEAR(ref, gt, 0);
+    expectStats(gt, Size(224, 224), 50176, 0.7201452, 5.8749824, 3.086748902567149);
+    EXPECT_EQ(2.0053344f, gt.at<float>(100, 50));
+    EXPECT_EQ(5.022061f, gt.at<float>(0, 0));
     const Mat pred = loadNpy(evalData("nyu_fastdepth/pred.npy"));  // 1x1x224x224 -> 224x224
-    EXPECT_EQ(Size(224, 224), pred.size());
-    const Mat ref4d = cvtest::readNpy(evalData("nyu_fastdepth/pred.npy"));
-    EXPECT_MAT_NEAR(Mat(224, 224, CV_32F, (void*)ref4d.ptr()), pred, 0);
+    ASSERT_EQ(Size(224, 224), pred.size());
+    EXPECT_EQ(3.5888286f, pred.at<float>(10, 20));
+    EXPECT_EQ(1.7037063f, pred.at<float>(223, 223));
+    EXPECT_NEAR(141801.90697431564, cv::sum(pred)[0], 1e-3);
+    const Mat blob = loadNpyBlob(evalData("nyu_fastdepth/pred.npy"));  // the shape as saved
+    ASSERT_EQ(4, blob.dims);
+    EXPECT_EQ((std::vector<int>{1, 1, 224, 224}), std::vector<int>(blob.size.p, blob.size.p + 4));
+    EXPECT_EQ(0, std::memcmp(blob.ptr(), pred.ptr(), 224 * 224 * sizeof(float)));
     // A 16-bit PNG under DEPTH_AUTO is millimetres (the BTS / GLPDepth layout).
     const Mat mm = readDepth(evalData("list/depth/bathroom/sync_depth_00045.png"));
     EXPECT_FLOAT_EQ(1.5f, mm.at<float>(2, 3));
@@ -111,7 +119,7 @@ TEST(Dataset_Encodings, decode_in_memory)
     EXPECT_THROW(decodeDepth(raw, DEPTH_AUTO), cv::Exception);
 }
 
-TEST(Dataset_Encodings, npy_roundtrip_with_test_reader)
+TEST(Dataset_Encodings, npy_roundtrip_keeps_values_and_shape)
 {
     Mat m(3, 5, CV_32FC3);
     randu(m, Scalar::all(-1), Scalar::all(1));
@@ -119,9 +127,11 @@ TEST(Dataset_Encodings, npy_roundtrip_with_test_reader)
     saveNpy(path, m);
     const Mat back = loadNpy(path);
     EXPECT_MAT_NEAR(m, back, 0);
-    // The test framework's independent reader sees (3, 5, 3) float32.
-    const Mat ts = cvtest::readNpy(path);
-    EXPECT_EQ(3, ts.dims);
+    const Mat blob = loadNpyBlob(path);  // (3, 5, 3): three dimensions, one channel
+    ASSERT_EQ(3, blob.dims);
+    EXPECT_EQ((std::vector<int>{3, 5, 3}), std::vector<int>(blob.size.p, blob.size.p + 3));
+    EXPECT_EQ(CV_32FC1, blob.type());
+    EXPECT_EQ(0, std::memcmp(blob.ptr(), m.ptr(), m.total() * m.elemSize()));
     std::remove(path.c_str());
 }
 
@@ -145,6 +155,16 @@ TEST(Dataset_Encodings, npy_bad_headers_are_clear_exceptions)
 {
     const std::string four(16, '\0');  // four float32 zeros
     EXPECT_EQ(Size(2, 2), loadNpy(writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2), }", four)).size());
+    EXPECT_EQ(Size(1, 1), loadNpyBlob(writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (), }", four)).size());
+    EXPECT_EQ(Size(1, 4), loadNpyBlob(writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (4,), }", four)).size());
+    // loadNpy takes image shapes only; loadNpyBlob any shape up to cv::Mat's 32 dimensions.
+    const std::string fiveD = writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 1, 2, 1, 1), }", four);
+    EXPECT_CV_ERROR(loadNpy(fiveD), "loadNpyBlob() reads any shape");
+    EXPECT_EQ(5, loadNpyBlob(fiveD).dims);
+    std::string ones;
+    for (int i = 0; i < 33; i++) ones += "1, ";
+    EXPECT_CV_ERROR(loadNpyBlob(writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (" + ones + "), }", four)),
+                    "more than 32 dimensions");
     struct Case { std::string dict, payload, says; };
     const std::vector<Case> cases = {
         {"{'descr': '<f4', 'fortran_order': False, 'shape': (2, x), }", four, "non-negative integers"},
@@ -161,7 +181,9 @@ TEST(Dataset_Encodings, npy_bad_headers_are_clear_exceptions)
     for (const Case& c : cases)
     {
         SCOPED_TRACE(c.dict);
-        EXPECT_CV_ERROR(loadNpy(writeNpy(c.dict, c.payload)), c.says);
+        const std::string path = writeNpy(c.dict, c.payload);
+        EXPECT_CV_ERROR(loadNpy(path), c.says);
+        EXPECT_CV_ERROR(loadNpyBlob(path), c.says);
     }
     // A header length past the end of the file.
     EXPECT_CV_ERROR(loadNpy(writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2), }", four, 60000)),

@@ -193,6 +193,8 @@ TEST(CameraIntrinsics, bad_files_are_clear_exceptions)
         {"%YAML:1.0\ncamera_matrix: 1\n...-\n", "more than one YAML document"},
         {"%YAML:1.0\n--- camera_matrix: 1\n", "own line"},
         {"%YAML:1.0\n{camera_matrix: 1}\n", "column 0"},
+        {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0, 1") + "# " + std::string(1 << 20, 'x') + "\n",
+         "is larger than 1048576 bytes: not a calibration file"},
     };
     for (const Case& c : cases)
     {
@@ -208,7 +210,8 @@ TEST(CameraIntrinsics, bad_files_are_clear_exceptions)
             EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << "the message names the file: " << e.what();
         }
     }
-    EXPECT_THROW(tstdepth::readCameraIntrinsics(cv::tempfile(".yml"), K, size), cv::Exception);  // missing
+    const std::string missing = cv::tempfile(".yml");
+    EXPECT_CV_ERROR(tstdepth::readCameraIntrinsics(missing, K, size), "cannot open camera file '" + missing + "' (missing or unreadable)");
 }
 
 }} // namespace

@@ -24,8 +24,8 @@ static void expectMetrics(const Expected& e, const DepthMetrics& m, double relTo
 
 static void loadFrame(Mat& gt, Mat& pred)
 {
-    gt = cvtest::readNpy(cvtest::findDataFile("eval/nyu_fastdepth/depth.npy"));
-    pred = cvtest::readNpy(cvtest::findDataFile("eval/nyu_fastdepth/pred.npy"));
+    gt = tstdepth::loadNpyBlob(cvtest::findDataFile("eval/nyu_fastdepth/depth.npy"));
+    pred = tstdepth::loadNpyBlob(cvtest::findDataFile("eval/nyu_fastdepth/pred.npy"));
     pred = Mat(224, 224, CV_32F, pred.ptr()).clone();   // saved as 1x1x224x224
     ASSERT_EQ(Size(224, 224), gt.size());
     ASSERT_EQ(Size(224, 224), pred.size());

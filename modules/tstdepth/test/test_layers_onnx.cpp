@@ -20,9 +20,9 @@ TEST_P(CustomOpOnnx, matches_stored_reference_output)
     dnn::Net net = dnn::readNetFromONNX(cvtest::findDataFile(base + ".onnx"));
     ASSERT_FALSE(net.empty());
     for (size_t i = 0; i < c.inputs.size(); i++)
-        net.setInput(cvtest::readNpy(cvtest::findDataFile(base + format(".input%d.npy", (int)i))), c.inputs[i]);
+        net.setInput(tstdepth::loadNpyBlob(cvtest::findDataFile(base + format(".input%d.npy", (int)i))), c.inputs[i]);
     const Mat out = net.forward().clone();
-    const Mat expected = cvtest::readNpy(cvtest::findDataFile(base + ".output.npy"));
+    const Mat expected = tstdepth::loadNpyBlob(cvtest::findDataFile(base + ".output.npy"));
     ASSERT_EQ(dnn::shape(out), dnn::shape(expected));
     EXPECT_LE(cv::norm(out, expected, NORM_INF), 2e-5) << c.name;
     EXPECT_GT(cv::norm(expected, NORM_INF), 0.1) << "a fixture of zeros would prove nothing";

@@ -60,11 +60,11 @@ static void checkCases(const std::vector<RoundtripCase>& cases)
         if (!nets.count(c.onnx))
             nets[c.onnx] = dnn::readNetFromONNX(fixtureDir() + "/" + c.onnx);
         dnn::Net& net = nets[c.onnx];
-        const Mat input = cvtest::readNpy(fixtureDir() + "/" + c.input);
-        const Mat expected = cvtest::readNpy(fixtureDir() + "/" + c.output);
+        const Mat input = tstdepth::loadNpyBlob(fixtureDir() + "/" + c.input);
+        const Mat expected = tstdepth::loadNpyBlob(fixtureDir() + "/" + c.output);
         std::string f32 = c.output;
         f32.replace(f32.rfind(".npy"), 4, "_f32.npy");
-        const Mat torch32 = cvtest::readNpy(fixtureDir() + "/" + f32);
+        const Mat torch32 = tstdepth::loadNpyBlob(fixtureDir() + "/" + f32);
         net.setInput(input);
         const Mat out = net.forward().clone();
         ASSERT_EQ(dnn::shape(out), dnn::shape(expected)) << c.variant << " " << c.size;

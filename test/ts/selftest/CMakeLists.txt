@@ -27,7 +27,6 @@ add_executable(tstdepth_ts_selftest
   test_data_path.cpp
   test_cv_error.cpp
   test_mat_near.cpp
-  test_npy.cpp
   test_options.cpp
   test_perf_logic.cpp
   test_print.cpp

@@ -77,8 +77,8 @@ TEST_F(DataPath, missingOptionalFileGivesEmptyString) {
 }
 
 TEST_F(DataPath, directoriesAreFoundOnlyByFindDataDirectory) {
-  EXPECT_TRUE(endsWith(findDataDirectory("npy"), "tsselftest/npy"));
-  EXPECT_EQ("", findDataFile("npy", false));
+  EXPECT_TRUE(endsWith(findDataDirectory("subdir"), "tsselftest/subdir"));
+  EXPECT_EQ("", findDataFile("subdir", false));
   EXPECT_THROW(findDataDirectory("root_only.txt"), cv::Exception);
 }
 

@@ -4,7 +4,7 @@
 // the sensor measured nothing, which is what the evaluation treats as invalid.
 #include "precomp.hpp"
 #include "opencv2/tstdepth/datasets.hpp"
-#include "path_utils.hpp"
+#include "../file_utils.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

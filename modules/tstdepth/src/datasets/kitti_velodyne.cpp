@@ -4,7 +4,7 @@
 // evaluation builds it (Monodepth's generate_depth_map, after the KITTI devkit's MATLAB code).
 #include "precomp.hpp"
 #include "opencv2/tstdepth/datasets.hpp"
-#include "path_utils.hpp"
+#include "../file_utils.hpp"
 
 #include <cfloat>
 #include <climits>

@@ -4,7 +4,7 @@
 // GLPDepth layout) and readDepthSample(), which every reader goes through for one frame.
 #include "precomp.hpp"
 #include "opencv2/tstdepth/datasets.hpp"
-#include "path_utils.hpp"
+#include "../file_utils.hpp"
 
 #include <fstream>
 #include <sstream>

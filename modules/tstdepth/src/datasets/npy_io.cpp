@@ -1,10 +1,10 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// NumPy .npy reading and writing for the library itself (ground truth and predictions saved from
-// Python); the test framework's cvtest::readNpy is not available to library users.
+// NumPy .npy reading and writing: ground truth and predictions saved from Python (loadNpy, image
+// shaped), and tensors of any shape (loadNpyBlob: PyTorch references, layer fixtures).
 #include "precomp.hpp"
 #include "opencv2/tstdepth/datasets.hpp"
-#include "path_utils.hpp"
+#include "../file_utils.hpp"
 
 #include <cstdint>
 #include <cstring>
@@ -47,6 +47,7 @@ std::string dictValue(const std::string& header, const std::string& key, const s
 }
 
 const uint32_t kMaxHeaderBytes = 1u << 20;
+const size_t kMaxDims = 32;  // cv::Mat's limit, CV_MAX_DIM (in the C API's types_c.h only)
 
 // One entry of the shape tuple: a non-negative decimal integer that fits an int.
 int parseDimension(const std::string& item, const std::string& shapeText, const std::string& path)
@@ -95,9 +96,21 @@ const char* descrFromDepth(int depth)
 
 } // namespace
 
-Mat loadNpy(const String& path)
+namespace {
+
+// A .npy file opened and its header read: the stream stands at the payload.
+struct NpyFile
 {
-    std::ifstream f(path, std::ios::binary);
+    std::ifstream f;
+    int depth = -1;
+    std::vector<int> shape;
+    std::string shapeText;
+};
+
+void openNpy(const String& path, NpyFile& npy)
+{
+    std::ifstream& f = npy.f;
+    f.open(path, std::ios::binary);
     if (!f)
         CV_Error(Error::StsObjectNotFound, "loadNpy: cannot open '" + path + "'");
     char magic[8] = {};
@@ -130,24 +143,51 @@ Mat loadNpy(const String& path)
     if (!f)
         npyError(path, "truncated header");
 
-    const int depth = depthFromDescr(dictValue(header, "descr", path), path);
+    npy.depth = depthFromDescr(dictValue(header, "descr", path), path);
     if (dictValue(header, "fortran_order", path) != "False")
         npyError(path, "Fortran-ordered arrays are not supported (save with np.ascontiguousarray)");
-    std::string shapeText = dictValue(header, "shape", path);
+    npy.shapeText = dictValue(header, "shape", path);
+    const std::string& shapeText = npy.shapeText;
     if (shapeText.size() < 2 || shapeText.front() != '(' || shapeText.back() != ')')
         npyError(path, "shape " + shapeText + " is not a tuple");
-    std::vector<int> shape;
+    std::stringstream ss(shapeText.substr(1, shapeText.size() - 2));
+    std::string item;
+    while (std::getline(ss, item, ','))
     {
-        std::string inner = shapeText.substr(1, shapeText.size() - 2);
-        std::stringstream ss(inner);
-        std::string item;
-        while (std::getline(ss, item, ','))
-        {
-            if (item.find_first_not_of(' ') == std::string::npos)
-                continue;
-            shape.push_back(parseDimension(item, shapeText, path));
-        }
+        if (item.find_first_not_of(' ') == std::string::npos)
+            continue;
+        npy.shape.push_back(parseDimension(item, shapeText, path));
     }
+}
+
+// The payload into a Mat of these sizes and type. The size is checked against the file before
+// anything is allocated: a corrupt shape must not allocate (or overflow to) more than the file holds.
+Mat readNpyPayload(NpyFile& npy, const String& path, const std::vector<int>& sizes, int type)
+{
+    const long long available = detail::bytesLeft(npy.f);
+    const uint64_t elemBytes = (uint64_t)CV_ELEM_SIZE(type);
+    uint64_t elements = 1;
+    for (int s : sizes)
+    {
+        elements *= (uint64_t)s;
+        if (elements > (uint64_t)available / elemBytes)
+            npyError(path, format("payload is %lld bytes, shape %s needs more", available, npy.shapeText.c_str()));
+    }
+    Mat m((int)sizes.size(), sizes.data(), type);
+    const size_t bytes = m.total() * m.elemSize();
+    npy.f.read((char*)m.data, (std::streamsize)bytes);
+    if ((size_t)npy.f.gcount() != bytes)
+        npyError(path, format("payload is %lld bytes, the shape needs %zu", (long long)npy.f.gcount(), bytes));
+    return m;
+}
+
+} // namespace
+
+Mat loadNpy(const String& path)
+{
+    NpyFile npy;
+    openNpy(path, npy);
+    std::vector<int> shape = npy.shape;
     // (1, 1, h, w) as PyTorch tensors are often saved: leading singleton dimensions carry nothing.
     while (shape.size() > 2 && shape[0] == 1)
         shape.erase(shape.begin());
@@ -159,21 +199,23 @@ Mat loadNpy(const String& path)
     else if (shape.size() == 3 && shape[2] >= 1 && shape[2] <= 4)
         rows = shape[0], cols = shape[1], cn = shape[2];
     else if (!shape.empty())
-        npyError(path, "shape " + shapeText + " is not supported (1-D, 2-D, H x W x C with C <= 4, or "
-                       "those with leading dimensions of size 1)");
+        npyError(path, "shape " + npy.shapeText + " is not supported (1-D, 2-D, H x W x C with C <= 4, or "
+                       "those with leading dimensions of size 1; loadNpyBlob() reads any shape)");
+    return readNpyPayload(npy, path, {rows, cols}, CV_MAKETYPE(npy.depth, cn));
+}
 
-    // Check the payload's size against the file before allocating: a corrupt shape must not
-    // allocate (or overflow to) more than the file holds.
-    const long long available = detail::bytesLeft(f);
-    const uint64_t elemBytes = (uint64_t)CV_ELEM_SIZE(CV_MAKETYPE(depth, cn));
-    if ((uint64_t)rows * (uint64_t)cols > (uint64_t)available / elemBytes)
-        npyError(path, format("payload is %lld bytes, shape %s needs more", (long long)available, shapeText.c_str()));
-    Mat m(rows, cols, CV_MAKETYPE(depth, cn));
-    const size_t bytes = m.total() * m.elemSize();
-    f.read((char*)m.data, (std::streamsize)bytes);
-    if ((size_t)f.gcount() != bytes)
-        npyError(path, format("payload is %lld bytes, the shape needs %zu", (long long)f.gcount(), bytes));
-    return m;
+Mat loadNpyBlob(const String& path)
+{
+    NpyFile npy;
+    openNpy(path, npy);
+    std::vector<int> sizes = npy.shape;
+    if (sizes.empty())
+        sizes = {1, 1};  // a NumPy scalar
+    else if (sizes.size() == 1)
+        sizes.push_back(1);  // (n,) as an n x 1 column, as loadNpy() reads it
+    if (sizes.size() > kMaxDims)
+        npyError(path, format("shape %s has more than %d dimensions (cv::Mat's limit)", npy.shapeText.c_str(), (int)kMaxDims));
+    return readNpyPayload(npy, path, sizes, npy.depth);
 }
 
 void saveNpy(const String& path, InputArray _m)

@@ -5,7 +5,7 @@
 // found it (TSTDEPTH_HAVE_HDF); otherwise createNyuLabeled() says how to get it.
 #include "precomp.hpp"
 #include "opencv2/tstdepth/datasets.hpp"
-#include "path_utils.hpp"
+#include "../file_utils.hpp"
 
 #include <climits>
 #include <cmath>

@@ -22,7 +22,6 @@
 #include "opencv2/ts/ts_data.hpp"
 #include "opencv2/ts/ts_mat.hpp"
 #include "opencv2/ts/ts_errors.hpp"
-#include "opencv2/ts/ts_npy.hpp"
 #include "opencv2/ts/ts_main.hpp"
 #include "opencv2/ts/ts_perf.hpp"
 

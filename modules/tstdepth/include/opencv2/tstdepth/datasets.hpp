@@ -49,6 +49,10 @@ CV_EXPORTS_W Mat readDepth(const String& path, int encoding = DEPTH_AUTO);
 (n,) gives n x 1; (h, w) gives h x w; (h, w, c) with c <= 4 gives h x w with c channels; leading
 dimensions of size 1 are dropped first, so (1, 1, h, w) gives h x w. */
 CV_EXPORTS_W Mat loadNpy(const String& path);
+/** @brief Reads a NumPy .npy file with its shape as saved: an N-dimensional single-channel Mat, as
+cv::dnn takes blobs (a PyTorch tensor saved with np.save of shape (1, 3, 240, 320) gives a 4-D
+1x3x240x320 Mat). (n,) gives n x 1 and a scalar 1 x 1. Same dtypes and checks as loadNpy(). */
+CV_EXPORTS_W Mat loadNpyBlob(const String& path);
 /** @brief Writes a 2-D Mat as .npy ((h, w) or (h, w, c)); 8U, 8S, 16U, 16S, 32S, 32F, 64F. */
 CV_EXPORTS_W void saveNpy(const String& path, InputArray m);
 

@@ -1,6 +1,8 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 #include "precomp.hpp"
-#include "path_utils.hpp"
+#include "file_utils.hpp"
+
+#include <fstream>
 
 #include <algorithm>
 #include <cctype>
@@ -66,6 +68,26 @@ long long bytesLeft(std::istream& in)
     const std::streamoff end = in.tellg();
     in.seekg(here);
     return here < 0 || end < here ? 0 : (long long)(end - here);
+}
+
+std::string readWholeFile(const std::string& path, const std::string& what, size_t maxBytes,
+                          const std::string& tooLargeHint)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        CV_Error(Error::StsObjectNotFound, "cannot open " + what + " '" + path + "' (missing or unreadable)");
+    std::string data;
+    char chunk[1 << 16];
+    while (in.read(chunk, sizeof(chunk)) || in.gcount() > 0)
+    {
+        data.append(chunk, (size_t)in.gcount());
+        if (data.size() > maxBytes)
+            CV_Error(Error::StsParseError, what + " '" + path + "' is larger than " + std::to_string(maxBytes) +
+                     " bytes" + tooLargeHint);
+    }
+    if (in.bad())
+        CV_Error(Error::StsError, "reading " + what + " '" + path + "' failed");
+    return data;
 }
 
 }}} // namespace cv::tstdepth::detail

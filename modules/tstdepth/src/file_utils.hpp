@@ -1,9 +1,11 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// Small path helpers shared by the dataset readers (std::filesystem behind one seam).
-#ifndef OPENCV_TSTDEPTH_DATASETS_PATH_UTILS_HPP
-#define OPENCV_TSTDEPTH_DATASETS_PATH_UTILS_HPP
+// Path and file helpers shared by the dataset, camera and model readers (std::filesystem behind
+// one seam).
+#ifndef OPENCV_TSTDEPTH_FILE_UTILS_HPP
+#define OPENCV_TSTDEPTH_FILE_UTILS_HPP
 
+#include <cstddef>
 #include <istream>
 #include <string>
 
@@ -25,6 +27,10 @@ void requireFile(const std::string& path, const std::string& what);
 //! Bytes from the stream's position to its end (the position is kept): what a header's declared
 //! payload is checked against before anything is allocated for it.
 long long bytesLeft(std::istream& in);
+//! The whole file. `what` names it in messages ("model file"); a file larger than `maxBytes` is
+//! refused before more of it is read ("<what> '<path>' is larger than <maxBytes> bytes<tooLargeHint>").
+std::string readWholeFile(const std::string& path, const std::string& what, size_t maxBytes = ~(size_t)0,
+                          const std::string& tooLargeHint = std::string());
 
 }}} // namespace cv::tstdepth::detail
 
