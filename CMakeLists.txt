@@ -1,3 +1,5 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # Standalone build of the cv::tstdepth module against an installed OpenCV (Debian 12: 4.6 + contrib).
 #   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build -j2 && ctest --test-dir build
 # The module itself lives in modules/tstdepth/ and can also be dropped into an opencv_contrib checkout
@@ -65,6 +67,15 @@ if(TSTDEPTH_BUILD_SYNTH)
   add_subdirectory(tools/synth)
 endif()
 include(cmake/install.cmake)
+if(TSTDEPTH_BUILD_TESTS)
+  # One C++ style (.clang-format); clang-format 14 is Debian 12's, which scripts/install_deps.sh installs.
+  find_program(TSTDEPTH_CLANG_FORMAT NAMES clang-format-14 clang-format)
+  if(TSTDEPTH_CLANG_FORMAT)
+    add_test(NAME format_check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
+  else()
+    message(STATUS "tstdepth: clang-format not found, no format_check test (apt-get install clang-format)")
+  endif()
+endif()
 if(TSTDEPTH_BUILD_TESTS AND TSTDEPTH_BUILD_SAMPLES)
   # Install into a temporary prefix, then build and run samples/downstream_cpp against it.
   add_test(NAME install_downstream COMMAND bash ${PROJECT_SOURCE_DIR}/test/install_downstream.sh ${CMAKE_BINARY_DIR})

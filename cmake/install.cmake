@@ -1,3 +1,5 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # `cmake --install BUILD --prefix P`: the headers (P/include/opencv4/opencv2/, beside OpenCV's own),
 # the library, the command-line tools, the bundled models (P/share/tstdepth/models), the Python
 # module where it is built, a CMake package (find_package(tstdepth)) and a pkg-config file.

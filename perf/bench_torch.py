@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """PyTorch side of perf/compare_peers.sh: a timing server with the protocol of tstdepth_bench.
 
   load KEY eager|script WEIGHTS.pth VARIANT H W  ->  ok

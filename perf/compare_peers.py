@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Times the same TST / TST-S weights in cv::tstdepth and its peers, in one run, interleaved.
 
   /usr/bin/python3 perf/compare_peers.py [--build build] [--out build/peers] [--rounds 7] [--iters 3]

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # Times cv::tstdepth against ONNX Runtime, PyTorch (eager, TorchScript) and plain cv::dnn on the
 # same TST / TST-S weights, interleaved in one run; prints the table and writes
 # BUILD/peers/{peers.md,peers.json,peers_fps.png,complexity.txt}. After `bash scripts/demo.sh`:

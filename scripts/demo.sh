@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # The README's first command: install (Debian 12), build, and estimate the depth of a bundled
 # image with the bundled default TST model.
 set -euo pipefail

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # Measures the accuracy of the bundled models (the numbers in the README's "Accuracy" section):
 #  1. a held-out synthetic test split, rendered from its seed (900002: never a training or
 #     validation seed) at 240x320 and at 480x640 (the same scenes), evaluated at its own size;

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # Installs everything cv::tstdepth needs on Debian 12 (bookworm) from Debian's own packages:
 # the C++ toolchain and libraries, the Python tooling that defines and exports the model
 # (python3-torch, python3-onnx: PyPI is not needed), and Node.js for the ONNX Runtime peer check.
@@ -16,6 +18,8 @@ packages=(
   pybind11-dev python3-pytest  # the Python module tstdepth and its tests (doc/python.md)
   # Reliability (doc/reliability.md): clang + compiler-rt for the libFuzzer targets.
   clang libclang-rt-14-dev
+  # The C++ style check (.clang-format, ctest format_check).
+  clang-format
   # The synthetic RGB-D generator (tools/synth): real furniture models, mesh loading, headless
   # OpenGL on Mesa's llvmpipe through EGL.
   sweethome3d-furniture sweethome3d blender-data libassimp-dev libzip-dev

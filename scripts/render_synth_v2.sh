@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # Renders the v2 synthetic indoor training data (tstdepth_synth's default NYU camera, 640x480, JPEG
 # colour): training seeds 101.. (SEEDS, COUNT frames each), the validation split (seed 900001) and
 # the held-out test split (seed 900002, never trained on or used to choose a model), into

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # Fine-tunes a bundled model on the v2 synthetic frames at both NYU sizes (doc/training.md §10):
 # multi-scale batches (whole frames at 240x320 with 224x288 crops, or 480x640 with 384x512 crops,
 # half each), the sim-to-real camera effects, validation at both sizes (the mean d1 chooses the

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # The sample binaries as a user runs them: success writes what --help promises, and every bad
 # input is a message on stderr plus a non-zero exit (never a crash: exit codes >= 128 fail).
 #   cli_tests.sh BIN_DIR REPO_DIR

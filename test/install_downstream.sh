@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # Installs the build into a temporary prefix, then builds and runs the downstream C++ sample
 # (samples/downstream_cpp) against it with find_package, checks the pkg-config file, and runs the
 # Python sample (samples/python) on the installed module: what a user's project does with an

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # ctest's check that perf/compare_peers.py still runs end to end (export, every cv::tstdepth
 # engine, ONNX Runtime where installed, table, JSON, plot): TST-S at one tiny size, one round.
 # Timings are not checked; this is not a benchmark.

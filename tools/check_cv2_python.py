@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Dev check: import the tstdepth ONNX files into OpenCV (python3-opencv, cv2.dnn) with the
 numpy custom layers of tools/tstdepth/cv2_python_layers.py and compare with the expected outputs.
 

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Runs the standard-form ONNX files through ONNX Runtime (tools/ort/run_ort.js) and compares
 the depth with PyTorch.
 

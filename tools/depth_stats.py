@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Depth statistics of generated RGB-D splits next to the real indoor frames.
 
 Prints, per data set, the histogram of the per-frame median depth and of the per-frame far depth

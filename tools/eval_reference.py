@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Independent reference numbers for cv::tstdepth's evaluation and dataset-reader tests.
 
 Run with Debian's interpreter (it has NumPy):  /usr/bin/python3 tools/eval_reference.py [--write]

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Turns the output folder of scripts/evaluate_models.sh into OUT/report.md (markdown tables of
 d1 / AbsRel / RMSE, the README's accuracy section) and OUT/real_frames.png (one row per real frame:
 input | prediction | prediction x median(gt) / median(pred) | ground truth, one colour scale per row).

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Export TST / TST-S to ONNX.
 
   /usr/bin/python3 tools/export_onnx.py --variant TST --output tst.onnx                # dnn form

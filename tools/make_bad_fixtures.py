@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Tiny ONNX files that are wrong in one way each, for the reliability tests (committed).
 
   /usr/bin/python3 tools/make_bad_fixtures.py [--out test/data/bad]

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Small per-layer fixtures of the tstdepth custom ops for the C++ layer tests (committed).
 
   /usr/bin/python3 tools/make_layer_fixtures.py [--out test/data/layers]

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Round-trip fixtures for the C++ cv::dnn tests and the ONNX Runtime check (not committed).
 
   /usr/bin/python3 tools/make_roundtrip_fixtures.py --out build/tstdepth_fixtures

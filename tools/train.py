@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Train TST / TST-S with the paper's recipe; see doc/training.md.
 
   /usr/bin/python3 tools/train.py --dataset synth --train-list data/synth/train/list.txt \

@@ -1,3 +1,5 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # cv::tstdepth — Token-Sharing Transformer monocular depth estimation.
 #
 # Two ways to build this folder:

@@ -1,3 +1,5 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # A C++ application that uses an installed cv::tstdepth, as a user's project would:
 #   cmake -S samples/downstream_cpp -B build-app -DCMAKE_PREFIX_PATH=<install prefix>
 #   cmake --build build-app && build-app/depth_of_image <image>

@@ -27,7 +27,8 @@ int main(int argc, char** argv)
         estimator->estimate(image, depth);
         double lo = 0, hi = 0;
         cv::minMaxLoc(depth, &lo, &hi);
-        std::cout << cv::format("%s: %dx%d, depth %.2f-%.2f m", argv[1], depth.cols, depth.rows, lo, hi) << std::endl;
+        std::cout << cv::format("%s: %dx%d, depth %.2f-%.2f m", argv[1], depth.cols, depth.rows, lo, hi)
+                  << std::endl;
         if (argc > 2)
         {
             cv::Mat mm;

@@ -1,3 +1,5 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # libFuzzer targets (doc/reliability.md). Configured by the top-level TSTDEPTH_FUZZ=ON:
 #   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 #         -DTSTDEPTH_FUZZ=ON -DTSTDEPTH_BUILD_TESTS=OFF -DTSTDEPTH_BUILD_SAMPLES=OFF -DTSTDEPTH_BUILD_SYNTH=OFF

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # Every seed of test/fuzz/corpus/layer_params/ must build a valid layer that reaches the end of
 # forward(), and every seed of the file readers' corpora must be accepted by its reader: a seed
 # that stops at a check (a corpus encoding bug) would leave what follows the check unfuzzed.

@@ -29,10 +29,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         cv::Matx33d K;
         cv::Size imageSize;
         cv::tstdepth::readCameraIntrinsics(path, K, imageSize);
-        if (!(K(0, 0) > 0) || !(K(1, 1) > 0) || !std::isfinite(K(0, 2)) || K(2, 2) != 1 || imageSize.width < 0)
+        if (!(K(0, 0) > 0) || !(K(1, 1) > 0) || !std::isfinite(K(0, 2)) || K(2, 2) != 1 ||
+            imageSize.width < 0)
             std::abort();  // accepted something the contract rejects
         fuzzTrace("fuzz_camera_file", "accepted");
     }
-    catch (const cv::Exception& e) { fuzzTrace("fuzz_camera_file", "rejected: " + e.msg); }
+    catch (const cv::Exception& e)
+    {
+        fuzzTrace("fuzz_camera_file", "rejected: " + e.msg);
+    }
     return 0;
 }

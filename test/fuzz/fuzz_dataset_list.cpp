@@ -37,9 +37,10 @@ extern "C" int LLVMFuzzerInitialize(int*, char***)
     cv::imwrite(g_dir + "/depth.png", mm);
     tst::saveNpy(g_dir + "/depth.npy", cv::Mat(6, 8, CV_32F, cv::Scalar(1.5f)));
     const float points[8] = {10, 0, 0, 1, 20, 1, -1, 0.5f};
-    std::ofstream(g_dir + "/velodyne/000000.bin", std::ios::binary).write((const char*)points, sizeof(points));
-    std::ofstream(g_dir + "/calib/000000.txt")
-        << "P2: 7 0 4 0 0 7 3 0 0 0 1 0\nR0_rect: 1 0 0 0 1 0 0 0 1\nTr_velo_to_cam: 0 -1 0 0 0 0 -1 0 1 0 0 0\n";
+    std::ofstream(g_dir + "/velodyne/000000.bin", std::ios::binary)
+        .write((const char*)points, sizeof(points));
+    std::ofstream(g_dir + "/calib/000000.txt") << "P2: 7 0 4 0 0 7 3 0 0 0 1 0\nR0_rect: 1 0 0 0 1 0 0 0 "
+                                                  "1\nTr_velo_to_cam: 0 -1 0 0 0 0 -1 0 1 0 0 0\n";
     return 0;
 }
 
@@ -47,7 +48,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
 {
     if (size == 0 || !writeFuzzFile(g_list, data + 1, size - 1))
         return 0;
-    const int encoding = data[0] % 9;   // DEPTH_AUTO .. DEPTH_KITTI_VELODYNE
+    const int encoding = data[0] % 9;  // DEPTH_AUTO .. DEPTH_KITTI_VELODYNE
     try
     {
         cv::Ptr<tst::DepthDataset> ds = tst::DepthDataset::createFromList(g_list, encoding);
@@ -60,10 +61,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
             {
                 checkSample(ds->load(i));
             }
-            catch (const cv::Exception& e) { outcome = "rejected: line " + std::to_string(i + 1) + ": " + e.msg; }
+            catch (const cv::Exception& e)
+            {
+                outcome = "rejected: line " + std::to_string(i + 1) + ": " + e.msg;
+            }
         }
         fuzzTrace("fuzz_dataset_list", outcome);
     }
-    catch (const cv::Exception& e) { fuzzTrace("fuzz_dataset_list", "rejected: " + e.msg); }
+    catch (const cv::Exception& e)
+    {
+        fuzzTrace("fuzz_dataset_list", "rejected: " + e.msg);
+    }
     return 0;
 }

@@ -15,8 +15,8 @@
 namespace tst = cv::tstdepth;
 
 static std::string g_file, g_dir;
-static tst::KittiCalibration g_calib;   // the committed frame 000000's P2, R0_rect, Tr_velo_to_cam
-static cv::Mat g_points;                // a few points in front of the car, one behind, one far off
+static tst::KittiCalibration g_calib;  // the committed frame 000000's P2, R0_rect, Tr_velo_to_cam
+static cv::Mat g_points;  // a few points in front of the car, one behind, one far off
 
 static const cv::Size kImage(124, 38);  // KITTI's 1242 x 375 image at a tenth, to keep runs fast
 
@@ -33,15 +33,16 @@ extern "C" int LLVMFuzzerInitialize(int*, char***)
     g_file = fuzzScratchPath("kitti", ".txt");
     g_dir = fuzzScratchPath("kitti", "_raw");
     mkdir(g_dir.c_str(), 0700);
-    const double P2[12] = {70.70493, 0, 60.40814, 4.575831, 0, 70.70493, 18.05066, -0.03454157, 0, 0, 1, 0.004981016};
-    const double R0[9] = {0.9999128, 0.01009263, -0.008511932, -0.01012729, 0.9999406, -0.004037671,
-                          0.008470675, 0.004123522, 0.9999556};
-    const double Tr[12] = {0.006927964, -0.9999722, -0.002757829, -0.02457729, -0.001162982, 0.002749836,
-                           -0.9999955, -0.06127237, 0.9999753, 0.006931141, -0.001143899, -0.3321029};
+    const double P2[12] = {70.70493, 0,           60.40814, 4.575831, 0, 70.70493,
+                           18.05066, -0.03454157, 0,        0,        1, 0.004981016};
+    const double R0[9] = {0.9999128,    0.01009263,  -0.008511932, -0.01012729, 0.9999406,
+                          -0.004037671, 0.008470675, 0.004123522,  0.9999556};
+    const double Tr[12] = {0.006927964, -0.9999722,  -0.002757829, -0.02457729, -0.001162982, 0.002749836,
+                           -0.9999955,  -0.06127237, 0.9999753,    0.006931141, -0.001143899, -0.3321029};
     g_calib.P = cv::Mat(3, 4, CV_64F, (void*)P2).clone();
     g_calib.R_rect = cv::Mat(3, 3, CV_64F, (void*)R0).clone();
     g_calib.Tr_velo_to_cam = cv::Mat(3, 4, CV_64F, (void*)Tr).clone();
-    g_points = (cv::Mat_<float>(4, 4) << 10, 0, 0, 1,  20, 2, -1, 0.5f,  -5, 0, 0, 1,  1e30f, 1e30f, 1e30f, 0);
+    g_points = (cv::Mat_<float>(4, 4) << 10, 0, 0, 1, 20, 2, -1, 0.5f, -5, 0, 0, 1, 1e30f, 1e30f, 1e30f, 0);
     return 0;
 }
 
@@ -83,6 +84,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         checkDepth(depth);
         fuzzTrace("fuzz_kitti_files", "accepted");
     }
-    catch (const cv::Exception& e) { fuzzTrace("fuzz_kitti_files", "rejected: " + e.msg); }
+    catch (const cv::Exception& e)
+    {
+        fuzzTrace("fuzz_kitti_files", "rejected: " + e.msg);
+    }
     return 0;
 }

@@ -27,7 +27,8 @@ public:
     int32_t i32()
     {
         uint32_t v = 0;
-        for (int k = 0; k < 4; k++) v = (v << 8) | u8();
+        for (int k = 0; k < 4; k++)
+            v = (v << 8) | u8();
         return (int32_t)v;
     }
     float f32()
@@ -64,10 +65,14 @@ private:
 };
 
 // Indices are part of the corpus format (test/fuzz/make_seeds.py): append, never reorder.
-const char* const kTypes[] = {"tstdepth.SharedTokenAttention", "tstdepth.TokenFFN",
-                              "tstdepth.AdaptiveAvgPoolLike", "tstdepth.ResizeBilinearLike",
-                              "tstdepth.InvertedResidual", "tstdepth.SelectiveFeatureFusion",
-                              "tstdepth.DepthHead", "tstdepth.Conv"};
+const char* const kTypes[] = {"tstdepth.SharedTokenAttention",
+                              "tstdepth.TokenFFN",
+                              "tstdepth.AdaptiveAvgPoolLike",
+                              "tstdepth.ResizeBilinearLike",
+                              "tstdepth.InvertedResidual",
+                              "tstdepth.SelectiveFeatureFusion",
+                              "tstdepth.DepthHead",
+                              "tstdepth.Conv"};
 const int kNumTypes = (int)(sizeof(kTypes) / sizeof(kTypes[0]));
 // Attribute mask bits 0-3: these int keys; bits 4-5: "scale", "eps"; bit 6: "stride" and
 // "residual" (the fused InvertedResidual's, Conv's stride); bit 7: "max_depth" (DepthHead's).
@@ -80,12 +85,14 @@ cv::Mat blobFrom(Bytes& in)
 {
     const int dims = in.range(1, 4);
     std::vector<int> shape(dims);
-    for (int& s : shape) s = in.range(0, 9);
+    for (int& s : shape)
+        s = in.range(0, 9);
     static const int kTypesOfBlobs[] = {CV_32F, CV_32F, CV_32F, CV_32F, CV_32F, CV_64F, CV_8U, CV_32S};
     const int type = kTypesOfBlobs[in.u8() % 8];
     cv::Mat m(dims, shape.data(), type);
     if (type == CV_32F)
-        for (size_t i = 0; i < m.total(); i++) m.ptr<float>()[i] = in.floatValue();
+        for (size_t i = 0; i < m.total(); i++)
+            m.ptr<float>()[i] = in.floatValue();
     else if (m.total())
         m.setTo(cv::Scalar::all(in.range(0, 3)));
     return m;
@@ -100,7 +107,7 @@ void trace(const cv::dnn::LayerParams& lp, const char* stage, const char* why = 
         std::fprintf(stderr, "fuzz_layer_params: %s reached %s %s\n", lp.type.c_str(), stage, why);
 }
 
-} // namespace
+}  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***)
 {
@@ -119,8 +126,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     lp.type = kTypes[in.u8() % kNumTypes];
     const int attrMask = in.u8();
     auto setInt = [&](const char* key) {
-        if (in.u8() % 16 == 0) lp.set(key, cv::String("not a number"));
-        else lp.set(key, in.intAttr());
+        if (in.u8() % 16 == 0)
+            lp.set(key, cv::String("not a number"));
+        else
+            lp.set(key, in.intAttr());
     };
     for (int k = 0; k < 4; k++)
         if (attrMask & (1 << k))
@@ -146,7 +155,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     for (cv::dnn::MatShape& s : inShapes)
     {
         s.resize(in.range(3, 5));
-        for (int& d : s) d = in.range(0, 1) ? in.range(1, 5) : in.range(-1, 40);
+        for (int& d : s)
+            d = in.range(0, 1) ? in.range(1, 5) : in.range(-1, 40);
     }
 
     cv::Ptr<cv::dnn::Layer> layer;
@@ -156,7 +166,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         if (!layer)
             __builtin_trap();  // registered types must construct or throw
     }
-    catch (const cv::Exception& e) { trace(lp, "create", e.what()); return 0; }
+    catch (const cv::Exception& e)
+    {
+        trace(lp, "create", e.what());
+        return 0;
+    }
 
     std::vector<cv::dnn::MatShape> outShapes, internalShapes;
     try
@@ -164,7 +178,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         layer->getMemoryShapes(inShapes, 1, outShapes, internalShapes);
         layer->getFLOPS(inShapes, outShapes);
     }
-    catch (const cv::Exception& e) { trace(lp, "getMemoryShapes", e.what()); return 0; }
+    catch (const cv::Exception& e)
+    {
+        trace(lp, "getMemoryShapes", e.what());
+        return 0;
+    }
 
     // Run forward only on shapes cv::dnn could allocate at run time (no 0 / negative extents) and
     // small enough to stay fast.
@@ -172,8 +190,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         for (const cv::dnn::MatShape& s : shapes)
         {
             double total = 1;
-            for (int d : s) { if (d <= 0) return false; total *= d; }
-            if (total > 1e6) return false;
+            for (int d : s)
+            {
+                if (d <= 0)
+                    return false;
+                total *= d;
+            }
+            if (total > 1e6)
+                return false;
         }
         return true;
     };
@@ -186,16 +210,22 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     for (const cv::dnn::MatShape& s : inShapes)
     {
         inputs.emplace_back((int)s.size(), s.data(), CV_32F);
-        for (size_t i = 0; i < inputs.back().total(); i++) inputs.back().ptr<float>()[i] = in.floatValue();
+        for (size_t i = 0; i < inputs.back().total(); i++)
+            inputs.back().ptr<float>()[i] = in.floatValue();
     }
-    for (const cv::dnn::MatShape& s : outShapes) outputs.emplace_back((int)s.size(), s.data(), CV_32F);
-    for (const cv::dnn::MatShape& s : internalShapes) internals.emplace_back((int)s.size(), s.data(), CV_32F);
+    for (const cv::dnn::MatShape& s : outShapes)
+        outputs.emplace_back((int)s.size(), s.data(), CV_32F);
+    for (const cv::dnn::MatShape& s : internalShapes)
+        internals.emplace_back((int)s.size(), s.data(), CV_32F);
     try
     {
         layer->finalize(inputs, outputs);
         layer->forward(inputs, outputs, internals);
         trace(lp, "the end of forward");
     }
-    catch (const cv::Exception& e) { trace(lp, "forward", e.what()); }
+    catch (const cv::Exception& e)
+    {
+        trace(lp, "forward", e.what());
+    }
     return 0;
 }

@@ -38,7 +38,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     {
         cv::tstdepth::readOnnxMetadata(g_path);
     }
-    catch (const cv::Exception&) {}
+    catch (const cv::Exception&)
+    {}
 
     try
     {
@@ -50,6 +51,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         if (depth.size() != image.size() || depth.type() != CV_32FC1)
             __builtin_trap();  // silently wrong output
     }
-    catch (const cv::Exception&) {}
+    catch (const cv::Exception&)
+    {}
     return 0;
 }

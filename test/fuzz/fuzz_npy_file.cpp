@@ -29,25 +29,31 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
             std::abort();
         fuzzTrace("fuzz_npy_file", "accepted");
     }
-    catch (const cv::Exception& e) { fuzzTrace("fuzz_npy_file", "rejected: " + e.msg); }
+    catch (const cv::Exception& e)
+    {
+        fuzzTrace("fuzz_npy_file", "rejected: " + e.msg);
+    }
     try
     {
         const cv::Mat blob = cv::tstdepth::loadNpyBlob(g_path);
         if (blob.dims < 2 || blob.channels() != 1 || (!blob.empty() && !blob.data))
             std::abort();
     }
-    catch (const cv::Exception&) {}
+    catch (const cv::Exception&)
+    {}
     try
     {
         requireMetres(cv::tstdepth::readDepth(g_path));
     }
-    catch (const cv::Exception&) {}
+    catch (const cv::Exception&)
+    {}
     try
     {
         const cv::Mat img = cv::tstdepth::readColorImage(g_path);
         if (img.type() != CV_8UC3)
             std::abort();
     }
-    catch (const cv::Exception&) {}
+    catch (const cv::Exception&)
+    {}
     return 0;
 }

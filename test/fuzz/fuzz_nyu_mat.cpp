@@ -69,7 +69,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     }
     catch (const cv::Exception&)
     {
-        return 0;   // a file cv::hdf would not write is not an input of the reader
+        return 0;  // a file cv::hdf would not write is not an input of the reader
     }
     std::string split;
     if (flags & 4)
@@ -82,7 +82,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     }
     try
     {
-        cv::Ptr<tst::DepthDataset> ds = tst::DepthDataset::createNyuLabeled(g_mat, flags & 4 ? g_split : std::string());
+        cv::Ptr<tst::DepthDataset> ds =
+            tst::DepthDataset::createNyuLabeled(g_mat, flags & 4 ? g_split : std::string());
         for (int i = 0; i < ds->size() && i < 4; i++)
         {
             const tst::DepthSample s = ds->load(i);
@@ -92,6 +93,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         }
         fuzzTrace("fuzz_nyu_mat", "accepted");
     }
-    catch (const cv::Exception& e) { fuzzTrace("fuzz_nyu_mat", "rejected: " + e.msg); }
+    catch (const cv::Exception& e)
+    {
+        fuzzTrace("fuzz_nyu_mat", "rejected: " + e.msg);
+    }
     return 0;
 }

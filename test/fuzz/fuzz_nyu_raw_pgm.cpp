@@ -27,6 +27,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         requireMetres(cv::tstdepth::readDepth(g_path, cv::tstdepth::DEPTH_NYU_RAW_DISPARITY));
         fuzzTrace("fuzz_nyu_raw_pgm", "accepted");
     }
-    catch (const cv::Exception& e) { fuzzTrace("fuzz_nyu_raw_pgm", "rejected: " + e.msg); }
+    catch (const cv::Exception& e)
+    {
+        fuzzTrace("fuzz_nyu_raw_pgm", "rejected: " + e.msg);
+    }
     return 0;
 }

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Writes the seed corpora of the file-reader fuzz targets from the committed test data: each
 seed is one valid file of its reader (test/fuzz/check_seeds.sh checks that the reader accepts it),
 prefixed by the selector byte where the target has one (see each fuzz_<target>.cpp).

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Writes the seed corpus of fuzz_layer_params (test/fuzz/corpus/layer_params/): byte strings that the
 target's decoder (fuzz_layer_params.cpp, class Bytes) turns into *valid* layers of each type, so
 the fuzzer starts from inputs that reach getMemoryShapes() and forward(). The model-loading corpus

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # Runs each libFuzzer target for SECONDS (one in-process job, i.e. -jobs=1) on a scratch copy of
 # its committed seed corpus
 # (test/fuzz/corpus/<target>/), one at a time, at nice 10. Fails on any finding

@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """The files in models/ belong together: for each variant the state_dict (.pt), the cv::dnn form
 (.onnx) and the standard-op form (_standard_480x640.onnx) hold the same trained weights, and the
 standard form run by ONNX Runtime gives PyTorch's depth on a real photo. (The cv::dnn form's

@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Unit tests of the reference model, the MAC counter and the exporter.
 
   /usr/bin/python3 -m unittest discover -s test/tools

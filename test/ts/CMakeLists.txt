@@ -1,3 +1,5 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # tstdepth_ts: a small OpenCV-ts-compatible test/perf shim over GoogleTest.
 #
 # Debian does not package OpenCV's own opencv_ts, so tests include our

@@ -1,4 +1,6 @@
 #!/usr/bin/env node
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
 // ONNX Runtime side of perf/compare_peers.sh: a timing server with the protocol of
 // tstdepth_bench (modules/tstdepth/samples/tstdepth_bench.cpp), one line each way:
 //   load KEY MODEL H W   ->  ok          (a 1 x 3 x H x W float32 input, random values)

@@ -1,4 +1,6 @@
 #!/usr/bin/env node
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
 // Runs an ONNX model with ONNX Runtime (onnxruntime-node) on one .npy input and writes the
 // first output as .npy.
 //   node tools/ort/run_ort.js MODEL INPUT.npy OUTPUT.npy [--threads N]

@@ -1,3 +1,5 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # tstdepth_synth: synthetic NYU-like RGB-D generator (Sweet Home 3D furniture, headless OpenGL via EGL).
 # Build deps (Debian 12): libegl-dev libopengl-dev libgl-dev libassimp-dev libzip-dev (+ libopencv-dev,
 # libgtest-dev). Runtime: libegl-mesa0 libgl1-mesa-dri, assets: sweethome3d-furniture, sweethome3d,

@@ -1,3 +1,5 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
 // Frame generation loop, post-processing and the BTS-style writer (list.txt + per-frame JSON).
 #include "synth.hpp"
 #include "json_writer.hpp"
@@ -27,13 +29,16 @@ namespace synth {
 namespace fs = std::filesystem;
 
 // ---------------------------------------------------------------------------------------------
-cv::Mat depthToMillimetres(const cv::Mat& d) {
+cv::Mat depthToMillimetres(const cv::Mat& d)
+{
     CV_Assert(d.type() == CV_32F);
     cv::Mat out(d.size(), CV_16U);
-    for (int y = 0; y < d.rows; ++y) {
+    for (int y = 0; y < d.rows; ++y)
+    {
         const float* s = d.ptr<float>(y);
         uint16_t* o = out.ptr<uint16_t>(y);
-        for (int x = 0; x < d.cols; ++x) {
+        for (int x = 0; x < d.cols; ++x)
+        {
             double mm = double(s[x]) * 1000.0;
             o[x] = (s[x] > 0 && mm < 65535.0) ? uint16_t(std::lround(mm)) : uint16_t(0);
         }
@@ -41,12 +46,14 @@ cv::Mat depthToMillimetres(const cv::Mat& d) {
     return out;
 }
 
-static inline double srgbEncode(double v) {
+static inline double srgbEncode(double v)
+{
     v = std::clamp(v, 0.0, 1.0);
     return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
 }
 
-cv::Mat toneMap(const cv::Mat& lin, Rng& rng, double sensorNoise, bool blur) {
+cv::Mat toneMap(const cv::Mat& lin, Rng& rng, double sensorNoise, bool blur)
+{
     CV_Assert(lin.type() == CV_32FC3);
     // Auto-exposure on the log-average luminance (camera-like, with a little random bias), and the
     // channel means for the white balance, from one pass over every other pixel. Values that are
@@ -55,14 +62,18 @@ cv::Mat toneMap(const cv::Mat& lin, Rng& rng, double sensorNoise, bool blur) {
     double sumLog = 0;
     cv::Vec3d sumRgb(0, 0, 0);
     size_t n = 0;
-    for (int y = 0; y < lin.rows; y += 2) {
+    for (int y = 0; y < lin.rows; y += 2)
+    {
         const cv::Vec3f* p = lin.ptr<cv::Vec3f>(y);
-        for (int x = 0; x < lin.cols; x += 2) {
+        for (int x = 0; x < lin.cols; x += 2)
+        {
             double Y = 0.2126 * p[x][0] + 0.7152 * p[x][1] + 0.0722 * p[x][2];
-            if (!(Y >= 0)) Y = 0;
+            if (!(Y >= 0))
+                Y = 0;
             sumLog += std::log(1e-4 + std::min(Y, 50.0));
             for (int c = 0; c < 3; ++c)
-                if (std::isfinite(p[x][c]) && p[x][c] > 0) sumRgb[c] += std::min(double(p[x][c]), 50.0);
+                if (std::isfinite(p[x][c]) && p[x][c] > 0)
+                    sumRgb[c] += std::min(double(p[x][c]), 50.0);
             ++n;
         }
     }
@@ -74,47 +85,59 @@ cv::Mat toneMap(const cv::Mat& lin, Rng& rng, double sensorNoise, bool blur) {
     const cv::Vec3d mean = sumRgb * (1.0 / double(std::max<size_t>(n, 1)));
     const double grey = (mean[0] + mean[1] + mean[2]) / 3, awb = rng.uniform(0.4, 0.9);
     cv::Vec3d cast(1 + 0.035 * rng.normal(), 1 + 0.02 * rng.normal(), 1 + 0.035 * rng.normal());
-    for (int c = 0; c < 3; ++c) cast[c] *= std::pow(std::clamp(grey / std::max(mean[c], 1e-6), 0.25, 4.0), awb);
+    for (int c = 0; c < 3; ++c)
+        cast[c] *= std::pow(std::clamp(grey / std::max(mean[c], 1e-6), 0.25, 4.0), awb);
     const double vign = rng.uniform(0.05, 0.35);
     const double cxn = lin.cols * 0.5, cyn = lin.rows * 0.5, rmax2 = cxn * cxn + cyn * cyn;
     // 1024-entry LUT for the filmic curve + sRGB (input clamped to 16x white).
     std::vector<float> lut(4097);
-    for (int i = 0; i <= 4096; ++i) {
+    for (int i = 0; i <= 4096; ++i)
+    {
         double x = i / 4096.0 * 16.0;
         double f = (x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14);
         lut[size_t(i)] = float(255.0 * srgbEncode(f));
     }
     cv::Mat f(lin.size(), CV_32FC3);
-    for (int y = 0; y < lin.rows; ++y) {
+    for (int y = 0; y < lin.rows; ++y)
+    {
         const cv::Vec3f* p = lin.ptr<cv::Vec3f>(y);
         cv::Vec3f* o = f.ptr<cv::Vec3f>(y);
-        for (int x = 0; x < lin.cols; ++x) {
+        for (int x = 0; x < lin.cols; ++x)
+        {
             double dx = x - cxn, dy = y - cyn;
             double v = exposure * (1.0 - vign * (dx * dx + dy * dy) / rmax2);
-            for (int c = 0; c < 3; ++c) {
+            for (int c = 0; c < 3; ++c)
+            {
                 double in = double(p[x][c]) * v * cast[c];
-                if (!(in >= 0)) in = 0;  // also catches NaN
+                if (!(in >= 0))
+                    in = 0;  // also catches NaN
                 double val = std::min(in, 16.0) / 16.0 * 4096.0;
                 int i0 = int(val);
                 double t = val - i0;
-                o[x][2 - c] = i0 >= 4096 ? lut[4096] : float(lut[size_t(i0)] * (1 - t) + lut[size_t(i0) + 1] * t);  // RGB -> BGR
+                o[x][2 - c] = i0 >= 4096
+                                  ? lut[4096]
+                                  : float(lut[size_t(i0)] * (1 - t) + lut[size_t(i0) + 1] * t);  // RGB -> BGR
             }
         }
     }
-    if (blur) {
+    if (blur)
+    {
         double s = rng.uniform(0.45, 0.8);
         cv::GaussianBlur(f, f, cv::Size(0, 0), s, s, cv::BORDER_REPLICATE);
-        if (rng.chance(0.15)) {  // hand shake: a short linear motion blur
+        if (rng.chance(0.15))
+        {  // hand shake: a short linear motion blur
             const int len = 2 + rng.randint(5);
             const double ang = rng.uniform(0, CV_PI);
             cv::Mat k = cv::Mat::zeros(2 * len + 1, 2 * len + 1, CV_32F);
             cv::line(k, cv::Point(int(len - len * std::cos(ang)), int(len - len * std::sin(ang))),
-                     cv::Point(int(len + len * std::cos(ang)), int(len + len * std::sin(ang))), cv::Scalar(1), 1, cv::LINE_AA);
+                     cv::Point(int(len + len * std::cos(ang)), int(len + len * std::sin(ang))), cv::Scalar(1),
+                     1, cv::LINE_AA);
             k /= cv::sum(k)[0];
             cv::filter2D(f, f, -1, k, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
         }
     }
-    if (sensorNoise > 0) {
+    if (sensorNoise > 0)
+    {
         cv::Mat noise(f.size(), CV_32FC3);
         cv::RNG cr(rng.next());
         cr.fill(noise, cv::RNG::NORMAL, 0.0, 255.0 * sensorNoise);
@@ -130,7 +153,8 @@ cv::Mat toneMap(const cv::Mat& lin, Rng& rng, double sensorNoise, bool blur) {
     return out;
 }
 
-cv::Mat kinectDepth(const cv::Mat& d, const cv::Mat& inst, Rng& rng) {
+cv::Mat kinectDepth(const cv::Mat& d, const cv::Mat& inst, Rng& rng)
+{
     CV_Assert(d.type() == CV_32F);
     const double bf = 0.075 * 580.0;  // baseline x focal (m px)
     cv::Mat out = d.clone();
@@ -138,29 +162,40 @@ cv::Mat kinectDepth(const cv::Mat& d, const cv::Mat& inst, Rng& rng) {
     // Edge holes: large depth jumps, spread sideways like the Kinect's projector shadow.
     cv::Mat edges(d.size(), CV_8U, cv::Scalar(0));
     for (int y = 1; y < d.rows - 1; ++y)
-        for (int x = 1; x < d.cols - 1; ++x) {
+        for (int x = 1; x < d.cols - 1; ++x)
+        {
             float z = d.at<float>(y, x);
             float zx = d.at<float>(y, x + 1), zy = d.at<float>(y + 1, x);
-            if (z <= 0) continue;
-            if (std::abs(zx - z) > 0.08f * z || std::abs(zy - z) > 0.08f * z || (inst.at<int>(y, x) != inst.at<int>(y, x + 1) && std::abs(zx - z) > 0.04f * z))
+            if (z <= 0)
+                continue;
+            if (std::abs(zx - z) > 0.08f * z || std::abs(zy - z) > 0.08f * z ||
+                (inst.at<int>(y, x) != inst.at<int>(y, x + 1) && std::abs(zx - z) > 0.04f * z))
                 edges.at<uint8_t>(y, x) = 255;
         }
     cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 3));
     cv::dilate(edges, edges, k);
     for (int y = 0; y < d.rows; ++y)
-        for (int x = 0; x < d.cols; ++x) {
+        for (int x = 0; x < d.cols; ++x)
+        {
             float& z = out.at<float>(y, x);
-            if (z <= 0) continue;
-            if ((edges.at<uint8_t>(y, x) && cr.uniform(0.f, 1.f) < 0.7f) || z < 0.45f || z > 8.0f) { z = 0; continue; }
+            if (z <= 0)
+                continue;
+            if ((edges.at<uint8_t>(y, x) && cr.uniform(0.f, 1.f) < 0.7f) || z < 0.45f || z > 8.0f)
+            {
+                z = 0;
+                continue;
+            }
             double disp = bf / z + cr.gaussian(0.05);
             disp = std::round(disp * 8.0) / 8.0;  // 1/8 px quantisation
             z = disp > 0 ? float(bf / disp) : 0.f;
         }
     // A few random dropout blobs (dark / specular surfaces).
     int blobs = int(rng.uniform(0, 6));
-    for (int i = 0; i < blobs; ++i) {
+    for (int i = 0; i < blobs; ++i)
+    {
         cv::Point c(int(rng.uniform(0, d.cols)), int(rng.uniform(0, d.rows)));
-        cv::ellipse(out, c, cv::Size(int(rng.uniform(3, 18)), int(rng.uniform(3, 12))), rng.uniform(0, 180), 0, 360, cv::Scalar(0), -1);
+        cv::ellipse(out, c, cv::Size(int(rng.uniform(3, 18)), int(rng.uniform(3, 12))), rng.uniform(0, 180),
+                    0, 360, cv::Scalar(0), -1);
     }
     return out;
 }
@@ -168,47 +203,76 @@ cv::Mat kinectDepth(const cv::Mat& d, const cv::Mat& inst, Rng& rng) {
 // ---------------------------------------------------------------------------------------------
 namespace {
 
-std::string num(double v, int prec = 6) {
+std::string num(double v, int prec = 6)
+{
     char b[64];
     std::snprintf(b, sizeof(b), "%.*f", prec, v);
     return b;
 }
 
-class WorkQueue {
+class WorkQueue
+{
 public:
-    explicit WorkQueue(int n) {
-        for (int i = 0; i < std::max(1, n); ++i) th_.emplace_back([this] { loop(); });
+    explicit WorkQueue(int n)
+    {
+        for (int i = 0; i < std::max(1, n); ++i)
+            th_.emplace_back([this] { loop(); });
     }
-    ~WorkQueue() { try { finish(); } catch (...) {} }
-    void push(std::function<void()> f) {
+    ~WorkQueue()
+    {
+        try
+        {
+            finish();
+        }
+        catch (...)
+        {}
+    }
+    void push(std::function<void()> f)
+    {
         std::unique_lock<std::mutex> lk(mu_);
         cvFull_.wait(lk, [&] { return q_.size() < 8; });
         q_.push_back(std::move(f));
         cv_.notify_one();
     }
-    void finish() {
+    void finish()
+    {
         {
             std::lock_guard<std::mutex> lk(mu_);
-            if (done_) return;
+            if (done_)
+                return;
             done_ = true;
         }
         cv_.notify_all();
-        for (auto& t : th_) t.join();
-        if (!error_.empty()) throw std::runtime_error(error_);
+        for (auto& t : th_)
+            t.join();
+        if (!error_.empty())
+            throw std::runtime_error(error_);
     }
+
 private:
-    void loop() {
-        for (;;) {
+    void loop()
+    {
+        for (;;)
+        {
             std::function<void()> f;
             {
                 std::unique_lock<std::mutex> lk(mu_);
                 cv_.wait(lk, [&] { return done_ || !q_.empty(); });
-                if (q_.empty()) return;
+                if (q_.empty())
+                    return;
                 f = std::move(q_.front());
                 q_.pop_front();
                 cvFull_.notify_one();
             }
-            try { f(); } catch (const std::exception& e) { std::lock_guard<std::mutex> lk(mu_); error_ = e.what(); }
+            try
+            {
+                f();
+            }
+            catch (const std::exception& e)
+            {
+                std::lock_guard<std::mutex> lk(mu_);
+                error_ = e.what();
+            }
         }
     }
     std::vector<std::thread> th_;
@@ -219,44 +283,61 @@ private:
     std::string error_;
 };
 
-bool acceptView(const RenderOutput& o, const Scene& s, int objectsInScene) {
+bool acceptView(const RenderOutput& o, const Scene& s, int objectsInScene)
+{
     const int N = o.depth.rows * o.depth.cols;
     int valid = 0, nearPx = 0, shell = 0;
     std::map<int, int> counts;
     std::vector<float> zs;
     zs.reserve(size_t(N / 16 + 1));
-    for (int y = 0; y < o.depth.rows; ++y) {
+    for (int y = 0; y < o.depth.rows; ++y)
+    {
         const float* d = o.depth.ptr<float>(y);
         const int* id = o.instance.ptr<int>(y);
-        for (int x = 0; x < o.depth.cols; ++x) {
-            if (d[x] > 0) ++valid;
-            if (d[x] > 0 && d[x] < 0.5f) ++nearPx;
-            if (id[x] > 0 && id[x] < 10) ++shell;
-            if (id[x] >= 10) ++counts[id[x]];
-            if (((x | y) & 3) == 0 && d[x] > 0) zs.push_back(d[x]);
+        for (int x = 0; x < o.depth.cols; ++x)
+        {
+            if (d[x] > 0)
+                ++valid;
+            if (d[x] > 0 && d[x] < 0.5f)
+                ++nearPx;
+            if (id[x] > 0 && id[x] < 10)
+                ++shell;
+            if (id[x] >= 10)
+                ++counts[id[x]];
+            if (((x | y) & 3) == 0 && d[x] > 0)
+                zs.push_back(d[x]);
         }
     }
-    if (valid < 0.85 * N || nearPx > 0.04 * N || zs.empty()) return false;
+    if (valid < 0.85 * N || nearPx > 0.04 * N || zs.empty())
+        return false;
     std::nth_element(zs.begin(), zs.begin() + long(zs.size() / 2), zs.end());
     const room::RoomType* type = room::findRoomType(s.roomType);
-    if (zs[zs.size() / 2] < (type ? type->minMedianDepth : 1.2f)) return false;
+    if (zs[zs.size() / 2] < (type ? type->minMedianDepth : 1.2f))
+        return false;
     int objects = 0;
-    for (auto& kv : counts) if (kv.second > N * 0.004) ++objects;
-    if (objects < std::min(2, objectsInScene)) return false;
-    if (objectsInScene > 2 && shell > 0.8 * N) return false;
+    for (auto& kv : counts)
+        if (kv.second > N * 0.004)
+            ++objects;
+    if (objects < std::min(2, objectsInScene))
+        return false;
+    if (objectsInScene > 2 && shell > 0.8 * N)
+        return false;
     return true;
 }
 
 }  // namespace
 
-cv::Mat contactSheet(const std::string& dir, int maxFrames, int pairsPerRow) {
+cv::Mat contactSheet(const std::string& dir, int maxFrames, int pairsPerRow)
+{
     std::ifstream lf(fs::path(dir) / "list.txt");
     std::string a, b;
     std::vector<cv::Mat> tiles;
-    while ((int)tiles.size() < maxFrames && (lf >> a >> b)) {
+    while ((int)tiles.size() < maxFrames && (lf >> a >> b))
+    {
         cv::Mat rgb = cv::imread((fs::path(dir) / a).string(), cv::IMREAD_COLOR);
         cv::Mat d = cv::imread((fs::path(dir) / b).string(), cv::IMREAD_UNCHANGED);
-        if (rgb.empty() || d.empty()) continue;
+        if (rgb.empty() || d.empty())
+            continue;
         cv::Mat d8, dc;
         d.convertTo(d8, CV_8U, 255.0 / 8000.0);  // 0-8 m
         cv::applyColorMap(d8, dc, cv::COLORMAP_TURBO);
@@ -268,11 +349,14 @@ cv::Mat contactSheet(const std::string& dir, int maxFrames, int pairsPerRow) {
         cv::hconcat(rgb, dc, pair);
         tiles.push_back(pair);
     }
-    if (tiles.empty()) return cv::Mat();
+    if (tiles.empty())
+        return cv::Mat();
     pairsPerRow = std::max(1, pairsPerRow);
-    while (tiles.size() % size_t(pairsPerRow)) tiles.push_back(cv::Mat::zeros(tiles[0].size(), CV_8UC3));
+    while (tiles.size() % size_t(pairsPerRow))
+        tiles.push_back(cv::Mat::zeros(tiles[0].size(), CV_8UC3));
     std::vector<cv::Mat> rowsM;
-    for (size_t i = 0; i < tiles.size(); i += size_t(pairsPerRow)) {
+    for (size_t i = 0; i < tiles.size(); i += size_t(pairsPerRow))
+    {
         cv::Mat r;
         cv::hconcat(std::vector<cv::Mat>(tiles.begin() + long(i), tiles.begin() + long(i) + pairsPerRow), r);
         rowsM.push_back(r);
@@ -289,78 +373,107 @@ std::atomic<bool> gStop{false};
 // list.txt, written as frames finish: a row is appended (and flushed) only once its frame's files
 // are on disk and every earlier frame's row is, so an interrupted run leaves a valid list of the
 // frames written so far, in frame order.
-class FrameList {
+class FrameList
+{
 public:
     FrameList(const fs::path& path, bool append, int firstFrame)
-        : path_(path), out_(path, append ? std::ios::app : std::ios::trunc), next_(firstFrame) {
-        if (!out_) throw std::runtime_error("cannot write " + path.string() + ": choose a writable --output folder");
+        : path_(path), out_(path, append ? std::ios::app : std::ios::trunc), next_(firstFrame)
+    {
+        if (!out_)
+            throw std::runtime_error("cannot write " + path.string() + ": choose a writable --output folder");
     }
     // Frame `frame`'s files are on disk: its row, and those of the finished frames after it, go out in order.
-    void done(int frame, const std::string& rgb, const std::string& depth) {
+    void done(int frame, const std::string& rgb, const std::string& depth)
+    {
         std::lock_guard<std::mutex> lk(mu_);
         waiting_[frame] = rgb + " " + depth + "\n";
-        for (auto it = waiting_.find(next_); it != waiting_.end(); it = waiting_.find(++next_)) {
+        for (auto it = waiting_.find(next_); it != waiting_.end(); it = waiting_.find(++next_))
+        {
             out_ << it->second;
             waiting_.erase(it);
         }
         out_.flush();
-        if (!out_) throw std::runtime_error("cannot write " + path_.string() + " (disk full?)");
+        if (!out_)
+            throw std::runtime_error("cannot write " + path_.string() + " (disk full?)");
     }
+
 private:
     fs::path path_;
     std::ofstream out_;
     std::mutex mu_;
     std::map<int, std::string> waiting_;  // finished frames whose predecessors are not yet all written
-    int next_;                            // the next frame list.txt needs
+    int next_;  // the next frame list.txt needs
 };
 
 // Everything that changes the frames except --count (a longer run starts with the same frames).
-std::string optionsKey(const GeneratorOptions& o) {
+std::string optionsKey(const GeneratorOptions& o)
+{
     std::ostringstream s;
-    s << "world=indoor-v2 seed=" << o.seed << " size=" << o.height << "x" << o.width << " views=" << o.viewsPerScene
-      << " jpeg=" << o.jpeg << " kinect=" << o.kinectNoise << " noise=" << num(o.sensorNoise) << " blur=" << o.blur
-      << " room=" << (o.roomType.empty() ? "any" : o.roomType) << " msaa=" << o.render.msaa << " shadows=" << o.render.shadows
-      << " shadow_size=" << o.render.shadowSize << " ssao=" << o.render.ssao << " assets=" << (o.allowMissingAssets ? "any" : "all");
+    s << "world=indoor-v2 seed=" << o.seed << " size=" << o.height << "x" << o.width
+      << " views=" << o.viewsPerScene << " jpeg=" << o.jpeg << " kinect=" << o.kinectNoise
+      << " noise=" << num(o.sensorNoise) << " blur=" << o.blur
+      << " room=" << (o.roomType.empty() ? "any" : o.roomType) << " msaa=" << o.render.msaa
+      << " shadows=" << o.render.shadows << " shadow_size=" << o.render.shadowSize
+      << " ssao=" << o.render.ssao << " assets=" << (o.allowMissingAssets ? "any" : "all");
     return s.str();
 }
 
-void writeInfo(const fs::path& dir, const GeneratorOptions& opt, const Intrinsics& K, int frames) {
+void writeInfo(const fs::path& dir, const GeneratorOptions& opt, const Intrinsics& K, int frames)
+{
     using J = tstdepth_samples::JsonWriter;
     J js;
     js.beginObject(std::string(), true)
-        .value("generator", "tstdepth_synth").value("world", "indoor-v2").value("seed", (unsigned long long)opt.seed)
-        .value("count", opt.count).value("frames", frames).value("views_per_scene", opt.viewsPerScene)
-        .value("width", K.width).value("height", K.height).value("fx", J::fixed(K.fx, 6)).value("fy", J::fixed(K.fy, 6))
-        .value("cx", J::fixed(K.cx, 6)).value("cy", J::fixed(K.cy, 6)).value("depth_unit", "mm")
-        .value("kinect_noise", opt.kinectNoise).value("options", optionsKey(opt))
+        .value("generator", "tstdepth_synth")
+        .value("world", "indoor-v2")
+        .value("seed", (unsigned long long)opt.seed)
+        .value("count", opt.count)
+        .value("frames", frames)
+        .value("views_per_scene", opt.viewsPerScene)
+        .value("width", K.width)
+        .value("height", K.height)
+        .value("fx", J::fixed(K.fx, 6))
+        .value("fy", J::fixed(K.fy, 6))
+        .value("cx", J::fixed(K.cx, 6))
+        .value("cy", J::fixed(K.cy, 6))
+        .value("depth_unit", "mm")
+        .value("kinect_noise", opt.kinectNoise)
+        .value("options", optionsKey(opt))
         .end();
     std::ofstream(dir / "info.json", std::ios::binary) << js.str();
 }
 
 // Where an interrupted run stopped: the frames listed, and the scene and view of the last one.
-struct ResumePoint {
-    int frames = 0;           // rows in list.txt
-    int sceneIndex = 0;       // scene of the last listed frame
-    int lastView = -1;        // its view index
+struct ResumePoint
+{
+    int frames = 0;  // rows in list.txt
+    int sceneIndex = 0;  // scene of the last listed frame
+    int lastView = -1;  // its view index
     int sceneFirstFrame = 0;  // the frame count when that scene began
 };
 
-std::string readMetaString(const cv::FileStorage& fsr, const char* key) {
+std::string readMetaString(const cv::FileStorage& fsr, const char* key)
+{
     cv::FileNode n = fsr[key];
     return n.isString() ? std::string(n) : std::string();
 }
 
-ResumePoint findResumePoint(const fs::path& dir, const GeneratorOptions& opt, std::map<std::string, std::string>& credits) {
+ResumePoint findResumePoint(const fs::path& dir, const GeneratorOptions& opt,
+                            std::map<std::string, std::string>& credits)
+{
     ResumePoint rp;
     const fs::path info = dir / "info.json";
-    if (!fs::exists(info)) return rp;  // nothing written yet: start afresh
+    if (!fs::exists(info))
+        return rp;  // nothing written yet: start afresh
     {
         cv::FileStorage fsr(info.string(), cv::FileStorage::READ | cv::FileStorage::FORMAT_JSON);
-        if (!fsr.isOpened()) throw std::runtime_error(info.string() + " is not readable JSON: remove the folder or choose another --output");
+        if (!fsr.isOpened())
+            throw std::runtime_error(info.string() +
+                                     " is not readable JSON: remove the folder or choose another --output");
         const std::string was = readMetaString(fsr, "options");
         if (was != optionsKey(opt))
-            throw std::runtime_error("--resume: " + dir.string() + " was made with other options (" + (was.empty() ? "unknown" : was) +
-                                     "), not " + optionsKey(opt) + ": repeat the first run's options");
+            throw std::runtime_error("--resume: " + dir.string() + " was made with other options (" +
+                                     (was.empty() ? "unknown" : was) + "), not " + optionsKey(opt) +
+                                     ": repeat the first run's options");
     }
     // Rows up to the last complete line (a kill -9 can leave a partial last line).
     std::ifstream lf(dir / "list.txt", std::ios::binary);
@@ -369,23 +482,30 @@ ResumePoint findResumePoint(const fs::path& dir, const GeneratorOptions& opt, st
     std::vector<std::string> rows;
     std::istringstream ss(text);
     for (std::string line; std::getline(ss, line);)
-        if (!line.empty()) rows.push_back(line);
+        if (!line.empty())
+            rows.push_back(line);
     std::ofstream(dir / "list.txt", std::ios::binary | std::ios::trunc) << text;
     rp.frames = int(rows.size());
     std::string lastScene;
     int lastSceneFrames = 0;
-    for (size_t i = 0; i < rows.size(); ++i) {
+    for (size_t i = 0; i < rows.size(); ++i)
+    {
         const std::string rgb = rows[i].substr(0, rows[i].find(' '));
         const std::string scene = rgb.substr(0, rgb.find('/'));
         const std::string stem = rgb.substr(rgb.find("rgb_") + 4, 5);
-        cv::FileStorage meta((dir / scene / ("meta_" + stem + ".json")).string(), cv::FileStorage::READ | cv::FileStorage::FORMAT_JSON);
-        if (!meta.isOpened()) throw std::runtime_error("--resume: the metadata of listed frame " + rgb + " is missing: the folder is damaged");
+        cv::FileStorage meta((dir / scene / ("meta_" + stem + ".json")).string(),
+                             cv::FileStorage::READ | cv::FileStorage::FORMAT_JSON);
+        if (!meta.isOpened())
+            throw std::runtime_error("--resume: the metadata of listed frame " + rgb +
+                                     " is missing: the folder is damaged");
         for (const char* key : {"credits", "asset_credits"})
             for (const auto& n : meta[key])
-                if (n.isString()) credits[std::string(n)] = std::string(n);
+                if (n.isString())
+                    credits[std::string(n)] = std::string(n);
         lastSceneFrames = scene == lastScene ? lastSceneFrames + 1 : 1;
         lastScene = scene;
-        if (i + 1 == rows.size()) {
+        if (i + 1 == rows.size())
+        {
             rp.sceneIndex = int(meta["scene_index"]);
             rp.lastView = int(meta["view"]);
         }
@@ -395,84 +515,155 @@ ResumePoint findResumePoint(const fs::path& dir, const GeneratorOptions& opt, st
 }
 
 // Camera height, pitch and roll (degrees) of a pose from cameraPose().
-cv::Vec3d poseAngles(const Mat4& T) {
+cv::Vec3d poseAngles(const Mat4& T)
+{
     const Vec3 f(T(0, 2), T(1, 2), T(2, 2)), x(T(0, 0), T(1, 0), T(2, 0));
     Vec3 h = f.cross(Vec3(0, 0, 1));
     h /= std::max(1e-12, cv::norm(h));
     const Vec3 y0 = f.cross(h);
-    return {T(2, 3), std::asin(std::clamp(f[2], -1.0, 1.0)) * 180 / CV_PI, std::atan2(x.dot(y0), x.dot(h)) * 180 / CV_PI};
+    return {T(2, 3), std::asin(std::clamp(f[2], -1.0, 1.0)) * 180 / CV_PI,
+            std::atan2(x.dot(y0), x.dot(h)) * 180 / CV_PI};
 }
 
 // The per-frame metadata (meta_*.json); fills `creditLines` with the attributions the frame needs.
-std::string frameMetadata(const Scene& scene, Library& lib, const Intrinsics& K, const GeneratorOptions& opt, const Mat4& pose,
-                          const cv::Mat& instance, int frame, int sceneIndex, int view, const std::string& sceneName,
-                          const std::string& rgbRel, const std::string& depthRel, const std::string& instName,
-                          std::vector<std::string>& creditLines) {
+std::string frameMetadata(const Scene& scene, Library& lib, const Intrinsics& K, const GeneratorOptions& opt,
+                          const Mat4& pose, const cv::Mat& instance, int frame, int sceneIndex, int view,
+                          const std::string& sceneName, const std::string& rgbRel,
+                          const std::string& depthRel, const std::string& instName,
+                          std::vector<std::string>& creditLines)
+{
     std::map<int, int> pix;
-    for (int y = 0; y < instance.rows; ++y) {
+    for (int y = 0; y < instance.rows; ++y)
+    {
         const int* p = instance.ptr<int>(y);
-        for (int x = 0; x < instance.cols; ++x) ++pix[p[x]];
+        for (int x = 0; x < instance.cols; ++x)
+            ++pix[p[x]];
     }
     const cv::Vec3d hpr = poseAngles(pose);
     using J = tstdepth_samples::JsonWriter;
     const auto m4 = [](double v) { return J::fixed(v, 4); };
     J js;
-    js.beginObject().value("frame", frame).value("scene", sceneName).value("scene_index", sceneIndex).value("view", view)
-        .value("world", "indoor-v2").value("room_type", scene.roomType);
-    js.beginArray("room_size_m", true).element(m4(scene.roomW)).element(m4(scene.roomL)).element(m4(scene.roomH)).end();
+    js.beginObject()
+        .value("frame", frame)
+        .value("scene", sceneName)
+        .value("scene_index", sceneIndex)
+        .value("view", view)
+        .value("world", "indoor-v2")
+        .value("room_type", scene.roomType);
+    js.beginArray("room_size_m", true)
+        .element(m4(scene.roomW))
+        .element(m4(scene.roomL))
+        .element(m4(scene.roomH))
+        .end();
     js.beginArray("spaces", true);
-    for (const Scene::Space& sp : scene.spaces) {
-        js.beginObject().value("kind", sp.kind).beginArray("plan_m")
-            .element(m4(sp.plan.x)).element(m4(sp.plan.y)).element(m4(sp.plan.width)).element(m4(sp.plan.height)).end().end();
+    for (const Scene::Space& sp : scene.spaces)
+    {
+        js.beginObject()
+            .value("kind", sp.kind)
+            .beginArray("plan_m")
+            .element(m4(sp.plan.x))
+            .element(m4(sp.plan.y))
+            .element(m4(sp.plan.width))
+            .element(m4(sp.plan.height))
+            .end()
+            .end();
     }
     js.end();
-    js.value("rgb", rgbRel).value("depth", depthRel).value("depth_unit", "millimetre, z along the optical axis, 0 = invalid")
-        .value("depth_noise", opt.kinectNoise ? "kinect" : "none").value("instance", instName)
-        .value("instance_encoding", "uint16 id, 0 = background/outside, 1 floor, 2 ceiling, 3-6 walls, 7 baseboard, 8 corridor, >= 10 objects");
-    js.beginObject("intrinsics", true).value("width", K.width).value("height", K.height).value("fx", J::fixed(K.fx, 6))
-        .value("fy", J::fixed(K.fy, 6)).value("cx", J::fixed(K.cx, 6)).value("cy", J::fixed(K.cy, 6)).end();
-    js.value("camera_height_m", m4(hpr[0])).value("camera_pitch_deg", J::fixed(hpr[1], 3)).value("camera_roll_deg", J::fixed(hpr[2], 3))
+    js.value("rgb", rgbRel)
+        .value("depth", depthRel)
+        .value("depth_unit", "millimetre, z along the optical axis, 0 = invalid")
+        .value("depth_noise", opt.kinectNoise ? "kinect" : "none")
+        .value("instance", instName)
+        .value("instance_encoding", "uint16 id, 0 = background/outside, 1 floor, 2 ceiling, 3-6 walls, 7 "
+                                    "baseboard, 8 corridor, >= 10 objects");
+    js.beginObject("intrinsics", true)
+        .value("width", K.width)
+        .value("height", K.height)
+        .value("fx", J::fixed(K.fx, 6))
+        .value("fy", J::fixed(K.fy, 6))
+        .value("cx", J::fixed(K.cx, 6))
+        .value("cy", J::fixed(K.cy, 6))
+        .end();
+    js.value("camera_height_m", m4(hpr[0]))
+        .value("camera_pitch_deg", J::fixed(hpr[1], 3))
+        .value("camera_roll_deg", J::fixed(hpr[2], 3))
         .value("camera_frame", "OpenCV: x right, y down, z forward")
         .value("world_frame", "metres, z up, floor at z = 0, room spans [0, W] x [0, L]");
     js.beginArray("camera_to_world", true);
-    for (int r = 0; r < 4; ++r) {
+    for (int r = 0; r < 4; ++r)
+    {
         js.beginArray();
-        for (int c = 0; c < 4; ++c) js.element(J::fixed(pose(r, c), 7));
+        for (int c = 0; c < 4; ++c)
+            js.element(J::fixed(pose(r, c), 7));
         js.end();
     }
     js.end();
     js.beginArray("lights", true);
-    for (const Light& L : scene.lights) {
-        js.beginObject().beginArray("position").element(m4(L.position[0])).element(m4(L.position[1])).element(m4(L.position[2])).end()
-            .beginArray("color").element(J::fixed(L.color[0], 3)).element(J::fixed(L.color[1], 3)).element(J::fixed(L.color[2], 3)).end()
-            .value("intensity", J::fixed(L.intensity, 3)).end();
+    for (const Light& L : scene.lights)
+    {
+        js.beginObject()
+            .beginArray("position")
+            .element(m4(L.position[0]))
+            .element(m4(L.position[1]))
+            .element(m4(L.position[2]))
+            .end()
+            .beginArray("color")
+            .element(J::fixed(L.color[0], 3))
+            .element(J::fixed(L.color[1], 3))
+            .element(J::fixed(L.color[2], 3))
+            .end()
+            .value("intensity", J::fixed(L.intensity, 3))
+            .end();
     }
     js.end();
-    js.value("window_view", scene.hdri >= 0 ? fs::path(lib.hdriPath(scene.hdri)).filename().string() + " (Blender studio light, CC0, Greg Zaal / HDRI Haven)"
+    js.value("window_view", scene.hdri >= 0 ? fs::path(lib.hdriPath(scene.hdri)).filename().string() +
+                                                  " (Blender studio light, CC0, Greg Zaal / HDRI Haven)"
                                             : std::string("none"));
     js.beginArray("objects");
-    for (const Instance& in : scene.instances) {
-        if (in.item < 0) continue;
+    for (const Instance& in : scene.instances)
+    {
+        if (in.item < 0)
+            continue;
         const FurnitureItem& f = lib.items[size_t(in.item)];
         const int px = pix.count(int(in.id)) ? pix[int(in.id)] : 0;
-        js.beginObject(std::string(), true).value("id", int(in.id)).value("label", in.label).value("name", f.name)
-            .value("catalog", f.catalog).value("category", f.category).value("creator", f.creator).value("license", f.license)
-            .beginArray("position").element(m4(in.center[0])).element(m4(in.center[1])).element(m4(in.center[2])).end()
+        js.beginObject(std::string(), true)
+            .value("id", int(in.id))
+            .value("label", in.label)
+            .value("name", f.name)
+            .value("catalog", f.catalog)
+            .value("category", f.category)
+            .value("creator", f.creator)
+            .value("license", f.license)
+            .beginArray("position")
+            .element(m4(in.center[0]))
+            .element(m4(in.center[1]))
+            .element(m4(in.center[2]))
+            .end()
             .value("yaw", m4(in.yaw))
-            .beginArray("size").element(m4(in.size[0])).element(m4(in.size[1])).element(m4(in.size[2])).end()
-            .value("pixels", px).end();
-        std::string line = f.name + " by " + (f.creator.empty() ? std::string("unknown") : f.creator) + " (" + f.catalog + "; " + f.license + ")";
-        if (f.ccBy() && std::find(creditLines.begin(), creditLines.end(), line) == creditLines.end()) creditLines.push_back(line);
+            .beginArray("size")
+            .element(m4(in.size[0]))
+            .element(m4(in.size[1]))
+            .element(m4(in.size[2]))
+            .end()
+            .value("pixels", px)
+            .end();
+        std::string line = f.name + " by " + (f.creator.empty() ? std::string("unknown") : f.creator) + " (" +
+                           f.catalog + "; " + f.license + ")";
+        if (f.ccBy() && std::find(creditLines.begin(), creditLines.end(), line) == creditLines.end())
+            creditLines.push_back(line);
     }
     js.end();
     js.beginArray("credits", true);
-    for (const std::string& c : creditLines) js.element(c);
+    for (const std::string& c : creditLines)
+        js.element(c);
     js.end();
     std::vector<std::string> assets;
     for (const std::string& a : scene.assetCredits)
-        if (std::find(assets.begin(), assets.end(), a) == assets.end()) assets.push_back(a);
+        if (std::find(assets.begin(), assets.end(), a) == assets.end())
+            assets.push_back(a);
     js.beginArray("asset_credits", true);
-    for (const std::string& a : assets) js.element(a);
+    for (const std::string& a : assets)
+        js.element(a);
     js.end().end();
     creditLines.insert(creditLines.end(), assets.begin(), assets.end());
     return js.str();
@@ -480,63 +671,87 @@ std::string frameMetadata(const Scene& scene, Library& lib, const Intrinsics& K,
 
 }  // namespace
 
-void requestStop() { gStop = true; }
+void requestStop()
+{
+    gStop = true;
+}
 
-GeneratorStats runGenerator(const GeneratorOptions& opt) {
-    if (opt.output.empty()) throw std::runtime_error("--output=DIR is required");
-    if (opt.count < 1) throw std::runtime_error("--count must be at least 1");
+GeneratorStats runGenerator(const GeneratorOptions& opt)
+{
+    if (opt.output.empty())
+        throw std::runtime_error("--output=DIR is required");
+    if (opt.count < 1)
+        throw std::runtime_error("--count must be at least 1");
     if (opt.width < 16 || opt.height < 16 || opt.width > 8192 || opt.height > 8192)
         throw std::runtime_error("--size must be HxW with both sides in [16, 8192], e.g. 240x320");
     if (!opt.roomType.empty() && !room::findRoomType(opt.roomType))
-        throw std::runtime_error("--room: unknown room type '" + opt.roomType + "': choose one of " + room::roomTypeNames());
+        throw std::runtime_error("--room: unknown room type '" + opt.roomType + "': choose one of " +
+                                 room::roomTypeNames());
     const auto t0 = std::chrono::steady_clock::now();
     AssetPaths paths = AssetPaths::discover(opt.furnitureDir);
     if (paths.furniture.empty())
         throw std::runtime_error("no Sweet Home 3D furniture catalogs (*.sh3f) in " + opt.furnitureDir +
                                  ": install the Debian package sweethome3d-furniture");
     const std::vector<std::string> missing = paths.missingOptional();
-    if (!missing.empty()) {
+    if (!missing.empty())
+    {
         std::string list;
-        for (const std::string& m : missing) list += "\n  " + m;
+        for (const std::string& m : missing)
+            list += "\n  " + m;
         if (!opt.allowMissingAssets)
-            throw std::runtime_error("asset packages missing (install them with apt-get, or pass --allow-missing-assets for frames "
-                                     "without them):" + list);
-        if (opt.progress) std::cerr << "tstdepth_synth: rendering without:" << list << "\n";
+            throw std::runtime_error("asset packages missing (install them with apt-get, or pass "
+                                     "--allow-missing-assets for frames "
+                                     "without them):" +
+                                     list);
+        if (opt.progress)
+            std::cerr << "tstdepth_synth: rendering without:" << list << "\n";
     }
     Library lib(paths);
-    if (lib.items.empty()) throw std::runtime_error("furniture catalogs could not be parsed");
+    if (lib.items.empty())
+        throw std::runtime_error("furniture catalogs could not be parsed");
     const Intrinsics K = Intrinsics::nyu().scaled(opt.width, opt.height);
 
     const fs::path dir = fs::path(opt.output);
     std::error_code ec;
     fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir)) throw std::runtime_error("cannot create the output folder " + dir.string() + ": " + ec.message());
+    if (ec || !fs::is_directory(dir))
+        throw std::runtime_error("cannot create the output folder " + dir.string() + ": " + ec.message());
     {
         const fs::path probe = dir / ".tstdepth_synth_write_test";
-        if (!std::ofstream(probe)) throw std::runtime_error("the output folder " + dir.string() + " is not writable: choose another --output");
+        if (!std::ofstream(probe))
+            throw std::runtime_error("the output folder " + dir.string() +
+                                     " is not writable: choose another --output");
         fs::remove(probe, ec);
     }
     std::mutex creditsMu;
     std::map<std::string, std::string> credits;  // key -> line
     ResumePoint rp;
-    if (opt.resume) rp = findResumePoint(dir, opt, credits);
+    if (opt.resume)
+        rp = findResumePoint(dir, opt, credits);
     else if (fs::exists(dir / "list.txt") && fs::file_size(dir / "list.txt", ec) > 0)
-        throw std::runtime_error(dir.string() + " already holds frames (list.txt): pass --resume to continue that run, or choose an empty --output");
+        throw std::runtime_error(dir.string() + " already holds frames (list.txt): pass --resume to continue "
+                                                "that run, or choose an empty --output");
     GeneratorStats st;
     st.frames = rp.frames;
-    if (st.frames >= opt.count) {
-        if (opt.progress) std::cerr << "tstdepth_synth: " << dir.string() << " already has " << st.frames << " frames\n";
+    if (st.frames >= opt.count)
+    {
+        if (opt.progress)
+            std::cerr << "tstdepth_synth: " << dir.string() << " already has " << st.frames << " frames\n";
         return st;
     }
     writeInfo(dir, opt, K, st.frames);
     FrameList list(dir / "list.txt", rp.frames > 0, rp.frames);
 
     Renderer R(K, opt.render);
-    if (opt.progress) std::cerr << "tstdepth_synth: " << lib.items.size() << " furniture models, renderer " << R.glRenderer() << "\n";
+    if (opt.progress)
+        std::cerr << "tstdepth_synth: " << lib.items.size() << " furniture models, renderer "
+                  << R.glRenderer() << "\n";
     WorkQueue pool(std::max(1, opt.threads));
     const std::string ext = opt.jpeg ? ".jpg" : ".png";
-    int sceneIdx = rp.sceneIndex, emptyScenes = 0, firstView = rp.lastView + 1, sceneFirstFrame = rp.frames > 0 ? rp.sceneFirstFrame : 0;
-    while (st.frames < opt.count && !gStop) {
+    int sceneIdx = rp.sceneIndex, emptyScenes = 0, firstView = rp.lastView + 1,
+        sceneFirstFrame = rp.frames > 0 ? rp.sceneFirstFrame : 0;
+    while (st.frames < opt.count && !gStop)
+    {
         const uint64_t sceneSeed = hashCombine(opt.seed, uint64_t(sceneIdx));
         SceneOptions so;
         so.roomType = opt.roomType;
@@ -547,32 +762,40 @@ GeneratorStats runGenerator(const GeneratorOptions& opt) {
         const int thisScene = sceneIdx++;
         R.setScene(*scene, &lib);
         int objectsInScene = 0;
-        for (const Instance& in : scene->instances) if (in.id >= 10 && in.label != "door" && in.label != "window") ++objectsInScene;
+        for (const Instance& in : scene->instances)
+            if (in.id >= 10 && in.label != "door" && in.label != "window")
+                ++objectsInScene;
         int made = 0;
         // The number of views a scene gets depends on the frames made before it, so that a resumed
         // run walks the same views as an uninterrupted one.
         const int views = std::min(opt.viewsPerScene, opt.count - sceneFirstFrame);
-        for (int v = firstView; v < views && st.frames < opt.count && !gStop; ++v) {
+        for (int v = firstView; v < views && st.frames < opt.count && !gStop; ++v)
+        {
             Rng vr(hashCombine(sceneSeed, 1000 + uint64_t(v)));
             RenderOutput out;
             Mat4 pose;
             bool ok = false;
-            for (int attempt = 0; attempt < 20 && !ok; ++attempt) {
+            for (int attempt = 0; attempt < 20 && !ok; ++attempt)
+            {
                 pose = sampleCameraPose(*scene, vr);
                 R.renderGeometry(pose, out);
                 ok = acceptView(out, *scene, objectsInScene);
-                if (!ok) ++st.rejected;
+                if (!ok)
+                    ++st.rejected;
             }
-            if (!ok) continue;
+            if (!ok)
+                continue;
             R.renderColor(pose, out);
             const int frame = st.frames++;
             ++made;
             char fn[64];
             std::snprintf(fn, sizeof(fn), "%05d", frame);
-            const std::string rgbRel = sceneName + "/rgb_" + fn + ext, depthRel = sceneName + "/sync_depth_" + fn + ".png";
+            const std::string rgbRel = sceneName + "/rgb_" + fn + ext,
+                              depthRel = sceneName + "/sync_depth_" + fn + ".png";
             fs::create_directories(dir / sceneName);
             const uint64_t frameSeed = hashCombine(sceneSeed, 5000 + uint64_t(v));
-            auto job = [&, scene, out, pose, rgbRel, depthRel, frame, frameSeed, sceneName, thisScene, v, fnS = std::string(fn)]() {
+            auto job = [&, scene, out, pose, rgbRel, depthRel, frame, frameSeed, sceneName, thisScene, v,
+                        fnS = std::string(fn)]() {
                 Rng fr(frameSeed);
                 cv::Mat rgb = toneMap(out.color, fr, opt.sensorNoise, opt.blur);
                 cv::Mat depthM = opt.kinectNoise ? kinectDepth(out.depth, out.instance, fr) : out.depth;
@@ -580,32 +803,42 @@ GeneratorStats runGenerator(const GeneratorOptions& opt) {
                 cv::Mat ids;
                 out.instance.convertTo(ids, CV_16U);
                 std::vector<int> params;
-                if (opt.jpeg) params = {cv::IMWRITE_JPEG_QUALITY, 95};
-                else params = {cv::IMWRITE_PNG_COMPRESSION, 1};
-                if (!cv::imwrite((dir / rgbRel).string(), rgb, params)) throw std::runtime_error("cannot write " + rgbRel);
+                if (opt.jpeg)
+                    params = {cv::IMWRITE_JPEG_QUALITY, 95};
+                else
+                    params = {cv::IMWRITE_PNG_COMPRESSION, 1};
+                if (!cv::imwrite((dir / rgbRel).string(), rgb, params))
+                    throw std::runtime_error("cannot write " + rgbRel);
                 const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, 1};
-                if (!cv::imwrite((dir / depthRel).string(), mm, png)) throw std::runtime_error("cannot write " + depthRel);
+                if (!cv::imwrite((dir / depthRel).string(), mm, png))
+                    throw std::runtime_error("cannot write " + depthRel);
                 const std::string instName = sceneName + "/instance_" + fnS + ".png";
-                if (!cv::imwrite((dir / instName).string(), ids, png)) throw std::runtime_error("cannot write " + instName);
+                if (!cv::imwrite((dir / instName).string(), ids, png))
+                    throw std::runtime_error("cannot write " + instName);
                 std::vector<std::string> creditLines;
-                const std::string js = frameMetadata(*scene, lib, K, opt, pose, out.instance, frame, thisScene, v, sceneName, rgbRel, depthRel,
-                                                     instName, creditLines);
+                const std::string js =
+                    frameMetadata(*scene, lib, K, opt, pose, out.instance, frame, thisScene, v, sceneName,
+                                  rgbRel, depthRel, instName, creditLines);
                 const fs::path metaPath = dir / (sceneName + "/meta_" + fnS + ".json");
                 std::ofstream mf(metaPath);
                 mf << js;
                 mf.close();
-                if (!mf) throw std::runtime_error("cannot write " + metaPath.string());
+                if (!mf)
+                    throw std::runtime_error("cannot write " + metaPath.string());
                 {
                     std::lock_guard<std::mutex> lk(creditsMu);
-                    for (const std::string& l : creditLines) credits[l] = l;
+                    for (const std::string& l : creditLines)
+                        credits[l] = l;
                 }
                 list.done(frame, rgbRel, depthRel);
             };
             pool.push(job);
-            if (opt.progress) {
+            if (opt.progress)
+            {
                 double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                 int w = 30, fill = int(w * double(st.frames) / opt.count);
-                std::fprintf(stderr, "\r[%s%s] %d/%d frames, %d scenes, %.2f frames/s ", std::string(size_t(fill), '#').c_str(),
+                std::fprintf(stderr, "\r[%s%s] %d/%d frames, %d scenes, %.2f frames/s ",
+                             std::string(size_t(fill), '#').c_str(),
                              std::string(size_t(w - fill), ' ').c_str(), st.frames, opt.count, sceneIdx,
                              (st.frames - rp.frames) / std::max(sec, 1e-9));
                 std::fflush(stderr);
@@ -617,17 +850,22 @@ GeneratorStats runGenerator(const GeneratorOptions& opt) {
             throw std::runtime_error("no acceptable views found; the scene grammar or assets look broken");
     }
     pool.finish();
-    if (opt.progress) std::fprintf(stderr, "\n");
+    if (opt.progress)
+        std::fprintf(stderr, "\n");
     st.scenes = sceneIdx - rp.sceneIndex;
     st.interrupted = st.frames < opt.count;
     {
         std::ofstream cf(dir / "CREDITS.txt");
         cf << "Attribution for the assets in this data set (tstdepth_synth):\n"
-              "  furniture: Sweet Home 3D catalogs (Debian package sweethome3d-furniture); CC0 models (BlendSwap-CC-0) need no credit;\n"
-              "  window views and some prints: Blender studio-light HDRIs (blender-data; CC0, Greg Zaal, HDRI Haven);\n"
-              "  floor/wall textures: Sweet Home 3D default textures (sweethome3d; eTeks, GPL / CC-BY 3.0) where used.\n"
+              "  furniture: Sweet Home 3D catalogs (Debian package sweethome3d-furniture); CC0 models "
+              "(BlendSwap-CC-0) need no credit;\n"
+              "  window views and some prints: Blender studio-light HDRIs (blender-data; CC0, Greg Zaal, "
+              "HDRI Haven);\n"
+              "  floor/wall textures: Sweet Home 3D default textures (sweethome3d; eTeks, GPL / CC-BY 3.0) "
+              "where used.\n"
               "Models, photos and textures used (attribution required):\n";
-        for (auto& kv : credits) cf << "  " << kv.first << "\n";
+        for (auto& kv : credits)
+            cf << "  " << kv.first << "\n";
     }
     writeInfo(dir, opt, K, st.frames);
     st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -1,3 +1,5 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
 // Headless OpenGL 4.5 renderer: EGL surfaceless platform (Mesa llvmpipe on CPU-only machines).
 //
 // Projection: built from the exact pinhole intrinsics with reversed-Z (glClipControl ZERO_TO_ONE,
@@ -26,48 +28,70 @@ namespace {
 const char* kInstall =
     "install the Debian packages libegl-mesa0 libgl1-mesa-dri (runtime) and libegl-dev libopengl-dev (build)";
 
-struct EglState {
+struct EglState
+{
     EGLDisplay dpy = EGL_NO_DISPLAY;
     std::string error;
     bool tried = false;
 };
-EglState& egl() {
+EglState& egl()
+{
     static EglState s;
     return s;
 }
-std::mutex& eglMutex() { static std::mutex m; return m; }
+std::mutex& eglMutex()
+{
+    static std::mutex m;
+    return m;
+}
 
-EGLDisplay eglDisplay(std::string* why) {
+EGLDisplay eglDisplay(std::string* why)
+{
     std::lock_guard<std::mutex> lk(eglMutex());
     EglState& s = egl();
-    if (s.tried) { if (why) *why = s.error; return s.dpy; }
+    if (s.tried)
+    {
+        if (why)
+            *why = s.error;
+        return s.dpy;
+    }
     s.tried = true;
     const char* ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-    if (!ext || !std::strstr(ext, "EGL_MESA_platform_surfaceless")) {
-        s.error = std::string("EGL has no EGL_MESA_platform_surfaceless (client extensions: ") + (ext ? ext : "none") + "); " + kInstall;
-        if (why) *why = s.error;
+    if (!ext || !std::strstr(ext, "EGL_MESA_platform_surfaceless"))
+    {
+        s.error = std::string("EGL has no EGL_MESA_platform_surfaceless (client extensions: ") +
+                  (ext ? ext : "none") + "); " + kInstall;
+        if (why)
+            *why = s.error;
         return EGL_NO_DISPLAY;
     }
-    auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-    EGLDisplay d = getPlatformDisplay ? getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr) : EGL_NO_DISPLAY;
+    auto getPlatformDisplay =
+        reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+    EGLDisplay d = getPlatformDisplay
+                       ? getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr)
+                       : EGL_NO_DISPLAY;
     EGLint maj = 0, min = 0;
-    if (d == EGL_NO_DISPLAY || !eglInitialize(d, &maj, &min)) {
+    if (d == EGL_NO_DISPLAY || !eglInitialize(d, &maj, &min))
+    {
         s.error = std::string("eglInitialize on the surfaceless platform failed; ") + kInstall;
-        if (why) *why = s.error;
+        if (why)
+            *why = s.error;
         return EGL_NO_DISPLAY;
     }
     s.dpy = d;
     return d;
 }
 
-GLuint compile(GLenum type, const std::string& src) {
+GLuint compile(GLenum type, const std::string& src)
+{
     GLuint sh = glCreateShader(type);
     const char* p = src.c_str();
     glShaderSource(sh, 1, &p, nullptr);
     glCompileShader(sh);
     GLint ok = 0;
     glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
+    if (!ok)
+    {
         char log[4096];
         glGetShaderInfoLog(sh, sizeof(log), nullptr, log);
         throw std::runtime_error(std::string("shader compile failed: ") + log);
@@ -75,10 +99,12 @@ GLuint compile(GLenum type, const std::string& src) {
     return sh;
 }
 
-struct Program {
+struct Program
+{
     GLuint id = 0;
     std::unordered_map<std::string, GLint> loc;
-    void build(const std::string& vs, const std::string& fs) {
+    void build(const std::string& vs, const std::string& fs)
+    {
         GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs);
         id = glCreateProgram();
         glAttachShader(id, v);
@@ -88,29 +114,36 @@ struct Program {
         glGetProgramiv(id, GL_LINK_STATUS, &ok);
         glDeleteShader(v);
         glDeleteShader(f);
-        if (!ok) {
+        if (!ok)
+        {
             char log[4096];
             glGetProgramInfoLog(id, sizeof(log), nullptr, log);
             throw std::runtime_error(std::string("program link failed: ") + log);
         }
     }
-    GLint u(const std::string& n) {
+    GLint u(const std::string& n)
+    {
         auto it = loc.find(n);
-        if (it != loc.end()) return it->second;
+        if (it != loc.end())
+            return it->second;
         GLint l = glGetUniformLocation(id, n.c_str());
         loc[n] = l;
         return l;
     }
 };
 
-void setMat4(GLint l, const Mat4& m) {
+void setMat4(GLint l, const Mat4& m)
+{
     float f[16];
-    for (int i = 0; i < 16; ++i) f[i] = float(m.val[i]);
+    for (int i = 0; i < 16; ++i)
+        f[i] = float(m.val[i]);
     glUniformMatrix4fv(l, 1, GL_TRUE, f);  // row-major
 }
-void setMat3(GLint l, const Mat3& m) {
+void setMat3(GLint l, const Mat3& m)
+{
     float f[9];
-    for (int i = 0; i < 9; ++i) f[i] = float(m.val[i]);
+    for (int i = 0; i < 9; ++i)
+        f[i] = float(m.val[i]);
     glUniformMatrix3fv(l, 1, GL_TRUE, f);
 }
 
@@ -264,7 +297,8 @@ void main() {
   oColor = vec4(col, uOpacity * tex.a);
 })";
 
-struct GpuMesh {
+struct GpuMesh
+{
     GLuint vao = 0, vbo = 0, ebo = 0;
     std::vector<GLuint> textures;
     bool used = false;
@@ -272,20 +306,26 @@ struct GpuMesh {
 
 }  // namespace
 
-struct Renderer::Impl {
+struct Renderer::Impl
+{
     EGLDisplay dpy = EGL_NO_DISPLAY;
     EGLContext ctx = EGL_NO_CONTEXT;
     RenderSettings rs;
     int W = 0, H = 0;
     Program geom, shadow, ssao, blur, sky;
     std::map<int, Program> mains;  // key: lights * 4 + shadows * 2 + alpha
-    Program& mainProgram(int lights, bool shadows, bool alpha) {
+    Program& mainProgram(int lights, bool shadows, bool alpha)
+    {
         int key = lights * 4 + (shadows ? 2 : 0) + (alpha ? 1 : 0);
         auto it = mains.find(key);
-        if (it != mains.end()) return it->second;
-        std::string defs = "#version 450 core\n#define NUM_LIGHTS " + std::to_string(lights) + "\n#define MAX_LIGHTS " + std::to_string(kMaxLights) + "\n";
-        if (shadows) defs += "#define SHADOWS 1\n";
-        if (alpha) defs += "#define ALPHA_TEST 1\n";
+        if (it != mains.end())
+            return it->second;
+        std::string defs = "#version 450 core\n#define NUM_LIGHTS " + std::to_string(lights) +
+                           "\n#define MAX_LIGHTS " + std::to_string(kMaxLights) + "\n";
+        if (shadows)
+            defs += "#define SHADOWS 1\n";
+        if (alpha)
+            defs += "#define ALPHA_TEST 1\n";
         Program& p = mains[key];
         p.build(kVS, defs + kMainFS);
         return p;
@@ -310,35 +350,46 @@ struct Renderer::Impl {
     Scene sceneCopy;
     Mat4 proj;
 
-    void makeCurrent() {
-        if (eglGetCurrentContext() != ctx) eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx);
+    void makeCurrent()
+    {
+        if (eglGetCurrentContext() != ctx)
+            eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx);
     }
-    GpuMesh& upload(const std::shared_ptr<Mesh>& m) {
+    GpuMesh& upload(const std::shared_ptr<Mesh>& m)
+    {
         auto it = gpu.find(m.get());
-        if (it != gpu.end()) return it->second;
+        if (it != gpu.end())
+            return it->second;
         GpuMesh g;
         glGenVertexArrays(1, &g.vao);
         glBindVertexArray(g.vao);
         glGenBuffers(1, &g.vbo);
         glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(m->vertices.size() * sizeof(float)), m->vertices.data(), GL_STATIC_DRAW);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(m->vertices.size() * sizeof(float)), m->vertices.data(),
+                     GL_STATIC_DRAW);
         glGenBuffers(1, &g.ebo);
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
-        glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(m->indices.size() * sizeof(uint32_t)), m->indices.data(), GL_STATIC_DRAW);
-        for (int a = 0; a < 3; ++a) glEnableVertexAttribArray(GLuint(a));
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(m->indices.size() * sizeof(uint32_t)),
+                     m->indices.data(), GL_STATIC_DRAW);
+        for (int a = 0; a < 3; ++a)
+            glEnableVertexAttribArray(GLuint(a));
         glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 32, reinterpret_cast<void*>(0));
         glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 32, reinterpret_cast<void*>(12));
         glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 32, reinterpret_cast<void*>(24));
         glBindVertexArray(0);
-        for (const cv::Mat& img : m->textures) {
+        for (const cv::Mat& img : m->textures)
+        {
             cv::Mat rgba;
-            if (img.channels() == 4) cv::cvtColor(img, rgba, cv::COLOR_BGRA2RGBA);
-            else cv::cvtColor(img, rgba, cv::COLOR_BGR2RGBA);
+            if (img.channels() == 4)
+                cv::cvtColor(img, rgba, cv::COLOR_BGRA2RGBA);
+            else
+                cv::cvtColor(img, rgba, cv::COLOR_BGR2RGBA);
             GLuint t;
             glGenTextures(1, &t);
             glBindTexture(GL_TEXTURE_2D, t);
             glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-            glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, rgba.cols, rgba.rows, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba.ptr());
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, rgba.cols, rgba.rows, 0, GL_RGBA,
+                         GL_UNSIGNED_BYTE, rgba.ptr());
             glGenerateMipmap(GL_TEXTURE_2D);
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -349,58 +400,77 @@ struct Renderer::Impl {
         keepAlive.push_back(m);
         return gpu.emplace(m.get(), g).first->second;
     }
-    void release(GpuMesh& g) {
+    void release(GpuMesh& g)
+    {
         glDeleteVertexArrays(1, &g.vao);
         glDeleteBuffers(1, &g.vbo);
         glDeleteBuffers(1, &g.ebo);
-        if (!g.textures.empty()) glDeleteTextures(GLsizei(g.textures.size()), g.textures.data());
+        if (!g.textures.empty())
+            glDeleteTextures(GLsizei(g.textures.size()), g.textures.data());
     }
-    void sortFor(const Mat4& pose) {
+    void sortFor(const Mat4& pose)
+    {
         const Vec3 c(pose(0, 3), pose(1, 3), pose(2, 3));
         std::vector<std::pair<double, size_t>> k;
-        for (size_t i = 0; i < scene->instances.size(); ++i) {
+        for (size_t i = 0; i < scene->instances.size(); ++i)
+        {
             const Instance& in = scene->instances[i];
             double d = in.item < 0 ? 1e6 + double(i) : cv::norm(in.center - c);
             k.push_back({d, i});
         }
         std::sort(k.begin(), k.end());
         order.clear();
-        for (auto& x : k) order.push_back(x.second);
+        for (auto& x : k)
+            order.push_back(x.second);
     }
     // mode 0: geometry, 1: shadow, 2: main opaque, 3: main transparent, 4: main alpha-tested
-    void drawScene(Program& p, int mode) {
-        if (order.size() != scene->instances.size()) {
+    void drawScene(Program& p, int mode)
+    {
+        if (order.size() != scene->instances.size())
+        {
             order.resize(scene->instances.size());
-            for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+            for (size_t i = 0; i < order.size(); ++i)
+                order[i] = i;
         }
-        for (size_t oi : order) {
+        for (size_t oi : order)
+        {
             const Instance& in = scene->instances[oi];
-            if (!in.mesh || (mode == 1 && !in.castShadow)) continue;
+            if (!in.mesh || (mode == 1 && !in.castShadow))
+                continue;
             GpuMesh& g = gpu.at(in.mesh.get());
             setMat4(p.u("uModel"), in.model);
-            if (mode != 1) {
-                Mat3 R(in.model(0, 0), in.model(0, 1), in.model(0, 2), in.model(1, 0), in.model(1, 1), in.model(1, 2),
-                       in.model(2, 0), in.model(2, 1), in.model(2, 2));
+            if (mode != 1)
+            {
+                Mat3 R(in.model(0, 0), in.model(0, 1), in.model(0, 2), in.model(1, 0), in.model(1, 1),
+                       in.model(1, 2), in.model(2, 0), in.model(2, 1), in.model(2, 2));
                 setMat3(p.u("uNormalMat"), R.inv().t());
             }
-            if (mode == 0) glUniform1ui(p.u("uId"), in.id);
+            if (mode == 0)
+                glUniform1ui(p.u("uId"), in.id);
             glBindVertexArray(g.vao);
-            for (const MeshGroup& grp : in.mesh->groups) {
+            for (const MeshGroup& grp : in.mesh->groups)
+            {
                 const Material& mat = in.mesh->materials[size_t(grp.material)];
                 bool transparent = mat.opacity < 0.95f;
                 bool hasTex0 = mat.texture >= 0 && size_t(mat.texture) < g.textures.size();
                 bool cut = hasTex0 && mat.alphaTest;
-                if (mode == 2 && (transparent || cut)) continue;
-                if (mode == 4 && (transparent || !cut)) continue;
-                if (mode == 3 && !transparent) continue;
-                if ((mode == 0 || mode == 1) && mat.opacity < 0.5f) continue;
+                if (mode == 2 && (transparent || cut))
+                    continue;
+                if (mode == 4 && (transparent || !cut))
+                    continue;
+                if (mode == 3 && !transparent)
+                    continue;
+                if ((mode == 0 || mode == 1) && mat.opacity < 0.5f)
+                    continue;
                 bool hasTex = mat.texture >= 0 && size_t(mat.texture) < g.textures.size();
                 glActiveTexture(GL_TEXTURE0);
                 glBindTexture(GL_TEXTURE_2D, hasTex ? g.textures[size_t(mat.texture)] : whiteTex);
                 glUniform1i(p.u("uAlphaTest"), hasTex && mat.alphaTest ? 1 : 0);
-                if (mode >= 2) {
+                if (mode >= 2)
+                {
                     glUniform1i(p.u("uHasTex"), hasTex ? 1 : 0);
-                    glUniform3f(p.u("uKd"), std::pow(std::max(mat.kd[0], 0.f), 2.2f), std::pow(std::max(mat.kd[1], 0.f), 2.2f),
+                    glUniform3f(p.u("uKd"), std::pow(std::max(mat.kd[0], 0.f), 2.2f),
+                                std::pow(std::max(mat.kd[1], 0.f), 2.2f),
                                 std::pow(std::max(mat.kd[2], 0.f), 2.2f));
                     glUniform3f(p.u("uKs"), mat.ks[0], mat.ks[1], mat.ks[2]);
                     glUniform3f(p.u("uKe"), mat.ke[0], mat.ke[1], mat.ke[2]);
@@ -415,7 +485,8 @@ struct Renderer::Impl {
     }
 };
 
-static GLuint makeTex(GLenum internal, int w, int h, GLenum filter = GL_NEAREST) {
+static GLuint makeTex(GLenum internal, int w, int h, GLenum filter = GL_NEAREST)
+{
     GLuint t;
     glGenTextures(1, &t);
     glBindTexture(GL_TEXTURE_2D, t);
@@ -427,31 +498,45 @@ static GLuint makeTex(GLenum internal, int w, int h, GLenum filter = GL_NEAREST)
     return t;
 }
 
-static void checkFbo(const char* what) {
+static void checkFbo(const char* what)
+{
     GLenum st = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-    if (st != GL_FRAMEBUFFER_COMPLETE) throw std::runtime_error(std::string("incomplete framebuffer: ") + what);
+    if (st != GL_FRAMEBUFFER_COMPLETE)
+        throw std::runtime_error(std::string("incomplete framebuffer: ") + what);
 }
 
-bool Renderer::available(std::string* why) {
+bool Renderer::available(std::string* why)
+{
     std::string w;
     EGLDisplay d = eglDisplay(&w);
-    if (why) *why = w;
+    if (why)
+        *why = w;
     return d != EGL_NO_DISPLAY;
 }
 
-Renderer::Renderer(const Intrinsics& K, const RenderSettings& rs) : K_(K), impl_(new Impl) {
+Renderer::Renderer(const Intrinsics& K, const RenderSettings& rs) : K_(K), impl_(new Impl)
+{
     Impl& I = *impl_;
     I.rs = rs;
     I.W = K.width;
     I.H = K.height;
     std::string why;
     I.dpy = eglDisplay(&why);
-    if (I.dpy == EGL_NO_DISPLAY) throw std::runtime_error(why);
-    if (!eglBindAPI(EGL_OPENGL_API)) throw std::runtime_error(std::string("eglBindAPI(OpenGL) failed; ") + kInstall);
-    const EGLint attrs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                            EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+    if (I.dpy == EGL_NO_DISPLAY)
+        throw std::runtime_error(why);
+    if (!eglBindAPI(EGL_OPENGL_API))
+        throw std::runtime_error(std::string("eglBindAPI(OpenGL) failed; ") + kInstall);
+    const EGLint attrs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                            4,
+                            EGL_CONTEXT_MINOR_VERSION,
+                            5,
+                            EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                            EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                            EGL_NONE};
     I.ctx = eglCreateContext(I.dpy, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attrs);
-    if (I.ctx == EGL_NO_CONTEXT) throw std::runtime_error(std::string("cannot create an OpenGL 4.5 core context (configless); ") + kInstall);
+    if (I.ctx == EGL_NO_CONTEXT)
+        throw std::runtime_error(std::string("cannot create an OpenGL 4.5 core context (configless); ") +
+                                 kInstall);
     I.makeCurrent();
 
     I.geom.build(kVS, kGeomFS);
@@ -531,28 +616,32 @@ Renderer::Renderer(const Intrinsics& K, const RenderSettings& rs) : K_(K), impl_
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    if (glGetError() != GL_NO_ERROR) throw std::runtime_error("OpenGL error during renderer setup");
+    if (glGetError() != GL_NO_ERROR)
+        throw std::runtime_error("OpenGL error during renderer setup");
 
     // Reversed-Z projection from the intrinsics (view frame = OpenCV camera frame).
     const double n = 0.02;
-    I.proj = Mat4(2 * K.fx / W, 0, 2 * (K.cx + 0.5) / W - 1, 0,
-                  0, 2 * K.fy / H, 2 * (K.cy + 0.5) / H - 1, 0,
-                  0, 0, 0, n,
-                  0, 0, 1, 0);
+    I.proj = Mat4(2 * K.fx / W, 0, 2 * (K.cx + 0.5) / W - 1, 0, 0, 2 * K.fy / H, 2 * (K.cy + 0.5) / H - 1, 0,
+                  0, 0, 0, n, 0, 0, 1, 0);
 }
 
-Renderer::~Renderer() {
-    if (!impl_) return;
+Renderer::~Renderer()
+{
+    if (!impl_)
+        return;
     Impl& I = *impl_;
-    if (I.ctx != EGL_NO_CONTEXT) {
+    if (I.ctx != EGL_NO_CONTEXT)
+    {
         I.makeCurrent();
-        for (auto& kv : I.gpu) I.release(kv.second);
+        for (auto& kv : I.gpu)
+            I.release(kv.second);
         eglMakeCurrent(I.dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         eglDestroyContext(I.dpy, I.ctx);
     }
 }
 
-std::string Renderer::glRenderer() const {
+std::string Renderer::glRenderer() const
+{
     impl_->makeCurrent();
     const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     const char* v = reinterpret_cast<const char*>(glGetString(GL_VERSION));
@@ -560,43 +649,60 @@ std::string Renderer::glRenderer() const {
 }
 
 // Light "camera": looks along `forward` (OpenCV-style frame), perspective with depth in [0, 1].
-static Mat4 lightViewProj(const Vec3& pos, const Vec3& forward, double fovDeg, double nearZ, double farZ) {
+static Mat4 lightViewProj(const Vec3& pos, const Vec3& forward, double fovDeg, double nearZ, double farZ)
+{
     Vec3 z = forward / cv::norm(forward);
     Vec3 helper = std::abs(z[2]) > 0.9 ? Vec3(1, 0, 0) : Vec3(0, 0, 1);
     Vec3 x = z.cross(helper);
     x /= cv::norm(x);
     Vec3 y = z.cross(x);
-    Mat4 view(x[0], x[1], x[2], -x.dot(pos), y[0], y[1], y[2], -y.dot(pos), z[0], z[1], z[2], -z.dot(pos), 0, 0, 0, 1);
+    Mat4 view(x[0], x[1], x[2], -x.dot(pos), y[0], y[1], y[2], -y.dot(pos), z[0], z[1], z[2], -z.dot(pos), 0,
+              0, 0, 1);
     double t = 1.0 / std::tan(fovDeg * CV_PI / 360.0);
     double a = farZ / (farZ - nearZ), b = -farZ * nearZ / (farZ - nearZ);
     Mat4 P(t, 0, 0, 0, 0, t, 0, 0, 0, 0, a, b, 0, 0, 1, 0);
     return P * view;
 }
 
-void Renderer::setScene(const Scene& scene, Library* lib) {
+void Renderer::setScene(const Scene& scene, Library* lib)
+{
     Impl& I = *impl_;
     I.makeCurrent();
     I.sceneCopy = scene;
     I.scene = &I.sceneCopy;
     I.order.clear();
-    for (auto& kv : I.gpu) kv.second.used = false;
+    for (auto& kv : I.gpu)
+        kv.second.used = false;
     for (const Instance& in : I.scene->instances)
-        if (in.mesh) I.upload(in.mesh).used = true;
+        if (in.mesh)
+            I.upload(in.mesh).used = true;
     // Evict meshes not used by this scene when the cache grows large.
-    if (I.gpu.size() > 400) {
-        for (auto it = I.gpu.begin(); it != I.gpu.end();) {
-            if (!it->second.used) { I.release(it->second); it = I.gpu.erase(it); }
-            else ++it;
+    if (I.gpu.size() > 400)
+    {
+        for (auto it = I.gpu.begin(); it != I.gpu.end();)
+        {
+            if (!it->second.used)
+            {
+                I.release(it->second);
+                it = I.gpu.erase(it);
+            }
+            else
+                ++it;
         }
         std::vector<std::shared_ptr<Mesh>> keep;
-        for (auto& m : I.keepAlive) if (I.gpu.count(m.get())) keep.push_back(m);
+        for (auto& m : I.keepAlive)
+            if (I.gpu.count(m.get()))
+                keep.push_back(m);
         I.keepAlive.swap(keep);
     }
     // HDRI for the window views.
-    if (lib && scene.hdri >= 0 && I.hdriLoaded != scene.hdri) {
+    if (lib && scene.hdri >= 0 && I.hdriLoaded != scene.hdri)
+    {
         cv::Mat h = lib->hdri(scene.hdri);
-        if (!h.empty()) {
-            if (!I.hdriTex) glGenTextures(1, &I.hdriTex);
+        if (!h.empty())
+        {
+            if (!I.hdriTex)
+                glGenTextures(1, &I.hdriTex);
             glBindTexture(GL_TEXTURE_2D, I.hdriTex);
             glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
             glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB16F, h.cols, h.rows, 0, GL_RGB, GL_FLOAT, h.ptr());
@@ -608,7 +714,8 @@ void Renderer::setScene(const Scene& scene, Library* lib) {
         }
     }
     // Shadow maps: one perspective map per light, looking down from the ceiling or into the room.
-    if (!I.rs.shadows) return;
+    if (!I.rs.shadows)
+        return;
     glUseProgram(I.shadow.id);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
@@ -617,11 +724,14 @@ void Renderer::setScene(const Scene& scene, Library* lib) {
     glBindFramebuffer(GL_FRAMEBUFFER, I.sFbo);
     glViewport(0, 0, I.rs.shadowSize, I.rs.shadowSize);
     const Vec3 centre(scene.roomW / 2, scene.roomL / 2, 0.8);
-    for (size_t i = 0; i < std::min<size_t>(kMaxLights, scene.lights.size()); ++i) {
+    for (size_t i = 0; i < std::min<size_t>(kMaxLights, scene.lights.size()); ++i)
+    {
         const Light& L = scene.lights[i];
-        if (!L.shadow) continue;
+        if (!L.shadow)
+            continue;
         Vec3 fwd = centre - L.position;
-        if (L.position[2] > scene.roomH - 0.6) fwd = Vec3(0.001, 0.0007, -1);
+        if (L.position[2] > scene.roomH - 0.6)
+            fwd = Vec3(0.001, 0.0007, -1);
         I.lightVP[i] = lightViewProj(L.position, fwd, 125.0, 0.05, 20.0);
         glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, I.shadowArr, 0, GLint(i));
         glDrawBuffer(GL_NONE);
@@ -635,17 +745,21 @@ void Renderer::setScene(const Scene& scene, Library* lib) {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
-static Mat4 viewFromPose(const Mat4& T) {
+static Mat4 viewFromPose(const Mat4& T)
+{
     Mat3 R(T(0, 0), T(0, 1), T(0, 2), T(1, 0), T(1, 1), T(1, 2), T(2, 0), T(2, 1), T(2, 2));
     Vec3 t(T(0, 3), T(1, 3), T(2, 3));
     Mat3 Rt = R.t();
     Vec3 ti = -(Rt * t);
-    return Mat4(Rt(0, 0), Rt(0, 1), Rt(0, 2), ti[0], Rt(1, 0), Rt(1, 1), Rt(1, 2), ti[1], Rt(2, 0), Rt(2, 1), Rt(2, 2), ti[2], 0, 0, 0, 1);
+    return Mat4(Rt(0, 0), Rt(0, 1), Rt(0, 2), ti[0], Rt(1, 0), Rt(1, 1), Rt(1, 2), ti[1], Rt(2, 0), Rt(2, 1),
+                Rt(2, 2), ti[2], 0, 0, 0, 1);
 }
 
-void Renderer::renderGeometry(const Mat4& pose, RenderOutput& out) {
+void Renderer::renderGeometry(const Mat4& pose, RenderOutput& out)
+{
     Impl& I = *impl_;
-    if (!I.scene) throw std::runtime_error("Renderer: setScene first");
+    if (!I.scene)
+        throw std::runtime_error("Renderer: setScene first");
     I.makeCurrent();
     const Mat4 view = viewFromPose(pose);
     I.sortFor(pose);
@@ -673,12 +787,15 @@ void Renderer::renderGeometry(const Mat4& pose, RenderOutput& out) {
     glReadPixels(0, 0, I.W, I.H, GL_RED, GL_FLOAT, out.depth.ptr());
     glReadBuffer(GL_COLOR_ATTACHMENT1);
     glReadPixels(0, 0, I.W, I.H, GL_RED_INTEGER, GL_UNSIGNED_INT, out.instance.ptr());
-    if (glGetError() != GL_NO_ERROR) throw std::runtime_error("OpenGL error in the geometry pass");
+    if (glGetError() != GL_NO_ERROR)
+        throw std::runtime_error("OpenGL error in the geometry pass");
 }
 
-void Renderer::renderColor(const Mat4& pose, RenderOutput& out) {
+void Renderer::renderColor(const Mat4& pose, RenderOutput& out)
+{
     Impl& I = *impl_;
-    if (!I.scene) throw std::runtime_error("Renderer: setScene first");
+    if (!I.scene)
+        throw std::runtime_error("Renderer: setScene first");
     I.makeCurrent();
     const Scene& S = *I.scene;
     const Mat4 view = viewFromPose(pose);
@@ -686,7 +803,8 @@ void Renderer::renderColor(const Mat4& pose, RenderOutput& out) {
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
     glBindVertexArray(I.emptyVao);
-    if (I.rs.ssao) {
+    if (I.rs.ssao)
+    {
         glBindFramebuffer(GL_FRAMEBUFFER, I.aoFbo);
         glViewport(0, 0, I.W, I.H);
         glUseProgram(I.ssao.id);
@@ -713,7 +831,8 @@ void Renderer::renderColor(const Mat4& pose, RenderOutput& out) {
     glBindFramebuffer(GL_FRAMEBUFFER, I.mFbo);
     glViewport(0, 0, I.W, I.H);
     glUseProgram(I.sky.id);
-    Mat3 Rwc(pose(0, 0), pose(0, 1), pose(0, 2), pose(1, 0), pose(1, 1), pose(1, 2), pose(2, 0), pose(2, 1), pose(2, 2));
+    Mat3 Rwc(pose(0, 0), pose(0, 1), pose(0, 2), pose(1, 0), pose(1, 1), pose(1, 2), pose(2, 0), pose(2, 1),
+             pose(2, 2));
     setMat3(I.sky.u("uRwc"), Rwc);
     glUniform4f(I.sky.u("uK"), K[0], K[1], K[2], K[3]);
     bool hdri = S.hdri >= 0 && I.hdriLoaded == S.hdri;
@@ -733,31 +852,34 @@ void Renderer::renderColor(const Mat4& pose, RenderOutput& out) {
     glClear(GL_DEPTH_BUFFER_BIT);
     I.sortFor(pose);
     auto setup = [&](Program& P) {
-    glUseProgram(P.id);
-    setMat4(P.u("uView"), view);
-    setMat4(P.u("uProj"), I.proj);
-    glUniform3f(P.u("uCamPos"), float(pose(0, 3)), float(pose(1, 3)), float(pose(2, 3)));
-    const int nl = int(std::min<size_t>(kMaxLights, S.lights.size()));
-    glUniform1i(P.u("uNumLights"), nl);
-    for (int i = 0; i < nl; ++i) {
-        const std::string s = "[" + std::to_string(i) + "]";
-        const Light& L = S.lights[size_t(i)];
-        glUniform3f(P.u("uLightPos" + s), float(L.position[0]), float(L.position[1]), float(L.position[2]));
-        glUniform3f(P.u("uLightCol" + s), L.color[0] * L.intensity, L.color[1] * L.intensity, L.color[2] * L.intensity);
-        glUniform1i(P.u("uLightShadow" + s), (L.shadow && I.rs.shadows) ? 1 : 0);
-        setMat4(P.u("uLightVP" + s), I.lightVP[size_t(i)]);
-    }
-    glActiveTexture(GL_TEXTURE2);
-    glBindTexture(GL_TEXTURE_2D_ARRAY, I.shadowArr);
-    glUniform1i(P.u("uShadow"), 2);
-    glUniform1f(P.u("uShadowTexel"), 1.f / float(I.rs.shadowSize));
-    glUniform3f(P.u("uAmbSky"), S.ambientSky[0], S.ambientSky[1], S.ambientSky[2]);
-    glUniform3f(P.u("uAmbGround"), S.ambientGround[0], S.ambientGround[1], S.ambientGround[2]);
-    glActiveTexture(GL_TEXTURE1);
-    glBindTexture(GL_TEXTURE_2D, I.aoTex2);
-    glUniform1i(P.u("uAO"), 1);
-    glUniform1i(P.u("uUseAO"), I.rs.ssao ? 1 : 0);
-    glUniform1i(P.u("uTex"), 0);
+        glUseProgram(P.id);
+        setMat4(P.u("uView"), view);
+        setMat4(P.u("uProj"), I.proj);
+        glUniform3f(P.u("uCamPos"), float(pose(0, 3)), float(pose(1, 3)), float(pose(2, 3)));
+        const int nl = int(std::min<size_t>(kMaxLights, S.lights.size()));
+        glUniform1i(P.u("uNumLights"), nl);
+        for (int i = 0; i < nl; ++i)
+        {
+            const std::string s = "[" + std::to_string(i) + "]";
+            const Light& L = S.lights[size_t(i)];
+            glUniform3f(P.u("uLightPos" + s), float(L.position[0]), float(L.position[1]),
+                        float(L.position[2]));
+            glUniform3f(P.u("uLightCol" + s), L.color[0] * L.intensity, L.color[1] * L.intensity,
+                        L.color[2] * L.intensity);
+            glUniform1i(P.u("uLightShadow" + s), (L.shadow && I.rs.shadows) ? 1 : 0);
+            setMat4(P.u("uLightVP" + s), I.lightVP[size_t(i)]);
+        }
+        glActiveTexture(GL_TEXTURE2);
+        glBindTexture(GL_TEXTURE_2D_ARRAY, I.shadowArr);
+        glUniform1i(P.u("uShadow"), 2);
+        glUniform1f(P.u("uShadowTexel"), 1.f / float(I.rs.shadowSize));
+        glUniform3f(P.u("uAmbSky"), S.ambientSky[0], S.ambientSky[1], S.ambientSky[2]);
+        glUniform3f(P.u("uAmbGround"), S.ambientGround[0], S.ambientGround[1], S.ambientGround[2]);
+        glActiveTexture(GL_TEXTURE1);
+        glBindTexture(GL_TEXTURE_2D, I.aoTex2);
+        glUniform1i(P.u("uAO"), 1);
+        glUniform1i(P.u("uUseAO"), I.rs.ssao ? 1 : 0);
+        glUniform1i(P.u("uTex"), 0);
     };
     const int nLights = int(std::min<size_t>(kMaxLights, S.lights.size()));
     Program& P = I.mainProgram(std::max(1, nLights), I.rs.shadows, false);
@@ -782,7 +904,8 @@ void Renderer::renderColor(const Mat4& pose, RenderOutput& out) {
     glReadBuffer(GL_COLOR_ATTACHMENT0);
     glReadPixels(0, 0, I.W, I.H, GL_RGB, GL_FLOAT, out.color.ptr());
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    if (glGetError() != GL_NO_ERROR) throw std::runtime_error("OpenGL error in the colour pass");
+    if (glGetError() != GL_NO_ERROR)
+        throw std::runtime_error("OpenGL error in the colour pass");
 }
 
 }  // namespace synth

@@ -12,15 +12,29 @@
 namespace synth {
 namespace room {
 
-Scene Builder::build(const SceneOptions& opt) {
+Scene Builder::build(const SceneOptions& opt)
+{
     const std::vector<RoomType>& types = roomTypes();
     const RoomType* type = &types[0];
-    if (opt.roomType.empty()) {
+    if (opt.roomType.empty())
+    {
         double u = rng_.uniform(), acc = 0;
-        for (const RoomType& t : types) { acc += t.weight; if (u < acc) { type = &t; break; } }
-    } else {
+        for (const RoomType& t : types)
+        {
+            acc += t.weight;
+            if (u < acc)
+            {
+                type = &t;
+                break;
+            }
+        }
+    }
+    else
+    {
         type = findRoomType(opt.roomType);
-        if (!type) throw std::runtime_error("unknown room type '" + opt.roomType + "': choose one of " + roomTypeNames());
+        if (!type)
+            throw std::runtime_error("unknown room type '" + opt.roomType + "': choose one of " +
+                                     roomTypeNames());
     }
     sc_ = Scene();
     sc_.roomType = type->name;
@@ -30,24 +44,31 @@ Scene Builder::build(const SceneOptions& opt) {
     auto draw = [&](const PlanRange& r) { return r.skewed ? skewed(r.lo, r.hi) : rng_.uniform(r.lo, r.hi); };
     W_ = draw(type->width);
     L_ = draw(type->length);
-    if (rng_.chance(0.5)) std::swap(W_, L_);
+    if (rng_.chance(0.5))
+        std::swap(W_, L_);
     H_ = skewed(2.4, 3.2);
-    sc_.roomW = W_; sc_.roomL = L_; sc_.roomH = H_;
+    sc_.roomW = W_;
+    sc_.roomL = L_;
+    sc_.roomH = H_;
     texSeed_ = rng_.next();
     walls_ = wallDefs(W_, L_);
-    addOpenings(1 + (rng_.chance(0.15) ? 1 : 0), type->fewWindows ? rng_.randint(2) : 1 + rng_.randint(2) - (rng_.chance(0.15) ? 1 : 0));
+    addOpenings(1 + (rng_.chance(0.15) ? 1 : 0),
+                type->fewWindows ? rng_.randint(2) : 1 + rng_.randint(2) - (rng_.chance(0.15) ? 1 : 0));
     addSpaces(*type);
     (this->*(type->furnish))();
-    for (const SpacePlan& sp : spaces_) furnishSpace(sp);
+    for (const SpacePlan& sp : spaces_)
+        furnishSpace(sp);
     clutter(*type);
     decorate(*type);
     shell();
     lights();
-    for (const Placed& p : placed_) {
+    for (const Placed& p : placed_)
+    {
         const FurnitureItem& f = lib_.items[size_t(p.item)];
         Instance in;
         in.mesh = lib_.mesh(p.item);
-        if (!in.mesh) continue;
+        if (!in.mesh)
+            continue;
         in.model = placeMatrix(p.pos, p.yaw);
         in.id = nextId_++;
         in.label = roleName(f.role);
@@ -58,7 +79,8 @@ Scene Builder::build(const SceneOptions& opt) {
         in.castShadow = !(f.role == Role::CeilingLamp);
         sc_.instances.push_back(in);
     }
-    if (lib_.hdriCount() > 0) {
+    if (lib_.hdriCount() > 0)
+    {
         sc_.hdri = rng_.randint(int(lib_.hdriCount()));
         sc_.hdriYaw = rng_.uniform(0, 2 * CV_PI);
     }
@@ -67,24 +89,33 @@ Scene Builder::build(const SceneOptions& opt) {
 
 }  // namespace room
 
-Scene buildScene(Library& lib, uint64_t seed, const SceneOptions& opt) {
+Scene buildScene(Library& lib, uint64_t seed, const SceneOptions& opt)
+{
     room::Builder b(lib, seed);
     return b.build(opt);
 }
 
-Scene emptyRoom(double w, double l, double h) {
+Scene emptyRoom(double w, double l, double h)
+{
     Scene s;
     s.roomType = "empty";
-    s.roomW = w; s.roomL = l; s.roomH = h;
+    s.roomW = w;
+    s.roomL = l;
+    s.roomH = h;
     Surface plain;
     plain.texture = cv::Mat(4, 4, CV_8UC3, cv::Scalar(200, 200, 200));
     auto add = [&](std::shared_ptr<Mesh> m, const std::string& label, uint32_t id) {
-        Instance in; in.mesh = std::move(m); in.id = id; in.label = label; s.instances.push_back(in);
+        Instance in;
+        in.mesh = std::move(m);
+        in.id = id;
+        in.label = label;
+        s.instances.push_back(in);
     };
     add(planeMesh(plain, w, l, 0.0, true), "floor", 1);
     add(planeMesh(plain, w, l, h, false), "ceiling", 2);
     auto walls = wallDefs(w, l);
-    for (int i = 0; i < 4; ++i) add(wallMesh(plain, walls[size_t(i)], h, {}, 0.1), "wall", uint32_t(3 + i));
+    for (int i = 0; i < 4; ++i)
+        add(wallMesh(plain, walls[size_t(i)], h, {}, 0.1), "wall", uint32_t(3 + i));
     Light L;
     L.position = Vec3(w / 2, l / 2, h - 0.1);
     s.lights.push_back(L);

@@ -7,41 +7,46 @@
 #include <algorithm>
 #include <cmath>
 
-namespace synth {
-namespace room {
+namespace synth { namespace room {
 
 // Linear-RGB colour of a light of colour temperature `kelvin` (2700-6500 K), normalised to a red of 1:
 // the blackbody colours of the usual 8-bit sRGB table (2700 K: 255,169,87 ... 6500 K: 255,249,253),
 // linearised and interpolated.
-cv::Vec3f kelvinColor(double kelvin) {
+cv::Vec3f kelvinColor(double kelvin)
+{
     static const double K[] = {2700, 3000, 3500, 4000, 5000, 6500};
     static const double G[] = {169, 180, 196, 209, 228, 249}, B[] = {87, 107, 137, 163, 206, 253};
     kelvin = std::clamp(kelvin, K[0], K[5]);
     int i = 0;
-    while (i < 4 && kelvin > K[i + 1]) ++i;
+    while (i < 4 && kelvin > K[i + 1])
+        ++i;
     const double t = (kelvin - K[i]) / (K[i + 1] - K[i]);
     auto lin = [](double v) { return std::pow(v / 255.0, 2.2); };
     return cv::Vec3f(1.f, float(lin(G[i] + t * (G[i + 1] - G[i]))), float(lin(B[i] + t * (B[i + 1] - B[i]))));
 }
 
-void Builder::lights() {
+void Builder::lights()
+{
     // Ceiling lamps along the room's long side, a light in each space behind an opening, daylight
     // at a window; at most kMaxLights in all. Colour temperatures vary by lamp (2700-4500 K).
     const double area = W_ * L_;
     bool window = false;
-    for (const Opening& o : openings_) window = window || !o.door;
+    for (const Opening& o : openings_)
+        window = window || !o.door;
     int nCeil = area > 40 ? 2 + (rng_.chance(0.4) ? 1 : 0) : (area > 16 && rng_.chance(0.5)) ? 2 : 1;
     nCeil = std::max(1, std::min(nCeil, kMaxLights - int(spaces_.size()) - (window ? 1 : 0)));
     const double lampKelvin = rng_.uniform(2700, 4500);
     const bool alongX = W_ > L_;
-    for (int i = 0; i < nCeil; ++i) {
+    for (int i = 0; i < nCeil; ++i)
+    {
         const double f = (i + 0.5) / nCeil;
         Vec3 pos(alongX ? W_ * f : W_ / 2, alongX ? L_ / 2 : L_ * f, 0);
         pos[0] += rng_.uniform(-0.3, 0.3);
         pos[1] += rng_.uniform(-0.3, 0.3);
         int item = rng_.chance(0.85) ? pickItem(Role::CeilingLamp, 1.2, 1.2, std::min(0.9, H_ - 1.9)) : -1;
         double bottom = H_ - 0.05;
-        if (item >= 0) {
+        if (item >= 0)
+        {
             const FurnitureItem& fi = lib_.items[size_t(item)];
             Instance in;
             in.mesh = lib_.mesh(item);
@@ -62,8 +67,10 @@ void Builder::lights() {
         L.intensity = float(rng_.uniform(5.0, 9.0) * std::sqrt(std::max(1.0, area / 16.0)) / nCeil);
         sc_.lights.push_back(L);
     }
-    for (const SpacePlan& sp : spaces_) {
-        if (int(sc_.lights.size()) >= kMaxLights - (window ? 1 : 0)) break;
+    for (const SpacePlan& sp : spaces_)
+    {
+        if (int(sc_.lights.size()) >= kMaxLights - (window ? 1 : 0))
+            break;
         Light L;
         L.position = Vec3(sp.x0 + sp.W / 2, sp.y0 + sp.L / 2, H_ - 0.1);
         L.color = kelvinColor(rng_.uniform(2700, 5000));
@@ -71,11 +78,14 @@ void Builder::lights() {
         sc_.lights.push_back(L);
     }
     // Daylight through a window, if any: a cool light just inside the opening.
-    for (const Opening& o : openings_) {
-        if (o.door || int(sc_.lights.size()) >= kMaxLights) continue;
+    for (const Opening& o : openings_)
+    {
+        if (o.door || int(sc_.lights.size()) >= kMaxLights)
+            continue;
         const WallDef& wd = walls_[size_t(o.wall)];
         Light L;
-        L.position = wd.start + wd.dir * (0.5 * (o.s0 + o.s1)) + wd.n * 0.25 + Vec3(0, 0, 0.5 * (o.z0 + o.z1) + 0.2);
+        L.position =
+            wd.start + wd.dir * (0.5 * (o.s0 + o.s1)) + wd.n * 0.25 + Vec3(0, 0, 0.5 * (o.z0 + o.z1) + 0.2);
         L.color = kelvinColor(rng_.uniform(5500, 6500));
         L.color[2] *= 1.05f;
         L.intensity = float(rng_.uniform(2.0, 7.0));

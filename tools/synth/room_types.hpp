@@ -8,31 +8,32 @@
 #include <string>
 #include <vector>
 
-namespace synth {
-namespace room {
+namespace synth { namespace room {
 
 class Builder;
 
 // A plan dimension in metres: uniform in [lo, hi], or skewed towards lo (lo + (hi - lo) u^1.2),
 // as the sizes of real rooms are.
-struct PlanRange {
+struct PlanRange
+{
     double lo, hi;
     bool skewed;
 };
 
-struct RoomType {
+struct RoomType
+{
     const char* name;
-    double weight;               // share of the rooms drawn when no type is forced
-    PlanRange width, length;     // the plan (swapped half of the time)
-    bool fewWindows;             // 0-1 windows instead of 0-2
-    bool openPlan;               // may continue into an open-plan wing
-    double spaceChance;          // chance of a corridor or a neighbouring room behind an opening
-    int pictureDraws;            // framed pictures: uniform in [0, pictureDraws)
-    double curtainChance;        // per window
-    double clutterPerTop;        // mean small objects per furniture top
-    double bookPileChance;       // per furniture top
-    int floorItems;              // clutter on the floor: uniform in [0, floorItems]
-    float minMedianDepth;        // a view whose median depth is nearer (m) is not kept
+    double weight;  // share of the rooms drawn when no type is forced
+    PlanRange width, length;  // the plan (swapped half of the time)
+    bool fewWindows;  // 0-1 windows instead of 0-2
+    bool openPlan;  // may continue into an open-plan wing
+    double spaceChance;  // chance of a corridor or a neighbouring room behind an opening
+    int pictureDraws;  // framed pictures: uniform in [0, pictureDraws)
+    double curtainChance;  // per window
+    double clutterPerTop;  // mean small objects per furniture top
+    double bookPileChance;  // per furniture top
+    int floorItems;  // clutter on the floor: uniform in [0, floorItems]
+    float minMedianDepth;  // a view whose median depth is nearer (m) is not kept
     void (Builder::*furnish)();  // the recipe
 };
 

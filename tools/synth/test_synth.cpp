@@ -1,3 +1,5 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
 // Tests for tstdepth_synth: catalog parsing, exact metric depth, intrinsics, determinism, end to end.
 #include "room_types.hpp"
 #include "synth.hpp"
@@ -25,30 +27,50 @@ namespace {
 
 const char* kFurnitureDir = "/usr/share/sweethome3d/furniture";
 
-fs::path tempDir(const std::string& name) {
+fs::path tempDir(const std::string& name)
+{
     fs::path p = fs::temp_directory_path() / ("tstdepth_synth_test_" + std::to_string(::getpid())) / name;
     fs::remove_all(p);
     fs::create_directories(p);
     return p;
 }
 
-bool glAvailable() {
+bool glAvailable()
+{
     static int state = -1;
     static std::string why;
-    if (state < 0) {
+    if (state < 0)
+    {
         setenv("LIBGL_ALWAYS_SOFTWARE", "1", 0);
         setenv("LP_NUM_THREADS", "2", 0);
         state = Renderer::available(&why) ? 1 : 0;
-        if (state) {
-            try { Renderer r(Intrinsics::nyu().scaled(64, 48)); } catch (const std::exception& e) { why = e.what(); state = 0; }
+        if (state)
+        {
+            try
+            {
+                Renderer r(Intrinsics::nyu().scaled(64, 48));
+            }
+            catch (const std::exception& e)
+            {
+                why = e.what();
+                state = 0;
+            }
         }
     }
-    if (!state) std::cerr << "[  SKIP    ] EGL/OpenGL unavailable: " << why << "\n";
+    if (!state)
+        std::cerr << "[  SKIP    ] EGL/OpenGL unavailable: " << why << "\n";
     return state == 1;
 }
-#define REQUIRE_GL() do { if (!glAvailable()) GTEST_SKIP() << "EGL surfaceless OpenGL 4.5 is unavailable (install libegl-mesa0 libgl1-mesa-dri)"; } while (0)
+#define REQUIRE_GL()                                                                                         \
+    do                                                                                                       \
+    {                                                                                                        \
+        if (!glAvailable())                                                                                  \
+            GTEST_SKIP()                                                                                     \
+                << "EGL surfaceless OpenGL 4.5 is unavailable (install libegl-mesa0 libgl1-mesa-dri)";       \
+    } while (0)
 
-std::string readFile(const fs::path& p) {
+std::string readFile(const fs::path& p)
+{
     std::ifstream f(p, std::ios::binary);
     std::stringstream ss;
     ss << f.rdbuf();
@@ -56,30 +78,37 @@ std::string readFile(const fs::path& p) {
 }
 
 // Analytic z-depth of the box room [0,W]x[0,L]x[0,H] seen from pose T for pixel (u, v).
-double rayCastBox(const Intrinsics& K, const Mat4& T, double W, double L, double H, int u, int v) {
+double rayCastBox(const Intrinsics& K, const Mat4& T, double W, double L, double H, int u, int v)
+{
     Vec3 dc((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
     Vec3 o(T(0, 3), T(1, 3), T(2, 3));
     Vec3 d(T(0, 0) * dc[0] + T(0, 1) * dc[1] + T(0, 2), T(1, 0) * dc[0] + T(1, 1) * dc[1] + T(1, 2),
            T(2, 0) * dc[0] + T(2, 1) * dc[1] + T(2, 2));
     double best = 1e30;
     const double lo[3] = {0, 0, 0}, hi[3] = {W, L, H};
-    for (int a = 0; a < 3; ++a) {
-        if (std::abs(d[a]) < 1e-12) continue;
-        for (double plane : {lo[a], hi[a]}) {
+    for (int a = 0; a < 3; ++a)
+    {
+        if (std::abs(d[a]) < 1e-12)
+            continue;
+        for (double plane : {lo[a], hi[a]})
+        {
             double t = (plane - o[a]) / d[a];
-            if (t > 0 && t < best) best = t;  // inside a convex box: the nearest positive hit
+            if (t > 0 && t < best)
+                best = t;  // inside a convex box: the nearest positive hit
         }
     }
     return best;  // along d with d_cam.z = 1, so t is the z-depth
 }
 
-void writeZip(const fs::path& path, const std::map<std::string, std::string>& entries) {
+void writeZip(const fs::path& path, const std::map<std::string, std::string>& entries)
+{
     int err = 0;
     zip_t* z = zip_open(path.string().c_str(), ZIP_CREATE | ZIP_TRUNCATE, &err);
     ASSERT_NE(z, nullptr);
     std::vector<std::string> keep;
     keep.reserve(entries.size());
-    for (auto& kv : entries) {
+    for (auto& kv : entries)
+    {
         keep.push_back(kv.second);
         zip_source_t* src = zip_source_buffer(z, keep.back().data(), keep.back().size(), 0);
         ASSERT_GE(zip_file_add(z, kv.first.c_str(), src, ZIP_FL_OVERWRITE), 0);
@@ -89,9 +118,11 @@ void writeZip(const fs::path& path, const std::map<std::string, std::string>& en
 
 }  // namespace
 
-TEST(SynthCatalog, JavaProperties) {
-    std::string text = "# comment\n! also comment\nname=Chaise \\u00e0 bascule\nkey2 : caf\xe9\nlong=a\\\n    b\\\n  c\n"
-                       "sp\\ ace=x\nempty=\n";
+TEST(SynthCatalog, JavaProperties)
+{
+    std::string text =
+        "# comment\n! also comment\nname=Chaise \\u00e0 bascule\nkey2 : caf\xe9\nlong=a\\\n    b\\\n  c\n"
+        "sp\\ ace=x\nempty=\n";
     auto p = parseJavaProperties(text);
     EXPECT_EQ(p["name"], "Chaise \xc3\xa0 bascule");
     EXPECT_EQ(p["key2"], "caf\xc3\xa9");
@@ -101,29 +132,41 @@ TEST(SynthCatalog, JavaProperties) {
     EXPECT_EQ(p.count("# comment"), 0u);
 }
 
-TEST(SynthCatalog, TinyHandMadeSh3f) {
+TEST(SynthCatalog, TinyHandMadeSh3f)
+{
     fs::path dir = tempDir("sh3f");
     // A 2 x 1 x 4 (x, y, z) box OBJ in Sweet Home 3D's frame (y up), with a texture and an MTL.
     std::string obj = "mtllib box.mtl\nusemtl wood\n";
     const double X = 2, Y = 1, Z = 4;
     for (int i = 0; i < 8; ++i)
-        obj += "v " + std::to_string((i & 1) * X) + " " + std::to_string(((i >> 1) & 1) * Y) + " " + std::to_string(((i >> 2) & 1) * Z) + "\n";
+        obj += "v " + std::to_string((i & 1) * X) + " " + std::to_string(((i >> 1) & 1) * Y) + " " +
+               std::to_string(((i >> 2) & 1) * Z) + "\n";
     obj += "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n";
-    const int faces[6][4] = {{1, 3, 4, 2}, {5, 6, 8, 7}, {1, 2, 6, 5}, {3, 7, 8, 4}, {1, 5, 7, 3}, {2, 4, 8, 6}};
-    for (auto& f : faces) obj += "f " + std::to_string(f[0]) + "/1 " + std::to_string(f[1]) + "/2 " + std::to_string(f[2]) + "/3 " + std::to_string(f[3]) + "/4\n";
-    std::string mtl = "newmtl wood\nKd 0.5 0.25 0.1\nKs 0.1 0.1 0.1\nNs 20\nd 1\nmap_Kd C:\\Users\\someone\\tex.png\n";
+    const int faces[6][4] = {{1, 3, 4, 2}, {5, 6, 8, 7}, {1, 2, 6, 5},
+                             {3, 7, 8, 4}, {1, 5, 7, 3}, {2, 4, 8, 6}};
+    for (auto& f : faces)
+        obj += "f " + std::to_string(f[0]) + "/1 " + std::to_string(f[1]) + "/2 " + std::to_string(f[2]) +
+               "/3 " + std::to_string(f[3]) + "/4\n";
+    std::string mtl =
+        "newmtl wood\nKd 0.5 0.25 0.1\nKs 0.1 0.1 0.1\nNs 20\nd 1\nmap_Kd C:\\Users\\someone\\tex.png\n";
     cv::Mat tex(8, 8, CV_8UC3, cv::Scalar(10, 20, 30));
     std::vector<uint8_t> png;
     cv::imencode(".png", tex, png);
     std::string props =
-        "# tiny test catalog\nid=test#tiny\nname=Tiny catalog\nlicense=Creative Commons Attribution 3.0 license\n"
-        "id#1=test#box\nname#1=Rocking chair \\u00e0 bascule\ncategory#1=Living room\nmodel#1=/models/box/box.obj\n"
-        "width#1=50\ndepth#1=40\nheight#1=100\nelevation#1=10\ndropOnTopElevation#1=45\ncreator#1=Jos\xe9\nmovable#1=true\n"
+        "# tiny test catalog\nid=test#tiny\nname=Tiny catalog\nlicense=Creative Commons Attribution 3.0 "
+        "license\n"
+        "id#1=test#box\nname#1=Rocking chair \\u00e0 bascule\ncategory#1=Living "
+        "room\nmodel#1=/models/box/box.obj\n"
+        "width#1=50\ndepth#1=40\nheight#1=100\nelevation#1=10\ndropOnTopElevation#1=45\ncreator#1="
+        "Jos\xe9\nmovable#1=true\n"
         "doorOrWindow#1=false\nmodelRotation#1=1 0 0 0 0 1 0 -1 0\n"
-        "id#2=test#table\nname#2=Dining table\ncategory#2=Kitchen\nmodel#2=/models/box/box.obj\nwidth#2=160\ndepth#2=90\nheight#2=75\n"
+        "id#2=test#table\nname#2=Dining "
+        "table\ncategory#2=Kitchen\nmodel#2=/models/box/box.obj\nwidth#2=160\ndepth#2=90\nheight#2=75\n"
         "creator#2=me\n";
-    writeZip(dir / "tiny.sh3f", {{"PluginFurnitureCatalog.properties", props}, {"models/box/box.obj", obj},
-                                 {"models/box/box.mtl", mtl}, {"models/box/tex.png", std::string(png.begin(), png.end())}});
+    writeZip(dir / "tiny.sh3f", {{"PluginFurnitureCatalog.properties", props},
+                                 {"models/box/box.obj", obj},
+                                 {"models/box/box.mtl", mtl},
+                                 {"models/box/tex.png", std::string(png.begin(), png.end())}});
     auto items = loadFurnitureCatalog((dir / "tiny.sh3f").string());
     ASSERT_EQ(items.size(), 2u);
     const FurnitureItem& a = items[0];
@@ -148,29 +191,41 @@ TEST(SynthCatalog, TinyHandMadeSh3f) {
     ASSERT_TRUE(mesh);
     EXPECT_EQ(mesh->triangles(), 12u);
     // Object frame: x = width, y = depth (centred), z = height from 0.
-    EXPECT_NEAR(mesh->bmin[0], -0.25, 1e-6); EXPECT_NEAR(mesh->bmax[0], 0.25, 1e-6);
-    EXPECT_NEAR(mesh->bmin[1], -0.20, 1e-6); EXPECT_NEAR(mesh->bmax[1], 0.20, 1e-6);
-    EXPECT_NEAR(mesh->bmin[2], 0.0, 1e-6);   EXPECT_NEAR(mesh->bmax[2], 1.0, 1e-6);
+    EXPECT_NEAR(mesh->bmin[0], -0.25, 1e-6);
+    EXPECT_NEAR(mesh->bmax[0], 0.25, 1e-6);
+    EXPECT_NEAR(mesh->bmin[1], -0.20, 1e-6);
+    EXPECT_NEAR(mesh->bmax[1], 0.20, 1e-6);
+    EXPECT_NEAR(mesh->bmin[2], 0.0, 1e-6);
+    EXPECT_NEAR(mesh->bmax[2], 1.0, 1e-6);
     ASSERT_EQ(mesh->textures.size(), 1u);  // Windows absolute path resolved by basename
     EXPECT_EQ(mesh->textures[0].cols, 8);
     ASSERT_FALSE(mesh->materials.empty());
     EXPECT_NEAR(mesh->materials[0].kd[0], 0.5, 1e-6);
     // Normals are unit length and axis-aligned for a box.
-    for (size_t i = 0; i < mesh->vertices.size(); i += 8) {
+    for (size_t i = 0; i < mesh->vertices.size(); i += 8)
+    {
         cv::Vec3d n(mesh->vertices[i + 3], mesh->vertices[i + 4], mesh->vertices[i + 5]);
         EXPECT_NEAR(cv::norm(n), 1.0, 1e-4);
     }
 }
 
-TEST(SynthCatalog, RealCatalogs) {
-    if (!fs::exists(kFurnitureDir)) GTEST_SKIP() << "sweethome3d-furniture not installed";
+TEST(SynthCatalog, RealCatalogs)
+{
+    if (!fs::exists(kFurnitureDir))
+        GTEST_SKIP() << "sweethome3d-furniture not installed";
     AssetPaths ap = AssetPaths::discover(kFurnitureDir);
     ASSERT_GE(ap.furniture.size(), 4u);
     size_t total = 0, beds = 0, sofas = 0, windows = 0;
-    for (const std::string& f : ap.furniture) {
+    for (const std::string& f : ap.furniture)
+    {
         auto items = loadFurnitureCatalog(f);
         total += items.size();
-        for (auto& i : items) { beds += i.role == Role::Bed; sofas += i.role == Role::Sofa; windows += i.role == Role::Window; }
+        for (auto& i : items)
+        {
+            beds += i.role == Role::Bed;
+            sofas += i.role == Role::Sofa;
+            windows += i.role == Role::Window;
+        }
     }
     EXPECT_GT(total, 800u);
     EXPECT_GT(beds, 5u);
@@ -178,7 +233,8 @@ TEST(SynthCatalog, RealCatalogs) {
     EXPECT_GT(windows, 3u);
 }
 
-TEST(SynthDepth, MillimetreEncoding) {
+TEST(SynthDepth, MillimetreEncoding)
+{
     cv::Mat d = (cv::Mat_<float>(1, 5) << 0.f, 1.2344f, 1.2346f, 70.f, -1.f);
     cv::Mat mm = depthToMillimetres(d);
     EXPECT_EQ(mm.type(), CV_16U);
@@ -189,27 +245,33 @@ TEST(SynthDepth, MillimetreEncoding) {
     EXPECT_EQ(mm.at<uint16_t>(4), 0);
 }
 
-TEST(SynthRender, EmptyRoomDepthMatchesRayCasting) {
+TEST(SynthRender, EmptyRoomDepthMatchesRayCasting)
+{
     REQUIRE_GL();
     const Intrinsics K = Intrinsics::nyu();
     const double W = 4.3, L = 5.1, H = 2.7;
     Scene s = emptyRoom(W, L, H);
     Renderer r(K);
     r.setScene(s, nullptr);
-    const Mat4 poses[] = {cameraPose({0.7, 0.9, 1.4}, 0.8, -0.25, 0.0), cameraPose({3.6, 4.2, 1.1}, -2.2, -0.05, 0.04),
-                          cameraPose({2.0, 0.4, 1.7}, 1.57, -0.6, -0.05), cameraPose({0.3, 2.5, 0.9}, 0.05, 0.2, 0.1)};
-    for (const Mat4& T : poses) {
+    const Mat4 poses[] = {cameraPose({0.7, 0.9, 1.4}, 0.8, -0.25, 0.0),
+                          cameraPose({3.6, 4.2, 1.1}, -2.2, -0.05, 0.04),
+                          cameraPose({2.0, 0.4, 1.7}, 1.57, -0.6, -0.05),
+                          cameraPose({0.3, 2.5, 0.9}, 0.05, 0.2, 0.1)};
+    for (const Mat4& T : poses)
+    {
         RenderOutput out;
         r.renderGeometry(T, out);
         double maxErr = 0;
         int bad = 0;
         for (int v = 0; v < K.height; ++v)
-            for (int u = 0; u < K.width; ++u) {
+            for (int u = 0; u < K.width; ++u)
+            {
                 double ref = rayCastBox(K, T, W, L, H, u, v);
                 double got = out.depth.at<float>(v, u);
                 double e = std::abs(got - ref);
                 maxErr = std::max(maxErr, e);
-                if (e > 1e-3) ++bad;
+                if (e > 1e-3)
+                    ++bad;
             }
         EXPECT_EQ(bad, 0);
         EXPECT_LE(maxErr, 1e-3) << "max depth error " << maxErr * 1000 << " mm";
@@ -219,12 +281,14 @@ TEST(SynthRender, EmptyRoomDepthMatchesRayCasting) {
         double maxMm = 0;
         for (int v = 0; v < K.height; v += 3)
             for (int u = 0; u < K.width; u += 3)
-                maxMm = std::max(maxMm, std::abs(mm.at<uint16_t>(v, u) - 1000.0 * rayCastBox(K, T, W, L, H, u, v)));
+                maxMm = std::max(maxMm,
+                                 std::abs(mm.at<uint16_t>(v, u) - 1000.0 * rayCastBox(K, T, W, L, H, u, v)));
         EXPECT_LE(maxMm, 0.5 + 1e-3);
     }
 }
 
-TEST(SynthRender, IntrinsicsRoundTrip) {
+TEST(SynthRender, IntrinsicsRoundTrip)
+{
     REQUIRE_GL();
     // Small camera-facing squares at known 3D points: their pixels' centroid must be the projection
     // of the centre, and the depth written there must be the point's z.
@@ -233,14 +297,20 @@ TEST(SynthRender, IntrinsicsRoundTrip) {
     const Mat4 T = cameraPose({0.5, 0.5, 1.3}, 0.7, -0.1, 0.03);
     const Mat3 R(T(0, 0), T(0, 1), T(0, 2), T(1, 0), T(1, 1), T(1, 2), T(2, 0), T(2, 1), T(2, 2));
     const Vec3 t(T(0, 3), T(1, 3), T(2, 3));
-    std::vector<Vec3> pts = {{0.3, -0.2, 2.0}, {-0.6, 0.4, 3.1}, {0.05, 0.05, 1.2}, {0.9, -0.5, 2.6}, {-0.2, 0.3, 4.0}};
+    std::vector<Vec3> pts = {{0.3, -0.2, 2.0},
+                             {-0.6, 0.4, 3.1},
+                             {0.05, 0.05, 1.2},
+                             {0.9, -0.5, 2.6},
+                             {-0.2, 0.3, 4.0}};
     uint32_t id = 100;
-    for (const Vec3& pc : pts) {
+    for (const Vec3& pc : pts)
+    {
         auto m = std::make_shared<Mesh>();
         m->materials.push_back(Material());
         const double h = 0.04;  // half size (camera frame, facing the camera)
         Vec3 c[4] = {pc + Vec3(-h, -h, 0), pc + Vec3(h, -h, 0), pc + Vec3(h, h, 0), pc + Vec3(-h, h, 0)};
-        for (auto& q : c) m->addVertex(R * q + t, R * Vec3(0, 0, -1), 0, 0);
+        for (auto& q : c)
+            m->addVertex(R * q + t, R * Vec3(0, 0, -1), 0, 0);
         m->indices = {0, 1, 2, 0, 2, 3};
         m->groups.push_back({0, 6, 0});
         m->computeBounds();
@@ -253,11 +323,17 @@ TEST(SynthRender, IntrinsicsRoundTrip) {
     r.setScene(s, nullptr);
     RenderOutput out;
     r.renderGeometry(T, out);
-    for (size_t i = 0; i < pts.size(); ++i) {
+    for (size_t i = 0; i < pts.size(); ++i)
+    {
         double su = 0, sv = 0, n = 0;
         for (int v = 0; v < K.height; ++v)
             for (int u = 0; u < K.width; ++u)
-                if (out.instance.at<int>(v, u) == int(100 + i)) { su += u; sv += v; n += 1; }
+                if (out.instance.at<int>(v, u) == int(100 + i))
+                {
+                    su += u;
+                    sv += v;
+                    n += 1;
+                }
         ASSERT_GT(n, 4) << "square " << i << " not visible";
         cv::Point2d p = K.project(pts[i]);
         EXPECT_NEAR(su / n, p.x, 0.5) << "square " << i;
@@ -273,14 +349,17 @@ TEST(SynthRender, IntrinsicsRoundTrip) {
     EXPECT_NEAR((k2.cx + 0.5) * 2 - 0.5, K.cx, 1e-9);
 }
 
-static int runSynth(const std::string& args) {
+static int runSynth(const std::string& args)
+{
     std::string cmd = std::string(TSTDEPTH_SYNTH_BIN) + " " + args + " --quiet";
     return std::system(cmd.c_str());
 }
 
-TEST(SynthEndToEnd, FewFramesListAndDeterminism) {
+TEST(SynthEndToEnd, FewFramesListAndDeterminism)
+{
     REQUIRE_GL();
-    if (!fs::exists(kFurnitureDir)) GTEST_SKIP() << "sweethome3d-furniture not installed (apt-get install sweethome3d-furniture)";
+    if (!fs::exists(kFurnitureDir))
+        GTEST_SKIP() << "sweethome3d-furniture not installed (apt-get install sweethome3d-furniture)";
     fs::path a = tempDir("run_a"), b = tempDir("run_b"), c = tempDir("run_c");
     ASSERT_EQ(runSynth("--output=" + a.string() + " --count=3 --views-per-scene=2 --seed=11 --threads=2"), 0);
     ASSERT_EQ(runSynth("--output=" + b.string() + " --count=3 --views-per-scene=2 --seed=11 --threads=2"), 0);
@@ -289,7 +368,8 @@ TEST(SynthEndToEnd, FewFramesListAndDeterminism) {
     std::ifstream lf(a / "list.txt");
     std::string rgbRel, depthRel;
     int lines = 0;
-    while (lf >> rgbRel >> depthRel) {
+    while (lf >> rgbRel >> depthRel)
+    {
         ++lines;
         cv::Mat rgb = cv::imread((a / rgbRel).string(), cv::IMREAD_UNCHANGED);
         cv::Mat d = cv::imread((a / depthRel).string(), cv::IMREAD_UNCHANGED);
@@ -316,14 +396,17 @@ TEST(SynthEndToEnd, FewFramesListAndDeterminism) {
         EXPECT_NE(meta.find("\"intrinsics\""), std::string::npos);
         EXPECT_NE(meta.find("\"camera_to_world\""), std::string::npos);
         EXPECT_NE(meta.find("\"credits\""), std::string::npos);
-        cv::Mat inst = cv::imread((a / dirName / ("instance_" + stem + ".png")).string(), cv::IMREAD_UNCHANGED);
+        cv::Mat inst =
+            cv::imread((a / dirName / ("instance_" + stem + ".png")).string(), cv::IMREAD_UNCHANGED);
         EXPECT_EQ(inst.type(), CV_16U);
     }
     EXPECT_EQ(lines, 3);
     // Same seed -> same bytes (every file); another seed -> other images.
     int files = 0;
-    for (auto& e : fs::recursive_directory_iterator(a)) {
-        if (!e.is_regular_file()) continue;
+    for (auto& e : fs::recursive_directory_iterator(a))
+    {
+        if (!e.is_regular_file())
+            continue;
         fs::path rel = fs::relative(e.path(), a);
         ASSERT_TRUE(fs::exists(b / rel)) << rel;
         EXPECT_EQ(readFile(e.path()), readFile(b / rel)) << "differs: " << rel;
@@ -344,10 +427,16 @@ TEST(SynthEndToEnd, FewFramesListAndDeterminism) {
 
 namespace {
 
-struct RunResult { int code; std::string err; };
-RunResult runSynthErr(const std::string& args) {
+struct RunResult
+{
+    int code;
+    std::string err;
+};
+RunResult runSynthErr(const std::string& args)
+{
     static int n = 0;
-    const fs::path err = fs::temp_directory_path() / ("tstdepth_synth_err_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
+    const fs::path err = fs::temp_directory_path() /
+                         ("tstdepth_synth_err_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
     const std::string cmd = std::string(TSTDEPTH_SYNTH_BIN) + " " + args + " --quiet 2> " + err.string();
     const int st = std::system(cmd.c_str());
     RunResult r{WIFEXITED(st) ? WEXITSTATUS(st) : -1, readFile(err)};
@@ -355,51 +444,67 @@ RunResult runSynthErr(const std::string& args) {
     return r;
 }
 
-std::vector<std::string> listRows(const fs::path& dir) {
+std::vector<std::string> listRows(const fs::path& dir)
+{
     std::ifstream f(dir / "list.txt");
     std::vector<std::string> rows;
-    for (std::string line; std::getline(f, line);) rows.push_back(line);
+    for (std::string line; std::getline(f, line);)
+        rows.push_back(line);
     return rows;
 }
 
 // Every regular file under a, byte for byte equal under b, and the same file set.
-void expectSameTree(const fs::path& a, const fs::path& b) {
+void expectSameTree(const fs::path& a, const fs::path& b)
+{
     int files = 0;
-    for (auto& e : fs::recursive_directory_iterator(a)) {
-        if (!e.is_regular_file()) continue;
+    for (auto& e : fs::recursive_directory_iterator(a))
+    {
+        if (!e.is_regular_file())
+            continue;
         const fs::path rel = fs::relative(e.path(), a);
         ASSERT_TRUE(fs::exists(b / rel)) << rel;
         EXPECT_EQ(readFile(e.path()), readFile(b / rel)) << "differs: " << rel;
         ++files;
     }
     for (auto& e : fs::recursive_directory_iterator(b))
-        if (e.is_regular_file()) EXPECT_TRUE(fs::exists(a / fs::relative(e.path(), b))) << "extra: " << fs::relative(e.path(), b);
+        if (e.is_regular_file())
+            EXPECT_TRUE(fs::exists(a / fs::relative(e.path(), b))) << "extra: " << fs::relative(e.path(), b);
     EXPECT_GT(files, 0);
 }
 
-bool assetsComplete() { return AssetPaths::discover(kFurnitureDir).missingOptional().empty() && fs::exists(kFurnitureDir); }
+bool assetsComplete()
+{
+    return AssetPaths::discover(kFurnitureDir).missingOptional().empty() && fs::exists(kFurnitureDir);
+}
 
 }  // namespace
 
-TEST(SynthWorld, DepthStatisticsLikeNyu) {
+TEST(SynthWorld, DepthStatisticsLikeNyu)
+{
     // The generator's default frames must see as far as NYU's rooms do: per-frame median depths
     // centred on 2.2-3.5 m and at least 15 % of frames reaching beyond 6 m (99th percentile of the
     // frame's depths). 40 frames of one seed, at a small size (the statistics do not depend on it).
     REQUIRE_GL();
-    if (!assetsComplete()) GTEST_SKIP() << "asset packages missing (scripts/install_deps.sh installs them)";
+    if (!assetsComplete())
+        GTEST_SKIP() << "asset packages missing (scripts/install_deps.sh installs them)";
     const fs::path d = tempDir("stats");
-    ASSERT_EQ(runSynth("--output=" + d.string() + " --count=40 --views-per-scene=2 --seed=31 --size=120x160"), 0);
+    ASSERT_EQ(runSynth("--output=" + d.string() + " --count=40 --views-per-scene=2 --seed=31 --size=120x160"),
+              0);
     std::vector<double> medians;
     int far = 0;
-    for (const std::string& row : listRows(d)) {
+    for (const std::string& row : listRows(d))
+    {
         cv::Mat mm = cv::imread((d / row.substr(row.find(' ') + 1)).string(), cv::IMREAD_UNCHANGED);
         ASSERT_EQ(mm.type(), CV_16U) << row;
         std::vector<uint16_t> v;
-        for (auto it = mm.begin<uint16_t>(); it != mm.end<uint16_t>(); ++it) if (*it) v.push_back(*it);
+        for (auto it = mm.begin<uint16_t>(); it != mm.end<uint16_t>(); ++it)
+            if (*it)
+                v.push_back(*it);
         ASSERT_FALSE(v.empty());
         std::sort(v.begin(), v.end());
         medians.push_back(v[v.size() / 2] / 1000.0);
-        if (v[size_t(0.99 * double(v.size() - 1))] > 6000) ++far;
+        if (v[size_t(0.99 * double(v.size() - 1))] > 6000)
+            ++far;
     }
     ASSERT_EQ(medians.size(), 40u);
     std::sort(medians.begin(), medians.end());
@@ -409,9 +514,11 @@ TEST(SynthWorld, DepthStatisticsLikeNyu) {
     EXPECT_GE(far, 6) << "frames seeing beyond 6 m";
 }
 
-TEST(SynthWorld, ResumeAfterStopGivesTheSameFrames) {
+TEST(SynthWorld, ResumeAfterStopGivesTheSameFrames)
+{
     REQUIRE_GL();
-    if (!assetsComplete()) GTEST_SKIP() << "asset packages missing (scripts/install_deps.sh installs them)";
+    if (!assetsComplete())
+        GTEST_SKIP() << "asset packages missing (scripts/install_deps.sh installs them)";
     const std::string opts = " --views-per-scene=2 --seed=41 --size=60x80 --threads=2";
     const fs::path whole = tempDir("resume_whole"), parts = tempDir("resume_parts");
     ASSERT_EQ(runSynth("--output=" + whole.string() + " --count=5" + opts), 0);
@@ -424,7 +531,8 @@ TEST(SynthWorld, ResumeAfterStopGivesTheSameFrames) {
     RunResult again = runSynthErr("--output=" + parts.string() + " --count=5" + opts);
     EXPECT_NE(again.code, 0);
     EXPECT_NE(again.err.find("--resume"), std::string::npos) << again.err;
-    RunResult other = runSynthErr("--output=" + parts.string() + " --count=5 --resume --views-per-scene=3 --seed=41 --size=60x80");
+    RunResult other = runSynthErr("--output=" + parts.string() +
+                                  " --count=5 --resume --views-per-scene=3 --seed=41 --size=60x80");
     EXPECT_NE(other.code, 0);
     EXPECT_NE(other.err.find("other options"), std::string::npos) << other.err;
     ASSERT_EQ(runSynth("--output=" + parts.string() + " --count=5 --resume" + opts), 0);
@@ -433,55 +541,75 @@ TEST(SynthWorld, ResumeAfterStopGivesTheSameFrames) {
 
 // Starts a 16-frame run, stops it with `sig` once two frames are listed, checks that every listed
 // frame is complete on disk, resumes, and compares with an uninterrupted run of the same options.
-static void stopMidRunThenResume(int sig, int seed, const std::string& name) {
-    const std::string opts = " --views-per-scene=3 --seed=" + std::to_string(seed) + " --size=60x80 --threads=2";
+static void stopMidRunThenResume(int sig, int seed, const std::string& name)
+{
+    const std::string opts =
+        " --views-per-scene=3 --seed=" + std::to_string(seed) + " --size=60x80 --threads=2";
     const fs::path whole = tempDir(name + "_whole"), parts = tempDir(name + "_parts");
     ASSERT_EQ(runSynth("--output=" + whole.string() + " --count=16" + opts), 0);
     const pid_t pid = ::fork();
     ASSERT_GE(pid, 0);
-    if (pid == 0) {
+    if (pid == 0)
+    {
         const std::string out = "--output=" + parts.string(), seedArg = "--seed=" + std::to_string(seed);
-        ::execl(TSTDEPTH_SYNTH_BIN, TSTDEPTH_SYNTH_BIN, out.c_str(), "--count=16", "--views-per-scene=3", seedArg.c_str(),
-                "--size=60x80", "--threads=2", "--quiet", static_cast<char*>(nullptr));
+        ::execl(TSTDEPTH_SYNTH_BIN, TSTDEPTH_SYNTH_BIN, out.c_str(), "--count=16", "--views-per-scene=3",
+                seedArg.c_str(), "--size=60x80", "--threads=2", "--quiet", static_cast<char*>(nullptr));
         ::_exit(127);
     }
-    for (int i = 0; i < 600 && listRows(parts).size() < 2; ++i) ::usleep(20000);
+    for (int i = 0; i < 600 && listRows(parts).size() < 2; ++i)
+        ::usleep(20000);
     ::kill(pid, sig);
     int status = 0;
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     const std::vector<std::string> rows = listRows(parts);
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
+    {
         EXPECT_EQ(rows.size(), 16u) << "finished before the signal";
-    } else if (sig == SIGTERM) {
+    }
+    else if (sig == SIGTERM)
+    {
         ASSERT_TRUE(WIFEXITED(status)) << "SIGTERM is handled: the generator exits, it is not killed";
         EXPECT_EQ(WEXITSTATUS(status), 3);
         EXPECT_LT(rows.size(), 16u);
-    } else {
+    }
+    else
+    {
         EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig);
     }
-    for (const std::string& row : rows) {  // every listed frame is complete on disk
+    for (const std::string& row : rows)
+    {  // every listed frame is complete on disk
         EXPECT_FALSE(cv::imread((parts / row.substr(0, row.find(' '))).string()).empty()) << row;
-        EXPECT_FALSE(cv::imread((parts / row.substr(row.find(' ') + 1)).string(), cv::IMREAD_UNCHANGED).empty()) << row;
+        EXPECT_FALSE(
+            cv::imread((parts / row.substr(row.find(' ') + 1)).string(), cv::IMREAD_UNCHANGED).empty())
+            << row;
     }
     ASSERT_EQ(runSynth("--output=" + parts.string() + " --count=16 --resume" + opts), 0);
     expectSameTree(whole, parts);
 }
 
-TEST(SynthWorld, SigtermLeavesAValidListAndResumes) {
+TEST(SynthWorld, SigtermLeavesAValidListAndResumes)
+{
     REQUIRE_GL();
-    if (!assetsComplete()) GTEST_SKIP() << "asset packages missing (scripts/install_deps.sh installs them)";
+    if (!assetsComplete())
+        GTEST_SKIP() << "asset packages missing (scripts/install_deps.sh installs them)";
     stopMidRunThenResume(SIGTERM, 43, "term");
 }
 
-TEST(SynthWorld, KillNineLosesNoListedFrameAndResumes) {
+TEST(SynthWorld, KillNineLosesNoListedFrameAndResumes)
+{
     REQUIRE_GL();
-    if (!assetsComplete()) GTEST_SKIP() << "asset packages missing (scripts/install_deps.sh installs them)";
+    if (!assetsComplete())
+        GTEST_SKIP() << "asset packages missing (scripts/install_deps.sh installs them)";
     stopMidRunThenResume(SIGKILL, 47, "kill");
 }
 
-TEST(SynthWorld, BadInputGivesAClearMessage) {
+TEST(SynthWorld, BadInputGivesAClearMessage)
+{
     const fs::path d = tempDir("bad");
-    struct Case { std::string args, says; };
+    struct Case
+    {
+        std::string args, says;
+    };
     const std::vector<Case> cases = {
         {"--output=" + d.string() + "/a --count=0", "--count must be at least 1"},
         {"--output=" + d.string() + "/a --count=-3", "--count must be at least 1"},
@@ -490,15 +618,18 @@ TEST(SynthWorld, BadInputGivesAClearMessage) {
         {"--output=" + d.string() + "/a --size=240x320x3", "expected HxW"},
         {"--output=" + d.string() + "/a --size=8x8", "--size must be HxW"},
         {"--count=3", "--output=DIR is required"},
-        {"--output=" + d.string() + "/a --room=garage", "unknown room type 'garage': choose one of living_room bedroom"},
+        {"--output=" + d.string() + "/a --room=garage",
+         "unknown room type 'garage': choose one of living_room bedroom"},
         {"--output=" + d.string() + "/a --furniture-dir=" + d.string() + "/none", "sweethome3d-furniture"},
     };
-    for (const Case& c : cases) {
+    for (const Case& c : cases)
+    {
         RunResult r = runSynthErr(c.args);
         EXPECT_NE(r.code, 0) << c.args;
         EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << " said: " << r.err;
     }
-    if (::geteuid() != 0) {  // root writes anywhere; a read-only folder then proves nothing
+    if (::geteuid() != 0)
+    {  // root writes anywhere; a read-only folder then proves nothing
         fs::create_directories(d / "ro");
         fs::permissions(d / "ro", fs::perms::owner_read | fs::perms::owner_exec);
         RunResult r = runSynthErr("--output=" + (d / "ro" / "x").string() + " --count=1");
@@ -514,52 +645,69 @@ TEST(SynthWorld, BadInputGivesAClearMessage) {
 // The world is defined by the order of its random draws: a seed must keep making the room it made
 // when the v2 frames (training, validation, test) were rendered. One line per seed: room type, plan,
 // instance and light counts, and a digest of every instance's label and placement (0.1 mm).
-static std::string sceneSignature(const Scene& s) {
+static std::string sceneSignature(const Scene& s)
+{
     uint64_t h = 1469598103934665603ull;  // FNV-1a
-    auto mix = [&](const std::string& t) { for (unsigned char c : t) { h ^= c; h *= 1099511628211ull; } };
-    for (const Instance& in : s.instances) {
+    auto mix = [&](const std::string& t) {
+        for (unsigned char c : t)
+        {
+            h ^= c;
+            h *= 1099511628211ull;
+        }
+    };
+    for (const Instance& in : s.instances)
+    {
         char b[160];
-        std::snprintf(b, sizeof(b), "%s %.4f %.4f %.4f %.4f|", in.label.c_str(), in.center[0], in.center[1], in.center[2], in.yaw);
+        std::snprintf(b, sizeof(b), "%s %.4f %.4f %.4f %.4f|", in.label.c_str(), in.center[0], in.center[1],
+                      in.center[2], in.yaw);
         mix(b);
     }
     char line[200];
-    std::snprintf(line, sizeof(line), "%s %.4f x %.4f x %.4f, %zu instances, %zu lights, %016llx", s.roomType.c_str(), s.roomW,
-                  s.roomL, s.roomH, s.instances.size(), s.lights.size(), (unsigned long long)h);
+    std::snprintf(line, sizeof(line), "%s %.4f x %.4f x %.4f, %zu instances, %zu lights, %016llx",
+                  s.roomType.c_str(), s.roomW, s.roomL, s.roomH, s.instances.size(), s.lights.size(),
+                  (unsigned long long)h);
     return line;
 }
 
-TEST(SynthWorld, SeedsMakeTheRoomsOfTheRenderedFrames) {
-    if (!assetsComplete()) GTEST_SKIP() << "asset packages not installed";
+TEST(SynthWorld, SeedsMakeTheRoomsOfTheRenderedFrames)
+{
+    if (!assetsComplete())
+        GTEST_SKIP() << "asset packages not installed";
     Library lib(AssetPaths::discover(kFurnitureDir));
     std::string got = sceneSignature(buildScene(lib, 3)) + "\n";  // a random type
     uint64_t seed = 5;
-    for (const room::RoomType& t : room::roomTypes()) {
+    for (const room::RoomType& t : room::roomTypes())
+    {
         SceneOptions forced;
         forced.roomType = t.name;
         got += sceneSignature(buildScene(lib, seed++, forced)) + "\n";
     }
-    EXPECT_EQ(got,
-              "bathroom 2.5947 x 2.7356 x 2.8650, 25 instances, 1 lights, 8cfe9504d7bd1c96\n"
-              "living_room 5.3908 x 6.6981 x 2.5076, 64 instances, 4 lights, fbb78f96752a1d6e\n"
-              "bedroom 3.1109 x 3.7819 x 2.7910, 39 instances, 3 lights, 5b24d4b037573ccc\n"
-              "kitchen 2.6487 x 6.0874 x 2.7089, 29 instances, 3 lights, c9c28062fd7e8302\n"
-              "bathroom 2.7343 x 3.3957 x 2.4294, 22 instances, 2 lights, 8a8120ac1a9896f4\n"
-              "office 6.5443 x 4.8226 x 2.5608, 59 instances, 3 lights, e16853605b00a254\n"
-              "kids_room 4.0484 x 3.1965 x 3.0641, 37 instances, 2 lights, fa310112ad59b3db\n"
-              "dining_room 3.7871 x 5.5412 x 2.4922, 36 instances, 2 lights, 99ee808079cb1ef2\n")
-        << "the room grammar draws its random numbers in another order: every seed now makes other rooms than the rendered "
+    EXPECT_EQ(got, "bathroom 2.5947 x 2.7356 x 2.8650, 25 instances, 1 lights, 8cfe9504d7bd1c96\n"
+                   "living_room 5.3908 x 6.6981 x 2.5076, 64 instances, 4 lights, fbb78f96752a1d6e\n"
+                   "bedroom 3.1109 x 3.7819 x 2.7910, 39 instances, 3 lights, 5b24d4b037573ccc\n"
+                   "kitchen 2.6487 x 6.0874 x 2.7089, 29 instances, 3 lights, c9c28062fd7e8302\n"
+                   "bathroom 2.7343 x 3.3957 x 2.4294, 22 instances, 2 lights, 8a8120ac1a9896f4\n"
+                   "office 6.5443 x 4.8226 x 2.5608, 59 instances, 3 lights, e16853605b00a254\n"
+                   "kids_room 4.0484 x 3.1965 x 3.0641, 37 instances, 2 lights, fa310112ad59b3db\n"
+                   "dining_room 3.7871 x 5.5412 x 2.4922, 36 instances, 2 lights, 99ee808079cb1ef2\n")
+        << "the room grammar draws its random numbers in another order: every seed now makes other rooms "
+           "than the rendered "
            "v2 frames (doc/synthetic_data.md); if that is intended, it is a new world version";
 }
 
-TEST(SynthWorld, MissingAssetPackagesAreNamed) {
+TEST(SynthWorld, MissingAssetPackagesAreNamed)
+{
     AssetPaths none;
     std::string all;
-    for (const std::string& m : none.missingOptional()) all += m + "\n";
-    for (const char* pkg : {"sweethome3d", "blender-data", "lomiri-wallpapers-16.04", "mate-backgrounds", "ufoai-textures"})
+    for (const std::string& m : none.missingOptional())
+        all += m + "\n";
+    for (const char* pkg :
+         {"sweethome3d", "blender-data", "lomiri-wallpapers-16.04", "mate-backgrounds", "ufoai-textures"})
         EXPECT_NE(all.find(pkg), std::string::npos) << pkg << " not named in:\n" << all;
 }
 
-TEST(SynthDepth, ToneMapSurvivesANonFinitePixel) {
+TEST(SynthDepth, ToneMapSurvivesANonFinitePixel)
+{
     // Degenerate model normals can shade a pixel NaN; exposure and white balance must ignore it
     // (a NaN channel mean once made such frames black).
     cv::Mat lin(48, 64, CV_32FC3, cv::Scalar(0.2, 0.3, 0.4));
@@ -569,5 +717,6 @@ TEST(SynthDepth, ToneMapSurvivesANonFinitePixel) {
     cv::Mat out = toneMap(lin, rng, 0.0, false);
     ASSERT_EQ(out.type(), CV_8UC3);
     const cv::Scalar m = cv::mean(out);
-    for (int c = 0; c < 3; ++c) EXPECT_GT(m[c], 40.0) << "channel " << c;
+    for (int c = 0; c < 3; ++c)
+        EXPECT_GT(m[c], 40.0) << "channel " << c;
 }

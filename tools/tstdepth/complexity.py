@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Parameter / MAC counter in the thop <= 0.0.31 convention (the one that reproduces the paper).
 
 Rules (forward hooks on leaf modules):

@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """numpy implementations of the four ``tstdepth`` custom ops for OpenCV's Python dnn API.
 
 Written from doc/custom_ops.md only (independently of the PyTorch model): data inputs arrive in

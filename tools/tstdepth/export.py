@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """ONNX export of TST / TST-S in the "dnn" (custom-op, any input size) and "standard" forms."""
 
 import io

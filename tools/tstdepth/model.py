@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Reference PyTorch model of the Token-Sharing Transformer (TST / TST-S).
 
 Implements shared/design/TST_SPEC.md section 4 (see doc/architecture.md for the choices made

@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Reference maths and ONNX symbolics of the ``tstdepth`` custom ops (doc/custom_ops.md).
 
 The ``*_ref`` functions are written directly from the contract (unfolded BatchNorm blobs in the

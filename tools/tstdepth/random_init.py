@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Deterministic random weights with meaningful BatchNorm statistics, for export checks/fixtures.
 
 Untrained BN (gamma 1 / beta 0 / mean 0 / var 1, and gamma 0 on the attention projection) would

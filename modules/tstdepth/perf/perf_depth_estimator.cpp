@@ -16,25 +16,27 @@ namespace opencv_test { namespace {
 static std::string modelPath(const std::string& variant)
 {
     const char* dir = std::getenv("TSTDEPTH_PERF_MODELS_DIR");
-    return std::string(dir && *dir ? dir : TSTDEPTH_MODELS_DIR) + (variant == "TST" ? "/tst.onnx" : "/tst-s.onnx");
+    return std::string(dir && *dir ? dir : TSTDEPTH_MODELS_DIR) +
+           (variant == "TST" ? "/tst.onnx" : "/tst-s.onnx");
 }
 
 // Height x width as the paper writes them: NYU 240x320 / 480x640, KITTI 192x640 / 384x1280.
-static const Size kPaperSizes[] = { Size(320, 240), Size(640, 480), Size(640, 192), Size(1280, 384) };
+static const Size kPaperSizes[] = {Size(320, 240), Size(640, 480), Size(640, 192), Size(1280, 384)};
 
 struct TstModel_Size : perf::TestBaseWithParam<std::tuple<std::string, int>>
 {
     void timeNetworkForward(int precision);
 };
 
-PERF_TEST_P(TstModel_Size, estimate, testing::Combine(testing::Values("TST", "TST-S"),
-                                                      testing::Values(0, 1, 2, 3)))
+PERF_TEST_P(TstModel_Size, estimate,
+            testing::Combine(testing::Values("TST", "TST-S"), testing::Values(0, 1, 2, 3)))
 {
     utils::logging::setLogLevel(utils::logging::LOG_LEVEL_ERROR);
     const Size size = kPaperSizes[std::get<1>(GetParam())];
     tstdepth::DepthEstimator::Params params;
     params.inputSize = size;
-    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(modelPath(std::get<0>(GetParam())), params);
+    Ptr<tstdepth::DepthEstimator> est =
+        tstdepth::DepthEstimator::create(modelPath(std::get<0>(GetParam())), params);
     Mat image(size, CV_8UC3), depth;
     declare.in(image, WARMUP_RNG);
     est->estimate(image, depth);  // first forward allocates and fuses: not a steady-state sample
@@ -70,16 +72,16 @@ void TstModel_Size::timeNetworkForward(int precision)
     std::cout << std::endl;
 }
 
-PERF_TEST_P(TstModel_Size, network_forward, testing::Combine(testing::Values("TST", "TST-S"),
-                                                             testing::Values(0, 1, 2, 3)))
+PERF_TEST_P(TstModel_Size, network_forward,
+            testing::Combine(testing::Values("TST", "TST-S"), testing::Values(0, 1, 2, 3)))
 {
     timeNetworkForward(tstdepth::PRECISION_FP32);
     SANITY_CHECK_NOTHING();
 }
 
 // The same at PRECISION_BF16 (the speed work's stretch goal: the convolutions' GEMMs in bfloat16).
-PERF_TEST_P(TstModel_Size, network_forward_bf16, testing::Combine(testing::Values("TST", "TST-S"),
-                                                                  testing::Values(0, 1, 2, 3)))
+PERF_TEST_P(TstModel_Size, network_forward_bf16,
+            testing::Combine(testing::Values("TST", "TST-S"), testing::Values(0, 1, 2, 3)))
 {
     if (!tstdepth::isPrecisionSupported(tstdepth::PRECISION_BF16))
         GTEST_SKIP() << "no AVX512-BF16 here";
@@ -87,4 +89,4 @@ PERF_TEST_P(TstModel_Size, network_forward_bf16, testing::Combine(testing::Value
     SANITY_CHECK_NOTHING();
 }
 
-}} // namespace
+}}  // namespace

@@ -27,8 +27,11 @@ static std::vector<float> randomFloats(size_t n)
 // cout, cin, positions: layers.1's expand (16 -> 64 on 2 rows of 320), layers.2's project
 // (96 -> 32 on 6 rows of 160), layers.8's expand (160 -> 960 on 15x20), the head's im2col'd 3x3
 // (576 -> 64 on 2 rows of 160)
-struct GemmShape { int cout, cin, positions; };
-static const GemmShape kGemms[] = { {64, 16, 640}, {32, 96, 960}, {960, 160, 300}, {64, 576, 320} };
+struct GemmShape
+{
+    int cout, cin, positions;
+};
+static const GemmShape kGemms[] = {{64, 16, 640}, {32, 96, 960}, {960, 160, 300}, {64, 576, 320}};
 
 struct TstKernel_Gemm : perf::TestBaseWithParam<int>
 {
@@ -36,13 +39,16 @@ struct TstKernel_Gemm : perf::TestBaseWithParam<int>
     void timeGemm(bool bf16)
     {
         const GemmShape g = kGemms[GetParam()];
-        const std::vector<float> W = randomFloats((size_t)g.cout * g.cin), in = randomFloats((size_t)g.cin * g.positions);
-        const std::vector<uint32_t> Wp = bf16 ? kn::packBf16Pairs(W.data(), g.cout, g.cin) : std::vector<uint32_t>();
+        const std::vector<float> W = randomFloats((size_t)g.cout * g.cin),
+                                 in = randomFloats((size_t)g.cin * g.positions);
+        const std::vector<uint32_t> Wp =
+            bf16 ? kn::packBf16Pairs(W.data(), g.cout, g.cin) : std::vector<uint32_t>();
         const kn::GemmWeights weights(W.data(), bf16 ? Wp.data() : nullptr);
         const std::vector<float> bias = randomFloats(g.cout);
         std::vector<float> out((size_t)g.cout * g.positions);
-        TEST_CYCLE() kn::pointwiseConvBlock(weights, bias.data(), in.data(), g.positions, nullptr, 0, out.data(),
-                                            g.positions, g.cout, g.cin, g.positions, kn::Activation::ReLU);
+        TEST_CYCLE()
+        kn::pointwiseConvBlock(weights, bias.data(), in.data(), g.positions, nullptr, 0, out.data(),
+                               g.positions, g.cout, g.cin, g.positions, kn::Activation::ReLU);
     }
 };
 
@@ -63,9 +69,14 @@ PERF_TEST_P(TstKernel_Gemm, pointwiseConvBlock_bf16, testing::Values(0, 1, 2, 3)
 
 // channels, height, width, kernel, stride: layers.1 (3x3 s2 at 240x320), layers.4 (5x5 s1 at
 // 60x80), layers.7 (5x5 s2 at 30x40), layers.8 (5x5 s1 at 15x20); whole planes in one call
-struct DepthwiseShape { int channels, h, w, k, s; };
-static const DepthwiseShape kDepthwise[] = { {64, 240, 320, 3, 2}, {192, 60, 80, 5, 1}, {768, 30, 40, 5, 2},
-                                             {960, 15, 20, 5, 1} };
+struct DepthwiseShape
+{
+    int channels, h, w, k, s;
+};
+static const DepthwiseShape kDepthwise[] = {{64, 240, 320, 3, 2},
+                                            {192, 60, 80, 5, 1},
+                                            {768, 30, 40, 5, 2},
+                                            {960, 15, 20, 5, 1}};
 
 typedef perf::TestBaseWithParam<int> TstKernel_Depthwise;
 
@@ -74,18 +85,27 @@ PERF_TEST_P(TstKernel_Depthwise, depthwiseConvRows, testing::Values(0, 1, 2, 3))
     const DepthwiseShape d = kDepthwise[GetParam()];
     const int oh = kn::convOutputExtent(d.h, d.k, d.s), ow = kn::convOutputExtent(d.w, d.k, d.s);
     const std::vector<float> in = randomFloats((size_t)d.channels * d.h * d.w);
-    const std::vector<float> W = randomFloats((size_t)d.channels * d.k * d.k), bias = randomFloats(d.channels);
-    std::vector<float> out((size_t)d.channels * oh * ow), scratch(kn::depthwiseScratchSize(d.w, d.k, d.s, 0, oh));
-    TEST_CYCLE() kn::depthwiseConvRows(in.data(), (size_t)d.h * d.w, 0, d.h, d.w, W.data(), bias.data(), d.k, d.s,
-                                       d.channels, 0, oh, out.data(), (size_t)oh * ow, kn::Activation::ReLU,
-                                       scratch.data());
+    const std::vector<float> W = randomFloats((size_t)d.channels * d.k * d.k),
+                             bias = randomFloats(d.channels);
+    std::vector<float> out((size_t)d.channels * oh * ow),
+        scratch(kn::depthwiseScratchSize(d.w, d.k, d.s, 0, oh));
+    TEST_CYCLE()
+    kn::depthwiseConvRows(in.data(), (size_t)d.h * d.w, 0, d.h, d.w, W.data(), bias.data(), d.k, d.s,
+                          d.channels, 0, oh, out.data(), (size_t)oh * ow, kn::Activation::ReLU,
+                          scratch.data());
     SANITY_CHECK_NOTHING();
 }
 
 // cin, cout, height, width: the head's 64 -> 64 and 64 -> 1 (the direct kernel on AVX-512) at
 // 120x160, fusion3's 128 -> 64 and 64 -> 32 at 60x80
-struct ConvShape { int cin, cout, h, w; };
-static const ConvShape kConvs[] = { {64, 64, 120, 160}, {64, 1, 120, 160}, {128, 64, 60, 80}, {64, 32, 60, 80} };
+struct ConvShape
+{
+    int cin, cout, h, w;
+};
+static const ConvShape kConvs[] = {{64, 64, 120, 160},
+                                   {64, 1, 120, 160},
+                                   {128, 64, 60, 80},
+                                   {64, 32, 60, 80}};
 
 typedef perf::TestBaseWithParam<int> TstKernel_Conv3x3;
 
@@ -99,8 +119,9 @@ PERF_TEST_P(TstKernel_Conv3x3, convKxK, testing::Values(0, 1, 2, 3))
     for (int i = 0; i < c.cin; i++)
         planes.push_back(in.data() + (size_t)i * c.h * c.w);
     std::vector<float> out((size_t)c.cout * c.h * c.w);
-    TEST_CYCLE() kn::convKxK(planes.data(), c.cin, c.h, c.w, 3, 1, W.data(), bias.data(), c.cout, out.data(),
-                             kn::Activation::ReLU);
+    TEST_CYCLE()
+    kn::convKxK(planes.data(), c.cin, c.h, c.w, 3, 1, W.data(), bias.data(), c.cout, out.data(),
+                kn::Activation::ReLU);
     SANITY_CHECK_NOTHING();
 }
 
@@ -117,9 +138,10 @@ PERF_TEST_P(TstKernel_Conv3x3, convWinograd3x3, testing::Values(0, 2, 3))
     for (int i = 0; i < c.cin; i++)
         planes.push_back(in.data() + (size_t)i * c.h * c.w);
     std::vector<float> out((size_t)c.cout * c.h * c.w);
-    TEST_CYCLE() kn::convWinograd3x3(planes.data(), c.cin, c.h, c.w, U.data(), bias.data(), c.cout,
-                                     out.data(), kn::Activation::ReLU);
+    TEST_CYCLE()
+    kn::convWinograd3x3(planes.data(), c.cin, c.h, c.w, U.data(), bias.data(), c.cout, out.data(),
+                        kn::Activation::ReLU);
     SANITY_CHECK_NOTHING();
 }
 
-}} // namespace
+}}  // namespace

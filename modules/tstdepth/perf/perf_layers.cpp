@@ -6,9 +6,12 @@
 
 namespace opencv_test { namespace {
 
-struct Level { int channels, heads, featureH, featureW; };
+struct Level
+{
+    int channels, heads, featureH, featureW;
+};
 // F1 (1/8, 60x80), F2 (1/16, 30x40), F3 (1/32, 15x20) of TST at 480x640.
-static const Level kLevels[] = { {64, 2, 60, 80}, {128, 4, 30, 40}, {160, 5, 15, 20} };
+static const Level kLevels[] = {{64, 2, 60, 80}, {128, 4, 30, 40}, {160, 5, 15, 20}};
 static const int kGlobalChannels = 160, kTokenH = 15, kTokenW = 20;
 
 static Mat tensor(std::vector<int> shape)
@@ -22,13 +25,14 @@ static std::vector<Mat> batchNorm(int c)
 {
     Mat gamma = tensor({c}), beta = tensor({c}), mean = tensor({c}), var(1, c, CV_32F);
     randu(var, 0.5, 1.5);
-    return { gamma, beta, mean, var };
+    return {gamma, beta, mean, var};
 }
 
 static void appendConvBN(dnn::LayerParams& lp, std::vector<int> shape)
 {
     lp.blobs.push_back(tensor(shape));
-    for (const Mat& m : batchNorm(shape[0])) lp.blobs.push_back(m);
+    for (const Mat& m : batchNorm(shape[0]))
+        lp.blobs.push_back(m);
 }
 
 /** A net of one layer whose inputs are the given tensors; forward() is what the cycle times. */
@@ -89,7 +93,8 @@ PERF_TEST_P(TstConnectionLevel, AdaptiveAvgPoolLike, testing::Values(0, 1))
     const Level& l = kLevels[GetParam()];
     Mat x = tensor({1, l.channels, l.featureH, l.featureW}), ref = tensor({1, 1, kTokenH, kTokenW});
     declare.in(x);
-    dnn::Net net = singleLayerNet(cv::tstdepth::AdaptiveAvgPoolLikeLayer::kType, dnn::LayerParams(), {x, ref});
+    dnn::Net net =
+        singleLayerNet(cv::tstdepth::AdaptiveAvgPoolLikeLayer::kType, dnn::LayerParams(), {x, ref});
     TEST_CYCLE() net.forward();
     SANITY_CHECK_NOTHING();
 }
@@ -104,14 +109,19 @@ PERF_TEST_P(TstConnectionLevel, ResizeBilinearLike, testing::Values(0, 1))
     SANITY_CHECK_NOTHING();
 }
 
-}} // namespace
+}}  // namespace
 
 // The fused ops at TST's 480x640 shapes (doc/custom_ops.md §5-7).
 namespace opencv_test { namespace {
 
-struct IRRow { int cin, t, cout, k, s, h, w; };
+struct IRRow
+{
+    int cin, t, cout, k, s, h, w;
+};
 // encoder rows 1 (16 -> 64 -> 32, s2 at 240x320), 4 (64 -> 192 -> 64, k5 at 60x80) and 8 (160 -> 960 -> 160 at 15x20)
-static const IRRow kRows[] = { {16, 4, 32, 3, 2, 240, 320}, {64, 3, 64, 5, 1, 60, 80}, {160, 6, 160, 5, 1, 15, 20} };
+static const IRRow kRows[] = {{16, 4, 32, 3, 2, 240, 320},
+                              {64, 3, 64, 5, 1, 60, 80},
+                              {160, 6, 160, 5, 1, 15, 20}};
 
 typedef perf::TestBaseWithParam<int> TstEncoderRow;
 
@@ -144,7 +154,8 @@ PERF_TEST_P(TstDecoderLevel, SelectiveFeatureFusion, testing::Values(0, 1, 2))
         const int co = i == 0 ? 64 : 32, ci = i == 0 ? 128 : 64;
         lp.blobs.push_back(tensor({co, ci, 3, 3}));
         lp.blobs.push_back(tensor({co}));
-        for (const Mat& m : batchNorm(co)) lp.blobs.push_back(m);
+        for (const Mat& m : batchNorm(co))
+            lp.blobs.push_back(m);
     }
     lp.blobs.push_back(tensor({2, 32, 3, 3}));
     lp.blobs.push_back(tensor({2}));
@@ -159,7 +170,7 @@ PERF_TEST(TstHead, DepthHead_120x160)
 {
     dnn::LayerParams lp;
     lp.set("max_depth", 10.0);
-    lp.blobs = { tensor({64, 64, 3, 3}), tensor({64}), tensor({1, 64, 3, 3}), tensor({1}) };
+    lp.blobs = {tensor({64, 64, 3, 3}), tensor({64}), tensor({1, 64, 3, 3}), tensor({1})};
     Mat x = tensor({1, 64, 120, 160});
     declare.in(x);
     dnn::Net net = singleLayerNet(cv::tstdepth::DepthHeadLayer::kType, lp, {x});
@@ -174,7 +185,7 @@ PERF_TEST(TstStem, Conv_3to16_s2_480x640)
     dnn::LayerParams lp;
     lp.set("stride", 2);
     lp.set("activation", "relu");
-    lp.blobs = { tensor({16, 3, 3, 3}), tensor({16}) };
+    lp.blobs = {tensor({16, 3, 3, 3}), tensor({16})};
     Mat x = tensor({1, 3, 480, 640});
     declare.in(x);
     dnn::Net net = singleLayerNet(cv::tstdepth::ConvLayer::kType, lp, {x});
@@ -182,4 +193,4 @@ PERF_TEST(TstStem, Conv_3to16_s2_480x640)
     SANITY_CHECK_NOTHING();
 }
 
-}} // namespace
+}}  // namespace

@@ -19,7 +19,7 @@ const char* const kDepthDtypeHint = " (depth in metres: depth.astype(numpy.float
 
 ArraySpec depthSpec(const char* function)
 {
-    return ArraySpec{ function, "depth", { CV_32F }, channels({ 1 }), kDepthLayout, kDepthDtypeHint };
+    return ArraySpec{function, "depth", {CV_32F}, channels({1}), kDepthLayout, kDepthDtypeHint};
 }
 
 py::array colorizeDepth(const py::object& depth, double minDepth, double maxDepth, int colormap)
@@ -33,11 +33,16 @@ py::array colorizeDepth(const py::object& depth, double minDepth, double maxDept
 py::array depthToPointCloud(const py::object& depth, const py::object& cameraMatrix)
 {
     const MatArg d = toMat(depth, depthSpec("depth_to_point_cloud"));
-    const MatArg K = toMat(cameraMatrix, ArraySpec{ "depth_to_point_cloud", "camera_matrix", { CV_64F, CV_32F },
-                                                    channels({ 1 }), "3x3 [fx 0 cx; 0 fy cy; 0 0 1]", "" });
+    const MatArg K = toMat(cameraMatrix, ArraySpec{"depth_to_point_cloud",
+                                                   "camera_matrix",
+                                                   {CV_64F, CV_32F},
+                                                   channels({1}),
+                                                   "3x3 [fx 0 cx; 0 fy cy; 0 0 1]",
+                                                   ""});
     if (K.mat.rows != 3 || K.mat.cols != 3)
-        throw py::value_error("depth_to_point_cloud: camera_matrix must be 3x3 [fx 0 cx; 0 fy cy; 0 0 1], got " +
-                              std::to_string(K.mat.rows) + "x" + std::to_string(K.mat.cols));
+        throw py::value_error(
+            "depth_to_point_cloud: camera_matrix must be 3x3 [fx 0 cx; 0 fy cy; 0 0 1], got " +
+            std::to_string(K.mat.rows) + "x" + std::to_string(K.mat.cols));
     cv::Mat xyz;
     cv::tstdepth::depthToPointCloud(d.mat, K.mat, xyz);
     return toArray(xyz);
@@ -45,14 +50,21 @@ py::array depthToPointCloud(const py::object& depth, const py::object& cameraMat
 
 void writePointCloudPly(const std::filesystem::path& path, const py::object& xyz, const py::object& bgr)
 {
-    const MatArg points = toMat(xyz, ArraySpec{ "write_point_cloud_ply", "xyz", { CV_32F }, channels({ 3 }),
-                                                "HxWx3 float32 (x, y, z in metres)",
-                                                " (as depth_to_point_cloud returns it)" });
+    const MatArg points = toMat(xyz, ArraySpec{"write_point_cloud_ply",
+                                               "xyz",
+                                               {CV_32F},
+                                               channels({3}),
+                                               "HxWx3 float32 (x, y, z in metres)",
+                                               " (as depth_to_point_cloud returns it)"});
     MatArg colors;
     if (!bgr.is_none())
     {
-        colors = toMat(bgr, ArraySpec{ "write_point_cloud_ply", "bgr", { CV_8U }, channels({ 3 }),
-                                       "HxWx3 uint8 (BGR, xyz's size)", "" });
+        colors = toMat(bgr, ArraySpec{"write_point_cloud_ply",
+                                      "bgr",
+                                      {CV_8U},
+                                      channels({3}),
+                                      "HxWx3 uint8 (BGR, xyz's size)",
+                                      ""});
         if (colors.mat.size() != points.mat.size())
             throw py::value_error("write_point_cloud_ply: bgr is " + std::to_string(colors.mat.cols) + "x" +
                                   std::to_string(colors.mat.rows) + " (WxH) but xyz is " +
@@ -64,7 +76,7 @@ void writePointCloudPly(const std::filesystem::path& path, const py::object& xyz
         cv::tstdepth::writePointCloudPLY(path.string(), points.mat, colors.mat);
 }
 
-} // namespace
+}  // namespace
 
 void bindDepthUtils(py::module_& m)
 {
@@ -90,4 +102,4 @@ void bindDepthUtils(py::module_& m)
           "Raises tstdepth.Error if the file cannot be written.");
 }
 
-} // namespace tstdepth_python
+}  // namespace tstdepth_python

@@ -36,8 +36,8 @@ const char* const kImageNoneHint = " (cv2.imread returns None for a file it cann
 
 ArraySpec imageSpec(const char* function, const char* name)
 {
-    return ArraySpec{ function, name, { CV_8U, CV_16U, CV_32F }, channels({ 1, 3, 4 }), kImageLayout,
-                      kImageDtypeHint, false, kImageNoneHint };
+    return ArraySpec{function,        name,  {CV_8U, CV_16U, CV_32F}, channels({1, 3, 4}), kImageLayout,
+                     kImageDtypeHint, false, kImageNoneHint};
 }
 
 py::array estimate(Estimator& self, const py::object& image)
@@ -87,56 +87,61 @@ std::string paramsRepr(const Params& p)
 void bindParams(py::class_<Estimator>& estimator, py::module_& m)
 {
     const Params d;  // the C++ defaults, so that the Python ones cannot drift from them
-    py::class_<Params> params(estimator, "Params",
-        "DepthEstimator's settings. Every field defaults to the C++ default; 0 / negative values mean "
-        "'from the model's metadata' where noted.\n\n"
-        "input_size: network input (width, height); (0, 0) = the model's stored size (or 640x480).\n"
-        "mean, std: RGB normalisation in [0, 1] units, 3 or 4 numbers (the 4th is unused); negative = "
-        "the model's (or ImageNet's).\n"
-        "min_depth, max_depth: if > 0, the output is clamped to [min_depth, max_depth] metres.\n"
-        "interpolation: cv2.INTER_LINEAR or cv2.INTER_NEAREST, for resizing the depth to the image.\n"
-        "precision: PRECISION_FP32 or PRECISION_BF16 (see is_precision_supported).\n"
-        "fx, fy: focal lengths in pixels of the images given to estimate(); 0 = the model's training "
-        "camera (fy <= 0: fy = fx). With fx > 0 the network input follows each image's size "
-        "(get_network_input_size) and the depth stays metric for that lens.\n"
-        "backend, target: cv2.dnn backend and target (DNN_BACKEND_OPENCV, DNN_TARGET_CPU).");
-    params.def(py::init([](const py::object& inputSize, const py::object& mean, const py::object& std,
-                           double minDepth, double maxDepth, int interpolation, int precision, double fx,
-                           double fy, int backend, int target)
-                        {
-                            Params p;
-                            p.inputSize = toSize(inputSize, "Params", "input_size");
-                            p.mean = toScalar(mean, "Params", "mean");
-                            p.std = toScalar(std, "Params", "std");
-                            p.minDepth = minDepth;
-                            p.maxDepth = maxDepth;
-                            p.interpolation = interpolation;
-                            p.precision = precision;
-                            p.fx = fx;
-                            p.fy = fy;
-                            p.backend = backend;
-                            p.target = target;
-                            return p;
-                        }),
-               py::arg("input_size") = fromSize(d.inputSize), py::arg("mean") = fromScalar(d.mean),
-               py::arg("std") = fromScalar(d.std), py::arg("min_depth") = d.minDepth,
-               py::arg("max_depth") = d.maxDepth, py::arg("interpolation") = d.interpolation,
-               py::arg("precision") = d.precision, py::arg("fx") = d.fx, py::arg("fy") = d.fy,
-               py::arg("backend") = d.backend, py::arg("target") = d.target)
-        .def_property("input_size", [](const Params& p) { return fromSize(p.inputSize); },
-                      [](Params& p, const py::object& v) { p.inputSize = toSize(v, "Params", "input_size"); },
-                      "Network input (width, height); (0, 0) = the model's.")
-        .def_property("mean", [](const Params& p) { return fromScalar(p.mean); },
-                      [](Params& p, const py::object& v) { p.mean = toScalar(v, "Params", "mean"); },
-                      "RGB mean in [0, 1] units (4 numbers, the 4th unused); negative = the model's.")
-        .def_property("std", [](const Params& p) { return fromScalar(p.std); },
-                      [](Params& p, const py::object& v) { p.std = toScalar(v, "Params", "std"); },
-                      "RGB std in [0, 1] units (4 numbers, the 4th unused); negative = the model's.")
+    py::class_<Params>
+        params(estimator, "Params",
+               "DepthEstimator's settings. Every field defaults to the C++ default; 0 / negative values mean "
+               "'from the model's metadata' where noted.\n\n"
+               "input_size: network input (width, height); (0, 0) = the model's stored size (or 640x480).\n"
+               "mean, std: RGB normalisation in [0, 1] units, 3 or 4 numbers (the 4th is unused); negative = "
+               "the model's (or ImageNet's).\n"
+               "min_depth, max_depth: if > 0, the output is clamped to [min_depth, max_depth] metres.\n"
+               "interpolation: cv2.INTER_LINEAR or cv2.INTER_NEAREST, for resizing the depth to the image.\n"
+               "precision: PRECISION_FP32 or PRECISION_BF16 (see is_precision_supported).\n"
+               "fx, fy: focal lengths in pixels of the images given to estimate(); 0 = the model's training "
+               "camera (fy <= 0: fy = fx). With fx > 0 the network input follows each image's size "
+               "(get_network_input_size) and the depth stays metric for that lens.\n"
+               "backend, target: cv2.dnn backend and target (DNN_BACKEND_OPENCV, DNN_TARGET_CPU).");
+    params
+        .def(py::init([](const py::object& inputSize, const py::object& mean, const py::object& std,
+                         double minDepth, double maxDepth, int interpolation, int precision, double fx,
+                         double fy, int backend, int target) {
+                 Params p;
+                 p.inputSize = toSize(inputSize, "Params", "input_size");
+                 p.mean = toScalar(mean, "Params", "mean");
+                 p.std = toScalar(std, "Params", "std");
+                 p.minDepth = minDepth;
+                 p.maxDepth = maxDepth;
+                 p.interpolation = interpolation;
+                 p.precision = precision;
+                 p.fx = fx;
+                 p.fy = fy;
+                 p.backend = backend;
+                 p.target = target;
+                 return p;
+             }),
+             py::arg("input_size") = fromSize(d.inputSize), py::arg("mean") = fromScalar(d.mean),
+             py::arg("std") = fromScalar(d.std), py::arg("min_depth") = d.minDepth,
+             py::arg("max_depth") = d.maxDepth, py::arg("interpolation") = d.interpolation,
+             py::arg("precision") = d.precision, py::arg("fx") = d.fx, py::arg("fy") = d.fy,
+             py::arg("backend") = d.backend, py::arg("target") = d.target)
+        .def_property(
+            "input_size", [](const Params& p) { return fromSize(p.inputSize); },
+            [](Params& p, const py::object& v) { p.inputSize = toSize(v, "Params", "input_size"); },
+            "Network input (width, height); (0, 0) = the model's.")
+        .def_property(
+            "mean", [](const Params& p) { return fromScalar(p.mean); },
+            [](Params& p, const py::object& v) { p.mean = toScalar(v, "Params", "mean"); },
+            "RGB mean in [0, 1] units (4 numbers, the 4th unused); negative = the model's.")
+        .def_property(
+            "std", [](const Params& p) { return fromScalar(p.std); },
+            [](Params& p, const py::object& v) { p.std = toScalar(v, "Params", "std"); },
+            "RGB std in [0, 1] units (4 numbers, the 4th unused); negative = the model's.")
         .def_readwrite("min_depth", &Params::minDepth, "Lower clamp of the output in metres (if > 0).")
         .def_readwrite("max_depth", &Params::maxDepth, "Upper clamp of the output in metres (if > 0).")
         .def_readwrite("interpolation", &Params::interpolation, "cv2.INTER_LINEAR or cv2.INTER_NEAREST.")
         .def_readwrite("precision", &Params::precision, "PRECISION_FP32 or PRECISION_BF16.")
-        .def_readwrite("fx", &Params::fx, "Focal length x in pixels of the input images (0: the model's camera).")
+        .def_readwrite("fx", &Params::fx,
+                       "Focal length x in pixels of the input images (0: the model's camera).")
         .def_readwrite("fy", &Params::fy, "Focal length y in pixels (<= 0: = fx).")
         .def_readwrite("backend", &Params::backend, "cv2.dnn backend.")
         .def_readwrite("target", &Params::target, "cv2.dnn target.")
@@ -154,7 +159,8 @@ std::string complexityRepr(const cv::tstdepth::ModelComplexity& c)
 void bindComplexity(py::module_& m)
 {
     using cv::tstdepth::ModelComplexity;
-    py::class_<ModelComplexity>(m, "ModelComplexity",
+    py::class_<ModelComplexity>(
+        m, "ModelComplexity",
         "Size of a network counted as the TST paper counted (thop <= 0.0.31): learnable parameters, "
         "multiply-accumulates of the network (macs), of the attention products thop does not see "
         "(attention_macs) and of the final resize to the input size (output_resize_macs).")
@@ -167,30 +173,31 @@ void bindComplexity(py::module_& m)
                       "Types of weight-holding layers the counter does not know (left out).")
         .def("__repr__", &complexityRepr);
 
-    m.def("compute_complexity",
-          [](const std::filesystem::path& modelPath, const py::object& inputSize, int batch)
-          {
-              const cv::Size size = toSize(inputSize, "compute_complexity", "input_size");
-              ModelComplexity c;
-              {
-                  py::gil_scoped_release nogil;
-                  const cv::dnn::Net net = cv::tstdepth::readModel(modelPath.string());
-                  c = cv::tstdepth::computeComplexity(net, size, batch);
-              }
-              return c;
-          },
-          py::arg("model_path"), py::arg("input_size"), py::arg("batch") = 1,
-          "Parameters and MACs of a model file for a batch x 3 x height x width input.\n\n"
-          "model_path: an ONNX model (read safely, as DepthEstimator does).\n"
-          "input_size: the network input (width, height), e.g. (640, 480).\n"
-          "Returns a ModelComplexity.");
+    m.def(
+        "compute_complexity",
+        [](const std::filesystem::path& modelPath, const py::object& inputSize, int batch) {
+            const cv::Size size = toSize(inputSize, "compute_complexity", "input_size");
+            ModelComplexity c;
+            {
+                py::gil_scoped_release nogil;
+                const cv::dnn::Net net = cv::tstdepth::readModel(modelPath.string());
+                c = cv::tstdepth::computeComplexity(net, size, batch);
+            }
+            return c;
+        },
+        py::arg("model_path"), py::arg("input_size"), py::arg("batch") = 1,
+        "Parameters and MACs of a model file for a batch x 3 x height x width input.\n\n"
+        "model_path: an ONNX model (read safely, as DepthEstimator does).\n"
+        "input_size: the network input (width, height), e.g. (640, 480).\n"
+        "Returns a ModelComplexity.");
 }
 
-} // namespace
+}  // namespace
 
 void bindEstimator(py::module_& m)
 {
-    py::class_<Estimator> estimator(m, "DepthEstimator",
+    py::class_<Estimator> estimator(
+        m, "DepthEstimator",
         "Metric depth (metres) from one image with an exported TST / TST-S model (cv::dnn form).\n\n"
         "Preprocessing (to RGB, resize to the network size, normalisation) and the resize of the depth "
         "back to the image size happen inside. estimate() and estimate_batch() release the GIL; calls "
@@ -199,15 +206,14 @@ void bindEstimator(py::module_& m)
     bindParams(estimator, m);
 
     estimator
-        .def(py::init([](const std::filesystem::path& modelPath, const std::optional<Params>& params)
-                      {
-                          auto self = std::make_unique<Estimator>();
-                          self->modelPath = modelPath.string();
-                          const Params p = params ? *params : Params();
-                          py::gil_scoped_release nogil;
-                          self->impl = DepthEstimator::create(self->modelPath, p);
-                          return self;
-                      }),
+        .def(py::init([](const std::filesystem::path& modelPath, const std::optional<Params>& params) {
+                 auto self = std::make_unique<Estimator>();
+                 self->modelPath = modelPath.string();
+                 const Params p = params ? *params : Params();
+                 py::gil_scoped_release nogil;
+                 self->impl = DepthEstimator::create(self->modelPath, p);
+                 return self;
+             }),
              py::arg("model_path"), py::arg("params") = py::none(),
              "Loads a model. Raises tstdepth.Error if the file is missing, is not an ONNX model, or is not "
              "a TST depth model (one N x 3 x H x W input, one N x 1 x H x W output).\n\n"
@@ -222,38 +228,41 @@ void bindEstimator(py::module_& m)
              "One network forward for several images (each may have its own size and type).\n\n"
              "images: a list of images as estimate() takes them.\n"
              "Returns a list of float32 depth maps in metres, one per image, each of its image's size.")
-        .def("get_params", [](const Estimator& self) { return self.impl->getParams(); },
-             "The Params in effect, with the defaults resolved from the model (input_size, mean, std).")
-        .def("get_network_input_size",
-             [](const Estimator& self, const py::object& imageSize)
-             {
-                 return fromSize(self.impl->getNetworkInputSize(
-                     toSize(imageSize, "DepthEstimator.get_network_input_size", "image_size")));
-             },
-             py::arg("image_size"),
-             "The network input (width, height) estimate() uses for an image of image_size (width, height): "
-             "Params.input_size, or with Params.fx the size that gives the image the model's focal length.")
-        .def("get_model_max_depth", [](const Estimator& self) { return self.impl->getModelMaxDepth(); },
-             "The network's own depth range in metres: depth = sigmoid(.) * max_depth.")
-        .def("get_metadata", [](const Estimator& self, const std::string& key) { return self.impl->getMetadata(key); },
-             py::arg("key"), "A metadata value of the model, e.g. 'tstdepth.variant' ('' if absent).")
-        .def("get_last_timings",
-             [](const Estimator& self)
-             {
-                 double forwardMs = 0, totalMs = 0;
-                 {
-                     // It waits for an estimate() running on another thread: without the GIL.
-                     py::gil_scoped_release nogil;
-                     self.impl->getLastTimings(forwardMs, totalMs);
-                 }
-                 return py::make_tuple(forwardMs, totalMs);
-             },
-             "(forward_ms, total_ms) of the last estimate(): the network forward alone, and in total.")
-        .def("__repr__", [](const Estimator& self)
-             {
-                 return std::string(py::str("<tstdepth.DepthEstimator model={!r} input_size={!r}>")
-                                        .format(self.modelPath, fromSize(self.impl->getParams().inputSize)));
-             });
+        .def(
+            "get_params", [](const Estimator& self) { return self.impl->getParams(); },
+            "The Params in effect, with the defaults resolved from the model (input_size, mean, std).")
+        .def(
+            "get_network_input_size",
+            [](const Estimator& self, const py::object& imageSize) {
+                return fromSize(self.impl->getNetworkInputSize(
+                    toSize(imageSize, "DepthEstimator.get_network_input_size", "image_size")));
+            },
+            py::arg("image_size"),
+            "The network input (width, height) estimate() uses for an image of image_size (width, height): "
+            "Params.input_size, or with Params.fx the size that gives the image the model's focal length.")
+        .def(
+            "get_model_max_depth", [](const Estimator& self) { return self.impl->getModelMaxDepth(); },
+            "The network's own depth range in metres: depth = sigmoid(.) * max_depth.")
+        .def(
+            "get_metadata",
+            [](const Estimator& self, const std::string& key) { return self.impl->getMetadata(key); },
+            py::arg("key"), "A metadata value of the model, e.g. 'tstdepth.variant' ('' if absent).")
+        .def(
+            "get_last_timings",
+            [](const Estimator& self) {
+                double forwardMs = 0, totalMs = 0;
+                {
+                    // It waits for an estimate() running on another thread: without the GIL.
+                    py::gil_scoped_release nogil;
+                    self.impl->getLastTimings(forwardMs, totalMs);
+                }
+                return py::make_tuple(forwardMs, totalMs);
+            },
+            "(forward_ms, total_ms) of the last estimate(): the network forward alone, and in total.")
+        .def("__repr__", [](const Estimator& self) {
+            return std::string(py::str("<tstdepth.DepthEstimator model={!r} input_size={!r}>")
+                                   .format(self.modelPath, fromSize(self.impl->getParams().inputSize)));
+        });
 
     m.attr("PRECISION_FP32") = (int)cv::tstdepth::PRECISION_FP32;
     m.attr("PRECISION_BF16") = (int)cv::tstdepth::PRECISION_BF16;
@@ -263,4 +272,4 @@ void bindEstimator(py::module_& m)
     bindComplexity(m);
 }
 
-} // namespace tstdepth_python
+}  // namespace tstdepth_python

@@ -20,8 +20,10 @@ namespace {
 EvalProtocol toProtocol(int protocol, const char* function)
 {
     if (protocol < cv::tstdepth::EVAL_NONE || protocol > cv::tstdepth::EVAL_KITTI_EIGEN)
-        throw py::value_error(std::string(function) + ": protocol must be EVAL_NONE, EVAL_NYU, EVAL_KITTI_GARG "
-                              "or EVAL_KITTI_EIGEN, got " + std::to_string(protocol));
+        throw py::value_error(std::string(function) +
+                              ": protocol must be EVAL_NONE, EVAL_NYU, EVAL_KITTI_GARG "
+                              "or EVAL_KITTI_EIGEN, got " +
+                              std::to_string(protocol));
     return (EvalProtocol)protocol;
 }
 
@@ -30,15 +32,23 @@ struct EvalInputs
     MatArg pred, gt, mask;
 };
 
-EvalInputs toEvalInputs(const py::object& pred, const py::object& gt, const py::object& mask, const char* function)
+EvalInputs toEvalInputs(const py::object& pred, const py::object& gt, const py::object& mask,
+                        const char* function)
 {
     const char* const hint = " (depth in metres: .astype(numpy.float32))";
     EvalInputs in;
-    in.pred = toMat(pred, ArraySpec{ function, "pred", { CV_32F, CV_64F }, channels({ 1 }), "HxW (metres)", hint });
-    in.gt = toMat(gt, ArraySpec{ function, "gt", { CV_32F, CV_64F }, channels({ 1 }), "HxW (metres, 0 = invalid)", hint });
+    in.pred = toMat(pred, ArraySpec{function, "pred", {CV_32F, CV_64F}, channels({1}), "HxW (metres)", hint});
+    in.gt =
+        toMat(gt,
+              ArraySpec{function, "gt", {CV_32F, CV_64F}, channels({1}), "HxW (metres, 0 = invalid)", hint});
     if (!mask.is_none())
-        in.mask = toMat(mask, ArraySpec{ function, "mask", { CV_8U }, channels({ 1 }), "HxW (gt's size, 0 = left out)",
-                                         " (a uint8 or bool mask)", true });
+        in.mask = toMat(mask, ArraySpec{function,
+                                        "mask",
+                                        {CV_8U},
+                                        channels({1}),
+                                        "HxW (gt's size, 0 = left out)",
+                                        " (a uint8 or bool mask)",
+                                        true});
     return in;
 }
 
@@ -63,7 +73,8 @@ std::string metricsRepr(const DepthMetrics& d)
 void bindMetrics(py::module_& m)
 {
     const DepthMetrics d;
-    py::class_<DepthMetrics>(m, "DepthMetrics",
+    py::class_<DepthMetrics>(
+        m, "DepthMetrics",
         "Depth metrics of one image, or their per-image mean over a dataset. With d = prediction and "
         "g = ground truth over the valid pixels: delta_k = mean(max(d/g, g/d) < 1.25^k); abs_rel = "
         "mean(|d-g|/g); sq_rel = mean((d-g)^2/g); rmse = sqrt(mean((d-g)^2)) in metres; rmse_log = "
@@ -71,23 +82,23 @@ void bindMetrics(py::module_& m)
         "mean(e)^2), e = ln d - ln g; scale = the factor the prediction was multiplied by (median "
         "scaling, else 1); valid_pixels = pixels evaluated.\n\n"
         "The attributes are read-only; the constructor takes them all (for DepthMetricsAccumulator.add).")
-        .def(py::init([](double delta1, double delta2, double delta3, double absRel, double sqRel, double rmse,
-                         double rmseLog, double log10, double silog, long long validPixels, double scale)
-                      {
-                          DepthMetrics r;
-                          r.delta1 = delta1;
-                          r.delta2 = delta2;
-                          r.delta3 = delta3;
-                          r.absRel = absRel;
-                          r.sqRel = sqRel;
-                          r.rmse = rmse;
-                          r.rmseLog = rmseLog;
-                          r.log10 = log10;
-                          r.silog = silog;
-                          r.validPixels = (int64)validPixels;
-                          r.scale = scale;
-                          return r;
-                      }),
+        .def(py::init([](double delta1, double delta2, double delta3, double absRel, double sqRel,
+                         double rmse, double rmseLog, double log10, double silog, long long validPixels,
+                         double scale) {
+                 DepthMetrics r;
+                 r.delta1 = delta1;
+                 r.delta2 = delta2;
+                 r.delta3 = delta3;
+                 r.absRel = absRel;
+                 r.sqRel = sqRel;
+                 r.rmse = rmse;
+                 r.rmseLog = rmseLog;
+                 r.log10 = log10;
+                 r.silog = silog;
+                 r.validPixels = (int64)validPixels;
+                 r.scale = scale;
+                 return r;
+             }),
              py::arg("delta1") = d.delta1, py::arg("delta2") = d.delta2, py::arg("delta3") = d.delta3,
              py::arg("abs_rel") = d.absRel, py::arg("sq_rel") = d.sqRel, py::arg("rmse") = d.rmse,
              py::arg("rmse_log") = d.rmseLog, py::arg("log10") = d.log10, py::arg("silog") = d.silog,
@@ -108,23 +119,27 @@ void bindMetrics(py::module_& m)
 
 void bindAccumulator(py::module_& m)
 {
-    py::class_<DepthMetricsAccumulator>(m, "DepthMetricsAccumulator",
+    py::class_<DepthMetricsAccumulator>(
+        m, "DepthMetricsAccumulator",
         "Metrics over a dataset as the paper's protocol computes them: each image on its own, then the "
         "plain mean over images (BTS / GLPDepth).")
-        .def(py::init([](int protocol, bool medianScaling)
-                      { return DepthMetricsAccumulator(toProtocol(protocol, "DepthMetricsAccumulator"), medianScaling); }),
+        .def(py::init([](int protocol, bool medianScaling) {
+                 return DepthMetricsAccumulator(toProtocol(protocol, "DepthMetricsAccumulator"),
+                                                medianScaling);
+             }),
              py::arg("protocol") = (int)cv::tstdepth::EVAL_NONE, py::arg("median_scaling") = false)
-        .def("evaluate",
-             [](DepthMetricsAccumulator& self, const py::object& pred, const py::object& gt, const py::object& mask)
-             {
-                 const EvalInputs in = toEvalInputs(pred, gt, mask, "DepthMetricsAccumulator.evaluate");
-                 if (in.mask.mat.empty())
-                     return self.evaluate(in.pred.mat, in.gt.mat);
-                 return self.evaluate(in.pred.mat, in.gt.mat, in.mask.mat);
-             },
-             py::arg("pred"), py::arg("gt"), py::arg("mask") = py::none(),
-             "evaluate_depth() with this accumulator's protocol and median scaling; the result is added "
-             "and returned.")
+        .def(
+            "evaluate",
+            [](DepthMetricsAccumulator& self, const py::object& pred, const py::object& gt,
+               const py::object& mask) {
+                const EvalInputs in = toEvalInputs(pred, gt, mask, "DepthMetricsAccumulator.evaluate");
+                if (in.mask.mat.empty())
+                    return self.evaluate(in.pred.mat, in.gt.mat);
+                return self.evaluate(in.pred.mat, in.gt.mat, in.mask.mat);
+            },
+            py::arg("pred"), py::arg("gt"), py::arg("mask") = py::none(),
+            "evaluate_depth() with this accumulator's protocol and median scaling; the result is added "
+            "and returned.")
         .def("add", &DepthMetricsAccumulator::add, py::arg("metrics"), "Adds metrics computed elsewhere.")
         .def("mean", &DepthMetricsAccumulator::mean,
              "Per-image mean of every metric and of the scale; valid_pixels is the total. Raises "
@@ -132,11 +147,12 @@ void bindAccumulator(py::module_& m)
         .def("count", &DepthMetricsAccumulator::count, "Images added.")
         .def("per_image", &DepthMetricsAccumulator::perImage, "The DepthMetrics of each image, in order.")
         .def("reset", &DepthMetricsAccumulator::reset, "Forgets every image.")
-        .def_property_readonly("protocol", [](const DepthMetricsAccumulator& self) { return (int)self.protocol(); })
+        .def_property_readonly("protocol",
+                               [](const DepthMetricsAccumulator& self) { return (int)self.protocol(); })
         .def_property_readonly("median_scaling", &DepthMetricsAccumulator::medianScaling);
 }
 
-} // namespace
+}  // namespace
 
 void bindEvaluation(py::module_& m)
 {
@@ -161,4 +177,4 @@ void bindEvaluation(py::module_& m)
           "Returns DepthMetrics. Raises tstdepth.Error if no pixel is valid.");
 }
 
-} // namespace tstdepth_python
+}  // namespace tstdepth_python

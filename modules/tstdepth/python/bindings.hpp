@@ -10,11 +10,11 @@ namespace tstdepth_python {
 
 namespace py = pybind11;
 
-void bindEstimator(py::module_& m);   // DepthEstimator, Params, precision, compute_complexity
+void bindEstimator(py::module_& m);  // DepthEstimator, Params, precision, compute_complexity
 void bindDepthUtils(py::module_& m);  // colorize_depth, depth_to_point_cloud, write_point_cloud_ply
-void bindFiles(py::module_& m);       // camera files, .npy, depth files
+void bindFiles(py::module_& m);  // camera files, .npy, depth files
 void bindEvaluation(py::module_& m);  // evaluate_depth, DepthMetrics, DepthMetricsAccumulator
 
-} // namespace tstdepth_python
+}  // namespace tstdepth_python
 
 #endif

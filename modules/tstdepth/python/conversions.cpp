@@ -36,8 +36,7 @@ static py::dtype dtypeOf(int depth)
     case CV_32S: return py::dtype::of<int32_t>();
     case CV_32F: return py::dtype::of<float>();
     case CV_64F: return py::dtype::of<double>();
-    default:
-        throw py::type_error("a cv::Mat of depth " + std::to_string(depth) + " has no numpy dtype here");
+    default: throw py::type_error("a cv::Mat of depth " + std::to_string(depth) + " has no numpy dtype here");
     }
 }
 
@@ -47,13 +46,20 @@ static int depthOf(const py::dtype& dt)
 {
     const char kind = dt.kind();
     const py::ssize_t size = dt.itemsize();
-    if (kind == 'u' && size == 1) return CV_8U;
-    if (kind == 'u' && size == 2) return CV_16U;
-    if (kind == 'i' && size == 1) return CV_8S;
-    if (kind == 'i' && size == 2) return CV_16S;
-    if (kind == 'i' && size == 4) return CV_32S;
-    if (kind == 'f' && size == 4) return CV_32F;
-    if (kind == 'f' && size == 8) return CV_64F;
+    if (kind == 'u' && size == 1)
+        return CV_8U;
+    if (kind == 'u' && size == 2)
+        return CV_16U;
+    if (kind == 'i' && size == 1)
+        return CV_8S;
+    if (kind == 'i' && size == 2)
+        return CV_16S;
+    if (kind == 'i' && size == 4)
+        return CV_32S;
+    if (kind == 'f' && size == 4)
+        return CV_32F;
+    if (kind == 'f' && size == 8)
+        return CV_64F;
     return -1;
 }
 
@@ -74,7 +80,8 @@ static std::string acceptedDtypes(const ArraySpec& spec)
 {
     std::string s;
     for (size_t i = 0; i < spec.depths.size(); i++)
-        s += std::string(i == 0 ? "" : (i + 1 == spec.depths.size() ? " or " : ", ")) + depthName(spec.depths[i]);
+        s += std::string(i == 0 ? "" : (i + 1 == spec.depths.size() ? " or " : ", ")) +
+             depthName(spec.depths[i]);
     return s;
 }
 
@@ -98,10 +105,11 @@ MatArg toMat(const py::handle& obj, const ArraySpec& spec)
     for (int d : spec.depths)
         accepted = accepted || (d == depth);
     if (!accepted)
-        throw py::type_error(prefix(spec) + " has dtype " + std::string(py::str(arr.dtype())) + "; expected " +
-                             acceptedDtypes(spec) + spec.dtypeHint);
+        throw py::type_error(prefix(spec) + " has dtype " + std::string(py::str(arr.dtype())) +
+                             "; expected " + acceptedDtypes(spec) + spec.dtypeHint);
     if (!arr.dtype().attr("isnative").cast<bool>())  // big-endian data: swap into a native copy
-        arr = py::array::ensure(arr.attr("astype")(arr.dtype().attr("newbyteorder")("=")), py::array::c_style);
+        arr =
+            py::array::ensure(arr.attr("astype")(arr.dtype().attr("newbyteorder")("=")), py::array::c_style);
 
     if (arr.size() == 0)
         throw py::value_error(prefix(spec) + " is empty (shape " + shapeText(arr) + ")");
@@ -111,13 +119,15 @@ MatArg toMat(const py::handle& obj, const ArraySpec& spec)
                               "-D array of shape " + shapeText(arr));
     const py::ssize_t cn = ndim == 2 ? 1 : arr.shape(2);
     if (cn > 31 || !(spec.channelMask & (1u << cn)))
-        throw py::value_error(prefix(spec) + " has " + std::to_string(cn) + " channel" + (cn == 1 ? "" : "s") +
-                              " (shape " + shapeText(arr) + "); expected " + spec.layout);
+        throw py::value_error(prefix(spec) + " has " + std::to_string(cn) + " channel" +
+                              (cn == 1 ? "" : "s") + " (shape " + shapeText(arr) + "); expected " +
+                              spec.layout);
     if (arr.shape(0) > INT_MAX || arr.shape(1) > INT_MAX || arr.shape(1) * cn > INT_MAX)
         throw py::value_error(prefix(spec) + " of shape " + shapeText(arr) + " is too large for a cv::Mat");
 
     MatArg out;
-    out.mat = cv::Mat((int)arr.shape(0), (int)arr.shape(1), CV_MAKETYPE(depth, (int)cn), const_cast<void*>(arr.data()));
+    out.mat = cv::Mat((int)arr.shape(0), (int)arr.shape(1), CV_MAKETYPE(depth, (int)cn),
+                      const_cast<void*>(arr.data()));
     out.owner = std::move(arr);
     return out;
 }
@@ -126,7 +136,7 @@ py::array toArray(const cv::Mat& src)
 {
     CV_Assert(src.dims <= 2);
     const py::dtype dt = dtypeOf(src.depth());
-    std::vector<py::ssize_t> shape{ src.rows, src.cols };
+    std::vector<py::ssize_t> shape{src.rows, src.cols};
     if (src.channels() > 1)
         shape.push_back(src.channels());
     if (src.empty())
@@ -147,17 +157,23 @@ cv::Size toSize(const py::handle& obj, const char* function, const char* name)
 {
     const std::string what = std::string(function) + ": " + name;
     if (!isSequence(obj) || py::len(obj) != 2)
-        throw py::type_error(what + " must be (width, height), two integers, got " + std::string(py::repr(obj)));
+        throw py::type_error(what + " must be (width, height), two integers, got " +
+                             std::string(py::repr(obj)));
     long long v[2];
     for (int i = 0; i < 2; i++)
     {
-        try { v[i] = obj[py::int_(i)].cast<long long>(); }
+        try
+        {
+            v[i] = obj[py::int_(i)].cast<long long>();
+        }
         catch (const py::cast_error&)
         {
-            throw py::type_error(what + " must be (width, height), two integers, got " + std::string(py::repr(obj)));
+            throw py::type_error(what + " must be (width, height), two integers, got " +
+                                 std::string(py::repr(obj)));
         }
         if (v[i] < 0 || v[i] > INT_MAX)
-            throw py::value_error(what + " = " + std::string(py::repr(obj)) + ": width and height must be >= 0");
+            throw py::value_error(what + " = " + std::string(py::repr(obj)) +
+                                  ": width and height must be >= 0");
     }
     return cv::Size((int)v[0], (int)v[1]);
 }
@@ -172,11 +188,15 @@ cv::Scalar toScalar(const py::handle& obj, const char* function, const char* nam
     const std::string what = std::string(function) + ": " + name;
     const size_t n = isSequence(obj) ? py::len(obj) : 0;
     if (n != 3 && n != 4)
-        throw py::type_error(what + " must be 3 or 4 numbers (R, G, B[, unused]), got " + std::string(py::repr(obj)));
+        throw py::type_error(what + " must be 3 or 4 numbers (R, G, B[, unused]), got " +
+                             std::string(py::repr(obj)));
     cv::Scalar s(0, 0, 0, 0);
     for (size_t i = 0; i < n; i++)
     {
-        try { s[(int)i] = obj[py::int_(i)].cast<double>(); }
+        try
+        {
+            s[(int)i] = obj[py::int_(i)].cast<double>();
+        }
         catch (const py::cast_error&)
         {
             throw py::type_error(what + " must be 3 or 4 numbers, got " + std::string(py::repr(obj)));
@@ -190,4 +210,4 @@ py::tuple fromScalar(const cv::Scalar& s)
     return py::make_tuple(s[0], s[1], s[2], s[3]);
 }
 
-} // namespace tstdepth_python
+}  // namespace tstdepth_python

@@ -21,13 +21,13 @@ namespace py = pybind11;
 //! What one array argument accepts. The messages name `function` and `name`.
 struct ArraySpec
 {
-    const char* function;     //!< e.g. "DepthEstimator.estimate"
-    const char* name;         //!< e.g. "image"
+    const char* function;  //!< e.g. "DepthEstimator.estimate"
+    const char* name;  //!< e.g. "image"
     std::vector<int> depths;  //!< accepted element types (CV_8U, ...)
-    unsigned channelMask;     //!< bit c set: c channels accepted (an HxW array has 1)
-    const char* layout;       //!< the accepted shapes, for messages: "HxW, HxWx3 (BGR) or HxWx4 (BGRA)"
-    const char* dtypeHint;    //!< how to fix a wrong dtype, for messages
-    bool boolAsU8 = false;    //!< numpy bool is taken as uint8 0 / 1 (masks)
+    unsigned channelMask;  //!< bit c set: c channels accepted (an HxW array has 1)
+    const char* layout;  //!< the accepted shapes, for messages: "HxW, HxWx3 (BGR) or HxWx4 (BGRA)"
+    const char* dtypeHint;  //!< how to fix a wrong dtype, for messages
+    bool boolAsU8 = false;  //!< numpy bool is taken as uint8 0 / 1 (masks)
     const char* noneHint = "";  //!< appended when the argument is None
 };
 
@@ -66,6 +66,6 @@ py::tuple fromSize(const cv::Size& size);
 cv::Scalar toScalar(const py::handle& obj, const char* function, const char* name);
 py::tuple fromScalar(const cv::Scalar& s);
 
-} // namespace tstdepth_python
+}  // namespace tstdepth_python
 
 #endif

@@ -37,7 +37,7 @@ void raiseError(const std::string& message, const cv::Exception* cvError)
     PyErr_SetObject(errorType, error.ptr());
 }
 
-} // namespace
+}  // namespace
 
 PYBIND11_MODULE(tstdepth, m)
 {
@@ -60,18 +60,32 @@ PYBIND11_MODULE(tstdepth, m)
 
     // Local to this module: pybind11's own exceptions (TypeError, ValueError, ...) and
     // std::bad_alloc (MemoryError) go on to pybind11's default translation.
-    py::register_local_exception_translator([](std::exception_ptr p)
-    {
+    py::register_local_exception_translator([](std::exception_ptr p) {
         try
         {
             if (p)
                 std::rethrow_exception(p);
         }
-        catch (const cv::Exception& e) { raiseError(e.what(), &e); }
-        catch (const py::builtin_exception&) { throw; }
-        catch (const py::error_already_set&) { throw; }
-        catch (const std::bad_alloc&) { throw; }
-        catch (const std::exception& e) { raiseError(e.what(), nullptr); }
+        catch (const cv::Exception& e)
+        {
+            raiseError(e.what(), &e);
+        }
+        catch (const py::builtin_exception&)
+        {
+            throw;
+        }
+        catch (const py::error_already_set&)
+        {
+            throw;
+        }
+        catch (const std::bad_alloc&)
+        {
+            throw;
+        }
+        catch (const std::exception& e)
+        {
+            raiseError(e.what(), nullptr);
+        }
     });
 
     tstdepth_python::bindEstimator(m);

@@ -35,25 +35,39 @@ public:
         r.reserve(s.size() + 2);
         for (unsigned char c : s)
         {
-            if (c == '"' || c == '\\') { r += '\\'; r += char(c); }
-            else if (c == '\n') r += "\\n";
-            else if (c == '\t') r += "\\t";
-            else if (c == '\r') r += "\\r";
+            if (c == '"' || c == '\\')
+            {
+                r += '\\';
+                r += char(c);
+            }
+            else if (c == '\n')
+                r += "\\n";
+            else if (c == '\t')
+                r += "\\t";
+            else if (c == '\r')
+                r += "\\r";
             else if (c < 0x20)
             {
                 char b[8];
                 std::snprintf(b, sizeof(b), "\\u%04x", c);
                 r += b;
             }
-            else r += char(c);
+            else
+                r += char(c);
         }
         return r;
     }
 
     // Containers. An inline one keeps all its members on one line; nested containers of an
     // inline container are inline too.
-    JsonWriter& beginObject(const std::string& key = std::string(), bool inlined = false) { return open(key, '{', inlined); }
-    JsonWriter& beginArray(const std::string& key = std::string(), bool inlined = false) { return open(key, '[', inlined); }
+    JsonWriter& beginObject(const std::string& key = std::string(), bool inlined = false)
+    {
+        return open(key, '{', inlined);
+    }
+    JsonWriter& beginArray(const std::string& key = std::string(), bool inlined = false)
+    {
+        return open(key, '[', inlined);
+    }
     JsonWriter& end()
     {
         CV_Assert(!stack_.empty());
@@ -68,7 +82,10 @@ public:
     }
 
     // Members (a key inside objects, none inside arrays).
-    JsonWriter& value(const std::string& key, const std::string& v) { return raw(key, "\"" + escape(v) + "\""); }
+    JsonWriter& value(const std::string& key, const std::string& v)
+    {
+        return raw(key, "\"" + escape(v) + "\"");
+    }
     JsonWriter& value(const std::string& key, const char* v) { return value(key, std::string(v)); }
     JsonWriter& value(const std::string& key, bool v) { return raw(key, v ? "true" : "false"); }
     JsonWriter& value(const std::string& key, int v) { return raw(key, std::to_string(v)); }
@@ -83,7 +100,11 @@ public:
         std::snprintf(b, sizeof(b), v.fixed ? "%.*f" : "%.*g", v.digits, v.value);
         return raw(key, b);
     }
-    template <typename T> JsonWriter& element(const T& v) { return value(std::string(), v); }
+    template <typename T>
+    JsonWriter& element(const T& v)
+    {
+        return value(std::string(), v);
+    }
 
     // The document; every container must be closed.
     const std::string& str() const

@@ -17,10 +17,12 @@ inline cv::Size parseSizeHxW(const std::string& text, const char* option = "--si
 {
     int h = 0, w = 0;
     char x = 0, rest = 0;
-    if (std::sscanf(text.c_str(), "%d%c%d%c", &h, &x, &w, &rest) != 3 || (x != 'x' && x != 'X') ||
-        h <= 0 || w <= 0)
-        CV_Error(cv::Error::StsBadArg, std::string(option) + ": expected HxW with positive integers "
-                                       "(e.g. 480x640), got '" + text + "'");
+    if (std::sscanf(text.c_str(), "%d%c%d%c", &h, &x, &w, &rest) != 3 || (x != 'x' && x != 'X') || h <= 0 ||
+        w <= 0)
+        CV_Error(cv::Error::StsBadArg, std::string(option) +
+                                           ": expected HxW with positive integers "
+                                           "(e.g. 480x640), got '" +
+                                           text + "'");
     return cv::Size(w, h);
 }
 
@@ -34,6 +36,6 @@ inline int parsePrecision(const std::string& text, const char* option = "--preci
     CV_Error(cv::Error::StsBadArg, std::string(option) + ": expected fp32 or bf16, got '" + text + "'");
 }
 
-} // namespace tstdepth_samples
+}  // namespace tstdepth_samples
 
 #endif

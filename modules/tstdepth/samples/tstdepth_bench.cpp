@@ -43,7 +43,7 @@ struct Engine
     }
 };
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv)
 {

@@ -25,11 +25,16 @@ static const char* const kKeys =
     "{model m        | <none>  | TST model (cv::dnn form ONNX), e.g. models/tst.onnx }"
     "{input i        | <none>  | image file, folder of images, video file, or camera index }"
     "{output o       | <none>  | depth PNG path (single image) or output folder }"
-    "{color c        |         | colorized depth PNG path (single image); in folder mode *_color.png are written }"
-    "{video          |         | side-by-side (input | colorized depth) video to write, for video/camera input }"
-    "{ply            |         | point cloud PLY path (single image; needs --fx --fy or --camera, --cx --cy default to the centre) }"
-    "{camera         |         | camera intrinsics file (OpenCV YAML/XML/JSON with camera_matrix, as calibrateCamera's sample writes): metric depth for this lens }"
-    "{fx             | 0       | focal length x in pixels of the input images: metric depth for this lens (0: the model's training camera) }"
+    "{color c        |         | colorized depth PNG path (single image); in folder mode *_color.png are "
+    "written }"
+    "{video          |         | side-by-side (input | colorized depth) video to write, for video/camera "
+    "input }"
+    "{ply            |         | point cloud PLY path (single image; needs --fx --fy or --camera, --cx --cy "
+    "default to the centre) }"
+    "{camera         |         | camera intrinsics file (OpenCV YAML/XML/JSON with camera_matrix, as "
+    "calibrateCamera's sample writes): metric depth for this lens }"
+    "{fx             | 0       | focal length x in pixels of the input images: metric depth for this lens "
+    "(0: the model's training camera) }"
     "{fy             | 0       | focal length y in pixels (0: = fx) }"
     "{cx             | -1      | principal point x, for --ply (default: image centre) }"
     "{cy             | -1      | principal point y, for --ply (default: image centre) }"
@@ -40,7 +45,14 @@ static const char* const kKeys =
 static void writeOrThrow(const std::string& path, const Mat& image)
 {
     bool ok = false;
-    try { ok = imwrite(path, image); } catch (const cv::Exception&) { ok = false; }
+    try
+    {
+        ok = imwrite(path, image);
+    }
+    catch (const cv::Exception&)
+    {
+        ok = false;
+    }
     if (!ok)
         CV_Error(Error::StsError, "cannot write '" + path + "' (does the folder exist and is it writable?)");
 }
@@ -55,9 +67,10 @@ static Mat toMillimetres(const Mat& depth)
 static bool isImageFile(const std::string& path)
 {
     std::string ext = path.substr(path.find_last_of('.') + 1);
-    for (char& ch : ext) ch = (char)std::tolower(ch);
-    return ext == "png" || ext == "jpg" || ext == "jpeg" || ext == "bmp" || ext == "tif" ||
-           ext == "tiff" || ext == "ppm" || ext == "pgm" || ext == "webp";
+    for (char& ch : ext)
+        ch = (char)std::tolower(ch);
+    return ext == "png" || ext == "jpg" || ext == "jpeg" || ext == "bmp" || ext == "tif" || ext == "tiff" ||
+           ext == "ppm" || ext == "pgm" || ext == "webp";
 }
 
 static std::string stem(const std::string& path)
@@ -107,11 +120,14 @@ int main(int argc, char** argv)
             tstdepth::readCameraIntrinsics(cameraPath, K, cameraSize);
             fx = K(0, 0);
             fy = K(1, 1);
-            if (cxArg < 0) cxArg = K(0, 2);
-            if (cyArg < 0) cyArg = K(1, 2);
+            if (cxArg < 0)
+                cxArg = K(0, 2);
+            if (cyArg < 0)
+                cyArg = K(1, 2);
         }
         if (fx < 0 || fy < 0 || (fy > 0 && !(fx > 0)))
-            CV_Error(Error::StsBadArg, "--fx and --fy are focal lengths in pixels: > 0 (give --fx; --fy defaults to it)");
+            CV_Error(Error::StsBadArg,
+                     "--fx and --fy are focal lengths in pixels: > 0 (give --fx; --fy defaults to it)");
         params.fx = fx;
         params.fy = fy;
         if (!sizeText.empty())
@@ -125,18 +141,20 @@ int main(int argc, char** argv)
             std::cout << " at the model's focal length (camera fx " << fx << ", fy " << (fy > 0 ? fy : fx)
                       << " px: the network input follows each image's size)";
         else
-            std::cout << " (no --fx / --camera: the images are taken to come from the model's training camera)";
+            std::cout
+                << " (no --fx / --camera: the images are taken to come from the model's training camera)";
         std::cout << "\n";
 
         Mat depth, color;  // of the last processed image
         int frames = 0;
         auto process = [&](const Mat& image, const std::string& depthOut, const std::string& colorOut,
-                           const std::string& label)
-        {
+                           const std::string& label) {
             if (cameraSize != Size() && image.size() != cameraSize)
-                CV_Error(Error::StsBadArg, format("%s is %dx%d (WxH) but the camera file '%s' is for %dx%d images: "
-                         "give images of the calibrated size, or scale the intrinsics", label.c_str(), image.cols,
-                         image.rows, cameraPath.c_str(), cameraSize.width, cameraSize.height));
+                CV_Error(Error::StsBadArg,
+                         format("%s is %dx%d (WxH) but the camera file '%s' is for %dx%d images: "
+                                "give images of the calibrated size, or scale the intrinsics",
+                                label.c_str(), image.cols, image.rows, cameraPath.c_str(), cameraSize.width,
+                                cameraSize.height));
             estimator->estimate(image, depth);
             double forwardMs, totalMs;
             estimator->getLastTimings(forwardMs, totalMs);
@@ -158,7 +176,8 @@ int main(int argc, char** argv)
             glob(input, files, false);
             std::vector<String> images;
             for (const String& f : files)
-                if (isImageFile(f)) images.push_back(f);
+                if (isImageFile(f))
+                    images.push_back(f);
             if (images.empty())
                 CV_Error(Error::StsObjectNotFound, "no images in folder '" + input + "'");
             utils::fs::createDirectories(output);
@@ -167,7 +186,8 @@ int main(int argc, char** argv)
                 const Mat image = imread(f, IMREAD_UNCHANGED);
                 if (image.empty())
                     CV_Error(Error::StsError, "cannot read image '" + f + "'");
-                process(image, output + "/" + stem(f) + "_depth.png", output + "/" + stem(f) + "_color.png", f);
+                process(image, output + "/" + stem(f) + "_depth.png", output + "/" + stem(f) + "_color.png",
+                        f);
             }
             std::cout << "wrote " << images.size() << " depth maps to " << output << "\n";
             return 0;
@@ -185,12 +205,15 @@ int main(int argc, char** argv)
             if (!plyPath.empty())
             {
                 if (!(fx > 0))
-                    CV_Error(Error::StsBadArg, "--ply needs the camera's focal lengths: --fx (and --fy) in pixels, or --camera");
-                const Matx33d K(fx, 0, cxArg >= 0 ? cxArg : image.cols / 2.0,
-                                0, fy > 0 ? fy : fx, cyArg >= 0 ? cyArg : image.rows / 2.0, 0, 0, 1);
+                    CV_Error(
+                        Error::StsBadArg,
+                        "--ply needs the camera's focal lengths: --fx (and --fy) in pixels, or --camera");
+                const Matx33d K(fx, 0, cxArg >= 0 ? cxArg : image.cols / 2.0, 0, fy > 0 ? fy : fx,
+                                cyArg >= 0 ? cyArg : image.rows / 2.0, 0, 0, 1);
                 Mat xyz, bgr;
                 tstdepth::depthToPointCloud(depth, K, xyz);
-                if (image.type() == CV_8UC3) bgr = image;
+                if (image.type() == CV_8UC3)
+                    bgr = image;
                 tstdepth::writePointCloudPLY(plyPath, xyz, bgr);
                 std::cout << "point cloud: " << plyPath << "\n";
             }
@@ -200,10 +223,13 @@ int main(int argc, char** argv)
         // A video file or a camera index.
         VideoCapture capture;
         const bool isCamera = !input.empty() && input.find_first_not_of("0123456789") == std::string::npos;
-        if (isCamera) capture.open(std::stoi(input));
-        else capture.open(input);
+        if (isCamera)
+            capture.open(std::stoi(input));
+        else
+            capture.open(input);
         if (!capture.isOpened())
-            CV_Error(Error::StsError, "cannot open '" + input + "' as an image, folder, video or camera index");
+            CV_Error(Error::StsError,
+                     "cannot open '" + input + "' as an image, folder, video or camera index");
         utils::fs::createDirectories(output);
         VideoWriter writer;
         Mat frame;

@@ -28,40 +28,51 @@ static const char* const kKeys =
     "<name>.tiff/.exr/.pfm (float32 m) or <name>.png (16-bit mm); <name> = the image path relative to "
     "the list's folder without extension (nyu_00001 for --nyu-mat) }"
     "{list l           |        | list file of 'image_path depth_path' lines, relative to its folder }"
-    "{nyu-mat          |        | NYU Depth V2 nyu_depth_v2_labeled.mat instead of --list (needs OpenCV hdf) }"
-    "{split            |        | with --nyu-mat: text file of 1-based frame indices (e.g. the 654 Eigen test ones) }"
+    "{nyu-mat          |        | NYU Depth V2 nyu_depth_v2_labeled.mat instead of --list (needs OpenCV hdf) "
+    "}"
+    "{split            |        | with --nyu-mat: text file of 1-based frame indices (e.g. the 654 Eigen "
+    "test ones) }"
     "{dataset d        | none   | protocol: nyu, kitti_garg, kitti_eigen or none }"
-    "{depth-encoding e | auto   | ground-truth encoding: auto, mm, kitti, tum, sun, tenth_mm, nyu_raw, metres, "
+    "{depth-encoding e | auto   | ground-truth encoding: auto, mm, kitti, tum, sun, tenth_mm, nyu_raw, "
+    "metres, "
     "velodyne; auto = 16-bit mm, float m, .bin Velodyne (kitti for the kitti datasets) }"
     "{size s           |        | network input HxW (e.g. 480x640); default: the model's own }"
     "{median-scaling   | false  | scale each prediction by median(gt)/median(pred) first }"
     "{flip             | false  | average the prediction with that of the mirrored image }"
     "{json             |        | write the dataset's metrics as JSON to this path }"
     "{csv              |        | write per-image metrics as CSV to this path }"
-    "{save-predictions |        | with --model: write each prediction as <DIR>/<name>.npy (reusable with --predictions) }"
-    "{resume           | false  | with --save-predictions: reuse the predictions an interrupted run of the same options saved there }"
-    "{save-ground-truth |       | write each decoded ground truth as <DIR>/<name>.npy (float32 m, 0 = invalid; for figures) }"
+    "{save-predictions |        | with --model: write each prediction as <DIR>/<name>.npy (reusable with "
+    "--predictions) }"
+    "{resume           | false  | with --save-predictions: reuse the predictions an interrupted run of the "
+    "same options saved there }"
+    "{save-ground-truth |       | write each decoded ground truth as <DIR>/<name>.npy (float32 m, 0 = "
+    "invalid; for figures) }"
     "{progress         | true   | show a progress bar on stderr }"
     "{precision        | fp32   | with --model: fp32, or bf16 (the GEMMs in bfloat16, AVX512-BF16 CPUs) }";
 
 static td::EvalProtocol parseProtocol(const std::string& s)
 {
-    static const std::map<std::string, td::EvalProtocol> m = {
-        {"none", td::EVAL_NONE}, {"nyu", td::EVAL_NYU}, {"kitti_garg", td::EVAL_KITTI_GARG},
-        {"kitti_eigen", td::EVAL_KITTI_EIGEN}};
+    static const std::map<std::string, td::EvalProtocol> m = {{"none", td::EVAL_NONE},
+                                                              {"nyu", td::EVAL_NYU},
+                                                              {"kitti_garg", td::EVAL_KITTI_GARG},
+                                                              {"kitti_eigen", td::EVAL_KITTI_EIGEN}};
     auto it = m.find(s);
     if (it == m.end())
-        CV_Error(cv::Error::StsBadArg, "--dataset: expected nyu, kitti_garg, kitti_eigen or none, got '" + s + "'");
+        CV_Error(cv::Error::StsBadArg,
+                 "--dataset: expected nyu, kitti_garg, kitti_eigen or none, got '" + s + "'");
     return it->second;
 }
 
 static int parseEncoding(const std::string& s, td::EvalProtocol protocol)
 {
-    static const std::map<std::string, int> m = {
-        {"mm", td::DEPTH_MILLIMETRES}, {"kitti", td::DEPTH_KITTI_PNG}, {"tum", td::DEPTH_TUM},
-        {"sun", td::DEPTH_SUN_RGBD}, {"tenth_mm", td::DEPTH_TENTH_MILLIMETRES},
-        {"nyu_raw", td::DEPTH_NYU_RAW_DISPARITY}, {"metres", td::DEPTH_METRES},
-        {"velodyne", td::DEPTH_KITTI_VELODYNE}};
+    static const std::map<std::string, int> m = {{"mm", td::DEPTH_MILLIMETRES},
+                                                 {"kitti", td::DEPTH_KITTI_PNG},
+                                                 {"tum", td::DEPTH_TUM},
+                                                 {"sun", td::DEPTH_SUN_RGBD},
+                                                 {"tenth_mm", td::DEPTH_TENTH_MILLIMETRES},
+                                                 {"nyu_raw", td::DEPTH_NYU_RAW_DISPARITY},
+                                                 {"metres", td::DEPTH_METRES},
+                                                 {"velodyne", td::DEPTH_KITTI_VELODYNE}};
     if (s == "auto")
         // KITTI's official depth PNGs are /256, not millimetres; .bin scans are still detected.
         return (protocol == td::EVAL_KITTI_GARG || protocol == td::EVAL_KITTI_EIGEN) ? -1 : td::DEPTH_AUTO;
@@ -83,7 +94,7 @@ static cv::Mat readPrediction(const std::string& dir, const std::string& name)
         return td::readDepth(path, std::string(ext) == ".png" ? td::DEPTH_MILLIMETRES : td::DEPTH_METRES);
     }
     CV_Error(cv::Error::StsObjectNotFound, "No prediction for frame '" + name + "' in '" + dir +
-             "' (looked for " + name + ".npy/.tiff/.tif/.exr/.pfm/.png)");
+                                               "' (looked for " + name + ".npy/.tiff/.tif/.exr/.pfm/.png)");
 }
 
 // DIR/<name>.npy, creating the sub-folders a frame name carries (names keep the list's layout).
@@ -99,7 +110,8 @@ static void saveFrameNpy(const std::string& dir, const std::string& name, const 
 }
 
 // --resume: the prediction an earlier run saved for this frame, if it is there and whole.
-static bool readSavedPrediction(const std::string& dir, const std::string& name, cv::Size imageSize, cv::Mat& pred)
+static bool readSavedPrediction(const std::string& dir, const std::string& name, cv::Size imageSize,
+                                cv::Mat& pred)
 {
     const std::string path = dir + "/" + name + ".npy";
     if (!std::ifstream(path).good())
@@ -110,7 +122,7 @@ static bool readSavedPrediction(const std::string& dir, const std::string& name,
     }
     catch (const cv::Exception&)
     {
-        return false;   // unreadable: estimated again and overwritten
+        return false;  // unreadable: estimated again and overwritten
     }
     return pred.size() == imageSize;
 }
@@ -122,8 +134,9 @@ static void checkResumeStamp(const std::string& dir, const std::string& stamp, b
     std::ifstream in(path);
     std::string saved((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (resume && in.is_open() && saved != stamp)
-        CV_Error(cv::Error::StsBadArg, "--resume: '" + dir + "' holds predictions of other options:\n" + saved +
-                 "this run:\n" + stamp + "use another --save-predictions folder, or the same options");
+        CV_Error(cv::Error::StsBadArg, "--resume: '" + dir + "' holds predictions of other options:\n" +
+                                           saved + "this run:\n" + stamp +
+                                           "use another --save-predictions folder, or the same options");
     cv::utils::fs::createDirectories(dir);
     std::ofstream out(path);
     out << stamp;
@@ -157,13 +170,21 @@ static void writeJson(const std::string& path, const td::DepthMetrics& m, int im
     using J = tstdepth_samples::JsonWriter;
     J json;
     json.beginObject()
-        .value("delta1", J::significant(m.delta1)).value("delta2", J::significant(m.delta2))
-        .value("delta3", J::significant(m.delta3)).value("absRel", J::significant(m.absRel))
-        .value("sqRel", J::significant(m.sqRel)).value("rmse", J::significant(m.rmse))
-        .value("rmseLog", J::significant(m.rmseLog)).value("log10", J::significant(m.log10))
-        .value("silog", J::significant(m.silog)).value("images", images).value("skipped", skipped)
-        .value("validPixels", (long long)m.validPixels).value("meanScale", J::significant(m.scale))
-        .value("protocol", protocol).value("medianScaling", medianScaling)
+        .value("delta1", J::significant(m.delta1))
+        .value("delta2", J::significant(m.delta2))
+        .value("delta3", J::significant(m.delta3))
+        .value("absRel", J::significant(m.absRel))
+        .value("sqRel", J::significant(m.sqRel))
+        .value("rmse", J::significant(m.rmse))
+        .value("rmseLog", J::significant(m.rmseLog))
+        .value("log10", J::significant(m.log10))
+        .value("silog", J::significant(m.silog))
+        .value("images", images)
+        .value("skipped", skipped)
+        .value("validPixels", (long long)m.validPixels)
+        .value("meanScale", J::significant(m.scale))
+        .value("protocol", protocol)
+        .value("medianScaling", medianScaling)
         .end();
     std::ofstream f(path, std::ios::binary);
     if (!f)
@@ -219,7 +240,8 @@ int main(int argc, char** argv)
     }
     if (resume && saveDir.empty())
     {
-        std::cerr << "tstdepth_eval: --resume needs --save-predictions (the folder an interrupted run saved to)\n";
+        std::cerr
+            << "tstdepth_eval: --resume needs --save-predictions (the folder an interrupted run saved to)\n";
         return 2;
     }
     if (!predDir.empty() && (flip || !saveDir.empty() || !sizeText.empty()))
@@ -234,7 +256,7 @@ int main(int argc, char** argv)
         cv::Ptr<td::DepthDataset> dataset;
         if (!listPath.empty())
         {
-            if (encoding == -1)   // auto under a KITTI protocol: PNG /256, .bin still detected
+            if (encoding == -1)  // auto under a KITTI protocol: PNG /256, .bin still detected
                 encoding = td::DEPTH_KITTI_PNG;
             dataset = td::DepthDataset::createFromList(listPath, encoding);
         }
@@ -250,9 +272,11 @@ int main(int argc, char** argv)
             params.precision = tstdepth_samples::parsePrecision(precisionText);
             estimator = td::DepthEstimator::create(modelPath, params);
             if (!saveDir.empty())
-                checkResumeStamp(saveDir, cv::format("model: %s\nsize: %s\nprecision: %s\nflip: %d\n",
-                                                     modelPath.c_str(), sizeText.c_str(), precisionText.c_str(),
-                                                     (int)flip), resume);
+                checkResumeStamp(saveDir,
+                                 cv::format("model: %s\nsize: %s\nprecision: %s\nflip: %d\n",
+                                            modelPath.c_str(), sizeText.c_str(), precisionText.c_str(),
+                                            (int)flip),
+                                 resume);
         }
 
         std::ofstream csv;
@@ -261,7 +285,8 @@ int main(int argc, char** argv)
             csv.open(csvPath);
             if (!csv)
                 CV_Error(cv::Error::StsError, "--csv: cannot write '" + csvPath + "'");
-            csv << "index,name,valid_pixels,scale,delta1,delta2,delta3,absRel,sqRel,rmse,rmseLog,log10,silog\n";
+            csv << "index,name,valid_pixels,scale,delta1,delta2,delta3,absRel,sqRel,rmse,rmseLog,log10,"
+                   "silog\n";
         }
 
         td::DepthMetricsAccumulator acc(protocol, medianScaling);
@@ -278,7 +303,7 @@ int main(int argc, char** argv)
             {
                 s = dataset->load(i);
                 if (estimator && resume && readSavedPrediction(saveDir, s.name, s.image.size(), pred))
-                    ;   // saved by the interrupted run
+                    ;  // saved by the interrupted run
                 else if (estimator)
                 {
                     estimator->estimate(s.image, pred);
@@ -325,9 +350,8 @@ int main(int argc, char** argv)
         if (medianScaling)
             std::cout << cv::format("mean scale: %.4f\n", m.scale);
         std::cout << "    d1      d2      d3  AbsRel   SqRel    RMSE | RMSElog   log10   SILog\n";
-        std::cout << cv::format(" %.3f   %.3f   %.3f   %.3f   %.3f   %.3f |   %.3f   %.3f  %6.3f\n",
-                                m.delta1, m.delta2, m.delta3, m.absRel, m.sqRel, m.rmse, m.rmseLog,
-                                m.log10, m.silog);
+        std::cout << cv::format(" %.3f   %.3f   %.3f   %.3f   %.3f   %.3f |   %.3f   %.3f  %6.3f\n", m.delta1,
+                                m.delta2, m.delta3, m.absRel, m.sqRel, m.rmse, m.rmseLog, m.log10, m.silog);
         if (!jsonPath.empty())
             writeJson(jsonPath, m, n, dataset->skipped(), datasetName, medianScaling);
         if (csv.is_open() && !csv.flush())

@@ -63,7 +63,8 @@ int main(int argc, char** argv)
         std::cout << "layers: " << net.getLayerNames().size() << "\n";
         // what --precision=bf16 / Params::precision can use on this machine
         std::cout << "precision_bf16: "
-                  << (cv::tstdepth::isPrecisionSupported(cv::tstdepth::PRECISION_BF16) ? "supported" : "unsupported")
+                  << (cv::tstdepth::isPrecisionSupported(cv::tstdepth::PRECISION_BF16) ? "supported"
+                                                                                       : "unsupported")
                   << "\n";
         bool first = true;
         for (const cv::Size& size : sizes)

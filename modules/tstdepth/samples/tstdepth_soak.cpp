@@ -52,11 +52,12 @@ long residentKiB()
 // Frame `index` of the generated video: a sky-to-floor gradient with a box that moves and grows,
 // at one of a cycle of sizes and pixel types (a new one every 7 frames, so each estimator sees
 // every combination), like a camera app whose stream is reconfigured.
-const long kVideoCycle = 7 * 7 * 5;   // frames until the sizes and types repeat
+const long kVideoCycle = 7 * 7 * 5;  // frames until the sizes and types repeat
 
 cv::Mat videoFrame(long index)
 {
-    static const cv::Size sizes[] = {{320, 240}, {640, 480}, {97, 61}, {1280, 720}, {240, 320}, {2, 2}, {500, 375}};
+    static const cv::Size sizes[] = {{320, 240}, {640, 480}, {97, 61},  {1280, 720},
+                                     {240, 320}, {2, 2},     {500, 375}};
     static const int types[] = {CV_8UC3, CV_8UC1, CV_8UC4, CV_16UC3, CV_32FC3};
     const long phase = index / 7;
     const cv::Size size = sizes[phase % 7];
@@ -65,7 +66,8 @@ cv::Mat videoFrame(long index)
     for (int y = 0; y < size.height; y++)
         bgr.row(y).setTo(cv::Scalar(200 - 150.0 * y / size.height, 180, 90 + 100.0 * y / size.height));
     const int t = (int)(index % 97);
-    const cv::Rect box(size.width * t / 120, size.height / 3, std::max(1, size.width / 6 + t), std::max(1, size.height / 3));
+    const cv::Rect box(size.width * t / 120, size.height / 3, std::max(1, size.width / 6 + t),
+                       std::max(1, size.height / 3));
     cv::rectangle(bgr, box & cv::Rect(cv::Point(), size), cv::Scalar(40, 60 + t, 200), cv::FILLED);
     cv::Mat frame;
     switch (type)
@@ -122,19 +124,19 @@ std::string checkDepth(const cv::Mat& frame, const cv::Mat& depth)
     return std::string();
 }
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv)
 {
-    const char* keys =
-        "{help h        |       | print this help }"
-        "{model m       |       | exported TST ONNX model (required) }"
-        "{frames        | 10000 | frames of the generated video, over all estimators }"
-        "{estimators    | 3     | estimators, each on its own thread, sharing the video }"
-        "{threads       | 1     | cv::setNumThreads (the module's layers share one pool) }"
-        "{size s        | 240x320 | network input HxW of every estimator }"
-        "{sample-every  | 490   | frames between two samples of the resident memory (a multiple of the video's 245-frame cycle compares like with like) }"
-        "{csv           |       | also write the samples as CSV (frames,rss_kib,seconds) }";
+    const char* keys = "{help h        |       | print this help }"
+                       "{model m       |       | exported TST ONNX model (required) }"
+                       "{frames        | 10000 | frames of the generated video, over all estimators }"
+                       "{estimators    | 3     | estimators, each on its own thread, sharing the video }"
+                       "{threads       | 1     | cv::setNumThreads (the module's layers share one pool) }"
+                       "{size s        | 240x320 | network input HxW of every estimator }"
+                       "{sample-every  | 490   | frames between two samples of the resident memory (a "
+                       "multiple of the video's 245-frame cycle compares like with like) }"
+                       "{csv           |       | also write the samples as CSV (frames,rss_kib,seconds) }";
     cv::CommandLineParser parser(argc, argv, keys);
     parser.about("Long-run check: memory flat and every output well-formed over a generated video.");
     if (parser.has("help"))
@@ -157,10 +159,14 @@ int main(int argc, char** argv)
         if (model.empty())
             CV_Error(cv::Error::StsBadArg, "--model is required (e.g. --model=models/tst.onnx)");
         if (frames < 1 || estimators < 1 || estimators > 64 || sampleEvery < 1)
-            CV_Error(cv::Error::StsBadArg, "--frames and --sample-every must be >= 1, --estimators in [1, 64]");
+            CV_Error(cv::Error::StsBadArg,
+                     "--frames and --sample-every must be >= 1, --estimators in [1, 64]");
         if (sampleEvery % kVideoCycle != 0)
-            std::cout << cv::format("note: --sample-every=%ld is not a multiple of the video's %ld-frame cycle: "
-                                    "samples see different frames in flight", sampleEvery, kVideoCycle) << std::endl;
+            std::cout
+                << cv::format("note: --sample-every=%ld is not a multiple of the video's %ld-frame cycle: "
+                              "samples see different frames in flight",
+                              sampleEvery, kVideoCycle)
+                << std::endl;
         cv::setNumThreads(parser.get<int>("threads"));
         cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
 
@@ -175,14 +181,15 @@ int main(int argc, char** argv)
         {
             csv.open(parser.get<std::string>("csv"));
             if (!csv)
-                CV_Error(cv::Error::StsError, "cannot write --csv file '" + parser.get<std::string>("csv") + "'");
+                CV_Error(cv::Error::StsError,
+                         "cannot write --csv file '" + parser.get<std::string>("csv") + "'");
             csv << "frames,rss_kib,seconds\n";
         }
         std::atomic<long> chunkBegin(0), chunkEnd(0);
         std::atomic<bool> failed(false), finished(false);
         std::mutex reportMutex;
         std::string failure;
-        std::vector<std::pair<long, long>> rssSamples;   // (frames done, RSS KiB)
+        std::vector<std::pair<long, long>> rssSamples;  // (frames done, RSS KiB)
         const auto start = std::chrono::steady_clock::now();
         auto seconds = [&]() {
             return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -206,7 +213,7 @@ int main(int argc, char** argv)
             cv::Mat depth;
             for (;;)
             {
-                barrier.wait();   // a chunk is ready, or the run is over
+                barrier.wait();  // a chunk is ready, or the run is over
                 if (finished)
                     return;
                 for (long i = chunkBegin + e; i < chunkEnd && !failed; i += estimators)
@@ -229,7 +236,7 @@ int main(int argc, char** argv)
                             failure = cv::format("frame %ld (estimator %d): ", i, e) + problem;
                     }
                 }
-                barrier.wait();   // the chunk is done
+                barrier.wait();  // the chunk is done
             }
         };
         std::vector<std::thread> threads;

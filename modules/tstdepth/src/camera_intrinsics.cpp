@@ -16,11 +16,13 @@ static const size_t kMaxCameraFileBytes = 1 << 20;
 
 static String readCameraFileText(const String& path)
 {
-    const std::string text = detail::readWholeFile(path, "camera file", kMaxCameraFileBytes, ": not a calibration file");
+    const std::string text =
+        detail::readWholeFile(path, "camera file", kMaxCameraFileBytes, ": not a calibration file");
     if (text.size() >= 2 && (unsigned char)text[0] == 0x1f && (unsigned char)text[1] == 0x8b)
         CV_Error(Error::StsParseError, "camera file '" + path + "' is gzip-compressed: decompress it first");
     if (text.find('\0') != std::string::npos)
-        CV_Error(Error::StsParseError, "camera file '" + path + "' holds NUL bytes: not a YAML / XML / JSON text file");
+        CV_Error(Error::StsParseError,
+                 "camera file '" + path + "' holds NUL bytes: not a YAML / XML / JSON text file");
     return text;
 }
 
@@ -49,21 +51,24 @@ static void checkYamlIsOneBlockMap(const String& path, const std::string& text, 
         if (blank || (!inDocument && text[lineStart] == '%'))
             ;  // comments and directives
         else if (inDocument && marker)
-            CV_Error(Error::StsParseError, "camera file '" + path + "' holds more than one YAML document ('---' or "
-                                           "'...' after the first key): keep the camera's one");
+            CV_Error(Error::StsParseError, "camera file '" + path +
+                                               "' holds more than one YAML document ('---' or "
+                                               "'...' after the first key): keep the camera's one");
         else if (!inDocument && startsWith(text, lineStart, "---") && !sawDocumentStart)
         {
             const size_t after = text.find_first_not_of(" \r", lineStart + 3);
             if (after < lineEnd && text[after] != '#')
-                CV_Error(Error::StsParseError, "camera file '" + path + "': put the first key on its own line after '---'");
+                CV_Error(Error::StsParseError,
+                         "camera file '" + path + "': put the first key on its own line after '---'");
             sawDocumentStart = true;
         }
         else if (!inDocument)
         {
             const unsigned char c = (unsigned char)text[lineStart];
             if (!(std::isalnum(c) || c == '_'))
-                CV_Error(Error::StsParseError, "camera file '" + path + "': a YAML camera file is one map whose keys "
-                                               "start at column 0 (as FileStorage writes it)");
+                CV_Error(Error::StsParseError, "camera file '" + path +
+                                                   "': a YAML camera file is one map whose keys "
+                                                   "start at column 0 (as FileStorage writes it)");
             inDocument = true;
         }
         lineStart = lineEnd + 1;
@@ -84,16 +89,20 @@ static void parseCameraFile(const String& path, Matx33d& cameraMatrix, Size& ima
     }
     catch (const cv::Exception& e)
     {
-        CV_Error(Error::StsParseError, "camera file '" + path + "' is not a readable OpenCV YAML / XML / JSON "
-                                       "file: " + e.msg);
+        CV_Error(Error::StsParseError, "camera file '" + path +
+                                           "' is not a readable OpenCV YAML / XML / JSON "
+                                           "file: " +
+                                           e.msg);
     }
     if (!fs.isOpened())
-        CV_Error(Error::StsParseError, "camera file '" + path + "' is not an OpenCV YAML / XML / JSON file "
-                                       "(it must start with %YAML, <?xml or {)");
+        CV_Error(Error::StsParseError, "camera file '" + path +
+                                           "' is not an OpenCV YAML / XML / JSON file "
+                                           "(it must start with %YAML, <?xml or {)");
     const FileNode node = fs["camera_matrix"];
     if (node.empty())
-        CV_Error(Error::StsParseError, "camera file '" + path + "' has no camera_matrix (the 3x3 intrinsics "
-                                       "calibrateCamera() returns)");
+        CV_Error(Error::StsParseError, "camera file '" + path +
+                                           "' has no camera_matrix (the 3x3 intrinsics "
+                                           "calibrateCamera() returns)");
     // Read the nine numbers from the node itself: `node >> Mat` would allocate rows x cols before
     // looking at the data, so a file declaring a huge matrix could exhaust the memory.
     FileNode data = node;
@@ -101,41 +110,48 @@ static void parseCameraFile(const String& path, Matx33d& cameraMatrix, Size& ima
     {
         const FileNode rows = node["rows"], cols = node["cols"];
         if (!rows.isInt() || !cols.isInt() || (int)rows != 3 || (int)cols != 3)
-            CV_Error(Error::StsParseError, "camera file '" + path + "': camera_matrix must be a 3x3 matrix "
-                                           "(rows: 3, cols: 3)");
+            CV_Error(Error::StsParseError, "camera file '" + path +
+                                               "': camera_matrix must be a 3x3 matrix "
+                                               "(rows: 3, cols: 3)");
         data = node["data"];
     }
     if (!data.isSeq() || data.size() != 9)
-        CV_Error(Error::StsParseError, "camera file '" + path + "': camera_matrix must be a 3x3 matrix of numbers "
-                                       "(an opencv-matrix, or a list of 9 numbers)");
+        CV_Error(Error::StsParseError, "camera file '" + path +
+                                           "': camera_matrix must be a 3x3 matrix of numbers "
+                                           "(an opencv-matrix, or a list of 9 numbers)");
     Matx33d M;
     for (int i = 0; i < 9; i++)
     {
         const FileNode v = data[i];
         if (!v.isReal() && !v.isInt())
-            CV_Error(Error::StsParseError, "camera file '" + path + "': camera_matrix must be a 3x3 matrix of numbers");
+            CV_Error(Error::StsParseError,
+                     "camera file '" + path + "': camera_matrix must be a 3x3 matrix of numbers");
         M.val[i] = (double)v;
     }
     for (int i = 0; i < 9; i++)
         if (!std::isfinite(M.val[i]))
             CV_Error(Error::StsParseError, "camera file '" + path + "': camera_matrix holds a NaN or Inf");
     if (!(M(0, 0) > 0) || !(M(1, 1) > 0))
-        CV_Error(Error::StsParseError, format("camera file '%s': the focal lengths fx = %g, fy = %g must be > 0 "
-                 "(pixels)", path.c_str(), M(0, 0), M(1, 1)));
+        CV_Error(Error::StsParseError,
+                 format("camera file '%s': the focal lengths fx = %g, fy = %g must be > 0 "
+                        "(pixels)",
+                        path.c_str(), M(0, 0), M(1, 1)));
     if (M(1, 0) != 0 || M(2, 0) != 0 || M(2, 1) != 0 || M(2, 2) != 1)
-        CV_Error(Error::StsParseError, "camera file '" + path + "': camera_matrix is not an intrinsics matrix "
-                                       "[fx s cx; 0 fy cy; 0 0 1]");
+        CV_Error(Error::StsParseError, "camera file '" + path +
+                                           "': camera_matrix is not an intrinsics matrix "
+                                           "[fx s cx; 0 fy cy; 0 0 1]");
     const FileNode w = fs["image_width"], h = fs["image_height"];
     Size size;
     if (!w.empty() || !h.empty())
     {
         if (w.empty() || h.empty() || !w.isInt() || !h.isInt())
-            CV_Error(Error::StsParseError, "camera file '" + path + "': image_width and image_height must both be "
-                                           "integers, or both absent");
+            CV_Error(Error::StsParseError, "camera file '" + path +
+                                               "': image_width and image_height must both be "
+                                               "integers, or both absent");
         size = Size((int)w, (int)h);
         if (size.width < 1 || size.height < 1)
             CV_Error(Error::StsParseError, format("camera file '%s': image size %dx%d (WxH) must be positive",
-                     path.c_str(), size.width, size.height));
+                                                  path.c_str(), size.width, size.height));
     }
     cameraMatrix = M;
     imageSize = size;
@@ -153,9 +169,11 @@ void readCameraIntrinsics(const String& path, Matx33d& cameraMatrix, Size& image
     }
     catch (const std::exception& e)  // OpenCV 4.6's parsers let std::length_error out of malformed files
     {
-        CV_Error(Error::StsParseError, "camera file '" + path + "' is not a readable OpenCV YAML / XML / JSON "
-                                       "file (" + e.what() + ")");
+        CV_Error(Error::StsParseError, "camera file '" + path +
+                                           "' is not a readable OpenCV YAML / XML / JSON "
+                                           "file (" +
+                                           e.what() + ")");
     }
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

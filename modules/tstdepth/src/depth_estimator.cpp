@@ -26,7 +26,8 @@ Scalar parseTriple(const std::string& text, const Scalar& fallback, const char* 
     double a, b, c;
     if (std::sscanf(text.c_str(), "%lf,%lf,%lf", &a, &b, &c) != 3)
         CV_Error(Error::StsParseError, format("model metadata %s = '%s' is not three comma-separated "
-                                              "numbers", key, text.c_str()));
+                                              "numbers",
+                                              key, text.c_str()));
     return Scalar(a, b, c);
 }
 
@@ -41,7 +42,8 @@ double parsePositive(const std::string& text, double fallback, const char* key)
     char* end = nullptr;
     const double v = std::strtod(text.c_str(), &end);
     if (end == text.c_str() || *end != '\0' || !(v > 0) || !std::isfinite(v))
-        CV_Error(Error::StsParseError, format("model metadata %s = '%s' is not a positive number", key, text.c_str()));
+        CV_Error(Error::StsParseError,
+                 format("model metadata %s = '%s' is not a positive number", key, text.c_str()));
     return v;
 }
 
@@ -51,11 +53,12 @@ void checkModelFile(const std::string& path)
     if (path.empty())
         CV_Error(Error::StsBadArg, "DepthEstimator: no model path given (e.g. models/tst.onnx)");
     if (stat(path.c_str(), &st) != 0)
-        CV_Error(Error::StsObjectNotFound, format("DepthEstimator: model file '%s' does not exist",
-                                                  path.c_str()));
+        CV_Error(Error::StsObjectNotFound,
+                 format("DepthEstimator: model file '%s' does not exist", path.c_str()));
     if (!S_ISREG(st.st_mode))
         CV_Error(Error::StsBadArg, format("DepthEstimator: model path '%s' is not a regular file "
-                                          "(a directory?)", path.c_str()));
+                                          "(a directory?)",
+                                          path.c_str()));
 }
 
 // readModel(), also returning the metadata it read on the way.
@@ -74,13 +77,13 @@ dnn::Net loadModel(const String& modelPath, std::map<std::string, std::string>* 
     catch (const cv::Exception& e)
     {
         CV_Error(Error::StsParseError, format("DepthEstimator: cv::dnn could not import '%s' (is it "
-            "a TST model exported by tools/export_onnx.py --form dnn?): %s", modelPath.c_str(),
-            e.what()));
+                                              "a TST model exported by tools/export_onnx.py --form dnn?): %s",
+                                              modelPath.c_str(), e.what()));
     }
     catch (const std::exception& e)  // e.g. std::bad_alloc / length_error from the protobuf parser
     {
-        CV_Error(Error::StsParseError, format("DepthEstimator: cv::dnn could not import '%s': %s",
-                                              modelPath.c_str(), e.what()));
+        CV_Error(Error::StsParseError,
+                 format("DepthEstimator: cv::dnn could not import '%s': %s", modelPath.c_str(), e.what()));
     }
     if (net.empty())
         CV_Error(Error::StsParseError, format("DepthEstimator: '%s' holds no network", modelPath.c_str()));
@@ -110,7 +113,7 @@ public:
         const Mat img = image.getMat();
         std::lock_guard<std::mutex> lock(mutex_);
         // The depth is resized straight into the caller's Mat: no full-size temporary.
-        run(std::vector<Mat>{ img }, [&](size_t, const Mat& netDepth) { finish(netDepth, img.size(), depth); });
+        run(std::vector<Mat>{img}, [&](size_t, const Mat& netDepth) { finish(netDepth, img.size(), depth); });
     }
 
     void estimateBatch(InputArrayOfArrays images, OutputArrayOfArrays depths) CV_OVERRIDE
@@ -138,18 +141,24 @@ public:
             return params_.inputSize;
         if (imageSize.width < 1 || imageSize.height < 1)
             CV_Error(Error::StsBadArg, format("DepthEstimator::getNetworkInputSize: image size %dx%d (WxH) "
-                     "must be positive", imageSize.width, imageSize.height));
+                                              "must be positive",
+                                              imageSize.width, imageSize.height));
         // Scale the image so that its focal lengths become the model's at inputSize.
         const double fy = params_.fy > 0 ? params_.fy : params_.fx;
         const double sx = focalPerSize_[0] * params_.inputSize.width / params_.fx;
         const double sy = focalPerSize_[1] * params_.inputSize.height / fy;
-        const Size s(std::max(1, (int)std::lround(imageSize.width * sx)), std::max(1, (int)std::lround(imageSize.height * sy)));
+        const Size s(std::max(1, (int)std::lround(imageSize.width * sx)),
+                     std::max(1, (int)std::lround(imageSize.height * sy)));
         if (s.width < 16 || s.height < 16 || (double)s.width * s.height > 4096.0 * 4096.0)
-            CV_Error(Error::StsOutOfRange, format("DepthEstimator: with Params::fx = %g, fy = %g a %dx%d image maps to "
-                     "a %dx%d network input (the model's focal length at inputSize %dx%d is %.1f px), outside "
-                     "16x16 .. 4096x4096; check the focal lengths (pixels of the image given to estimate())",
-                     params_.fx, fy, imageSize.width, imageSize.height, s.width, s.height,
-                     params_.inputSize.width, params_.inputSize.height, focalPerSize_[0] * params_.inputSize.width));
+            CV_Error(
+                Error::StsOutOfRange,
+                format(
+                    "DepthEstimator: with Params::fx = %g, fy = %g a %dx%d image maps to "
+                    "a %dx%d network input (the model's focal length at inputSize %dx%d is %.1f px), outside "
+                    "16x16 .. 4096x4096; check the focal lengths (pixels of the image given to estimate())",
+                    params_.fx, fy, imageSize.width, imageSize.height, s.width, s.height,
+                    params_.inputSize.width, params_.inputSize.height,
+                    focalPerSize_[0] * params_.inputSize.width));
         return s;
     }
     double getModelMaxDepth() const CV_OVERRIDE { return modelMaxDepth_; }
@@ -174,37 +183,49 @@ private:
             int h = 480, w = 640;
             const String stored = getMetadata("tstdepth.input_size");
             if (!stored.empty() && (std::sscanf(stored.c_str(), "%dx%d", &h, &w) != 2 || h <= 0 || w <= 0))
-                CV_Error(Error::StsParseError, "model metadata tstdepth.input_size = '" + stored +
-                                               "' is not HxW");
+                CV_Error(Error::StsParseError,
+                         "model metadata tstdepth.input_size = '" + stored + "' is not HxW");
             params_.inputSize = Size(w, h);
         }
         if (params_.inputSize.width < 1 || params_.inputSize.height < 1)
-            CV_Error(Error::StsBadArg, format("DepthEstimator::Params::inputSize must be positive, "
-                     "got %dx%d (width x height); leave it empty for the model's own size",
-                     params_.inputSize.width, params_.inputSize.height));
+            CV_Error(Error::StsBadArg,
+                     format("DepthEstimator::Params::inputSize must be positive, "
+                            "got %dx%d (width x height); leave it empty for the model's own size",
+                            params_.inputSize.width, params_.inputSize.height));
         // cv::dnn counts a blob's elements in int: TST's attention maps (tokens^2 per head) pass
         // 2^31 a little above 4096x4096, where the count may wrap instead of failing. Stay below.
         if ((double)params_.inputSize.width * params_.inputSize.height > 4096.0 * 4096.0)
-            CV_Error(Error::StsOutOfRange, format("DepthEstimator::Params::inputSize %dx%d (WxH) is "
-                     "larger than 4096x4096 pixels, the most cv::dnn can size safely; the network "
-                     "is trained at 640x480 (any image size is still accepted by estimate())",
-                     params_.inputSize.width, params_.inputSize.height));
+            CV_Error(Error::StsOutOfRange,
+                     format("DepthEstimator::Params::inputSize %dx%d (WxH) is "
+                            "larger than 4096x4096 pixels, the most cv::dnn can size safely; the network "
+                            "is trained at 640x480 (any image size is still accepted by estimate())",
+                            params_.inputSize.width, params_.inputSize.height));
         if (params_.mean[0] < 0)
-            params_.mean = parseTriple(getMetadata("tstdepth.mean"), Scalar(0.485, 0.456, 0.406), "tstdepth.mean");
+            params_.mean =
+                parseTriple(getMetadata("tstdepth.mean"), Scalar(0.485, 0.456, 0.406), "tstdepth.mean");
         if (params_.std[0] < 0)
-            params_.std = parseTriple(getMetadata("tstdepth.std"), Scalar(0.229, 0.224, 0.225), "tstdepth.std");
+            params_.std =
+                parseTriple(getMetadata("tstdepth.std"), Scalar(0.229, 0.224, 0.225), "tstdepth.std");
         for (int c = 0; c < 3; c++)
             if (!(params_.std[c] > 0))
-                CV_Error(Error::StsBadArg, format("DepthEstimator::Params::std[%d] = %g must be > 0", c, params_.std[c]));
+                CV_Error(Error::StsBadArg,
+                         format("DepthEstimator::Params::std[%d] = %g must be > 0", c, params_.std[c]));
         if (params_.interpolation != INTER_LINEAR && params_.interpolation != INTER_NEAREST)
-            CV_Error(Error::StsBadArg, "DepthEstimator::Params::interpolation must be INTER_LINEAR or INTER_NEAREST");
-        if (!(params_.fx >= 0) || !(params_.fy >= 0) || !std::isfinite(params_.fx) || !std::isfinite(params_.fy))
-            CV_Error(Error::StsBadArg, format("DepthEstimator::Params::fx = %g, fy = %g: focal lengths are pixels > 0 "
-                     "(or 0: the model's own camera)", params_.fx, params_.fy));
+            CV_Error(Error::StsBadArg,
+                     "DepthEstimator::Params::interpolation must be INTER_LINEAR or INTER_NEAREST");
+        if (!(params_.fx >= 0) || !(params_.fy >= 0) || !std::isfinite(params_.fx) ||
+            !std::isfinite(params_.fy))
+            CV_Error(Error::StsBadArg,
+                     format("DepthEstimator::Params::fx = %g, fy = %g: focal lengths are pixels > 0 "
+                            "(or 0: the model's own camera)",
+                            params_.fx, params_.fy));
         if (params_.fy > 0 && params_.fx <= 0)
-            CV_Error(Error::StsBadArg, "DepthEstimator::Params::fy is set but fx is not: give fx (and fy if it differs)");
-        focalPerSize_[0] = parsePositive(getMetadata("tstdepth.focal_x_per_width"), kNyuFocalXPerWidth, "tstdepth.focal_x_per_width");
-        focalPerSize_[1] = parsePositive(getMetadata("tstdepth.focal_y_per_height"), kNyuFocalYPerHeight, "tstdepth.focal_y_per_height");
+            CV_Error(Error::StsBadArg,
+                     "DepthEstimator::Params::fy is set but fx is not: give fx (and fy if it differs)");
+        focalPerSize_[0] = parsePositive(getMetadata("tstdepth.focal_x_per_width"), kNyuFocalXPerWidth,
+                                         "tstdepth.focal_x_per_width");
+        focalPerSize_[1] = parsePositive(getMetadata("tstdepth.focal_y_per_height"), kNyuFocalYPerHeight,
+                                         "tstdepth.focal_y_per_height");
         const String maxDepth = getMetadata("tstdepth.max_depth");
         modelMaxDepth_ = maxDepth.empty() ? 0.0 : std::atof(maxDepth.c_str());
 
@@ -221,7 +242,8 @@ private:
         const std::vector<int> outs = net_.getUnconnectedOutLayers();
         if (outs.size() != 1)
             CV_Error(Error::StsBadArg, format("DepthEstimator: the model has %d outputs; a TST depth "
-                                              "model has exactly one", (int)outs.size()));
+                                              "model has exactly one",
+                                              (int)outs.size()));
         const Size s = params_.inputSize;
         std::vector<dnn::MatShape> in, out;
         try
@@ -230,14 +252,17 @@ private:
         }
         catch (const cv::Exception& e)
         {
-            CV_Error(Error::StsBadArg, format("DepthEstimator: the model does not accept a 1x3x%dx%d "
-                     "image tensor; is it a TST depth model, and is the input size sane? (%s)",
-                     s.height, s.width, e.what()));
+            CV_Error(Error::StsBadArg,
+                     format("DepthEstimator: the model does not accept a 1x3x%dx%d "
+                            "image tensor; is it a TST depth model, and is the input size sane? (%s)",
+                            s.height, s.width, e.what()));
         }
         if (out.size() != 1 || out[0] != dnn::shape(1, 1, s.height, s.width))
-            CV_Error(Error::StsBadArg, format("DepthEstimator: the model maps a 1x3x%dx%d image to %s, "
-                     "not to a 1x1x%dx%d depth map; is it a TST depth model?", s.height, s.width,
-                     out.empty() ? "nothing" : dnn::toString(out[0]).c_str(), s.height, s.width));
+            CV_Error(Error::StsBadArg,
+                     format("DepthEstimator: the model maps a 1x3x%dx%d image to %s, "
+                            "not to a 1x1x%dx%d depth map; is it a TST depth model?",
+                            s.height, s.width, out.empty() ? "nothing" : dnn::toString(out[0]).c_str(),
+                            s.height, s.width));
         checkMemoryFits(s);
         checkedSize_ = s;
     }
@@ -255,17 +280,19 @@ private:
         }
         catch (const cv::Exception& e)
         {
-            CV_Error(Error::StsOutOfRange, format("DepthEstimator: network input size %dx%d (WxH) is "
-                     "too large for cv::dnn to size its buffers (%s); use a smaller Params::inputSize",
-                     s.width, s.height, e.what()));
+            CV_Error(Error::StsOutOfRange,
+                     format("DepthEstimator: network input size %dx%d (WxH) is "
+                            "too large for cv::dnn to size its buffers (%s); use a smaller Params::inputSize",
+                            s.width, s.height, e.what()));
         }
         const double physical = (double)sysconf(_SC_PHYS_PAGES) * (double)sysconf(_SC_PAGESIZE);
         const double need = (double)weights + (double)blobs;
         if (physical > 0 && need > physical)
-            CV_Error(Error::StsNoMem, format("DepthEstimator: at network input size %dx%d (WxH) the "
-                     "network's buffers need up to %.1f GB (cv::dnn's estimate), more than this "
-                     "machine's %.1f GB of RAM; use a smaller Params::inputSize (e.g. 640x480)",
-                     s.width, s.height, need / 1e9, physical / 1e9));
+            CV_Error(Error::StsNoMem,
+                     format("DepthEstimator: at network input size %dx%d (WxH) the "
+                            "network's buffers need up to %.1f GB (cv::dnn's estimate), more than this "
+                            "machine's %.1f GB of RAM; use a smaller Params::inputSize (e.g. 640x480)",
+                            s.width, s.height, need / 1e9, physical / 1e9));
     }
 
     // The network's depth of one image (netSize) -> the image's size, clamped, in place in `dst`.
@@ -297,19 +324,20 @@ private:
         const Size netSize = getNetworkInputSize(images[0].size());
         for (size_t i = 1; i < images.size(); i++)
             if (params_.fx > 0 && images[i].size() != images[0].size())
-                CV_Error(Error::StsBadArg, format("DepthEstimator::estimateBatch: with Params::fx (one camera) all "
-                         "images must have the same size; image %d is %dx%d, image 0 %dx%d", (int)i,
-                         images[i].cols, images[i].rows, images[0].cols, images[0].rows));
+                CV_Error(Error::StsBadArg,
+                         format("DepthEstimator::estimateBatch: with Params::fx (one camera) all "
+                                "images must have the same size; image %d is %dx%d, image 0 %dx%d",
+                                (int)i, images[i].cols, images[i].rows, images[0].cols, images[0].rows));
         if (netSize != checkedSize_)
         {
             checkMemoryFits(netSize);
             checkedSize_ = netSize;
         }
-        const int blobShape[4] = { (int)images.size(), 3, netSize.height, netSize.width };
+        const int blobShape[4] = {(int)images.size(), 3, netSize.height, netSize.width};
         blob_.create(4, blobShape, CV_32F);
         for (size_t i = 0; i < images.size(); i++)
-            toNetworkInput(images[i], netSize, params_.mean, params_.std,
-                           format("image %d", (int)i), buffers_, blob_.ptr<float>((int)i));
+            toNetworkInput(images[i], netSize, params_.mean, params_.std, format("image %d", (int)i),
+                           buffers_, blob_.ptr<float>((int)i));
 
         net_.setInput(blob_);
         const int64 t1 = getTickCount();
@@ -317,9 +345,10 @@ private:
         lastForwardMs_ = (getTickCount() - t1) * 1000.0 / getTickFrequency();
 
         if (out.dims != 4 || out.size[0] != (int)images.size() || out.size[1] != 1 || out.type() != CV_32F)
-            CV_Error(Error::StsInternal, format("DepthEstimator: the network returned %s (type %d) "
-                     "for %d images; expected N x 1 x H x W float", dnn::toString(dnn::shape(out)).c_str(),
-                     out.type(), (int)images.size()));
+            CV_Error(Error::StsInternal,
+                     format("DepthEstimator: the network returned %s (type %d) "
+                            "for %d images; expected N x 1 x H x W float",
+                            dnn::toString(dnn::shape(out)).c_str(), out.type(), (int)images.size()));
         const Size outSize(out.size[3], out.size[2]);
         for (size_t i = 0; i < images.size(); i++)
             sink(i, Mat(outSize, CV_32F, (void*)out.ptr<float>((int)i)));
@@ -332,13 +361,13 @@ private:
     dnn::Net net_;
     Params params_;
     Vec2d focalPerSize_;  // the training camera's fx / width, fy / height
-    Size checkedSize_;    // the last network input size checkMemoryFits() accepted
+    Size checkedSize_;  // the last network input size checkMemoryFits() accepted
     std::map<std::string, std::string> metadata_;
     double modelMaxDepth_ = 0;
     double lastForwardMs_ = 0, lastTotalMs_ = 0;
 };
 
-} // namespace
+}  // namespace
 
 dnn::Net readModel(const String& modelPath)
 {
@@ -355,4 +384,4 @@ Ptr<DepthEstimator> DepthEstimator::create(const dnn::Net& net, const Params& pa
     return makePtr<DepthEstimatorImpl>(net, params);
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

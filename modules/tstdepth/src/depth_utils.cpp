@@ -10,13 +10,18 @@
 
 namespace cv { namespace tstdepth {
 
-static bool validDepth(float d) { return std::isfinite(d) && d > 0.f; }
+static bool validDepth(float d)
+{
+    return std::isfinite(d) && d > 0.f;
+}
 
 static void checkDepthMap(const Mat& depth, const char* fn)
 {
     if (depth.empty() || depth.type() != CV_32FC1)
-        CV_Error(Error::StsBadArg, format("%s: depth must be a non-empty CV_32FC1 map in metres, got "
-                                          "%s", fn, depth.empty() ? "an empty Mat" : typeToString(depth.type()).c_str()));
+        CV_Error(Error::StsBadArg,
+                 format("%s: depth must be a non-empty CV_32FC1 map in metres, got "
+                        "%s",
+                        fn, depth.empty() ? "an empty Mat" : typeToString(depth.type()).c_str()));
 }
 
 void colorizeDepth(InputArray depth_, OutputArray bgr, double minDepth, double maxDepth, int colormap)
@@ -33,14 +38,15 @@ void colorizeDepth(InputArray depth_, OutputArray bgr, double minDepth, double m
         if (!valid.empty())
         {
             // Percentiles rather than min/max: one stray pixel should not wash out the picture.
-            auto percentile = [&](double q)
-            {
+            auto percentile = [&](double q) {
                 const size_t k = std::min(valid.size() - 1, (size_t)(q * (valid.size() - 1) + 0.5));
                 std::nth_element(valid.begin(), valid.begin() + k, valid.end());
                 return (double)valid[k];
             };
-            if (minDepth == 0) minDepth = percentile(0.02);
-            if (maxDepth == 0) maxDepth = percentile(0.98);
+            if (minDepth == 0)
+                minDepth = percentile(0.02);
+            if (maxDepth == 0)
+                maxDepth = percentile(0.98);
         }
     }
     if (!(maxDepth > minDepth))
@@ -75,7 +81,8 @@ void depthToPointCloud(InputArray depth_, InputArray cameraMatrix_, OutputArray 
     const double fx = K.at<double>(0, 0), fy = K.at<double>(1, 1);
     const double cx = K.at<double>(0, 2), cy = K.at<double>(1, 2);
     if (!(fx > 0) || !(fy > 0))
-        CV_Error(Error::StsBadArg, format("depthToPointCloud: focal lengths must be > 0, got fx=%g fy=%g", fx, fy));
+        CV_Error(Error::StsBadArg,
+                 format("depthToPointCloud: focal lengths must be > 0, got fx=%g fy=%g", fx, fy));
 
     xyz_.create(depth.size(), CV_32FC3);
     Mat xyz = xyz_.getMat();
@@ -85,8 +92,8 @@ void depthToPointCloud(InputArray depth_, InputArray cameraMatrix_, OutputArray 
         {
             const float z = depth.at<float>(v, u);
             xyz.at<Vec3f>(v, u) = validDepth(z)
-                ? Vec3f((float)((u - cx) * z / fx), (float)((v - cy) * z / fy), z)
-                : Vec3f(nan, nan, nan);
+                                      ? Vec3f((float)((u - cx) * z / fx), (float)((v - cy) * z / fy), z)
+                                      : Vec3f(nan, nan, nan);
         }
 }
 
@@ -94,7 +101,8 @@ void writePointCloudPLY(const String& path, InputArray xyz_, InputArray bgr_)
 {
     const Mat xyz = xyz_.getMat();
     if (xyz.empty() || xyz.type() != CV_32FC3)
-        CV_Error(Error::StsBadArg, "writePointCloudPLY: xyz must be a non-empty CV_32FC3 map (see depthToPointCloud)");
+        CV_Error(Error::StsBadArg,
+                 "writePointCloudPLY: xyz must be a non-empty CV_32FC3 map (see depthToPointCloud)");
     const Mat bgr = bgr_.getMat();
     if (!bgr.empty() && (bgr.type() != CV_8UC3 || bgr.size() != xyz.size()))
         CV_Error(Error::StsBadArg, "writePointCloudPLY: bgr must be a CV_8UC3 image of the xyz map's size");
@@ -107,7 +115,8 @@ void writePointCloudPLY(const String& path, InputArray xyz_, InputArray bgr_)
     std::ofstream out(path);
     if (!out)
         CV_Error(Error::StsError, format("writePointCloudPLY: cannot write '%s' (does the folder exist "
-                                         "and is it writable?)", path.c_str()));
+                                         "and is it writable?)",
+                                         path.c_str()));
     out << "ply\nformat ascii 1.0\nelement vertex " << count
         << "\nproperty float x\nproperty float y\nproperty float z\n";
     if (!bgr.empty())
@@ -129,7 +138,8 @@ void writePointCloudPLY(const String& path, InputArray xyz_, InputArray bgr_)
         }
     out.flush();
     if (!out)
-        CV_Error(Error::StsError, format("writePointCloudPLY: writing '%s' failed (disk full?)", path.c_str()));
+        CV_Error(Error::StsError,
+                 format("writePointCloudPLY: writing '%s' failed (disk full?)", path.c_str()));
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

@@ -82,12 +82,12 @@ std::string readWholeFile(const std::string& path, const std::string& what, size
     {
         data.append(chunk, (size_t)in.gcount());
         if (data.size() > maxBytes)
-            CV_Error(Error::StsParseError, what + " '" + path + "' is larger than " + std::to_string(maxBytes) +
-                     " bytes" + tooLargeHint);
+            CV_Error(Error::StsParseError, what + " '" + path + "' is larger than " +
+                                               std::to_string(maxBytes) + " bytes" + tooLargeHint);
     }
     if (in.bad())
         CV_Error(Error::StsError, "reading " + what + " '" + path + "' failed");
     return data;
 }
 
-}}} // namespace cv::tstdepth::detail
+}}}  // namespace cv::tstdepth::detail

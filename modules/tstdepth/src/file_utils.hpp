@@ -32,6 +32,6 @@ long long bytesLeft(std::istream& in);
 std::string readWholeFile(const std::string& path, const std::string& what, size_t maxBytes = ~(size_t)0,
                           const std::string& tooLargeHint = std::string());
 
-}}} // namespace cv::tstdepth::detail
+}}}  // namespace cv::tstdepth::detail
 
 #endif

@@ -39,8 +39,8 @@ Mat shrinkByArea(const Mat& image, const Size& size, double scale)
 // The R, G, B planes of `src` (gray, BGR or BGRA, any depth) times `scale`, normalised, into
 // `planes`. Two passes (channel picking at the source's depth, then one convertTo per plane with
 // the scale and the normalisation folded into its alpha and beta) instead of five (float
-// conversion, colour conversion, subtract, divide, blobFromImages' channel split): 1.4 ms of
-// estimate()'s overhead at 480x640 before (perf/NOTES.md change 14).
+// conversion, colour conversion, subtract, divide, blobFromImages' channel split; what that cost:
+// perf/NOTES.md change 14).
 void toNormalisedPlanes(const Mat& src, double scale, const Scalar& mean, const Scalar& std,
                         std::vector<Mat>& picked, float* planes)
 {
@@ -49,7 +49,7 @@ void toNormalisedPlanes(const Mat& src, double scale, const Scalar& mean, const 
     for (Mat& p : picked)
         p.create(src.size(), src.depth());
     // source channel -> plane: R <- 2 (or gray 0), G <- 1 (or 0), B <- 0
-    const int fromTo[6] = { cn == 1 ? 0 : 2, 0, cn == 1 ? 0 : 1, 1, 0, 2 };
+    const int fromTo[6] = {cn == 1 ? 0 : 2, 0, cn == 1 ? 0 : 1, 1, 0, 2};
     mixChannels(&src, 1, picked.data(), 3, fromTo, 3);
     for (int c = 0; c < 3; c++)
     {
@@ -59,7 +59,7 @@ void toNormalisedPlanes(const Mat& src, double scale, const Scalar& mean, const 
     }
 }
 
-} // namespace
+}  // namespace
 
 void toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, const Scalar& std,
                     const std::string& what, PreprocessingBuffers& buffers, float* planes)
@@ -68,37 +68,39 @@ void toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, cons
         CV_Error(Error::StsBadArg, what + " is empty");
     if (image.dims != 2 || image.rows < 2 || image.cols < 2)
         CV_Error(Error::StsBadArg, format("%s must be a 2-D image of at least 2x2 pixels, got %dx%d "
-                                          "(%d dims)", what.c_str(), image.cols, image.rows, image.dims));
+                                          "(%d dims)",
+                                          what.c_str(), image.cols, image.rows, image.dims));
     if ((double)image.rows * image.cols > (double)kMaxImagePixels)
-        CV_Error(Error::StsOutOfRange, format("%s is %dx%d = %.0f pixels, more than the limit of %.0f "
-                 "(2^27, 134 megapixels); downscale it first: the network sees %dx%d anyway",
-                 what.c_str(), image.cols, image.rows, (double)image.rows * image.cols,
-                 (double)kMaxImagePixels, size.width, size.height));
+        CV_Error(Error::StsOutOfRange,
+                 format("%s is %dx%d = %.0f pixels, more than the limit of %.0f "
+                        "(2^27, 134 megapixels); downscale it first: the network sees %dx%d anyway",
+                        what.c_str(), image.cols, image.rows, (double)image.rows * image.cols,
+                        (double)kMaxImagePixels, size.width, size.height));
     const int depth = image.depth(), cn = image.channels();
     if (cn != 1 && cn != 3 && cn != 4)
-        CV_Error(Error::StsBadArg, format("%s has %d channels; use gray (1), BGR (3) or BGRA (4)",
-                                          what.c_str(), cn));
+        CV_Error(Error::StsBadArg,
+                 format("%s has %d channels; use gray (1), BGR (3) or BGRA (4)", what.c_str(), cn));
     double scale;
     switch (depth)
     {
     case CV_8U: scale = 1.0 / 255; break;
     case CV_16U: scale = 1.0 / 65535; break;
-    case CV_32F:
-    {
+    case CV_32F: {
         if (!checkRange(image, /*quiet=*/true))
             CV_Error(Error::StsBadArg, what + " contains NaN or Inf values");
         double lo, hi;
         minMaxLoc(image.reshape(1), &lo, &hi);
         if (lo < -kFloatRangeTolerance || hi > 1 + kFloatRangeTolerance)
             CV_Error(Error::StsOutOfRange, format("%s is float with values in [%g, %g]; float "
-                     "images must be in [0, 1] (divide 0-255 values by 255)", what.c_str(), lo, hi));
+                                                  "images must be in [0, 1] (divide 0-255 values by 255)",
+                                                  what.c_str(), lo, hi));
         scale = 1.0;
         break;
     }
     default:
         CV_Error(Error::StsBadArg, format("%s has element type %s; use 8-bit, 16-bit unsigned or "
-                                          "32-bit float (values in [0, 1]) pixels", what.c_str(),
-                                          typeToString(image.type()).c_str()));
+                                          "32-bit float (values in [0, 1]) pixels",
+                                          what.c_str(), typeToString(image.type()).c_str()));
     }
 
     // Resize in float: resizing 8-bit pixels would round them, and then 8-bit, 16-bit and float
@@ -120,4 +122,4 @@ void toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, cons
     toNormalisedPlanes(buffers.work, 1.0, mean, std, buffers.picked, planes);
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

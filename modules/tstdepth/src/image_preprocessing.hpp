@@ -16,8 +16,8 @@ const double kFloatRangeTolerance = 0.01;
 //! Buffers of toNetworkInput, kept by the caller so that their memory is reused from frame to frame.
 struct PreprocessingBuffers
 {
-    Mat work;                  //!< the resized float image, when the size changes
-    std::vector<Mat> picked;   //!< the R, G, B planes at the source's depth
+    Mat work;  //!< the resized float image, when the size changes
+    std::vector<Mat> picked;  //!< the R, G, B planes at the source's depth
 };
 
 /** Converts a user image to the network's input: 3 float planes R, G, B of `size` (3 x height x
@@ -33,6 +33,6 @@ struct PreprocessingBuffers
 void toNetworkInput(const Mat& image, const Size& size, const Scalar& mean, const Scalar& std,
                     const std::string& what, PreprocessingBuffers& buffers, float* planes);
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth
 
 #endif

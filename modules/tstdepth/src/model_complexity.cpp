@@ -12,8 +12,7 @@ namespace cv { namespace tstdepth {
 
 namespace {
 
-LayerCost standardLayerCost(const dnn::Layer& layer, const std::vector<dnn::MatShape>& out,
-                            bool& known)
+LayerCost standardLayerCost(const dnn::Layer& layer, const std::vector<dnn::MatShape>& out, bool& known)
 {
     LayerCost c;
     known = true;
@@ -47,14 +46,15 @@ LayerCost standardLayerCost(const dnn::Layer& layer, const std::vector<dnn::MatS
     return c;
 }
 
-} // namespace
+}  // namespace
 
 ModelComplexity computeComplexity(const dnn::Net& net, const Size& inputSize, int batch)
 {
     CV_Assert(!net.empty());
     if (inputSize.width <= 0 || inputSize.height <= 0 || batch <= 0)
         CV_Error(Error::StsBadArg, format("computeComplexity: input size %dx%d and batch %d must be "
-                                          "positive", inputSize.width, inputSize.height, batch));
+                                          "positive",
+                                          inputSize.width, inputSize.height, batch));
     const dnn::MatShape input = dnn::shape(batch, 3, inputSize.height, inputSize.width);
 
     // The final upsampling of the depth to the input size: the resize that feeds an output of the
@@ -81,13 +81,12 @@ ModelComplexity computeComplexity(const dnn::Net& net, const Size& inputSize, in
             c = reporter->cost(in);
         else
             c = standardLayerCost(*layer, out, known);
-        if (!known &&
-            std::find(result.uncountedLayerTypes.begin(), result.uncountedLayerTypes.end(),
-                      layer->type) == result.uncountedLayerTypes.end())
+        if (!known && std::find(result.uncountedLayerTypes.begin(), result.uncountedLayerTypes.end(),
+                                layer->type) == result.uncountedLayerTypes.end())
             result.uncountedLayerTypes.push_back(layer->type);
 
         const bool isOutputResize = layer->type == ResizeBilinearLikeLayer::kType &&
-            std::find(outputIds.begin(), outputIds.end(), id) != outputIds.end();
+                                    std::find(outputIds.begin(), outputIds.end(), id) != outputIds.end();
         result.params += c.learnableParams;
         (isOutputResize ? result.outputResizeMacs : result.macs) += c.macs;
         result.attentionMacs += c.attentionMacs;
@@ -95,4 +94,4 @@ ModelComplexity computeComplexity(const dnn::Net& net, const Size& inputSize, in
     return result;
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

@@ -42,7 +42,7 @@ std::string renameNode(WireReader node)
         if (field == kNodeOpType && wireType == 2)
             appendLengthDelimited(out, kNodeOpType, std::string(kModuleDomain) + "." + node.bytes());
         else if (field == kNodeDomain && wireType == 2)
-            node.bytes();   // dropped: the default domain
+            node.bytes();  // dropped: the default domain
         else
         {
             node.skip(wireType);
@@ -73,14 +73,13 @@ std::string rewriteField(WireReader message, int field, Rewrite rewrite)
     return out;
 }
 
-} // namespace
+}  // namespace
 
 std::string moveModuleOpsToDefaultDomain(const std::string& data, const std::string& path)
 {
     const WireReader model(data.data(), data.data() + data.size(), path);
-    return rewriteField(model, kModelGraph, [](WireReader graph) {
-        return rewriteField(graph, kGraphNode, renameNode);
-    });
+    return rewriteField(model, kModelGraph,
+                        [](WireReader graph) { return rewriteField(graph, kGraphNode, renameNode); });
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

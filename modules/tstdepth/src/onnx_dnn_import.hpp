@@ -15,6 +15,6 @@ namespace cv { namespace tstdepth {
  *  is copied. `data` must have passed readOnnxMetadataFromBytes() (a well-formed model). */
 std::string moveModuleOpsToDefaultDomain(const std::string& data, const std::string& path);
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth
 
 #endif

@@ -7,18 +7,53 @@
 
 namespace cv { namespace tstdepth { namespace onnx_field {
 
-enum Model { kModelGraph = 7, kModelMetadataProps = 14 };
-enum StringEntry { kEntryKey = 1, kEntryValue = 2 };
-enum Graph { kGraphNode = 1, kGraphInitializer = 5, kGraphInput = 11 };
-enum Node { kNodeInput = 1, kNodeOutput = 2, kNodeOpType = 4, kNodeAttribute = 5, kNodeDomain = 7 };
-enum Attribute { kAttrTensor = 5, kAttrTensors = 10 };
-enum ValueInfo { kValueInfoName = 1 };
+enum Model
+{
+    kModelGraph = 7,
+    kModelMetadataProps = 14
+};
+enum StringEntry
+{
+    kEntryKey = 1,
+    kEntryValue = 2
+};
+enum Graph
+{
+    kGraphNode = 1,
+    kGraphInitializer = 5,
+    kGraphInput = 11
+};
+enum Node
+{
+    kNodeInput = 1,
+    kNodeOutput = 2,
+    kNodeOpType = 4,
+    kNodeAttribute = 5,
+    kNodeDomain = 7
+};
+enum Attribute
+{
+    kAttrTensor = 5,
+    kAttrTensors = 10
+};
+enum ValueInfo
+{
+    kValueInfoName = 1
+};
 enum Tensor
 {
-    kTensorDims = 1, kTensorDataType = 2, kTensorFloatData = 4, kTensorInt32Data = 5, kTensorInt64Data = 7,
-    kTensorName = 8, kTensorRawData = 9, kTensorDoubleData = 10, kTensorUint64Data = 11, kTensorDataLocation = 14
+    kTensorDims = 1,
+    kTensorDataType = 2,
+    kTensorFloatData = 4,
+    kTensorInt32Data = 5,
+    kTensorInt64Data = 7,
+    kTensorName = 8,
+    kTensorRawData = 9,
+    kTensorDoubleData = 10,
+    kTensorUint64Data = 11,
+    kTensorDataLocation = 14
 };
 
-}}} // namespace cv::tstdepth::onnx_field
+}}}  // namespace cv::tstdepth::onnx_field
 
 #endif

@@ -43,9 +43,12 @@ std::map<std::string, std::string> readOnnxMetadataFromBytes(const std::string& 
             while (!entry.atEnd())
             {
                 const uint64 t = entry.varint();
-                if ((t >> 3) == kEntryKey && (t & 7) == 2) key = entry.bytes();
-                else if ((t >> 3) == kEntryValue && (t & 7) == 2) value = entry.bytes();
-                else entry.skip((int)(t & 7));
+                if ((t >> 3) == kEntryKey && (t & 7) == 2)
+                    key = entry.bytes();
+                else if ((t >> 3) == kEntryValue && (t & 7) == 2)
+                    value = entry.bytes();
+                else
+                    entry.skip((int)(t & 7));
             }
             metadata[key] = value;
         }
@@ -62,4 +65,4 @@ std::map<std::string, std::string> readOnnxMetadataFromBytes(const std::string& 
     return metadata;
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

@@ -16,11 +16,12 @@ namespace cv { namespace tstdepth {
 std::map<std::string, std::string> readOnnxMetadata(const std::string& path);
 
 //! The same checks and metadata on a model's bytes; `path` names it in messages.
-std::map<std::string, std::string> readOnnxMetadataFromBytes(const std::string& data, const std::string& path);
+std::map<std::string, std::string> readOnnxMetadataFromBytes(const std::string& data,
+                                                             const std::string& path);
 
 //! A model file's bytes; throws cv::Exception naming it when it cannot be read or is empty.
 std::string readModelFileBytes(const std::string& path);
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth
 
 #endif

@@ -20,10 +20,19 @@ int elementBytes(int64 dataType)
 {
     switch (dataType)
     {
-    case 2: case 3: case 9: return 1;     // uint8, int8, bool
-    case 4: case 5: case 10: case 16: return 2;  // uint16, int16, float16, bfloat16
-    case 1: case 6: case 12: return 4;    // float, int32, uint32
-    case 7: case 11: case 13: return 8;   // int64, double, uint64
+    case 2:
+    case 3:
+    case 9: return 1;  // uint8, int8, bool
+    case 4:
+    case 5:
+    case 10:
+    case 16: return 2;  // uint16, int16, float16, bfloat16
+    case 1:
+    case 6:
+    case 12: return 4;  // float, int32, uint32
+    case 7:
+    case 11:
+    case 13: return 8;  // int64, double, uint64
     default: return 0;
     }
 }
@@ -54,18 +63,34 @@ std::string checkTensor(WireReader tensor)  // returns the tensor's name
             while (!packed.atEnd())
                 dims.push_back((long long)packed.varint());
         }
-        else if (field == kTensorDataType && wt == 0) dataType = (int64)tensor.varint();
-        else if (field == kTensorName && wt == 2) name = tensor.bytes();
-        else if (field == kTensorRawData && wt == 2) { hasRaw = true; rawBytes = tensor.bytes().size(); }
-        else if (field == kTensorDataLocation && wt == 0) external = tensor.varint() == 1;
-        else if (field == kTensorFloatData) { hasTyped = true; typedCount += tensor.countRepeated(wt, 4); }
-        else if (field == kTensorDoubleData) { hasTyped = true; typedCount += tensor.countRepeated(wt, 8); }
+        else if (field == kTensorDataType && wt == 0)
+            dataType = (int64)tensor.varint();
+        else if (field == kTensorName && wt == 2)
+            name = tensor.bytes();
+        else if (field == kTensorRawData && wt == 2)
+        {
+            hasRaw = true;
+            rawBytes = tensor.bytes().size();
+        }
+        else if (field == kTensorDataLocation && wt == 0)
+            external = tensor.varint() == 1;
+        else if (field == kTensorFloatData)
+        {
+            hasTyped = true;
+            typedCount += tensor.countRepeated(wt, 4);
+        }
+        else if (field == kTensorDoubleData)
+        {
+            hasTyped = true;
+            typedCount += tensor.countRepeated(wt, 8);
+        }
         else if (field == kTensorInt32Data || field == kTensorInt64Data || field == kTensorUint64Data)
         {
             hasTyped = true;
             typedCount += tensor.countRepeated(wt, 0);
         }
-        else tensor.skip(wt);
+        else
+            tensor.skip(wt);
     }
     std::string shape;
     for (long long d : dims)
@@ -92,12 +117,16 @@ std::string checkTensor(WireReader tensor)  // returns the tensor's name
     return name;
 }
 
-} // namespace
+}  // namespace
 
 // Tensors are checked where they are met; node inputs after the whole graph is read.
 void checkOnnxGraph(WireReader graph)
 {
-    struct Node { std::vector<std::string> inputs, outputs; std::string opType; };
+    struct Node
+    {
+        std::vector<std::string> inputs, outputs;
+        std::string opType;
+    };
     std::vector<Node> nodes;
     std::set<std::string> known;  // graph inputs and initializers
     while (!graph.atEnd())
@@ -112,8 +141,10 @@ void checkOnnxGraph(WireReader graph)
             while (!info.atEnd())
             {
                 const uint64 t = info.varint();
-                if ((t >> 3) == kValueInfoName && (t & 7) == 2) known.insert(info.bytes());
-                else info.skip((int)(t & 7));
+                if ((t >> 3) == kValueInfoName && (t & 7) == 2)
+                    known.insert(info.bytes());
+                else
+                    info.skip((int)(t & 7));
             }
         }
         else if (field == kGraphNode && wt == 2)
@@ -153,10 +184,11 @@ void checkOnnxGraph(WireReader graph)
         for (const std::string& in : nodes[i].inputs)
             if (!in.empty() && !known.count(in))  // "" = an omitted optional input
                 graph.fail(format("node %d (%s) reads '%s', which is no graph input, initializer or "
-                                  "earlier node's output", (int)i, nodes[i].opType.c_str(), in.c_str()));
+                                  "earlier node's output",
+                                  (int)i, nodes[i].opType.c_str(), in.c_str()));
         known.insert(nodes[i].outputs.begin(), nodes[i].outputs.end());
     }
 }
 
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

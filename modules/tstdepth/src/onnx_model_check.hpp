@@ -16,6 +16,6 @@ namespace cv { namespace tstdepth {
  *  test/fuzz/fuzz_model_loading. */
 void checkOnnxGraph(WireReader graph);
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth
 
 #endif

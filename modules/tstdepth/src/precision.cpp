@@ -19,11 +19,14 @@ void checkPrecision(int precision, const char* what)
 {
     if (precision != PRECISION_FP32 && precision != PRECISION_BF16)
         CV_Error(Error::StsOutOfRange, format("%s: unknown precision %d (use PRECISION_FP32 = 0 or "
-                                              "PRECISION_BF16 = 1)", what, precision));
+                                              "PRECISION_BF16 = 1)",
+                                              what, precision));
     if (!isPrecisionSupported(precision))
-        CV_Error(Error::StsNotImplemented, format("%s: PRECISION_BF16 needs a CPU with AVX512-BF16 "
-                 "(and a build with the AVX-512 kernels, TSTDEPTH_DISABLE_AVX512 unset), which this "
-                 "one lacks; check isPrecisionSupported() first, or use PRECISION_FP32", what));
+        CV_Error(Error::StsNotImplemented,
+                 format("%s: PRECISION_BF16 needs a CPU with AVX512-BF16 "
+                        "(and a build with the AVX-512 kernels, TSTDEPTH_DISABLE_AVX512 unset), which this "
+                        "one lacks; check isPrecisionSupported() first, or use PRECISION_FP32",
+                        what));
 }
 
 void setPrecision(dnn::Net& net, int precision)
@@ -39,4 +42,4 @@ void setPrecision(dnn::Net& net, int precision)
     }
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

@@ -17,7 +17,8 @@ class WireReader
 {
 public:
     WireReader(const char* begin, const char* end, const std::string& path, const char* base = nullptr)
-        : p_(begin), end_(end), base_(base ? base : begin), path_(path) {}
+        : p_(begin), end_(end), base_(base ? base : begin), path_(path)
+    {}
 
     bool atEnd() const { return p_ >= end_; }
     //! Where the cursor is, and the bytes from there to the end of this message (for copying).
@@ -61,9 +62,20 @@ public:
         switch (wireType)
         {
         case 0: varint(); break;
-        case 1: need(8); p_ += 8; break;
-        case 2: { const uint64 len = varint(); need(len); p_ += len; break; }
-        case 5: need(4); p_ += 4; break;
+        case 1:
+            need(8);
+            p_ += 8;
+            break;
+        case 2: {
+            const uint64 len = varint();
+            need(len);
+            p_ += len;
+            break;
+        }
+        case 5:
+            need(4);
+            p_ += 4;
+            break;
         default: fail(format("an unknown wire type %d", wireType));
         }
     }
@@ -91,9 +103,10 @@ public:
 
     [[noreturn]] void fail(const std::string& what) const
     {
-        CV_Error(Error::StsParseError, format("'%s' is not a valid ONNX model: %s at byte %lld "
-                 "(truncated or corrupt file? re-export it with tools/export_onnx.py)", path_.c_str(),
-                 what.c_str(), (long long)(p_ - base_)));
+        CV_Error(Error::StsParseError,
+                 format("'%s' is not a valid ONNX model: %s at byte %lld "
+                        "(truncated or corrupt file? re-export it with tools/export_onnx.py)",
+                        path_.c_str(), what.c_str(), (long long)(p_ - base_)));
     }
 
 private:
@@ -126,6 +139,6 @@ inline void appendLengthDelimited(std::string& out, int field, const std::string
     out += payload;
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth
 
 #endif

@@ -32,7 +32,10 @@ void registerLayers()
 namespace {
 // Registers the layers when the shared library is loaded, so that any program linked with it can
 // read an exported TST model without calling registerLayers() first.
-struct RegisterAtLoad { RegisterAtLoad() { registerLayers(); } } registerAtLoad;
-} // namespace
+struct RegisterAtLoad
+{
+    RegisterAtLoad() { registerLayers(); }
+} registerAtLoad;
+}  // namespace
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

@@ -18,7 +18,7 @@ struct HeldoutFrame
 {
     std::string name;
     Mat bgr;
-    Mat depth;   // CV_32F metres, 0 = no ground truth
+    Mat depth;  // CV_32F metres, 0 = no ground truth
 };
 
 static std::vector<HeldoutFrame> loadHeldoutFrames()
@@ -70,8 +70,7 @@ static Mat medianConstant(const Mat& gt)
 
 static void expectFollowsHeldoutScenes(const std::string& model, const std::string& variant, double minDelta1)
 {
-    Ptr<tstdepth::DepthEstimator> est =
-        tstdepth::DepthEstimator::create(bundledModelPath(model));
+    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(bundledModelPath(model));
     ASSERT_EQ(est->getMetadata("tstdepth.variant"), variant);
     // The default input size is the training resolution: 480x640 frames of the same scenes score far
     // lower (README), as the network ties depth to the apparent size of things.
@@ -95,20 +94,19 @@ static void expectFollowsHeldoutScenes(const std::string& model, const std::stri
 
 TEST(Tstdepth_BundledModels, tst_follows_heldout_synthetic_scenes)
 {
-    expectFollowsHeldoutScenes("tst.onnx", "TST", 0.74);   // measured 0.793 when shipped
+    expectFollowsHeldoutScenes("tst.onnx", "TST", 0.74);  // measured 0.793 when shipped
 }
 
 TEST(Tstdepth_BundledModels, tst_s_follows_heldout_synthetic_scenes)
 {
-    expectFollowsHeldoutScenes("tst-s.onnx", "TST-S", 0.62);   // measured 0.683 when shipped
+    expectFollowsHeldoutScenes("tst-s.onnx", "TST-S", 0.62);  // measured 0.683 when shipped
 }
 
 static double heldoutMeanDelta1(const std::string& model, int precision)
 {
     tstdepth::DepthEstimator::Params params;
     params.precision = precision;
-    Ptr<tstdepth::DepthEstimator> est =
-        tstdepth::DepthEstimator::create(bundledModelPath(model), params);
+    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(bundledModelPath(model), params);
     const std::vector<HeldoutFrame> frames = loadHeldoutFrames();
     double mean = 0;
     for (const HeldoutFrame& f : frames)
@@ -135,8 +133,14 @@ static void expectBf16KeepsDelta1(const std::string& model)
     EXPECT_LE(bf16 - fp32, 0.02);
 }
 
-TEST(Tstdepth_BundledModels, tst_bf16_keeps_heldout_delta1) { expectBf16KeepsDelta1("tst.onnx"); }
-TEST(Tstdepth_BundledModels, tst_s_bf16_keeps_heldout_delta1) { expectBf16KeepsDelta1("tst-s.onnx"); }
+TEST(Tstdepth_BundledModels, tst_bf16_keeps_heldout_delta1)
+{
+    expectBf16KeepsDelta1("tst.onnx");
+}
+TEST(Tstdepth_BundledModels, tst_s_bf16_keeps_heldout_delta1)
+{
+    expectBf16KeepsDelta1("tst-s.onnx");
+}
 
 // Two focal lengths of one scene: a central crop of a frame is what a camera with the same focal
 // length but a narrower field of view sees. Told the crop's focal length (Params::fx), the
@@ -171,4 +175,4 @@ TEST(Tstdepth_BundledModels, tst_depth_is_the_same_through_two_focal_lengths)
     EXPECT_LT(std::abs(ratioTold - 1.0), std::abs(ratioPlain - 1.0) - 0.1);
 }
 
-}} // namespace
+}}  // namespace

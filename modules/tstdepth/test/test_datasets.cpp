@@ -11,7 +11,11 @@
 namespace opencv_test { namespace {
 using namespace cv::tstdepth;
 
-struct DepthStats { int valid; double minV, maxV, mean; };
+struct DepthStats
+{
+    int valid;
+    double minV, maxV, mean;
+};
 
 static DepthStats depthStats(const Mat& d)
 {
@@ -43,27 +47,30 @@ static void expectStats(const Mat& d, Size size, int valid, double minV, double 
     EXPECT_NEAR(mean, s.mean, 1e-9 * mean);
 }
 
-static std::string evalData(const std::string& rel) { return cvtest::findDataFile("eval/" + rel); }
+static std::string evalData(const std::string& rel)
+{
+    return cvtest::findDataFile("eval/" + rel);
+}
 
 TEST(Dataset_Encodings, nyu_raw_pgm_little_endian_disparity)
 {
     // NYU_depth.pgm metres: valid 285001 of 307200 (0.9277), min 1.38579881, max 6.69142866, mean 3.57112854881
-    expectStats(readDepth(evalData("open3d/NYU_depth.pgm"), DEPTH_NYU_RAW_DISPARITY), Size(640, 480),
-                285001, 1.38579881, 6.69142866, 3.57112854881);
+    expectStats(readDepth(evalData("open3d/NYU_depth.pgm"), DEPTH_NYU_RAW_DISPARITY), Size(640, 480), 285001,
+                1.38579881, 6.69142866, 3.57112854881);
 }
 
 TEST(Dataset_Encodings, tum_png)
 {
     // TUM_depth.png metres: valid 248250 of 307200 (0.8081), min 1.46399999, max 9.33100033, mean 2.47711282402
-    expectStats(readDepth(evalData("open3d/TUM_depth.png"), DEPTH_TUM), Size(640, 480),
-                248250, 1.46399999, 9.33100033, 2.47711282402);
+    expectStats(readDepth(evalData("open3d/TUM_depth.png"), DEPTH_TUM), Size(640, 480), 248250, 1.46399999,
+                9.33100033, 2.47711282402);
 }
 
 TEST(Dataset_Encodings, sun_rgbd_bit_rotation)
 {
     // SUN_depth.png metres: valid 251188 of 307200 (0.8177), min 1.05700004, max 9.86999989, mean 3.16490314245
-    expectStats(readDepth(evalData("open3d/SUN_depth.png"), DEPTH_SUN_RGBD), Size(640, 480),
-                251188, 1.05700004, 9.86999989, 3.16490314245);
+    expectStats(readDepth(evalData("open3d/SUN_depth.png"), DEPTH_SUN_RGBD), Size(640, 480), 251188,
+                1.05700004, 9.86999989, 3.16490314245);
 }
 
 TEST(Dataset_Encodings, sunrgbd_esanet_tenth_mm)
@@ -76,7 +83,7 @@ TEST(Dataset_Encodings, sunrgbd_esanet_tenth_mm)
 TEST(Dataset_Encodings, npy_metres_and_auto)
 {
     // Values NumPy reads from these files: depth.npy (224, 224) float32, pred.npy (1, 1, 224, 224).
-    const Mat gt = readDepth(evalData("nyu_fastdepth/depth.npy"));   // DEPTH_AUTO: float .npy = metres
+    const Mat gt = readDepth(evalData("nyu_fastdepth/depth.npy"));  // DEPTH_AUTO: float .npy = metres
     expectStats(gt, Size(224, 224), 50176, 0.7201452, 5.8749824, 3.086748902567149);
     EXPECT_EQ(2.0053344f, gt.at<float>(100, 50));
     EXPECT_EQ(5.022061f, gt.at<float>(0, 0));
@@ -104,7 +111,7 @@ TEST(Dataset_Encodings, decode_in_memory)
     EXPECT_FLOAT_EQ(1.f, m.at<float>(0, 1));
     m = decodeDepth(raw, DEPTH_NYU_RAW_DISPARITY);
     EXPECT_FLOAT_EQ((float)(351.3 / (1092.5 - 1000)), m.at<float>(0, 1));
-    EXPECT_EQ(0.f, m.at<float>(0, 2));                                  // 2047 = no return
+    EXPECT_EQ(0.f, m.at<float>(0, 2));  // 2047 = no return
     EXPECT_FLOAT_EQ((float)(351.3 / 592.5), m.at<float>(0, 3));
     // SUN RGB-D: stored = value rotated left by 3 bits; 1234 mm stored as (1234 << 3).
     Mat sun = (Mat_<ushort>(1, 1) << (ushort)(1234 << 3));
@@ -114,7 +121,7 @@ TEST(Dataset_Encodings, decode_in_memory)
     EXPECT_EQ(2.f, m.at<float>(0, 0));
     EXPECT_EQ(0.f, m.at<float>(0, 1));
     EXPECT_EQ(0.f, m.at<float>(0, 2));
-    EXPECT_THROW(decodeDepth(f, DEPTH_MILLIMETRES), cv::Exception);     // float is not mm
+    EXPECT_THROW(decodeDepth(f, DEPTH_MILLIMETRES), cv::Exception);  // float is not mm
     EXPECT_THROW(decodeDepth(raw, DEPTH_METRES), cv::Exception);
     EXPECT_THROW(decodeDepth(raw, DEPTH_AUTO), cv::Exception);
 }
@@ -154,22 +161,34 @@ static std::string writeNpy(const std::string& dict, const std::string& payload,
 TEST(Dataset_Encodings, npy_bad_headers_are_clear_exceptions)
 {
     const std::string four(16, '\0');  // four float32 zeros
-    EXPECT_EQ(Size(2, 2), loadNpy(writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2), }", four)).size());
-    EXPECT_EQ(Size(1, 1), loadNpyBlob(writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (), }", four)).size());
-    EXPECT_EQ(Size(1, 4), loadNpyBlob(writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (4,), }", four)).size());
+    EXPECT_EQ(Size(2, 2),
+              loadNpy(writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2), }", four)).size());
+    EXPECT_EQ(Size(1, 1),
+              loadNpyBlob(writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (), }", four)).size());
+    EXPECT_EQ(Size(1, 4),
+              loadNpyBlob(writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (4,), }", four))
+                  .size());
     // loadNpy takes image shapes only; loadNpyBlob any shape up to cv::Mat's 32 dimensions.
-    const std::string fiveD = writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 1, 2, 1, 1), }", four);
+    const std::string fiveD =
+        writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 1, 2, 1, 1), }", four);
     EXPECT_CV_ERROR(loadNpy(fiveD), "loadNpyBlob() reads any shape");
     EXPECT_EQ(5, loadNpyBlob(fiveD).dims);
     std::string ones;
-    for (int i = 0; i < 33; i++) ones += "1, ";
-    EXPECT_CV_ERROR(loadNpyBlob(writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (" + ones + "), }", four)),
+    for (int i = 0; i < 33; i++)
+        ones += "1, ";
+    EXPECT_CV_ERROR(loadNpyBlob(
+                        writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (" + ones + "), }",
+                                 four)),
                     "more than 32 dimensions");
-    struct Case { std::string dict, payload, says; };
+    struct Case
+    {
+        std::string dict, payload, says;
+    };
     const std::vector<Case> cases = {
         {"{'descr': '<f4', 'fortran_order': False, 'shape': (2, x), }", four, "non-negative integers"},
         {"{'descr': '<f4', 'fortran_order': False, 'shape': (2, -2), }", four, "non-negative integers"},
-        {"{'descr': '<f4', 'fortran_order': False, 'shape': (2, 99999999999), }", four, "non-negative integers"},
+        {"{'descr': '<f4', 'fortran_order': False, 'shape': (2, 99999999999), }", four,
+         "non-negative integers"},
         {"{'descr': '<f4', 'fortran_order': False, 'shape': , }", four, "not a tuple"},
         // A shape whose payload would be 2^62 bytes: refused before allocating, from the file size.
         {"{'descr': '<f4', 'fortran_order': False, 'shape': (2147483647, 2147483647), }", four, "needs more"},
@@ -186,7 +205,8 @@ TEST(Dataset_Encodings, npy_bad_headers_are_clear_exceptions)
         EXPECT_CV_ERROR(loadNpyBlob(path), c.says);
     }
     // A header length past the end of the file.
-    EXPECT_CV_ERROR(loadNpy(writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2), }", four, 60000)),
+    EXPECT_CV_ERROR(loadNpy(
+                        writeNpy("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2), }", four, 60000)),
                     "truncated header");
 }
 
@@ -199,7 +219,7 @@ TEST(Dataset_Encodings, nyu_raw_pgm_declaring_more_than_it_holds)
     // A width past int (2^32 + 1) must not wrap to a 1 x 1 frame read from the first two bytes.
     std::ofstream(path, std::ios::binary) << "P5\n4294967297 1\n65535\n" << std::string(8, '\x01');
     EXPECT_CV_ERROR(readDepth(path, DEPTH_NYU_RAW_DISPARITY), "truncated PGM payload");
-    std::ofstream(path, std::ios::binary) << "P5\n2 2\n65535";   // no byte after maxval
+    std::ofstream(path, std::ios::binary) << "P5\n2 2\n65535";  // no byte after maxval
     EXPECT_CV_ERROR(readDepth(path, DEPTH_NYU_RAW_DISPARITY), "truncated PGM payload");
     std::remove(path.c_str());
 }
@@ -208,12 +228,12 @@ TEST(Dataset_Encodings, errors)
 {
     EXPECT_THROW(readDepth(evalData("list") + "/no_such.png"), cv::Exception);
     EXPECT_THROW(readDepth(evalData("list/kitti/corrupt.png")), cv::Exception);
-    EXPECT_THROW(readDepth(evalData("list/rgb/rgb_00046.png")), cv::Exception);            // 8-bit colour
+    EXPECT_THROW(readDepth(evalData("list/rgb/rgb_00046.png")), cv::Exception);  // 8-bit colour
     EXPECT_THROW(readDepth(evalData("nyu_fastdepth/depth.npy"), DEPTH_KITTI_PNG), cv::Exception);
     EXPECT_THROW(readDepth(evalData("kitti_object/velodyne/000000.bin")), cv::Exception);  // needs calib
     EXPECT_THROW(readDepth(evalData("list/kitti/depth.png"), DEPTH_NYU_RAW_DISPARITY), cv::Exception);
     EXPECT_THROW(loadNpy(evalData("open3d/TUM_depth.png")), cv::Exception);
-    EXPECT_CV_ERROR(readDepth(evalData("list/rgb/rgb_00046.png")), "rgb_00046.png");   // names the file
+    EXPECT_CV_ERROR(readDepth(evalData("list/rgb/rgb_00046.png")), "rgb_00046.png");  // names the file
 }
 
 TEST(Dataset_List, bts_layout)
@@ -227,7 +247,7 @@ TEST(Dataset_List, bts_layout)
     EXPECT_EQ("rgb/bathroom/rgb_00045", s.name);
     ASSERT_EQ(CV_8UC3, s.image.type());
     EXPECT_EQ(Size(8, 6), s.image.size());
-    EXPECT_EQ(Vec3b(0, 0, 200), s.image.at<Vec3b>(1, 1));   // red, BGR
+    EXPECT_EQ(Vec3b(0, 0, 200), s.image.at<Vec3b>(1, 1));  // red, BGR
     EXPECT_FLOAT_EQ(1.5f, s.depth.at<float>(1, 1));
     EXPECT_FLOAT_EQ(2.25f, ds->load(1).depth.at<float>(0, 0));
     EXPECT_THROW(ds->load(2), cv::Exception);
@@ -266,19 +286,19 @@ TEST(Dataset_List, errors)
         EXPECT_NE(std::string::npos, e.err.find("nothere.png")) << e.err;
     }
     Ptr<DepthDataset> ds = DepthDataset::createFromList(evalData("list/corrupt_list.txt"));
-    EXPECT_THROW(ds->load(0), cv::Exception);     // exists, but is not an image
+    EXPECT_THROW(ds->load(0), cv::Exception);  // exists, but is not an image
 }
 
 TEST(Dataset_Image, npy_rgb_float)
 {
     // FastDepth-style rgb.npy: h x w x 3 float RGB in [0, 1].
-    Mat rgb(2, 2, CV_64FC3, Scalar(1.0, 0.5, 0.0));   // R = 1, G = 0.5, B = 0
+    Mat rgb(2, 2, CV_64FC3, Scalar(1.0, 0.5, 0.0));  // R = 1, G = 0.5, B = 0
     const std::string path = cv::tempfile(".npy");
     saveNpy(path, rgb);
     const Mat img = readColorImage(path);
     ASSERT_EQ(CV_8UC3, img.type());
-    EXPECT_EQ(Vec3b(0, 128, 255), img.at<Vec3b>(0, 0));   // BGR
+    EXPECT_EQ(Vec3b(0, 128, 255), img.at<Vec3b>(0, 0));  // BGR
     std::remove(path.c_str());
 }
 
-}} // namespace
+}}  // namespace

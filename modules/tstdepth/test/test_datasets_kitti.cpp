@@ -19,10 +19,10 @@ TEST(Dataset_Kitti, raw_layout_hand_computed)
     ASSERT_EQ(Size(20, 10), d.size());
     // P = [10 0 10 0; 0 10 5 0; 0 0 1 0]; camera (x, y, z) = (-y_v, -z_v, x_v); pixel = round - 1.
     EXPECT_EQ(4, countNonZero(d));
-    EXPECT_FLOAT_EQ(4.f, d.at<float>(4, 9));     // (5,0,0) and (4,0,0) on one pixel: nearest wins
-    EXPECT_FLOAT_EQ(10.f, d.at<float>(3, 10));   // v = 4.5 rounds half to even -> 4
-    EXPECT_FLOAT_EQ(2.f, d.at<float>(4, 8));     // u = 8.75
-    EXPECT_FLOAT_EQ(2.5f, d.at<float>(6, 9));    // u = 10.5 rounds half to even -> 10
+    EXPECT_FLOAT_EQ(4.f, d.at<float>(4, 9));  // (5,0,0) and (4,0,0) on one pixel: nearest wins
+    EXPECT_FLOAT_EQ(10.f, d.at<float>(3, 10));  // v = 4.5 rounds half to even -> 4
+    EXPECT_FLOAT_EQ(2.f, d.at<float>(4, 8));  // u = 8.75
+    EXPECT_FLOAT_EQ(2.5f, d.at<float>(6, 9));  // u = 10.5 rounds half to even -> 10
 }
 
 TEST(Dataset_Kitti, calibration_files)
@@ -33,7 +33,7 @@ TEST(Dataset_Kitti, calibration_files)
     EXPECT_EQ(Size(4, 3), c.Tr_velo_to_cam.size());
     EXPECT_EQ(1.0, c.Tr_velo_to_cam.at<double>(2, 0));
     c = readKittiCalibration(cvtest::findDataFile("eval/kitti_object/calib/000000.txt"));
-    EXPECT_DOUBLE_EQ(4.575831e+01, c.P.at<double>(0, 3));           // P2
+    EXPECT_DOUBLE_EQ(4.575831e+01, c.P.at<double>(0, 3));  // P2
     EXPECT_DOUBLE_EQ(9.999128e-01, c.R_rect.at<double>(0, 0));
     EXPECT_DOUBLE_EQ(-3.321029e-01, c.Tr_velo_to_cam.at<double>(2, 3));
     EXPECT_THROW(readKittiCalibration(dir, 1), cv::Exception);
@@ -57,7 +57,10 @@ TEST(Dataset_Kitti, object_frame_against_numpy)
             if (d.at<float>(y, x) > 0)
             {
                 const double v = d.at<float>(y, x);
-                valid++; mn = std::min(mn, v); mx = std::max(mx, v); sum += v;
+                valid++;
+                mn = std::min(mn, v);
+                mx = std::max(mx, v);
+                sum += v;
             }
     EXPECT_EQ(2030, valid);
     EXPECT_NEAR(4.35957384, mn, 1e-6);
@@ -82,7 +85,8 @@ TEST(Dataset_Kitti, errors)
         const float p[4] = {5, 0, 0, 1};
         f.write((const char*)p, sizeof(p));
     }
-    EXPECT_CV_ERROR(readDepthSample(cvtest::findDataFile("eval/list/rgb/rgb_00046.png"), bin), "No KITTI calibration");
+    EXPECT_CV_ERROR(readDepthSample(cvtest::findDataFile("eval/list/rgb/rgb_00046.png"), bin),
+                    "No KITTI calibration");
     std::remove(bin.c_str());
 }
 
@@ -108,4 +112,4 @@ TEST(Dataset_Kitti, non_finite_calibration_and_depth_beyond_float_are_refused)
     EXPECT_EQ(1, countNonZero(d));
 }
 
-}} // namespace
+}}  // namespace

@@ -20,8 +20,14 @@ using namespace cv::tstdepth;
 #ifdef TSTDEPTH_HAVE_HDF
 static const int kN = 2, kW = 4, kH = 3;
 
-static uchar imageValue(int n, int c, int x, int y) { return (uchar)(100 * n + 30 * c + 4 * x + y); }
-static float depthValue(int n, int x, int y) { return 1.f + n + 0.25f * x + 0.01f * y; }
+static uchar imageValue(int n, int c, int x, int y)
+{
+    return (uchar)(100 * n + 30 * c + 4 * x + y);
+}
+static float depthValue(int n, int x, int y)
+{
+    return 1.f + n + 0.25f * x + 0.01f * y;
+}
 
 // nonFinite: frame 0's depth at (x, y) = (0, 0) is +Inf and at (1, 0) NaN, as a corrupt or
 // hand-made file may hold.
@@ -73,9 +79,9 @@ TEST(Dataset_NyuMat, layout_is_transposed_matlab)
             for (int x = 0; x < kW; x++)
             {
                 const Vec3b bgr = s.image.at<Vec3b>(y, x);
-                EXPECT_EQ(imageValue(n, 0, x, y), bgr[2]);   // R
+                EXPECT_EQ(imageValue(n, 0, x, y), bgr[2]);  // R
                 EXPECT_EQ(imageValue(n, 1, x, y), bgr[1]);
-                EXPECT_EQ(imageValue(n, 2, x, y), bgr[0]);   // B
+                EXPECT_EQ(imageValue(n, 2, x, y), bgr[0]);  // B
                 EXPECT_FLOAT_EQ(depthValue(n, x, y), s.depth.at<float>(y, x));
             }
     }
@@ -95,7 +101,7 @@ TEST(Dataset_NyuMat, split_file)
     EXPECT_FLOAT_EQ(depthValue(1, 0, 0), ds->load(0).depth.at<float>(0, 0));
     {
         std::ofstream f(split);
-        f << "1 3\n";   // 3 > N: 1-based indices out of range
+        f << "1 3\n";  // 3 > N: 1-based indices out of range
     }
     EXPECT_THROW(DepthDataset::createNyuLabeled(path, split), cv::Exception);
     {
@@ -105,7 +111,7 @@ TEST(Dataset_NyuMat, split_file)
     EXPECT_THROW(DepthDataset::createNyuLabeled(path, split), cv::Exception);
     {
         std::ofstream f(split);
-        f << "4294967298\n";   // 2^32 + 2: once cast to int it was frame 2, silently
+        f << "4294967298\n";  // 2^32 + 2: once cast to int it was frame 2, silently
     }
     EXPECT_CV_ERROR(DepthDataset::createNyuLabeled(path, split), "not a 1-based frame index");
     std::remove(split.c_str());
@@ -116,8 +122,8 @@ TEST(Dataset_NyuMat, non_finite_depth_is_no_depth)
 {
     const std::string path = writeTinyNyuMat(true);
     const Mat d = DepthDataset::createNyuLabeled(path)->load(0).depth;
-    EXPECT_EQ(0.f, d.at<float>(0, 0));   // +Inf
-    EXPECT_EQ(0.f, d.at<float>(0, 1));   // NaN
+    EXPECT_EQ(0.f, d.at<float>(0, 0));  // +Inf
+    EXPECT_EQ(0.f, d.at<float>(0, 1));  // NaN
     EXPECT_FLOAT_EQ(depthValue(0, 2, 0), d.at<float>(0, 2));
     std::remove(path.c_str());
 }
@@ -135,4 +141,4 @@ TEST(Dataset_NyuMat, errors)
     EXPECT_THROW(DepthDataset::createNyuLabeled("/nonexistent/nyu_depth_v2_labeled.mat"), cv::Exception);
 }
 
-}} // namespace
+}}  // namespace

@@ -27,7 +27,10 @@ static dnn::Net channelNet(int channel)
     return net;
 }
 
-static dnn::Net redChannelNet() { return channelNet(0); }
+static dnn::Net redChannelNet()
+{
+    return channelNet(0);
+}
 
 static tstdepth::DepthEstimator::Params identityParams(Size netSize = Size(64, 48))
 {
@@ -118,7 +121,7 @@ TEST(DepthEstimator, normalisation_uses_mean_and_std)
 // and 16-bit through a resize (the two paths of the preprocessing).
 TEST(DepthEstimator, each_input_plane_is_its_rgb_channel_normalised_by_its_own_mean_and_std)
 {
-    const double bgr[3] = { 51, 102, 204 }, mean[3] = { 0.1, 0.2, 0.3 }, stdev[3] = { 0.5, 0.25, 0.125 };
+    const double bgr[3] = {51, 102, 204}, mean[3] = {0.1, 0.2, 0.3}, stdev[3] = {0.5, 0.25, 0.125};
     for (int c = 0; c < 3; c++)  // c: R, G, B
     {
         tstdepth::DepthEstimator::Params p = identityParams(Size(8, 8));
@@ -151,7 +154,8 @@ TEST(DepthEstimator, clamps_to_the_requested_range)
 TEST(DepthEstimator, batch_equals_a_loop_of_single_images)
 {
     Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(redChannelNet(), identityParams());
-    std::vector<Mat> images = { redRamp(Size(100, 50)), redRamp(Size(33, 71)), Mat(20, 20, CV_8UC3, Scalar(9, 9, 200)) };
+    std::vector<Mat> images = {redRamp(Size(100, 50)), redRamp(Size(33, 71)),
+                               Mat(20, 20, CV_8UC3, Scalar(9, 9, 200))};
     std::vector<Mat> batch;
     est->estimateBatch(images, batch);
     ASSERT_EQ(batch.size(), images.size());
@@ -173,8 +177,22 @@ TEST(DepthEstimator, two_estimators_on_two_threads_agree_with_one_thread)
     e1->estimate(a, refA);
     e1->estimate(b, refB);
     std::vector<double> errA(20), errB(20);
-    std::thread t1([&] { for (int i = 0; i < 20; i++) { Mat d; e1->estimate(a, d); errA[i] = cv::norm(d, refA, NORM_INF); } });
-    std::thread t2([&] { for (int i = 0; i < 20; i++) { Mat d; e2->estimate(b, d); errB[i] = cv::norm(d, refB, NORM_INF); } });
+    std::thread t1([&] {
+        for (int i = 0; i < 20; i++)
+        {
+            Mat d;
+            e1->estimate(a, d);
+            errA[i] = cv::norm(d, refA, NORM_INF);
+        }
+    });
+    std::thread t2([&] {
+        for (int i = 0; i < 20; i++)
+        {
+            Mat d;
+            e2->estimate(b, d);
+            errB[i] = cv::norm(d, refB, NORM_INF);
+        }
+    });
     t1.join();
     t2.join();
     for (int i = 0; i < 20; i++)
@@ -252,7 +270,8 @@ TEST(DepthEstimator, intrinsics_choose_the_network_size_that_matches_the_model_f
 TEST(DepthEstimator, bad_intrinsics_are_exceptions)
 {
     tstdepth::DepthEstimator::Params p = identityParams(Size(320, 240));
-    for (double fx : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
+    for (double fx :
+         {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
     {
         p.fx = fx;
         EXPECT_THROW(tstdepth::DepthEstimator::create(redChannelNet(), p), cv::Exception) << fx;
@@ -325,11 +344,13 @@ TEST(DepthEstimatorModelFile, missing_directory_empty_truncated_random_are_clear
 
     RNG rng(99);
     std::string noise(4096, '\0');
-    for (char& c : noise) c = (char)rng.uniform(0, 256);
+    for (char& c : noise)
+        c = (char)rng.uniform(0, 256);
     const std::string random = tempPath(".onnx");
     writeBytes(random, noise);
     expectCreateError(random, "ONNX");
-    for (const std::string& p : {empty, truncated, random}) std::remove(p.c_str());
+    for (const std::string& p : {empty, truncated, random})
+        std::remove(p.c_str());
 }
 
 TEST(DepthEstimatorModelFile, unregistered_custom_ops_are_an_import_error_and_create_registers_them)
@@ -348,4 +369,4 @@ TEST(DepthEstimatorModelFile, an_onnx_model_of_another_network_is_rejected)
     expectCreateError(cvtest::findDataFile("layers/ffn.onnx"), "TST depth model");
 }
 
-}} // namespace
+}}  // namespace

@@ -13,8 +13,7 @@ namespace opencv_test { namespace {
 TEST(DepthToPointCloud, hand_computed_points)
 {
     // fx 500, fy 400, cx 2, cy 1: pixel (u, v) at depth z is ((u-2) z / 500, (v-1) z / 400, z).
-    Mat depth = (Mat_<float>(2, 3) << 1.0f, 2.0f, 0.0f,
-                                      4.0f, std::numeric_limits<float>::quiet_NaN(), 10.0f);
+    Mat depth = (Mat_<float>(2, 3) << 1.0f, 2.0f, 0.0f, 4.0f, std::numeric_limits<float>::quiet_NaN(), 10.0f);
     const Matx33d K(500, 0, 2, 0, 400, 1, 0, 0, 1);
     Mat xyz;
     tstdepth::depthToPointCloud(depth, K, xyz);
@@ -22,10 +21,18 @@ TEST(DepthToPointCloud, hand_computed_points)
     ASSERT_EQ(xyz.size(), depth.size());
     const Vec3f p00 = xyz.at<Vec3f>(0, 0), p01 = xyz.at<Vec3f>(0, 1), p10 = xyz.at<Vec3f>(1, 0);
     const Vec3f p12 = xyz.at<Vec3f>(1, 2);
-    EXPECT_FLOAT_EQ(p00[0], -2.0f * 1 / 500); EXPECT_FLOAT_EQ(p00[1], -1.0f * 1 / 400); EXPECT_FLOAT_EQ(p00[2], 1.f);
-    EXPECT_FLOAT_EQ(p01[0], -1.0f * 2 / 500); EXPECT_FLOAT_EQ(p01[1], -1.0f * 2 / 400); EXPECT_FLOAT_EQ(p01[2], 2.f);
-    EXPECT_FLOAT_EQ(p10[0], -2.0f * 4 / 500); EXPECT_FLOAT_EQ(p10[1], 0.f);              EXPECT_FLOAT_EQ(p10[2], 4.f);
-    EXPECT_FLOAT_EQ(p12[0], 0.f);             EXPECT_FLOAT_EQ(p12[1], 0.f);              EXPECT_FLOAT_EQ(p12[2], 10.f);
+    EXPECT_FLOAT_EQ(p00[0], -2.0f * 1 / 500);
+    EXPECT_FLOAT_EQ(p00[1], -1.0f * 1 / 400);
+    EXPECT_FLOAT_EQ(p00[2], 1.f);
+    EXPECT_FLOAT_EQ(p01[0], -1.0f * 2 / 500);
+    EXPECT_FLOAT_EQ(p01[1], -1.0f * 2 / 400);
+    EXPECT_FLOAT_EQ(p01[2], 2.f);
+    EXPECT_FLOAT_EQ(p10[0], -2.0f * 4 / 500);
+    EXPECT_FLOAT_EQ(p10[1], 0.f);
+    EXPECT_FLOAT_EQ(p10[2], 4.f);
+    EXPECT_FLOAT_EQ(p12[0], 0.f);
+    EXPECT_FLOAT_EQ(p12[1], 0.f);
+    EXPECT_FLOAT_EQ(p12[2], 10.f);
     EXPECT_TRUE(std::isnan(xyz.at<Vec3f>(0, 2)[2]));  // depth 0: invalid
     EXPECT_TRUE(std::isnan(xyz.at<Vec3f>(1, 1)[0]));  // NaN depth: invalid
 }
@@ -53,8 +60,11 @@ TEST(DepthToPointCloud, bad_input_is_an_exception)
     const Matx33d K(500, 0, 2, 0, 400, 1, 0, 0, 1);
     EXPECT_THROW(tstdepth::depthToPointCloud(Mat(), K, xyz), cv::Exception);
     EXPECT_THROW(tstdepth::depthToPointCloud(Mat(2, 2, CV_64F, Scalar(1)), K, xyz), cv::Exception);
-    EXPECT_THROW(tstdepth::depthToPointCloud(Mat(2, 2, CV_32F, Scalar(1)), Mat::eye(2, 2, CV_64F), xyz), cv::Exception);
-    EXPECT_THROW(tstdepth::depthToPointCloud(Mat(2, 2, CV_32F, Scalar(1)), Matx33d(0, 0, 1, 0, 1, 1, 0, 0, 1), xyz), cv::Exception);
+    EXPECT_THROW(tstdepth::depthToPointCloud(Mat(2, 2, CV_32F, Scalar(1)), Mat::eye(2, 2, CV_64F), xyz),
+                 cv::Exception);
+    EXPECT_THROW(tstdepth::depthToPointCloud(Mat(2, 2, CV_32F, Scalar(1)), Matx33d(0, 0, 1, 0, 1, 1, 0, 0, 1),
+                                             xyz),
+                 cv::Exception);
 }
 
 TEST(WritePointCloudPLY, written_and_read_back)
@@ -81,10 +91,15 @@ TEST(WritePointCloudPLY, written_and_read_back)
     float x, y, z;
     int r, g, b;
     ASSERT_TRUE(bool(f >> x >> y >> z >> r >> g >> b));
-    EXPECT_NEAR(x, -1.5f / 100, 1e-6); EXPECT_NEAR(y, 0, 1e-6); EXPECT_NEAR(z, 1.5f, 1e-6);
-    EXPECT_EQ(r, 30); EXPECT_EQ(g, 20); EXPECT_EQ(b, 10);  // PLY stores RGB
+    EXPECT_NEAR(x, -1.5f / 100, 1e-6);
+    EXPECT_NEAR(y, 0, 1e-6);
+    EXPECT_NEAR(z, 1.5f, 1e-6);
+    EXPECT_EQ(r, 30);
+    EXPECT_EQ(g, 20);
+    EXPECT_EQ(b, 10);  // PLY stores RGB
     ASSERT_TRUE(bool(f >> x >> y >> z >> r >> g >> b));
-    EXPECT_NEAR(x, 1 * 3.f / 100, 1e-6); EXPECT_NEAR(z, 3.f, 1e-6);
+    EXPECT_NEAR(x, 1 * 3.f / 100, 1e-6);
+    EXPECT_NEAR(z, 3.f, 1e-6);
     EXPECT_EQ(r, 60);
     std::remove(path.c_str());
 }
@@ -93,7 +108,8 @@ TEST(WritePointCloudPLY, unwritable_path_and_bad_input_are_exceptions)
 {
     Mat xyz(2, 2, CV_32FC3, Scalar::all(1));
     EXPECT_THROW(tstdepth::writePointCloudPLY("/nonexistent/dir/cloud.ply", xyz), cv::Exception);
-    EXPECT_THROW(tstdepth::writePointCloudPLY(cv::tempfile(".ply"), Mat(2, 2, CV_32FC1, Scalar(1))), cv::Exception);
+    EXPECT_THROW(tstdepth::writePointCloudPLY(cv::tempfile(".ply"), Mat(2, 2, CV_32FC1, Scalar(1))),
+                 cv::Exception);
     EXPECT_THROW(tstdepth::writePointCloudPLY(cv::tempfile(".ply"), xyz, Mat(3, 3, CV_8UC3)), cv::Exception);
 }
 
@@ -105,7 +121,7 @@ TEST(ColorizeDepth, near_is_warm_and_invalid_is_black)
     ASSERT_EQ(bgr.type(), CV_8UC3);
     Mat lut(1, 2, CV_8U), lutColors;
     lut.at<uchar>(0) = 255;  // nearest -> top of the colormap (TURBO: dark red)
-    lut.at<uchar>(1) = 0;    // farthest -> bottom (TURBO: dark blue)
+    lut.at<uchar>(1) = 0;  // farthest -> bottom (TURBO: dark blue)
     applyColorMap(lut, lutColors, COLORMAP_TURBO);
     EXPECT_EQ(bgr.at<Vec3b>(0, 0), lutColors.at<Vec3b>(0, 0));
     EXPECT_EQ(bgr.at<Vec3b>(0, 1), lutColors.at<Vec3b>(0, 1));
@@ -115,7 +131,7 @@ TEST(ColorizeDepth, near_is_warm_and_invalid_is_black)
     EXPECT_THROW(tstdepth::colorizeDepth(Mat(2, 2, CV_16U), bgr), cv::Exception);
 }
 
-}} // namespace
+}}  // namespace
 
 namespace opencv_test { namespace {
 
@@ -128,7 +144,8 @@ static std::string writeText(const std::string& name, const std::string& text)
 
 static const char* const kCalibrationYaml =
     "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n"
-    "   rows: 3\n   cols: 3\n   dt: d\n   data: [ 518.8579, 0., 325.5824, 0., 519.4696, 253.7362, 0., 0., 1. ]\n";
+    "   rows: 3\n   cols: 3\n   dt: d\n   data: [ 518.8579, 0., 325.5824, 0., 519.4696, 253.7362, 0., 0., 1. "
+    "]\n";
 
 TEST(CameraIntrinsics, reads_what_the_calibration_sample_writes)
 {
@@ -153,10 +170,13 @@ TEST(CameraIntrinsics, reads_what_the_calibration_sample_writes)
         EXPECT_EQ(size, Size()) << ext;
     }
     // With a UTF-8 byte order mark, as some editors save it.
-    tstdepth::readCameraIntrinsics(writeText(".yml", std::string("\xEF\xBB\xBF") + kCalibrationYaml), K, size);
+    tstdepth::readCameraIntrinsics(writeText(".yml", std::string("\xEF\xBB\xBF") + kCalibrationYaml), K,
+                                   size);
     EXPECT_EQ(K(0, 0), 518.8579);
     // A plain list of nine numbers (hand-written JSON).
-    tstdepth::readCameraIntrinsics(writeText(".json", "{ \"camera_matrix\": [700, 0, 300, 0, 700, 200, 0, 0, 1] }"), K, size);
+    tstdepth::readCameraIntrinsics(writeText(".json",
+                                             "{ \"camera_matrix\": [700, 0, 300, 0, 700, 200, 0, 0, 1] }"),
+                                   K, size);
     EXPECT_EQ(K, Matx33d(700, 0, 300, 0, 700, 200, 0, 0, 1));
 }
 
@@ -166,9 +186,13 @@ TEST(CameraIntrinsics, bad_files_are_clear_exceptions)
     Size size;
     const std::string header = "%YAML:1.0\n---\n";
     auto matrix = [&](const std::string& rows, const std::string& cols, const std::string& data) {
-        return header + "camera_matrix: !!opencv-matrix\n   rows: " + rows + "\n   cols: " + cols + "\n   dt: d\n   data: [ " + data + " ]\n";
+        return header + "camera_matrix: !!opencv-matrix\n   rows: " + rows + "\n   cols: " + cols +
+               "\n   dt: d\n   data: [ " + data + " ]\n";
     };
-    struct Case { std::string text, says; };
+    struct Case
+    {
+        std::string text, says;
+    };
     const std::vector<Case> cases = {
         {header + "focal: 500\n", "no camera_matrix"},
         {matrix("2", "3", "500, 0, 320, 0, 500, 240"), "3x3"},
@@ -176,12 +200,16 @@ TEST(CameraIntrinsics, bad_files_are_clear_exceptions)
         {matrix("3", "3", "-500, 0, 320, 0, 500, 240, 0, 0, 1"), "must be > 0"},
         {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0, 2"), "not an intrinsics matrix"},
         {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0, 1") + "image_width: 640\n", "both"},
-        {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0, 1") + "image_width: 0\nimage_height: 480\n", "positive"},
+        {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0, 1") + "image_width: 0\nimage_height: 480\n",
+         "positive"},
         {header + "camera_matrix: \"a string\"\n", "camera_matrix"},
         // Found by fuzz_camera_file: a declared size that the reader must not allocate.
         {matrix("2000000000", "3", "1"), "3x3"},
         // Found by fuzz_camera_file: OpenCV's YAML parser throws std::length_error on this one.
-        {header + "camera_matrix: !!opencv-matrix\n   rows: 3\n   : [ 6 3\n   dt: d\n   data: [ 518.8579, 0\"type_id\": \"x\",\n        \"r.\xff\xfe" "0., 1. ]\n", "camera file"},
+        {header + "camera_matrix: !!opencv-matrix\n   rows: 3\n   : [ 6 3\n   dt: d\n   data: [ 518.8579, "
+                  "0\"type_id\": \"x\",\n        \"r.\xff\xfe"
+                  "0., 1. ]\n",
+         "camera file"},
         {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0"), "3x3"},
         {matrix("3", "3", "500, 0, 320, 0, 500, 240, 0, 0, \"one\""), "numbers"},
         {header + "camera_matrix: [1, 2\n", "camera file"},
@@ -207,11 +235,13 @@ TEST(CameraIntrinsics, bad_files_are_clear_exceptions)
         catch (const cv::Exception& e)
         {
             EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << e.what();
-            EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << "the message names the file: " << e.what();
+            EXPECT_NE(std::string(e.what()).find(path), std::string::npos)
+                << "the message names the file: " << e.what();
         }
     }
     const std::string missing = cv::tempfile(".yml");
-    EXPECT_CV_ERROR(tstdepth::readCameraIntrinsics(missing, K, size), "cannot open camera file '" + missing + "' (missing or unreadable)");
+    EXPECT_CV_ERROR(tstdepth::readCameraIntrinsics(missing, K, size),
+                    "cannot open camera file '" + missing + "' (missing or unreadable)");
 }
 
-}} // namespace
+}}  // namespace

@@ -11,7 +11,10 @@
 namespace opencv_test { namespace {
 using namespace cv::tstdepth;
 
-static Mat filled(int rows, int cols, float v) { return Mat(rows, cols, CV_32F, Scalar::all(v)); }
+static Mat filled(int rows, int cols, float v)
+{
+    return Mat(rows, cols, CV_32F, Scalar::all(v));
+}
 
 TEST(Eval_Metrics, constant_scale_1_25)
 {
@@ -21,12 +24,12 @@ TEST(Eval_Metrics, constant_scale_1_25)
     EXPECT_DOUBLE_EQ(0.0, m.delta1);
     EXPECT_DOUBLE_EQ(1.0, m.delta2);
     EXPECT_DOUBLE_EQ(1.0, m.delta3);
-    EXPECT_NEAR(0.25, m.absRel, 1e-15);            // |2.5 - 2| / 2
-    EXPECT_NEAR(0.125, m.sqRel, 1e-15);            // 0.25 / 2
+    EXPECT_NEAR(0.25, m.absRel, 1e-15);  // |2.5 - 2| / 2
+    EXPECT_NEAR(0.125, m.sqRel, 1e-15);  // 0.25 / 2
     EXPECT_NEAR(0.5, m.rmse, 1e-15);
     EXPECT_NEAR(std::log(1.25), m.rmseLog, 1e-15);
     EXPECT_NEAR(std::log10(1.25), m.log10, 1e-15);
-    EXPECT_NEAR(0.0, m.silog, 1e-5);               // a constant log error has no variance
+    EXPECT_NEAR(0.0, m.silog, 1e-5);  // a constant log error has no variance
     EXPECT_DOUBLE_EQ(1.0, m.scale);
 }
 
@@ -65,7 +68,12 @@ TEST(Eval_Metrics, constant_offset)
     EXPECT_NEAR(0.5, m.rmse, 1e-15);
     const double e[4] = {std::log(1.5), std::log(1.25), std::log(1.125), std::log(1.1)};
     double s1 = 0, s2 = 0, l10 = 0;
-    for (double v : e) { s1 += v; s2 += v * v; l10 += v / std::log(10.0); }
+    for (double v : e)
+    {
+        s1 += v;
+        s2 += v * v;
+        l10 += v / std::log(10.0);
+    }
     EXPECT_NEAR(std::sqrt(s2 / 4), m.rmseLog, 1e-14);
     EXPECT_NEAR(l10 / 4, m.log10, 1e-14);
     EXPECT_NEAR(100 * std::sqrt(s2 / 4 - (s1 / 4) * (s1 / 4)), m.silog, 1e-12);
@@ -91,11 +99,13 @@ TEST(Eval_Metrics, prediction_clamping)
 {
     // NaN -> min (1e-3), 0 -> 1e-3, and with a protocol's cap +inf / too far -> the cap.
     Mat gt = filled(480, 640, 0.f), pred = filled(480, 640, 5.f);
-    gt.at<float>(100, 100) = 5.f;  pred.at<float>(100, 100) = std::numeric_limits<float>::infinity();
-    gt.at<float>(100, 101) = 5.f;  pred.at<float>(100, 101) = 50.f;
+    gt.at<float>(100, 100) = 5.f;
+    pred.at<float>(100, 100) = std::numeric_limits<float>::infinity();
+    gt.at<float>(100, 101) = 5.f;
+    pred.at<float>(100, 101) = 50.f;
     DepthMetrics m = evaluateDepth(pred, gt, EVAL_NYU);
     EXPECT_EQ(2, m.validPixels);
-    EXPECT_NEAR(5.0, m.rmse, 1e-12);   // both predictions become 10
+    EXPECT_NEAR(5.0, m.rmse, 1e-12);  // both predictions become 10
     Mat g1 = filled(1, 2, 1.f), p1 = (Mat_<float>(1, 2) << 0.f, std::numeric_limits<float>::quiet_NaN());
     m = evaluateDepth(p1, g1);
     EXPECT_NEAR(1.0 - 1e-3, m.rmse, 1e-12);
@@ -113,12 +123,12 @@ TEST(Eval_Metrics, prediction_is_upsampled_to_gt_size)
 TEST(Eval_Metrics, errors)
 {
     const Mat gt = filled(4, 4, 0.f), pred = filled(4, 4, 1.f);
-    EXPECT_THROW(evaluateDepth(pred, gt), cv::Exception);                             // all invalid
+    EXPECT_THROW(evaluateDepth(pred, gt), cv::Exception);  // all invalid
     EXPECT_THROW(evaluateDepth(pred, filled(4, 4, 1.f), EVAL_NONE, Mat::zeros(4, 4, CV_8U)), cv::Exception);
     EXPECT_THROW(evaluateDepth(pred, filled(4, 4, 1.f), EVAL_NONE, Mat::ones(3, 4, CV_8U)), cv::Exception);
-    EXPECT_THROW(evaluateDepth(pred, Mat::ones(4, 4, CV_16U)), cv::Exception);         // raw 16-bit gt
+    EXPECT_THROW(evaluateDepth(pred, Mat::ones(4, 4, CV_16U)), cv::Exception);  // raw 16-bit gt
     EXPECT_THROW(evaluateDepth(Mat(), filled(4, 4, 1.f)), cv::Exception);
-    EXPECT_THROW(evaluateDepth(pred, filled(4, 4, 1.f), EVAL_NYU), cv::Exception);     // not 480x640
+    EXPECT_THROW(evaluateDepth(pred, filled(4, 4, 1.f), EVAL_NYU), cv::Exception);  // not 480x640
     EXPECT_THROW(evaluateDepth(pred, filled(4, 4, 1.f), (EvalProtocol)7), cv::Exception);
     Mat inf = filled(4, 4, std::numeric_limits<float>::infinity());
     EXPECT_THROW(evaluateDepth(inf, filled(4, 4, 1.f)), cv::Exception);  // EVAL_NONE has no cap
@@ -155,11 +165,11 @@ TEST(Eval_Protocol, kitti_crop_bounds)
 TEST(Eval_Protocol, kitti_range_and_cap)
 {
     Mat gt = filled(375, 1242, 0.f), pred = filled(375, 1242, 20.f);
-    gt.at<float>(200, 600) = 80.f;     // at the cap: excluded (gt < 80 strictly)
-    gt.at<float>(200, 601) = 79.f;     // inside; prediction 100 -> clamped to 80
+    gt.at<float>(200, 600) = 80.f;  // at the cap: excluded (gt < 80 strictly)
+    gt.at<float>(200, 601) = 79.f;  // inside; prediction 100 -> clamped to 80
     pred.at<float>(200, 601) = 100.f;
-    gt.at<float>(152, 600) = 10.f;     // one row above the Garg crop, inside the Eigen crop
-    gt.at<float>(300, 600) = 5e-4f;    // below the 1e-3 floor
+    gt.at<float>(152, 600) = 10.f;  // one row above the Garg crop, inside the Eigen crop
+    gt.at<float>(300, 600) = 5e-4f;  // below the 1e-3 floor
     DepthMetrics m = evaluateDepth(pred, gt, EVAL_KITTI_GARG);
     EXPECT_EQ(1, m.validPixels);
     EXPECT_NEAR(1.0, m.rmse, 1e-12);
@@ -183,7 +193,7 @@ TEST(Eval_Accumulator, averages_per_image_not_per_pixel)
     acc.evaluate(filled(10, 10, 5.f), filled(10, 10, 2.f));
     ASSERT_EQ(2, acc.count());
     const DepthMetrics m = acc.mean();
-    EXPECT_NEAR(2.0, m.rmse, 1e-12);                 // pooled would be sqrt((1 + 900) / 101)
+    EXPECT_NEAR(2.0, m.rmse, 1e-12);  // pooled would be sqrt((1 + 900) / 101)
     EXPECT_NEAR((1.0 + 1.5) / 2, m.absRel, 1e-12);
     EXPECT_EQ(101, m.validPixels);
     EXPECT_EQ(2u, acc.perImage().size());
@@ -204,4 +214,4 @@ TEST(Eval_Accumulator, settings_apply_to_every_image)
     EXPECT_NEAR(0.0, m.rmse, 1e-12);
 }
 
-}} // namespace
+}}  // namespace

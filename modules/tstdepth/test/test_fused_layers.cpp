@@ -79,7 +79,16 @@ static Mat stack(const std::vector<Planes>& samples, const std::vector<int>& sha
 // ---------------------------------------------------------------------------------------------
 // InvertedResidual
 
-struct IRWeights { bool expand; Mat We; std::vector<Mat> bne; Mat Wdw; std::vector<Mat> bndw; Mat Wp; std::vector<Mat> bnp; };
+struct IRWeights
+{
+    bool expand;
+    Mat We;
+    std::vector<Mat> bne;
+    Mat Wdw;
+    std::vector<Mat> bndw;
+    Mat Wp;
+    std::vector<Mat> bnp;
+};
 
 static IRWeights randomIR(RNG& rng, int cin, int hidden, int cout, int k, bool expand)
 {
@@ -102,8 +111,7 @@ static dnn::LayerParams irParams(const IRWeights& w, int stride, bool residual)
     dnn::LayerParams lp;
     lp.set("stride", stride);
     lp.set("residual", residual ? 1 : 0);
-    auto add = [&](const Mat& W, const std::vector<Mat>& bn)
-    {
+    auto add = [&](const Mat& W, const std::vector<Mat>& bn) {
         lp.blobs.push_back(W);
         lp.blobs.insert(lp.blobs.end(), bn.begin(), bn.end());
     };
@@ -164,20 +172,22 @@ TEST_P(InvertedResidual, matches_double_precision_reference)
 // TST encoder rows (some at reduced sizes to keep the double reference fast), both strides, both
 // kernels, no expansion (row 0), odd sizes (stride-2 rounding, partial tiles), tiny planes,
 // wide rows (tiles of one output row), and batch 2.
-INSTANTIATE_TEST_CASE_P(Tstdepth, InvertedResidual, testing::Values(
-    std::make_tuple(16, 1, 16, 3, 1, 1, 24, 32), std::make_tuple(16, 4, 32, 3, 2, 1, 31, 41),
-    std::make_tuple(32, 3, 32, 3, 1, 2, 17, 20), std::make_tuple(32, 3, 64, 5, 2, 1, 30, 40),
-    std::make_tuple(64, 3, 64, 5, 1, 1, 15, 20), std::make_tuple(160, 6, 160, 5, 1, 1, 8, 10),
-    std::make_tuple(128, 6, 160, 5, 2, 1, 15, 20), std::make_tuple(16, 4, 24, 3, 2, 1, 1, 1),
-    std::make_tuple(24, 3, 24, 3, 1, 1, 2, 3), std::make_tuple(8, 2, 8, 5, 1, 1, 6, 700),
-    std::make_tuple(8, 2, 16, 5, 2, 2, 9, 601),
-    // bands of tiles that keep the previous tile's expanded rows (a tall, wide map; a stride-2
-    // 1/16 row), bands that read the expanded map made once (few rows, many bands' halos: TST's
-    // layers.6 at 480x640), and on maps of <= 300 outputs (the 1/32 rows) the hidden channels
-    // split between the threads (15x20, 8x10 outputs; 203 hidden channels: a partial 8-channel group)
-    std::make_tuple(16, 4, 16, 3, 1, 1, 100, 400), std::make_tuple(128, 3, 128, 3, 1, 1, 30, 40),
-    std::make_tuple(32, 3, 48, 5, 2, 1, 60, 80), std::make_tuple(160, 6, 160, 5, 1, 1, 15, 20),
-    std::make_tuple(160, 6, 160, 3, 1, 2, 15, 20), std::make_tuple(29, 7, 40, 5, 1, 1, 10, 30)));
+INSTANTIATE_TEST_CASE_P(
+    Tstdepth, InvertedResidual,
+    testing::Values(
+        std::make_tuple(16, 1, 16, 3, 1, 1, 24, 32), std::make_tuple(16, 4, 32, 3, 2, 1, 31, 41),
+        std::make_tuple(32, 3, 32, 3, 1, 2, 17, 20), std::make_tuple(32, 3, 64, 5, 2, 1, 30, 40),
+        std::make_tuple(64, 3, 64, 5, 1, 1, 15, 20), std::make_tuple(160, 6, 160, 5, 1, 1, 8, 10),
+        std::make_tuple(128, 6, 160, 5, 2, 1, 15, 20), std::make_tuple(16, 4, 24, 3, 2, 1, 1, 1),
+        std::make_tuple(24, 3, 24, 3, 1, 1, 2, 3), std::make_tuple(8, 2, 8, 5, 1, 1, 6, 700),
+        std::make_tuple(8, 2, 16, 5, 2, 2, 9, 601),
+        // bands of tiles that keep the previous tile's expanded rows (a tall, wide map; a stride-2
+        // 1/16 row), bands that read the expanded map made once (few rows, many bands' halos: TST's
+        // layers.6 at 480x640), and on maps of <= 300 outputs (the 1/32 rows) the hidden channels
+        // split between the threads (15x20, 8x10 outputs; 203 hidden channels: a partial 8-channel group)
+        std::make_tuple(16, 4, 16, 3, 1, 1, 100, 400), std::make_tuple(128, 3, 128, 3, 1, 1, 30, 40),
+        std::make_tuple(32, 3, 48, 5, 2, 1, 60, 80), std::make_tuple(160, 6, 160, 5, 1, 1, 15, 20),
+        std::make_tuple(160, 6, 160, 3, 1, 2, 15, 20), std::make_tuple(29, 7, 40, 5, 1, 1, 10, 30)));
 
 TEST(InvertedResidual, errors_are_exceptions)
 {
@@ -185,34 +195,42 @@ TEST(InvertedResidual, errors_are_exceptions)
     const IRWeights w = randomIR(rng, 8, 16, 8, 3, true);
     const Mat x = randomTensor(rng, {1, 8, 6, 6});
     const char* type = cv::tstdepth::InvertedResidualLayer::kType;
-    EXPECT_THROW(runLayer(type, irParams(w, 1, true), {x, x}), cv::Exception);                      // 2 inputs
-    EXPECT_THROW(runLayer(type, irParams(w, 1, true), {randomTensor(rng, {1, 6, 6, 6})}), cv::Exception);  // channels
-    EXPECT_THROW(runLayer(type, irParams(w, 1, true), {randomTensor(rng, {8, 6, 6})}), cv::Exception);     // 3-D
+    EXPECT_THROW(runLayer(type, irParams(w, 1, true), {x, x}), cv::Exception);  // 2 inputs
+    EXPECT_THROW(runLayer(type, irParams(w, 1, true), {randomTensor(rng, {1, 6, 6, 6})}),
+                 cv::Exception);  // channels
+    EXPECT_THROW(runLayer(type, irParams(w, 1, true), {randomTensor(rng, {8, 6, 6})}), cv::Exception);  // 3-D
     dnn::LayerParams lp = irParams(w, 1, true);
     lp.blobs.pop_back();
-    EXPECT_THROW(cv::tstdepth::InvertedResidualLayer::create(lp), cv::Exception);   // blob count
+    EXPECT_THROW(cv::tstdepth::InvertedResidualLayer::create(lp), cv::Exception);  // blob count
     lp = irParams(w, 3, false);
-    EXPECT_THROW(cv::tstdepth::InvertedResidualLayer::create(lp), cv::Exception);   // stride 3
+    EXPECT_THROW(cv::tstdepth::InvertedResidualLayer::create(lp), cv::Exception);  // stride 3
     lp = irParams(w, 1, true);
     lp.erase("stride");
-    EXPECT_THROW(cv::tstdepth::InvertedResidualLayer::create(lp), cv::Exception);   // stride missing
+    EXPECT_THROW(cv::tstdepth::InvertedResidualLayer::create(lp), cv::Exception);  // stride missing
     lp = irParams(w, 2, true);
-    EXPECT_THROW(cv::tstdepth::InvertedResidualLayer::create(lp), cv::Exception);   // residual with stride 2
+    EXPECT_THROW(cv::tstdepth::InvertedResidualLayer::create(lp), cv::Exception);  // residual with stride 2
     lp = irParams(w, 1, false);
     lp.blobs[5] = randomTensor(rng, {16, 1, 4, 4});
-    EXPECT_THROW(cv::tstdepth::InvertedResidualLayer::create(lp), cv::Exception);   // even kernel
+    EXPECT_THROW(cv::tstdepth::InvertedResidualLayer::create(lp), cv::Exception);  // even kernel
     lp = irParams(w, 1, false);
     lp.blobs[10] = randomTensor(rng, {8, 12, 1, 1});
-    EXPECT_THROW(cv::tstdepth::InvertedResidualLayer::create(lp), cv::Exception);   // project vs hidden
+    EXPECT_THROW(cv::tstdepth::InvertedResidualLayer::create(lp), cv::Exception);  // project vs hidden
     lp = irParams(w, 1, false);
     lp.blobs[9] = randomTensor(rng, {16}, -2, -1);
-    EXPECT_THROW(cv::tstdepth::InvertedResidualLayer::create(lp), cv::Exception);   // negative variance
+    EXPECT_THROW(cv::tstdepth::InvertedResidualLayer::create(lp), cv::Exception);  // negative variance
 }
 
 // ---------------------------------------------------------------------------------------------
 // SelectiveFeatureFusion
 
-struct SFFWeights { Mat W1, b1; std::vector<Mat> bn1; Mat W2, b2; std::vector<Mat> bn2; Mat W3, b3; };
+struct SFFWeights
+{
+    Mat W1, b1;
+    std::vector<Mat> bn1;
+    Mat W2, b2;
+    std::vector<Mat> bn2;
+    Mat W3, b3;
+};
 
 static SFFWeights randomSFF(RNG& rng, int C)
 {
@@ -232,11 +250,14 @@ static SFFWeights randomSFF(RNG& rng, int C)
 static dnn::LayerParams sffParams(const SFFWeights& w)
 {
     dnn::LayerParams lp;
-    for (const Mat& m : {w.W1, w.b1}) lp.blobs.push_back(m);
+    for (const Mat& m : {w.W1, w.b1})
+        lp.blobs.push_back(m);
     lp.blobs.insert(lp.blobs.end(), w.bn1.begin(), w.bn1.end());
-    for (const Mat& m : {w.W2, w.b2}) lp.blobs.push_back(m);
+    for (const Mat& m : {w.W2, w.b2})
+        lp.blobs.push_back(m);
     lp.blobs.insert(lp.blobs.end(), w.bn2.begin(), w.bn2.end());
-    for (const Mat& m : {w.W3, w.b3}) lp.blobs.push_back(m);
+    for (const Mat& m : {w.W3, w.b3})
+        lp.blobs.push_back(m);
     return lp;
 }
 
@@ -284,9 +305,10 @@ TEST_P(SelectiveFeatureFusion, matches_double_precision_reference)
 
 // The decoder width 64 at the 1/32 and (reduced) 1/8 grids, 8x10 (240x320's 1/32), 1-pixel and
 // 1-row planes, batch 2.
-INSTANTIATE_TEST_CASE_P(Tstdepth, SelectiveFeatureFusion, testing::Values(
-    std::make_tuple(1, 64, 15, 20), std::make_tuple(1, 64, 30, 41), std::make_tuple(2, 64, 8, 10),
-    std::make_tuple(1, 16, 1, 1), std::make_tuple(1, 8, 1, 9)));
+INSTANTIATE_TEST_CASE_P(Tstdepth, SelectiveFeatureFusion,
+                        testing::Values(std::make_tuple(1, 64, 15, 20), std::make_tuple(1, 64, 30, 41),
+                                        std::make_tuple(2, 64, 8, 10), std::make_tuple(1, 16, 1, 1),
+                                        std::make_tuple(1, 8, 1, 9)));
 
 TEST(SelectiveFeatureFusion, errors_are_exceptions)
 {
@@ -294,22 +316,25 @@ TEST(SelectiveFeatureFusion, errors_are_exceptions)
     const SFFWeights w = randomSFF(rng, 8);
     const Mat x = randomTensor(rng, {1, 8, 5, 5});
     const char* type = cv::tstdepth::SelectiveFeatureFusionLayer::kType;
-    EXPECT_THROW(runLayer(type, sffParams(w), {x}), cv::Exception);                                    // 1 input
-    EXPECT_THROW(runLayer(type, sffParams(w), {x, randomTensor(rng, {1, 8, 5, 6})}), cv::Exception);   // shapes differ
-    EXPECT_THROW(runLayer(type, sffParams(w), {randomTensor(rng, {1, 6, 5, 5}), randomTensor(rng, {1, 6, 5, 5})}),
-                 cv::Exception);                                                                         // channels
+    EXPECT_THROW(runLayer(type, sffParams(w), {x}), cv::Exception);  // 1 input
+    EXPECT_THROW(runLayer(type, sffParams(w), {x, randomTensor(rng, {1, 8, 5, 6})}),
+                 cv::Exception);  // shapes differ
+    EXPECT_THROW(runLayer(type, sffParams(w),
+                          {randomTensor(rng, {1, 6, 5, 5}), randomTensor(rng, {1, 6, 5, 5})}),
+                 cv::Exception);  // channels
     dnn::LayerParams lp = sffParams(w);
     lp.blobs.pop_back();
-    EXPECT_THROW(cv::tstdepth::SelectiveFeatureFusionLayer::create(lp), cv::Exception);   // blob count
+    EXPECT_THROW(cv::tstdepth::SelectiveFeatureFusionLayer::create(lp), cv::Exception);  // blob count
     lp = sffParams(w);
     lp.blobs[0] = randomTensor(rng, {8, 12, 3, 3});
-    EXPECT_THROW(cv::tstdepth::SelectiveFeatureFusionLayer::create(lp), cv::Exception);   // conv1 not C x 2C
+    EXPECT_THROW(cv::tstdepth::SelectiveFeatureFusionLayer::create(lp), cv::Exception);  // conv1 not C x 2C
     lp = sffParams(w);
     lp.blobs[12] = randomTensor(rng, {3, 4, 3, 3});
-    EXPECT_THROW(cv::tstdepth::SelectiveFeatureFusionLayer::create(lp), cv::Exception);   // conv3 not 2 outputs
+    EXPECT_THROW(cv::tstdepth::SelectiveFeatureFusionLayer::create(lp),
+                 cv::Exception);  // conv3 not 2 outputs
     lp = sffParams(w);
     lp.blobs[1] = randomTensor(rng, {7});
-    EXPECT_THROW(cv::tstdepth::SelectiveFeatureFusionLayer::create(lp), cv::Exception);   // bias length
+    EXPECT_THROW(cv::tstdepth::SelectiveFeatureFusionLayer::create(lp), cv::Exception);  // bias length
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -349,8 +374,9 @@ TEST_P(DepthHead, matches_double_precision_reference)
     std::tie(N, C, H, W) = GetParam();
     RNG rng(C * 13 + W);
     const double s = 1 / std::sqrt(9.0 * C);
-    const std::vector<Mat> w = { randomTensor(rng, {C, C, 3, 3}, -s, s), randomTensor(rng, {C}, -0.2, 0.2),
-                                 randomTensor(rng, {1, C, 3, 3}, -3 * s, 3 * s), randomTensor(rng, {1}, -0.5, 0.5) };
+    const std::vector<Mat> w = {randomTensor(rng, {C, C, 3, 3}, -s, s), randomTensor(rng, {C}, -0.2, 0.2),
+                                randomTensor(rng, {1, C, 3, 3}, -3 * s, 3 * s),
+                                randomTensor(rng, {1}, -0.5, 0.5)};
     const Mat x = randomTensor(rng, {N, C, H, W}, -2, 2);
     const Mat out = runLayer(cv::tstdepth::DepthHeadLayer::kType, headParams(w, 80.0), {x});
     const Mat ref = referenceHead(x, w, 80.0);
@@ -358,29 +384,30 @@ TEST_P(DepthHead, matches_double_precision_reference)
     EXPECT_LE(relativeError(out, ref), 1e-5);
 }
 
-INSTANTIATE_TEST_CASE_P(Tstdepth, DepthHead, testing::Values(
-    std::make_tuple(1, 64, 30, 40), std::make_tuple(2, 64, 9, 13), std::make_tuple(1, 16, 1, 1),
-    std::make_tuple(1, 8, 3, 333)));
+INSTANTIATE_TEST_CASE_P(Tstdepth, DepthHead,
+                        testing::Values(std::make_tuple(1, 64, 30, 40), std::make_tuple(2, 64, 9, 13),
+                                        std::make_tuple(1, 16, 1, 1), std::make_tuple(1, 8, 3, 333)));
 
 TEST(DepthHead, errors_are_exceptions)
 {
     RNG rng(7);
-    const std::vector<Mat> w = { randomTensor(rng, {8, 8, 3, 3}), randomTensor(rng, {8}),
-                                 randomTensor(rng, {1, 8, 3, 3}), randomTensor(rng, {1}) };
+    const std::vector<Mat> w = {randomTensor(rng, {8, 8, 3, 3}), randomTensor(rng, {8}),
+                                randomTensor(rng, {1, 8, 3, 3}), randomTensor(rng, {1})};
     const Mat x = randomTensor(rng, {1, 8, 5, 5});
     const char* type = cv::tstdepth::DepthHeadLayer::kType;
-    EXPECT_THROW(runLayer(type, headParams(w, 10), {x, x}), cv::Exception);                             // 2 inputs
-    EXPECT_THROW(runLayer(type, headParams(w, 10), {randomTensor(rng, {1, 4, 5, 5})}), cv::Exception);  // channels
+    EXPECT_THROW(runLayer(type, headParams(w, 10), {x, x}), cv::Exception);  // 2 inputs
+    EXPECT_THROW(runLayer(type, headParams(w, 10), {randomTensor(rng, {1, 4, 5, 5})}),
+                 cv::Exception);  // channels
     dnn::LayerParams lp = headParams(w, 10);
     lp.erase("max_depth");
-    EXPECT_THROW(cv::tstdepth::DepthHeadLayer::create(lp), cv::Exception);   // max_depth missing
+    EXPECT_THROW(cv::tstdepth::DepthHeadLayer::create(lp), cv::Exception);  // max_depth missing
     EXPECT_THROW(cv::tstdepth::DepthHeadLayer::create(headParams(w, -1)), cv::Exception);  // max_depth <= 0
     lp = headParams(w, 10);
     lp.blobs.pop_back();
-    EXPECT_THROW(cv::tstdepth::DepthHeadLayer::create(lp), cv::Exception);   // blob count
+    EXPECT_THROW(cv::tstdepth::DepthHeadLayer::create(lp), cv::Exception);  // blob count
     lp = headParams(w, 10);
     lp.blobs[2] = randomTensor(rng, {2, 8, 3, 3});
-    EXPECT_THROW(cv::tstdepth::DepthHeadLayer::create(lp), cv::Exception);   // conv2 not 1 output
+    EXPECT_THROW(cv::tstdepth::DepthHeadLayer::create(lp), cv::Exception);  // conv2 not 1 output
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -416,7 +443,7 @@ static dnn::LayerParams convParams(const std::vector<Mat>& w, int stride, const 
 static std::vector<Mat> randomConv(RNG& rng, int cin, int cout, int k, bool batchNorm)
 {
     const double s = 2 / std::sqrt((double)cin * k * k);
-    std::vector<Mat> w = { randomTensor(rng, {cout, cin, k, k}, -s, s) };
+    std::vector<Mat> w = {randomTensor(rng, {cout, cin, k, k}, -s, s)};
     if (batchNorm)
     {
         const std::vector<Mat> bn = randomBatchNorm(rng, cout);
@@ -447,15 +474,15 @@ TEST_P(Conv, matches_double_precision_reference)
 
 // TST's stem (3 -> 16, 3x3 s2, BN, ReLU; odd sizes round the stride) and decoder 1x1s (bias, no
 // activation), batch 2, ReLU6, and the kernel / stride combinations the op accepts beyond those.
-INSTANTIATE_TEST_CASE_P(Tstdepth, Conv, testing::Values(
-    std::make_tuple(3, 16, 3, 2, true, std::string("relu"), 1, 48, 64),
-    std::make_tuple(3, 16, 3, 2, true, std::string("relu"), 2, 25, 33),
-    std::make_tuple(160, 64, 1, 1, false, std::string("none"), 1, 8, 10),
-    std::make_tuple(64, 64, 1, 1, false, std::string("none"), 2, 30, 41),
-    std::make_tuple(24, 40, 3, 1, false, std::string("relu6"), 1, 7, 9),
-    std::make_tuple(8, 12, 5, 2, true, std::string("none"), 1, 11, 14),
-    std::make_tuple(16, 8, 1, 2, true, std::string("relu6"), 1, 9, 12),
-    std::make_tuple(3, 4, 3, 1, false, std::string("relu"), 1, 1, 1)));
+INSTANTIATE_TEST_CASE_P(Tstdepth, Conv,
+                        testing::Values(std::make_tuple(3, 16, 3, 2, true, std::string("relu"), 1, 48, 64),
+                                        std::make_tuple(3, 16, 3, 2, true, std::string("relu"), 2, 25, 33),
+                                        std::make_tuple(160, 64, 1, 1, false, std::string("none"), 1, 8, 10),
+                                        std::make_tuple(64, 64, 1, 1, false, std::string("none"), 2, 30, 41),
+                                        std::make_tuple(24, 40, 3, 1, false, std::string("relu6"), 1, 7, 9),
+                                        std::make_tuple(8, 12, 5, 2, true, std::string("none"), 1, 11, 14),
+                                        std::make_tuple(16, 8, 1, 2, true, std::string("relu6"), 1, 9, 12),
+                                        std::make_tuple(3, 4, 3, 1, false, std::string("relu"), 1, 1, 1)));
 
 TEST(Conv, errors_are_exceptions)
 {
@@ -463,28 +490,29 @@ TEST(Conv, errors_are_exceptions)
     const std::vector<Mat> w = randomConv(rng, 4, 6, 3, true);
     const Mat x = randomTensor(rng, {1, 4, 5, 5});
     const char* type = cv::tstdepth::ConvLayer::kType;
-    EXPECT_THROW(runLayer(type, convParams(w, 1, "none"), {x, x}), cv::Exception);                         // 2 inputs
-    EXPECT_THROW(runLayer(type, convParams(w, 1, "none"), {randomTensor(rng, {1, 3, 5, 5})}), cv::Exception); // channels
-    EXPECT_THROW(cv::tstdepth::ConvLayer::create(convParams(w, 3, "none")), cv::Exception);    // stride 3
-    EXPECT_THROW(cv::tstdepth::ConvLayer::create(convParams(w, 1, "gelu")), cv::Exception);    // activation
+    EXPECT_THROW(runLayer(type, convParams(w, 1, "none"), {x, x}), cv::Exception);  // 2 inputs
+    EXPECT_THROW(runLayer(type, convParams(w, 1, "none"), {randomTensor(rng, {1, 3, 5, 5})}),
+                 cv::Exception);  // channels
+    EXPECT_THROW(cv::tstdepth::ConvLayer::create(convParams(w, 3, "none")), cv::Exception);  // stride 3
+    EXPECT_THROW(cv::tstdepth::ConvLayer::create(convParams(w, 1, "gelu")), cv::Exception);  // activation
     dnn::LayerParams lp = convParams(w, 1, "none");
     lp.erase("stride");
-    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);     // stride missing
+    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);  // stride missing
     lp = convParams(w, 1, "none");
     lp.blobs.pop_back();
-    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);     // 4 blobs
+    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);  // 4 blobs
     lp = convParams(w, 1, "none");
     lp.blobs[0] = randomTensor(rng, {6, 4, 2, 2});
-    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);     // even kernel
+    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);  // even kernel
     lp = convParams(w, 1, "none");
     lp.blobs[0] = randomTensor(rng, {6, 4, 1, 3});
-    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);     // not square
+    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);  // not square
     lp = convParams(w, 1, "none");
     lp.blobs[2] = randomTensor(rng, {5});
-    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);     // BN beta length
+    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);  // BN beta length
     lp = convParams(w, 1, "none");
     lp.blobs[4] = -lp.blobs[4];
-    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);     // negative variance
+    EXPECT_THROW(cv::tstdepth::ConvLayer::create(lp), cv::Exception);  // negative variance
 }
 
-}} // namespace
+}}  // namespace

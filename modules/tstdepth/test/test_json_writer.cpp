@@ -27,23 +27,25 @@ TEST(Tstdepth_JsonWriter, writes_the_documented_layout)
         .value("count", 3)
         .value("big", 18446744073709551615ull)
         .value("ok", true)
-        .beginArray("xy", true).element(JsonWriter::fixed(1.5, 2)).element(JsonWriter::fixed(-2, 1)).end()
+        .beginArray("xy", true)
+        .element(JsonWriter::fixed(1.5, 2))
+        .element(JsonWriter::fixed(-2, 1))
+        .end()
         .beginArray("rows");
     w.beginObject(std::string(), true).value("k", "v").beginArray("n").element(1).element(2).end().end();
     w.beginArray().end();
     w.end().end();
-    EXPECT_EQ(w.str(),
-              "{\n"
-              "  \"name\": \"a \\\"b\\\"\",\n"
-              "  \"count\": 3,\n"
-              "  \"big\": 18446744073709551615,\n"
-              "  \"ok\": true,\n"
-              "  \"xy\": [1.50, -2.0],\n"
-              "  \"rows\": [\n"
-              "    {\"k\": \"v\", \"n\": [1, 2]},\n"
-              "    []\n"
-              "  ]\n"
-              "}\n");
+    EXPECT_EQ(w.str(), "{\n"
+                       "  \"name\": \"a \\\"b\\\"\",\n"
+                       "  \"count\": 3,\n"
+                       "  \"big\": 18446744073709551615,\n"
+                       "  \"ok\": true,\n"
+                       "  \"xy\": [1.50, -2.0],\n"
+                       "  \"rows\": [\n"
+                       "    {\"k\": \"v\", \"n\": [1, 2]},\n"
+                       "    []\n"
+                       "  ]\n"
+                       "}\n");
 }
 
 TEST(Tstdepth_JsonWriter, numbers_and_non_finite_values)
@@ -65,16 +67,16 @@ TEST(Tstdepth_JsonWriter, misuse_is_an_exception)
     {
         JsonWriter w;
         w.beginObject();
-        EXPECT_THROW(w.element(1), cv::Exception);          // an object member needs a key
-        EXPECT_THROW(w.str(), cv::Exception);               // the object is still open
+        EXPECT_THROW(w.element(1), cv::Exception);  // an object member needs a key
+        EXPECT_THROW(w.str(), cv::Exception);  // the object is still open
     }
     {
         JsonWriter w;
         w.beginArray();
-        EXPECT_THROW(w.value("k", 1), cv::Exception);       // array elements have no key
+        EXPECT_THROW(w.value("k", 1), cv::Exception);  // array elements have no key
         w.end();
-        EXPECT_THROW(w.end(), cv::Exception);               // nothing left to close
-        EXPECT_THROW(w.element(2), cv::Exception);          // one top-level value only
+        EXPECT_THROW(w.end(), cv::Exception);  // nothing left to close
+        EXPECT_THROW(w.element(2), cv::Exception);  // one top-level value only
     }
 }
 

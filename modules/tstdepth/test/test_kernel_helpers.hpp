@@ -94,6 +94,6 @@ struct ConvProblem
     }
 };
 
-} // namespace opencv_test
+}  // namespace opencv_test
 
 #endif

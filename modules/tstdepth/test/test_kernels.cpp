@@ -45,8 +45,8 @@ TEST_P(Kernels_PointwiseConvBlock, matches_double_precision_reference)
     std::vector<float> out(cout * outStride, sentinel);
 
     cv::tstdepth::kernels::pointwiseConvBlock(W.data(), withBias ? bias.data() : nullptr, in.data(), inStride,
-                                              withResidual ? residual.data() : nullptr, resStride,
-                                              out.data(), outStride, cout, cin, columns, act);
+                                              withResidual ? residual.data() : nullptr, resStride, out.data(),
+                                              outStride, cout, cin, columns, act);
 
     std::vector<double> ref(out.size(), sentinel);
     std::vector<size_t> where;
@@ -67,18 +67,20 @@ TEST_P(Kernels_PointwiseConvBlock, matches_double_precision_reference)
             ASSERT_EQ(out[o * outStride + x], sentinel) << "row " << o << " column " << x;
 }
 
-INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_PointwiseConvBlock, testing::Values(
-    // the TST shapes: expand (small cin), project, the im2col'd 3x3s (cin past the 256 chunk)
-    std::make_tuple(64, 16, 640, 1, true, false), std::make_tuple(32, 96, 97, 0, true, true),
-    std::make_tuple(64, 576, 160, 1, true, false), std::make_tuple(16, 1152, 45, 2, true, false),
-    // output channels 1, 2, 3 (wide column blocks), 5, 9 and 17 (a partial 8-row block)
-    std::make_tuple(1, 576, 300, 0, true, false), std::make_tuple(2, 64, 129, 2, false, false),
-    std::make_tuple(3, 70, 50, 1, true, true), std::make_tuple(5, 8, 33, 2, true, true),
-    std::make_tuple(9, 40, 77, 1, false, true), std::make_tuple(17, 300, 31, 0, true, false),
-    // positions 1, 15, 16, 17, 32 (vector edges), cin 1 and 257 (one past the chunk)
-    std::make_tuple(8, 1, 1, 0, true, false), std::make_tuple(8, 3, 15, 2, true, true),
-    std::make_tuple(8, 257, 16, 1, true, false), std::make_tuple(16, 24, 17, 0, false, false),
-    std::make_tuple(24, 513, 32, 2, true, true)));
+INSTANTIATE_TEST_CASE_P(
+    Tstdepth, Kernels_PointwiseConvBlock,
+    testing::Values(
+        // the TST shapes: expand (small cin), project, the im2col'd 3x3s (cin past the 256 chunk)
+        std::make_tuple(64, 16, 640, 1, true, false), std::make_tuple(32, 96, 97, 0, true, true),
+        std::make_tuple(64, 576, 160, 1, true, false), std::make_tuple(16, 1152, 45, 2, true, false),
+        // output channels 1, 2, 3 (wide column blocks), 5, 9 and 17 (a partial 8-row block)
+        std::make_tuple(1, 576, 300, 0, true, false), std::make_tuple(2, 64, 129, 2, false, false),
+        std::make_tuple(3, 70, 50, 1, true, true), std::make_tuple(5, 8, 33, 2, true, true),
+        std::make_tuple(9, 40, 77, 1, false, true), std::make_tuple(17, 300, 31, 0, true, false),
+        // positions 1, 15, 16, 17, 32 (vector edges), cin 1 and 257 (one past the chunk)
+        std::make_tuple(8, 1, 1, 0, true, false), std::make_tuple(8, 3, 15, 2, true, true),
+        std::make_tuple(8, 257, 16, 1, true, false), std::make_tuple(16, 24, 17, 0, false, false),
+        std::make_tuple(24, 513, 32, 2, true, true)));
 
 // cout, cin, positions, with residual: pointwiseConv, the threaded 1x1 conv over whole planes
 typedef testing::TestWithParam<std::tuple<int, int, int, bool>> Kernels_PointwiseConv;
@@ -109,13 +111,15 @@ TEST_P(Kernels_PointwiseConv, matches_double_precision_reference_on_either_split
     EXPECT_LE(relativeError(out, ref), 1e-5);
 }
 
-INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_PointwiseConv, testing::Values(
-    // few positions, many channels: split by output channels (TST's 1/32 rows at 240x320, the
-    // tokens), also with a partial last 8-row block
-    std::make_tuple(960, 160, 80, false), std::make_tuple(160, 960, 300, true),
-    std::make_tuple(203, 300, 100, true),
-    // many positions: split by columns; and a product too small for a second thread
-    std::make_tuple(64, 64, 4800, true), std::make_tuple(16, 16, 300, false)));
+INSTANTIATE_TEST_CASE_P(
+    Tstdepth, Kernels_PointwiseConv,
+    testing::Values(
+        // few positions, many channels: split by output channels (TST's 1/32 rows at 240x320, the
+        // tokens), also with a partial last 8-row block
+        std::make_tuple(960, 160, 80, false), std::make_tuple(160, 960, 300, true),
+        std::make_tuple(203, 300, 100, true),
+        // many positions: split by columns; and a product too small for a second thread
+        std::make_tuple(64, 64, 4800, true), std::make_tuple(16, 16, 300, false)));
 
 
 // channels, height, width, kernel, stride, output rows per call, activation
@@ -130,7 +134,8 @@ TEST_P(Kernels_DepthwiseConvRows, matches_double_precision_reference)
     RNG rng(channels * 100 + h * 10 + w + k);
     const int oh = kn::convOutputExtent(h, k, s), ow = kn::convOutputExtent(w, k, s);
     const std::vector<float> in = randomVector(rng, (size_t)channels * h * w, -2.f, 2.f);
-    const std::vector<float> W = randomVector(rng, (size_t)channels * k * k), bias = randomVector(rng, channels);
+    const std::vector<float> W = randomVector(rng, (size_t)channels * k * k),
+                             bias = randomVector(rng, channels);
     const std::vector<double> ref = convReference(in, W, bias, channels, channels, h, w, k, s, act, true);
 
     // The output rows in calls of rowsPerCall rows (as the fused IR layer's tiles do), each call
@@ -141,28 +146,31 @@ TEST_P(Kernels_DepthwiseConvRows, matches_double_precision_reference)
         const int y1 = std::min(oh, y0 + rowsPerCall);
         std::vector<float> scratch(kn::depthwiseScratchSize(w, k, s, y0, y1));
         std::vector<float> tile((size_t)channels * (y1 - y0) * ow);
-        kn::depthwiseConvRows(in.data(), (size_t)h * w, 0, h, w, W.data(), bias.data(), k, s, channels,
-                              y0, y1, tile.data(), (size_t)(y1 - y0) * ow, act, scratch.data());
+        kn::depthwiseConvRows(in.data(), (size_t)h * w, 0, h, w, W.data(), bias.data(), k, s, channels, y0,
+                              y1, tile.data(), (size_t)(y1 - y0) * ow, act, scratch.data());
         for (int c = 0; c < channels; c++)
-            std::copy(tile.begin() + (size_t)c * (y1 - y0) * ow, tile.begin() + (size_t)(c + 1) * (y1 - y0) * ow,
+            std::copy(tile.begin() + (size_t)c * (y1 - y0) * ow,
+                      tile.begin() + (size_t)(c + 1) * (y1 - y0) * ow,
                       out.begin() + ((size_t)c * oh + y0) * ow);
     }
     EXPECT_LE(relativeError(out, ref), 1e-5);
 }
 
-INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_DepthwiseConvRows, testing::Values(
-    // TST's kernels and strides; widths around 16 / 32 (the vector blocks), under 16 (scalar),
-    // 1-pixel planes; rows per call 7 = a 4-row block + a 2-row block + 1 row
-    std::make_tuple(3, 13, 80, 5, 1, 7, 1), std::make_tuple(2, 9, 40, 3, 1, 7, 2),
-    std::make_tuple(2, 12, 20, 5, 1, 4, 0), std::make_tuple(3, 15, 33, 3, 2, 7, 2),
-    std::make_tuple(2, 30, 64, 5, 2, 3, 1), std::make_tuple(2, 11, 31, 5, 2, 5, 2),
-    std::make_tuple(2, 8, 17, 3, 1, 2, 1), std::make_tuple(2, 6, 15, 3, 1, 6, 2),
-    std::make_tuple(2, 5, 7, 5, 2, 1, 0), std::make_tuple(1, 1, 1, 3, 1, 1, 2),
-    std::make_tuple(1, 1, 1, 5, 2, 1, 2), std::make_tuple(2, 4, 129, 3, 2, 7, 1),
-    // output rows 8-15 wide (TST's last encoder rows at 240x320: 10): the 8-float code on AVX-512
-    std::make_tuple(3, 15, 20, 5, 2, 4, 2), std::make_tuple(2, 9, 12, 5, 1, 7, 1),
-    // a kernel size TST does not use: the generic path
-    std::make_tuple(2, 9, 21, 7, 1, 4, 2), std::make_tuple(2, 9, 21, 7, 2, 4, 1)));
+INSTANTIATE_TEST_CASE_P(
+    Tstdepth, Kernels_DepthwiseConvRows,
+    testing::Values(
+        // TST's kernels and strides; widths around 16 / 32 (the vector blocks), under 16 (scalar),
+        // 1-pixel planes; rows per call 7 = a 4-row block + a 2-row block + 1 row
+        std::make_tuple(3, 13, 80, 5, 1, 7, 1), std::make_tuple(2, 9, 40, 3, 1, 7, 2),
+        std::make_tuple(2, 12, 20, 5, 1, 4, 0), std::make_tuple(3, 15, 33, 3, 2, 7, 2),
+        std::make_tuple(2, 30, 64, 5, 2, 3, 1), std::make_tuple(2, 11, 31, 5, 2, 5, 2),
+        std::make_tuple(2, 8, 17, 3, 1, 2, 1), std::make_tuple(2, 6, 15, 3, 1, 6, 2),
+        std::make_tuple(2, 5, 7, 5, 2, 1, 0), std::make_tuple(1, 1, 1, 3, 1, 1, 2),
+        std::make_tuple(1, 1, 1, 5, 2, 1, 2), std::make_tuple(2, 4, 129, 3, 2, 7, 1),
+        // output rows 8-15 wide (TST's last encoder rows at 240x320: 10): the 8-float code on AVX-512
+        std::make_tuple(3, 15, 20, 5, 2, 4, 2), std::make_tuple(2, 9, 12, 5, 1, 7, 1),
+        // a kernel size TST does not use: the generic path
+        std::make_tuple(2, 9, 21, 7, 1, 4, 2), std::make_tuple(2, 9, 21, 7, 2, 4, 1)));
 
 // cin, cout, height, width, kernel, stride, activation
 
@@ -184,18 +192,20 @@ TEST_P(Kernels_ConvKxK, matches_double_precision_reference)
     EXPECT_LE(relativeError(out, ref), 1e-5);
 }
 
-INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_ConvKxK, testing::Values(
-    // im2col (cout >= 8): the head's 64 -> 64, the SFF's 128 -> 64 (K = 1152, past the 256
-    // chunk), odd sizes, a 5x5, stride 2; the direct kernel on AVX-512 (cout < 8): the head's
-    // 64 -> 1 and the SFF's 32 -> 2 (several bands of rows), a 5x5, a 7x7 (its largest k),
-    // 1-pixel and 1-row planes, rows of several 128-position blocks
-    std::make_tuple(64, 64, 13, 160, 3, 1, 1), std::make_tuple(64, 1, 9, 70, 3, 1, 0),
-    std::make_tuple(128, 64, 7, 20, 3, 1, 1), std::make_tuple(5, 9, 11, 17, 5, 1, 2),
-    std::make_tuple(16, 8, 9, 33, 3, 1, 2), std::make_tuple(8, 8, 1, 1, 3, 1, 1),
-    std::make_tuple(32, 2, 13, 50, 3, 1, 0), std::make_tuple(5, 3, 11, 17, 5, 1, 2),
-    std::make_tuple(3, 4, 1, 1, 3, 1, 0), std::make_tuple(2, 3, 1, 40, 3, 1, 1),
-    std::make_tuple(3, 16, 15, 21, 3, 2, 1), std::make_tuple(4, 2, 9, 20, 7, 1, 0),
-    std::make_tuple(16, 1, 5, 300, 3, 1, 1)));
+INSTANTIATE_TEST_CASE_P(
+    Tstdepth, Kernels_ConvKxK,
+    testing::Values(
+        // im2col (cout >= 8): the head's 64 -> 64, the SFF's 128 -> 64 (K = 1152, past the 256
+        // chunk), odd sizes, a 5x5, stride 2; the direct kernel on AVX-512 (cout < 8): the head's
+        // 64 -> 1 and the SFF's 32 -> 2 (several bands of rows), a 5x5, a 7x7 (its largest k),
+        // 1-pixel and 1-row planes, rows of several 128-position blocks
+        std::make_tuple(64, 64, 13, 160, 3, 1, 1), std::make_tuple(64, 1, 9, 70, 3, 1, 0),
+        std::make_tuple(128, 64, 7, 20, 3, 1, 1), std::make_tuple(5, 9, 11, 17, 5, 1, 2),
+        std::make_tuple(16, 8, 9, 33, 3, 1, 2), std::make_tuple(8, 8, 1, 1, 3, 1, 1),
+        std::make_tuple(32, 2, 13, 50, 3, 1, 0), std::make_tuple(5, 3, 11, 17, 5, 1, 2),
+        std::make_tuple(3, 4, 1, 1, 3, 1, 0), std::make_tuple(2, 3, 1, 40, 3, 1, 1),
+        std::make_tuple(3, 16, 15, 21, 3, 2, 1), std::make_tuple(4, 2, 9, 20, 7, 1, 0),
+        std::make_tuple(16, 1, 5, 300, 3, 1, 1)));
 
 // U = G g G^T, checked by hand for the centre tap: g = e_11 gives U = G[:, 1] G[:, 1]^T with
 // G[:, 1] = (0, -1/6, 1/6, 1/12, -1/12, 0); and the transform is linear per filter (filter 1 of 2
@@ -205,11 +215,11 @@ TEST(Kernels_WinogradFilters, centre_tap_and_layout_match_hand_computed_values)
     namespace kn = cv::tstdepth::kernels;
     const int cout = 2, cin = 2;
     std::vector<float> W((size_t)cout * cin * 9, 0.f);
-    W[(0 * cin + 0) * 9 + 4] = 1.f;   // out 0, in 0: centre tap 1
-    W[(1 * cin + 1) * 9 + 4] = 2.f;   // out 1, in 1: centre tap 2
+    W[(0 * cin + 0) * 9 + 4] = 1.f;  // out 0, in 0: centre tap 1
+    W[(1 * cin + 1) * 9 + 4] = 2.f;  // out 1, in 1: centre tap 2
     const std::vector<float> U = kn::winogradFilters3x3(W.data(), cout, cin);
     ASSERT_EQ(U.size(), (size_t)kn::kWinogradPoints * cout * cin);
-    const double g1[6] = { 0, -1. / 6, 1. / 6, 1. / 12, -1. / 12, 0 };
+    const double g1[6] = {0, -1. / 6, 1. / 6, 1. / 12, -1. / 12, 0};
     for (int i = 0; i < 6; i++)
         for (int j = 0; j < 6; j++)
         {
@@ -246,19 +256,20 @@ TEST_P(Kernels_Winograd3x3, matches_double_precision_reference)
     EXPECT_LE(relativeError(out, ref), 1e-4);
 }
 
-INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_Winograd3x3, testing::Values(
-    // the head's 64 -> 64 and the fusions' 128 -> 64, 64 -> 32 at TST's small maps; sizes that
-    // are not multiples of the 4x4 tile (edge masks), blocks of 32 tiles that span tile rows,
-    // more than 16 tiles per row (two vector groups), a single pixel, one row, one column,
-    // channels that are not multiples of the 8-row GEMM block; maps of <= 96 tiles as one block
-    // split by channel and point (30x40, 15x20, and 7x130: 33-tile rows), larger ones in blocks
-    // of 32 tiles over the threads (60x80)
-    std::make_tuple(64, 64, 30, 40, 1), std::make_tuple(128, 64, 15, 20, 1),
-    std::make_tuple(72, 40, 7, 130, 2), std::make_tuple(32, 16, 60, 80, 1),
-    std::make_tuple(64, 32, 8, 10, 1), std::make_tuple(9, 12, 13, 17, 2),
-    std::make_tuple(16, 8, 9, 70, 0), std::make_tuple(8, 8, 1, 1, 1),
-    std::make_tuple(8, 16, 1, 37, 0), std::make_tuple(8, 9, 23, 1, 2),
-    std::make_tuple(24, 16, 63, 5, 1)));
+INSTANTIATE_TEST_CASE_P(
+    Tstdepth, Kernels_Winograd3x3,
+    testing::Values(
+        // the head's 64 -> 64 and the fusions' 128 -> 64, 64 -> 32 at TST's small maps; sizes that
+        // are not multiples of the 4x4 tile (edge masks), blocks of 32 tiles that span tile rows,
+        // more than 16 tiles per row (two vector groups), a single pixel, one row, one column,
+        // channels that are not multiples of the 8-row GEMM block; maps of <= 96 tiles as one block
+        // split by channel and point (30x40, 15x20, and 7x130: 33-tile rows), larger ones in blocks
+        // of 32 tiles over the threads (60x80)
+        std::make_tuple(64, 64, 30, 40, 1), std::make_tuple(128, 64, 15, 20, 1),
+        std::make_tuple(72, 40, 7, 130, 2), std::make_tuple(32, 16, 60, 80, 1),
+        std::make_tuple(64, 32, 8, 10, 1), std::make_tuple(9, 12, 13, 17, 2),
+        std::make_tuple(16, 8, 9, 70, 0), std::make_tuple(8, 8, 1, 1, 1), std::make_tuple(8, 16, 1, 37, 0),
+        std::make_tuple(8, 9, 23, 1, 2), std::make_tuple(24, 16, 63, 5, 1)));
 
 // convKxK takes the Winograd path where it pays when given the transformed filters, and the
 // result stays that of the convolution (on any CPU: elsewhere it ignores them).
@@ -273,7 +284,8 @@ TEST(Kernels_ConvKxK, with_winograd_filters_matches_double_precision_reference)
     std::vector<float> out((size_t)cout * h * w, 1e30f);
     kn::convKxK(p.planes.data(), cin, h, w, 3, 1, p.W.data(), p.bias.data(), cout, out.data(),
                 Activation::ReLU, U.data());
-    const std::vector<double> ref = convReference(p.in, p.W, p.bias, cin, cout, h, w, 3, 1, Activation::ReLU, false);
+    const std::vector<double> ref =
+        convReference(p.in, p.W, p.bias, cin, cout, h, w, 3, 1, Activation::ReLU, false);
     EXPECT_LE(relativeError(out, ref), 1e-4);
 }
 
@@ -296,4 +308,4 @@ TEST(Kernels_ThreadScratch, reuses_a_slot_and_keeps_slots_apart)
     EXPECT_NE(other, grown) << "threads must not share a slot";
 }
 
-}} // namespace
+}}  // namespace

@@ -22,8 +22,8 @@ inline Mat randomTensor(RNG& rng, const std::vector<int>& shape, double lo = -1,
  *  (gamma 0 or 1, mean 0, var 1) would hide a wrong fold or a mixed-up channel order. */
 inline std::vector<Mat> randomBatchNorm(RNG& rng, int channels)
 {
-    return { randomTensor(rng, {channels}, 0.5, 1.5), randomTensor(rng, {channels}, -0.5, 0.5),
-             randomTensor(rng, {channels}, -0.5, 0.5), randomTensor(rng, {channels}, 0.5, 2.0) };
+    return {randomTensor(rng, {channels}, 0.5, 1.5), randomTensor(rng, {channels}, -0.5, 0.5),
+            randomTensor(rng, {channels}, -0.5, 0.5), randomTensor(rng, {channels}, 0.5, 2.0)};
 }
 
 /** Runs one layer of type `type` in a cv::dnn::Net fed by the given inputs (named in0, in1, ...)
@@ -57,6 +57,6 @@ inline double relativeError(const Mat& a, const Mat& b)
     return cv::norm(ad, bd, NORM_INF) / scale;
 }
 
-}} // namespace opencv_test::tstdepth_helpers
+}}  // namespace opencv_test::tstdepth_helpers
 
 #endif

@@ -14,7 +14,7 @@ static dnn::LayerParams attentionParams(RNG& rng, int C, int Cg, int heads, int 
     lp.set("num_heads", heads);
     lp.set("key_dim", kd);
     lp.set("value_dim", vd);
-    const int shapes[4][2] = { {heads * kd, C}, {heads * kd, Cg}, {heads * vd, Cg}, {C, heads * vd} };
+    const int shapes[4][2] = {{heads * kd, C}, {heads * kd, Cg}, {heads * vd, Cg}, {C, heads * vd}};
     for (const auto& s : shapes)
     {
         lp.blobs.push_back(randomTensor(rng, {s[0], s[1], 1, 1}, -0.3, 0.3));
@@ -28,11 +28,13 @@ static dnn::LayerParams ffnParams(RNG& rng, int C)
 {
     dnn::LayerParams lp;
     lp.blobs.push_back(randomTensor(rng, {2 * C, C, 1, 1}, -0.3, 0.3));
-    for (const Mat& m : randomBatchNorm(rng, 2 * C)) lp.blobs.push_back(m);
+    for (const Mat& m : randomBatchNorm(rng, 2 * C))
+        lp.blobs.push_back(m);
     lp.blobs.push_back(randomTensor(rng, {2 * C, 1, 3, 3}, -0.3, 0.3));
     lp.blobs.push_back(randomTensor(rng, {2 * C}, -0.3, 0.3));
     lp.blobs.push_back(randomTensor(rng, {C, 2 * C, 1, 1}, -0.3, 0.3));
-    for (const Mat& m : randomBatchNorm(rng, C)) lp.blobs.push_back(m);
+    for (const Mat& m : randomBatchNorm(rng, C))
+        lp.blobs.push_back(m);
     return lp;
 }
 
@@ -41,13 +43,13 @@ TEST(LayersInNet, connection_block_with_standard_layers)
     RNG rng(2023);
     const int C = 16, Cg = 24, N = 2;
     const Mat feature = randomTensor(rng, {N, C, 12, 16});  // F_n
-    const Mat global = randomTensor(rng, {N, C, 3, 4});     // input of the conv that makes G
+    const Mat global = randomTensor(rng, {N, C, 3, 4});  // input of the conv that makes G
 
     dnn::LayerParams conv;
     conv.set("kernel_size", 1);
     conv.set("num_output", Cg);
     conv.set("bias_term", true);
-    conv.blobs = { randomTensor(rng, {Cg, C, 1, 1}), randomTensor(rng, {Cg}) };
+    conv.blobs = {randomTensor(rng, {Cg, C, 1, 1}), randomTensor(rng, {Cg})};
     const dnn::LayerParams attn = attentionParams(rng, C, Cg, 2, 4, 8);
     const dnn::LayerParams ffn = ffnParams(rng, C);
 
@@ -110,4 +112,4 @@ TEST(LayersInNet, registered_under_the_onnx_domain_names)
         EXPECT_TRUE(dnn::LayerFactory::isLayerRegistered(type)) << type;
 }
 
-}} // namespace
+}}  // namespace

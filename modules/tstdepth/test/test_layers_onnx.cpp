@@ -7,9 +7,16 @@
 
 namespace opencv_test { namespace {
 
-struct OnnxCase { const char* name; std::vector<std::string> inputs; };
+struct OnnxCase
+{
+    const char* name;
+    std::vector<std::string> inputs;
+};
 
-static void PrintTo(const OnnxCase& c, std::ostream* os) { *os << c.name; }
+static void PrintTo(const OnnxCase& c, std::ostream* os)
+{
+    *os << c.name;
+}
 
 typedef testing::TestWithParam<OnnxCase> CustomOpOnnx;
 
@@ -20,7 +27,8 @@ TEST_P(CustomOpOnnx, matches_stored_reference_output)
     dnn::Net net = dnn::readNetFromONNX(cvtest::findDataFile(base + ".onnx"));
     ASSERT_FALSE(net.empty());
     for (size_t i = 0; i < c.inputs.size(); i++)
-        net.setInput(tstdepth::loadNpyBlob(cvtest::findDataFile(base + format(".input%d.npy", (int)i))), c.inputs[i]);
+        net.setInput(tstdepth::loadNpyBlob(cvtest::findDataFile(base + format(".input%d.npy", (int)i))),
+                     c.inputs[i]);
     const Mat out = net.forward().clone();
     const Mat expected = tstdepth::loadNpyBlob(cvtest::findDataFile(base + ".output.npy"));
     ASSERT_EQ(dnn::shape(out), dnn::shape(expected));
@@ -28,16 +36,15 @@ TEST_P(CustomOpOnnx, matches_stored_reference_output)
     EXPECT_GT(cv::norm(expected, NORM_INF), 0.1) << "a fixture of zeros would prove nothing";
 }
 
-INSTANTIATE_TEST_CASE_P(Tstdepth, CustomOpOnnx, testing::Values(
-    OnnxCase{"attention", {"t", "g"}}, OnnxCase{"attention_b2", {"t", "g"}},
-    OnnxCase{"attention_tst", {"t", "g"}}, OnnxCase{"attention_self", {"t"}},
-    OnnxCase{"attention_folded", {"t", "g"}},
-    OnnxCase{"ffn", {"t"}}, OnnxCase{"ffn_b2", {"t"}}, OnnxCase{"ffn_act", {"t"}},
-    OnnxCase{"ffn_folded", {"t"}},
-    OnnxCase{"pool", {"x", "ref"}}, OnnxCase{"pool_overlap_b2", {"x", "ref"}},
-    OnnxCase{"pool_up", {"x", "ref"}},
-    OnnxCase{"resize", {"x", "ref"}}, OnnxCase{"resize_b2", {"x", "ref"}},
-    OnnxCase{"resize_down", {"x", "ref"}},
-    OnnxCase{"mixed", {"image", "gref"}}));
+INSTANTIATE_TEST_CASE_P(
+    Tstdepth, CustomOpOnnx,
+    testing::Values(OnnxCase{"attention", {"t", "g"}}, OnnxCase{"attention_b2", {"t", "g"}},
+                    OnnxCase{"attention_tst", {"t", "g"}}, OnnxCase{"attention_self", {"t"}},
+                    OnnxCase{"attention_folded", {"t", "g"}}, OnnxCase{"ffn", {"t"}},
+                    OnnxCase{"ffn_b2", {"t"}}, OnnxCase{"ffn_act", {"t"}}, OnnxCase{"ffn_folded", {"t"}},
+                    OnnxCase{"pool", {"x", "ref"}}, OnnxCase{"pool_overlap_b2", {"x", "ref"}},
+                    OnnxCase{"pool_up", {"x", "ref"}}, OnnxCase{"resize", {"x", "ref"}},
+                    OnnxCase{"resize_b2", {"x", "ref"}}, OnnxCase{"resize_down", {"x", "ref"}},
+                    OnnxCase{"mixed", {"image", "gref"}}));
 
-}} // namespace
+}}  // namespace

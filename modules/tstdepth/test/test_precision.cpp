@@ -24,7 +24,10 @@
 namespace opencv_test { namespace {
 namespace kn = cv::tstdepth::kernels;
 
-static float bf16Rounded(float v) { return kn::bf16ToFloat(kn::roundToBf16(v)); }
+static float bf16Rounded(float v)
+{
+    return kn::bf16ToFloat(kn::roundToBf16(v));
+}
 
 // bfloat16 keeps float32's sign and exponent and 7 mantissa bits: 1 + 2^-8 lies halfway between
 // 1 (0x3F80) and 1 + 2^-7 (0x3F81) and goes to the even one; 1 + 3 * 2^-8 lies halfway between
@@ -44,14 +47,14 @@ TEST(Kernels_Bf16, rounds_to_nearest_even_like_the_cpu)
 
 TEST(Kernels_Bf16, packs_pairs_along_the_inner_dimension_with_a_zero_for_odd_K)
 {
-    const float W[2 * 3] = { 1.f, 2.f, 3.f,     // row 0
-                             -1.f, 0.5f, 4.f };  // row 1
+    const float W[2 * 3] = {1.f,  2.f,  3.f,  // row 0
+                            -1.f, 0.5f, 4.f};  // row 1
     const std::vector<uint32_t> p = kn::packBf16Pairs(W, 2, 3);
     ASSERT_EQ(p.size(), 4u);  // 2 rows x 2 pairs
     EXPECT_EQ(p[0], 0x3F80u | (0x4000u << 16));  // (1, 2)
-    EXPECT_EQ(p[1], 0x4040u);                     // (3, 0)
+    EXPECT_EQ(p[1], 0x4040u);  // (3, 0)
     EXPECT_EQ(p[2], 0xBF80u | (0x3F00u << 16));  // (-1, 0.5)
-    EXPECT_EQ(p[3], 0x4080u);                     // (4, 0)
+    EXPECT_EQ(p[3], 0x4080u);  // (4, 0)
 }
 
 // cout, cin, columns, activation, with residual
@@ -78,8 +81,8 @@ TEST_P(Kernels_GemmBf16, matches_double_product_of_the_rounded_operands)
     const float sentinel = -12345.f;
     std::vector<float> out(cout * outStride, sentinel);
     kn::pointwiseConvBlock(kn::GemmWeights(W.data(), Wp.data()), bias.data(), in.data(), inStride,
-                           withResidual ? residual.data() : nullptr, outStride, out.data(), outStride,
-                           cout, cin, columns, act);
+                           withResidual ? residual.data() : nullptr, outStride, out.data(), outStride, cout,
+                           cin, columns, act);
 
     std::vector<double> ref(out.size(), sentinel);
     for (int o = 0; o < cout; o++)
@@ -93,16 +96,18 @@ TEST_P(Kernels_GemmBf16, matches_double_product_of_the_rounded_operands)
     EXPECT_LE(relativeError(out, ref), 1e-5);  // the padding between rows must stay the sentinel too
 }
 
-INSTANTIATE_TEST_CASE_P(Tstdepth, Kernels_GemmBf16, testing::Values(
-    // TST's expand (cin 16) and project shapes; odd cin (a lone last row), cin past the 512-row
-    // panel chunk (also odd), output channels 1, 2, 3 (wide panels), 5 and 17 (partial 8-row
-    // blocks), positions 1, 15, 17, 33 (vector edges)
-    std::make_tuple(64, 16, 640, 1, false), std::make_tuple(32, 96, 97, 0, true),
-    std::make_tuple(16, 1153, 45, 2, false), std::make_tuple(24, 513, 32, 2, true),
-    std::make_tuple(1, 577, 300, 0, false), std::make_tuple(2, 64, 129, 2, false),
-    std::make_tuple(3, 7, 50, 1, true), std::make_tuple(5, 1, 33, 2, true),
-    std::make_tuple(17, 300, 31, 0, false), std::make_tuple(8, 3, 1, 0, false),
-    std::make_tuple(8, 40, 15, 1, true), std::make_tuple(9, 41, 17, 0, true)));
+INSTANTIATE_TEST_CASE_P(
+    Tstdepth, Kernels_GemmBf16,
+    testing::Values(
+        // TST's expand (cin 16) and project shapes; odd cin (a lone last row), cin past the 512-row
+        // panel chunk (also odd), output channels 1, 2, 3 (wide panels), 5 and 17 (partial 8-row
+        // blocks), positions 1, 15, 17, 33 (vector edges)
+        std::make_tuple(64, 16, 640, 1, false), std::make_tuple(32, 96, 97, 0, true),
+        std::make_tuple(16, 1153, 45, 2, false), std::make_tuple(24, 513, 32, 2, true),
+        std::make_tuple(1, 577, 300, 0, false), std::make_tuple(2, 64, 129, 2, false),
+        std::make_tuple(3, 7, 50, 1, true), std::make_tuple(5, 1, 33, 2, true),
+        std::make_tuple(17, 300, 31, 0, false), std::make_tuple(8, 3, 1, 0, false),
+        std::make_tuple(8, 40, 15, 1, true), std::make_tuple(9, 41, 17, 0, true)));
 
 // A last block of 1-3 output channels under more (cout % 8 < 4, cout >= 4) multiplies a panel made
 // 2 vectors wide; it must not read past it. Run on a thread of its own, whose scratch panel is
@@ -112,7 +117,7 @@ TEST(Kernels_GemmBf16, tail_row_blocks_read_only_their_panel)
 {
     if (!kn::useBf16Kernels())
         GTEST_SKIP() << "this CPU (or build) has no AVX512-BF16";
-    for (const int cout : { 5, 9, 17 })
+    for (const int cout : {5, 9, 17})
     {
         const int cin = 1 + cout % 3, columns = 33;
         RNG rng(cout);
@@ -121,8 +126,8 @@ TEST(Kernels_GemmBf16, tail_row_blocks_read_only_their_panel)
         const std::vector<uint32_t> Wp = kn::packBf16Pairs(W.data(), cout, cin);
         std::vector<float> out((size_t)cout * columns);
         std::thread([&] {
-            kn::pointwiseConvBlock(kn::GemmWeights(W.data(), Wp.data()), nullptr, in.data(), columns, nullptr, 0,
-                                   out.data(), columns, cout, cin, columns);
+            kn::pointwiseConvBlock(kn::GemmWeights(W.data(), Wp.data()), nullptr, in.data(), columns, nullptr,
+                                   0, out.data(), columns, cout, cin, columns);
         }).join();
         std::vector<double> ref(out.size());
         for (int o = 0; o < cout; o++)
@@ -149,8 +154,8 @@ TEST(Kernels_GemmBf16, row_split_over_threads_matches_the_single_block)
     const kn::GemmWeights weights(W.data(), Wp.data());
     std::vector<float> split((size_t)cout * positions), whole(split.size());
     kn::pointwiseConv(weights, bias.data(), in.data(), nullptr, split.data(), cout, cin, positions);
-    kn::pointwiseConvBlock(weights, bias.data(), in.data(), positions, nullptr, 0, whole.data(),
-                           positions, cout, cin, positions);
+    kn::pointwiseConvBlock(weights, bias.data(), in.data(), positions, nullptr, 0, whole.data(), positions,
+                           cout, cin, positions);
     EXPECT_EQ(cv::norm(Mat(split), Mat(whole), NORM_INF), 0.0);
 }
 
@@ -172,14 +177,17 @@ TEST(Kernels_ConvBf16, im2col_within_bf16_rounding_and_winograd_stays_float32)
     std::vector<const float*> planes;
     for (int c = 0; c < cin; c++)
         planes.push_back(in.data() + (size_t)c * h * w);
-    const std::vector<double> ref = convReference(in, W, bias, cin, cout, h, w, 3, 1, Activation::None, false);
+    const std::vector<double> ref =
+        convReference(in, W, bias, cin, cout, h, w, 3, 1, Activation::None, false);
     const std::vector<float> U = kn::winogradFilters3x3(W.data(), cout, cin);
     const std::vector<uint32_t> Wp = kn::packBf16Pairs(W.data(), cout, cin * 9);
     const kn::GemmWeights bf16(W.data(), Wp.data());
     std::vector<float> im2col(ref.size()), winoBf16(ref.size()), winoFp32(ref.size());
     kn::convKxK(planes.data(), cin, h, w, 3, 1, bf16, bias.data(), cout, im2col.data(), Activation::None);
-    kn::convKxK(planes.data(), cin, h, w, 3, 1, bf16, bias.data(), cout, winoBf16.data(), Activation::None, U.data());
-    kn::convKxK(planes.data(), cin, h, w, 3, 1, W.data(), bias.data(), cout, winoFp32.data(), Activation::None, U.data());
+    kn::convKxK(planes.data(), cin, h, w, 3, 1, bf16, bias.data(), cout, winoBf16.data(), Activation::None,
+                U.data());
+    kn::convKxK(planes.data(), cin, h, w, 3, 1, W.data(), bias.data(), cout, winoFp32.data(),
+                Activation::None, U.data());
     const double err = relativeError(im2col, ref);
     std::cout << "    BF16 im2col vs the float32 convolution: " << err << "\n";
     EXPECT_LE(err, 1e-2);
@@ -203,8 +211,7 @@ TEST(Tstdepth_Precision, unknown_values_and_empty_networks_are_refused)
     EXPECT_THROW(tstdepth::setPrecision(empty, tstdepth::PRECISION_FP32), cv::Exception);
     tstdepth::DepthEstimator::Params params;
     params.precision = 5;
-    EXPECT_THROW(tstdepth::DepthEstimator::create(bundledModelPath("tst.onnx"), params),
-                 cv::Exception);
+    EXPECT_THROW(tstdepth::DepthEstimator::create(bundledModelPath("tst.onnx"), params), cv::Exception);
 }
 
 // Named Kernels_ so that the TSTDEPTH_DISABLE_AVX512=1 run of ctest (no BF16 kernels) runs it.
@@ -224,8 +231,7 @@ TEST(Kernels_Bf16, refused_with_a_clear_error_where_the_cpu_cannot_run_it)
     }
     tstdepth::DepthEstimator::Params params;
     params.precision = tstdepth::PRECISION_BF16;
-    EXPECT_THROW(tstdepth::DepthEstimator::create(bundledModelPath("tst.onnx"), params),
-                 cv::Exception);
+    EXPECT_THROW(tstdepth::DepthEstimator::create(bundledModelPath("tst.onnx"), params), cv::Exception);
 }
 
 // The bundled models on random input at two sizes (the blocking differs with the maps: row
@@ -236,12 +242,12 @@ TEST(Tstdepth_Precision, bf16_network_is_close_to_fp32_and_switches_back_exactly
 {
     if (!tstdepth::isPrecisionSupported(tstdepth::PRECISION_BF16))
         GTEST_SKIP() << "this CPU has no AVX512-BF16";
-    for (const char* model : { "tst.onnx", "tst-s.onnx" })
-        for (const Size size : { Size(320, 240), Size(640, 192) })
+    for (const char* model : {"tst.onnx", "tst-s.onnx"})
+        for (const Size size : {Size(320, 240), Size(640, 192)})
         {
             SCOPED_TRACE(cv::format("%s %dx%d", model, size.height, size.width));
             dnn::Net net = tstdepth::readModel(bundledModelPath(model));
-            Mat blob(std::vector<int>{ 1, 3, size.height, size.width }, CV_32F);
+            Mat blob(std::vector<int>{1, 3, size.height, size.width}, CV_32F);
             RNG rng(5);
             rng.fill(blob, RNG::UNIFORM, -2, 2);
             net.setInput(blob);
@@ -285,4 +291,4 @@ TEST(Tstdepth_Precision, estimator_params_select_bf16)
     EXPECT_LE(maxDiff, 0.05);
 }
 
-}} // namespace
+}}  // namespace

@@ -22,8 +22,10 @@ inline std::string bundledModelPath(const std::string& name)
 #endif
     const std::string path = std::string(TSTDEPTH_MODELS_DIR) + "/" + name;
     if (!cv::utils::fs::exists(path))
-        CV_Error(cv::Error::StsObjectNotFound, "bundled model '" + path + "' not found: rebuild the test "
-                 "with TSTDEPTH_MODELS_DIR set to the repository's models/ folder");
+        CV_Error(cv::Error::StsObjectNotFound,
+                 "bundled model '" + path +
+                     "' not found: rebuild the test "
+                     "with TSTDEPTH_MODELS_DIR set to the repository's models/ folder");
     return path;
 }
 }

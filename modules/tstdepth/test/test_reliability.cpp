@@ -18,7 +18,7 @@
 namespace opencv_test { namespace {
 
 #ifdef TSTDEPTH_SANITIZED_BUILD
-const bool kSanitized = true;   // ASan's shadow memory and quarantine make RSS meaningless
+const bool kSanitized = true;  // ASan's shadow memory and quarantine make RSS meaningless
 #else
 const bool kSanitized = false;
 #endif
@@ -109,8 +109,9 @@ TEST(Reliability_Image, odd_images_through_the_bundled_model)
     bgr.convertTo(bgr16, CV_16U, 257.0);
     bgr.convertTo(bgrF, CV_32F, 1.0 / 255);
     cvtColor(bgr, bgra, COLOR_BGR2BGRA);
-    for (const auto& c : {std::make_pair(std::string("16-bit"), bgr16), std::make_pair(std::string("float"), bgrF),
-                          std::make_pair(std::string("BGRA"), bgra)})
+    for (const auto& c :
+         {std::make_pair(std::string("16-bit"), bgr16), std::make_pair(std::string("float"), bgrF),
+          std::make_pair(std::string("BGRA"), bgra)})
     {
         est->estimate(c.second, depth);
         expectPlausibleDepth(depth, bgr.size(), maxDepth, c.first);
@@ -192,9 +193,9 @@ TEST(Reliability_Image, huge_8000x8000_is_correct_in_bounded_memory)
         // The old pipeline made two full-size float copies of the image (2 x 750 000 KiB) and a
         // second full-size copy of the depth.
         const long outputKiB = (long)huge.area() * 4 / 1024;
-        std::cout << "[ RSS      ] 8000x8000 estimate(): RSS before " << before << " KiB, peak "
-                  << peak << " KiB (+" << (peak - before) << " KiB; the output is " << outputKiB
-                  << " KiB)" << std::endl;
+        std::cout << "[ RSS      ] 8000x8000 estimate(): RSS before " << before << " KiB, peak " << peak
+                  << " KiB (+" << (peak - before) << " KiB; the output is " << outputKiB << " KiB)"
+                  << std::endl;
         EXPECT_LT(peak - before, outputKiB + 80 * 1024);
     }
 }
@@ -248,7 +249,8 @@ TEST(Reliability_Model, the_good_control_loads_and_runs)
 }
 
 typedef std::pair<std::string, std::string> BadModel;  // file in test/data/bad, message fragment
-class Reliability_BadModel : public testing::TestWithParam<BadModel> {};
+class Reliability_BadModel : public testing::TestWithParam<BadModel>
+{};
 
 TEST_P(Reliability_BadModel, is_a_cv_exception_with_a_clear_message)
 {
@@ -257,40 +259,40 @@ TEST_P(Reliability_BadModel, is_a_cv_exception_with_a_clear_message)
     EXPECT_NE(msg.find(GetParam().second), std::string::npos) << msg;
 }
 
-INSTANTIATE_TEST_CASE_P(/**/, Reliability_BadModel, testing::Values(
-    BadModel("classifier", "TST depth model"),
-    BadModel("segmenter", "not to a 1x1x64x64 depth map"),
-    BadModel("two_outputs", "has 2 outputs"),
-    BadModel("gray_input", "does not accept a 1x3x64x64"),
-    BadModel("token_input", "TST depth model"),
-    BadModel("attn_missing_num_heads", "required attribute 'num_heads' is missing"),
-    BadModel("attn_zero_key_dim", "'key_dim' must be >= 1, got 0"),
-    BadModel("attn_negative_heads", "'num_heads' must be >= 1, got -3"),
-    BadModel("attn_heads_do_not_divide", "num_heads = 3 does not divide"),
-    BadModel("attn_dims_disagree", "num_heads * key_dim"),
-    BadModel("attn_huge_heads", "SharedTokenAttention"),
-    BadModel("attn_string_heads", "could not import"),
-    BadModel("attn_k_weight_wrong_channels", "channels"),
-    BadModel("attn_bn_wrong_length", "BatchNorm beta"),
-    BadModel("attn_negative_variance", "BatchNorm variance"),
-    BadModel("attn_19_blobs", "expects 20 weight blobs"),
-    BadModel("attn_3x3_projection", "k*k = 1"),
-    BadModel("ffn_5x5_depthwise", "k*k = 9"),
-    BadModel("ffn_fc2_wrong_hidden", "fc2"),
-    BadModel("ffn_fc1_wrong_channels", "channels"),
-    // Found by test/fuzz/fuzz_model_loading: an initializer whose raw_data is shorter than its dims
-    // declare made OpenCV 4.6's importer read past a heap buffer (ASan report); now rejected.
-    BadModel("fuzz_tensor_shorter_than_dims", "bytes of raw data"),
-    // Found by test/fuzz/fuzz_model_loading: a Conv whose weight and bias inputs name no tensor made
-    // OpenCV 4.6's importer dereference a null pointer (SIGSEGV); now rejected.
-    BadModel("fuzz_conv_inputs_name_nothing", "which is no graph input, initializer or earlier node's output")),
+INSTANTIATE_TEST_CASE_P(
+    /**/, Reliability_BadModel,
+    testing::Values(
+        BadModel("classifier", "TST depth model"), BadModel("segmenter", "not to a 1x1x64x64 depth map"),
+        BadModel("two_outputs", "has 2 outputs"), BadModel("gray_input", "does not accept a 1x3x64x64"),
+        BadModel("token_input", "TST depth model"),
+        BadModel("attn_missing_num_heads", "required attribute 'num_heads' is missing"),
+        BadModel("attn_zero_key_dim", "'key_dim' must be >= 1, got 0"),
+        BadModel("attn_negative_heads", "'num_heads' must be >= 1, got -3"),
+        BadModel("attn_heads_do_not_divide", "num_heads = 3 does not divide"),
+        BadModel("attn_dims_disagree", "num_heads * key_dim"),
+        BadModel("attn_huge_heads", "SharedTokenAttention"),
+        BadModel("attn_string_heads", "could not import"),
+        BadModel("attn_k_weight_wrong_channels", "channels"),
+        BadModel("attn_bn_wrong_length", "BatchNorm beta"),
+        BadModel("attn_negative_variance", "BatchNorm variance"),
+        BadModel("attn_19_blobs", "expects 20 weight blobs"), BadModel("attn_3x3_projection", "k*k = 1"),
+        BadModel("ffn_5x5_depthwise", "k*k = 9"), BadModel("ffn_fc2_wrong_hidden", "fc2"),
+        BadModel("ffn_fc1_wrong_channels", "channels"),
+        // Found by test/fuzz/fuzz_model_loading: an initializer whose raw_data is shorter than its dims
+        // declare made OpenCV 4.6's importer read past a heap buffer (ASan report); now rejected.
+        BadModel("fuzz_tensor_shorter_than_dims", "bytes of raw data"),
+        // Found by test/fuzz/fuzz_model_loading: a Conv whose weight and bias inputs name no tensor made
+        // OpenCV 4.6's importer dereference a null pointer (SIGSEGV); now rejected.
+        BadModel("fuzz_conv_inputs_name_nothing",
+                 "which is no graph input, initializer or earlier node's output")),
     [](const testing::TestParamInfo<BadModel>& info) { return info.param.first; });
 
 TEST(Reliability_Model, readModel_checks_what_readNetFromONNX_does_not)
 {
     // The two fuzz findings crash (or read out of bounds in) plain cv::dnn::readNetFromONNX;
     // readModel() rejects them first, and loads good files like readNetFromONNX.
-    for (const char* bad : {"bad/fuzz_conv_inputs_name_nothing.onnx", "bad/fuzz_tensor_shorter_than_dims.onnx"})
+    for (const char* bad :
+         {"bad/fuzz_conv_inputs_name_nothing.onnx", "bad/fuzz_tensor_shorter_than_dims.onnx"})
         EXPECT_THROW(tstdepth::readModel(cvtest::findDataFile(bad)), cv::Exception) << bad;
     EXPECT_THROW(tstdepth::readModel("/nonexistent.onnx"), cv::Exception);
     dnn::Net net = tstdepth::readModel(cvtest::findDataFile("bad/tiny_depth.onnx"));
@@ -301,20 +303,29 @@ TEST(Reliability_Model, readModel_checks_what_readNetFromONNX_does_not)
 // log level.
 static std::string stderrOf(const std::function<void()>& load)
 {
-    const cv::utils::logging::LogLevel level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_WARNING);
+    const cv::utils::logging::LogLevel level =
+        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_WARNING);
     const std::string path = cv::tempfile(".stderr");
     std::fflush(stderr);
     const int saved = ::dup(2);
     FILE* capture = std::fopen(path.c_str(), "w");
     ::dup2(::fileno(capture), 2);
-    auto restore = [&] {   // stderr and the log level back as they were, also when load() throws
+    auto restore = [&] {  // stderr and the log level back as they were, also when load() throws
         std::fflush(stderr);
         ::dup2(saved, 2);
         ::close(saved);
         std::fclose(capture);
         cv::utils::logging::setLogLevel(level);
     };
-    try { load(); } catch (...) { restore(); throw; }
+    try
+    {
+        load();
+    }
+    catch (...)
+    {
+        restore();
+        throw;
+    }
     restore();
     std::ifstream in(path);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -333,8 +344,9 @@ TEST(Reliability_Model, loading_prints_nothing_on_the_host_stderr)
     EXPECT_EQ("", stderrOf([&] { tstdepth::readModel(model); }));
     Mat depth;
     EXPECT_EQ("", stderrOf([&] {
-        tstdepth::DepthEstimator::create(model, smallNet(Size(64, 64)))->estimate(Mat(40, 50, CV_8UC3, Scalar::all(90)), depth);
-    }));
+                  tstdepth::DepthEstimator::create(model, smallNet(Size(64, 64)))
+                      ->estimate(Mat(40, 50, CV_8UC3, Scalar::all(90)), depth);
+              }));
     EXPECT_EQ(Size(50, 40), depth.size());
 }
 
@@ -390,7 +402,10 @@ TEST(Reliability_Threads, own_estimators_and_one_shared_estimator_match_one_thre
                 errOwn[t] = eo;
                 errShared[t] = es;
             }
-            catch (...) { exceptions++; }
+            catch (...)
+            {
+                exceptions++;
+            }
         });
     for (std::thread& th : threads)
         th.join();
@@ -416,7 +431,8 @@ TEST(Reliability_Memory, repeated_estimate_does_not_grow_memory)
     std::vector<Mat> batch;
     auto once = [&](int i) {  // alternate sizes and both entry points, as a robot loop would
         est->estimate(i % 2 ? a : b, depth);
-        if (i % 10 == 0) est->estimateBatch(std::vector<Mat>{a, b}, batch);
+        if (i % 10 == 0)
+            est->estimateBatch(std::vector<Mat>{a, b}, batch);
     };
     for (int i = 0; i < 30; i++)
         once(i);  // warm-up: cv::dnn allocates its blobs, malloc its arenas
@@ -425,10 +441,10 @@ TEST(Reliability_Memory, repeated_estimate_does_not_grow_memory)
     for (int i = 0; i < kIterations; i++)
         once(i);
     const long after = rssKiB();
-    std::cout << "[ RSS      ] after warm-up " << warm << " KiB, after " << kIterations
-              << " more calls " << after << " KiB (" << (after - warm) << " KiB)" << std::endl;
+    std::cout << "[ RSS      ] after warm-up " << warm << " KiB, after " << kIterations << " more calls "
+              << after << " KiB (" << (after - warm) << " KiB)" << std::endl;
     // A leak of one 240x320 depth map per call would be 90 000 KiB here; allow 4 MiB of noise.
     EXPECT_LT(after - warm, 4 * 1024);
 }
 
-}} // namespace
+}}  // namespace

@@ -17,8 +17,10 @@ static Mat referencePool(const Mat& x, int h, int w)
         for (int i = 0; i < h; i++)
             for (int j = 0; j < w; j++)
             {
-                const int y0 = (int)std::floor((double)i * H / h), y1 = (int)std::ceil((double)(i + 1) * H / h);
-                const int x0 = (int)std::floor((double)j * W / w), x1 = (int)std::ceil((double)(j + 1) * W / w);
+                const int y0 = (int)std::floor((double)i * H / h),
+                          y1 = (int)std::ceil((double)(i + 1) * H / h);
+                const int x0 = (int)std::floor((double)j * W / w),
+                          x1 = (int)std::ceil((double)(j + 1) * W / w);
                 double s = 0;
                 for (int y = y0; y < y1; y++)
                     for (int xx = x0; xx < x1; xx++)
@@ -32,8 +34,7 @@ static Mat referenceResize(const Mat& x, int h, int w)
 {
     const int N = x.size[0], C = x.size[1], H = x.size[2], W = x.size[3];
     Mat out(std::vector<int>{N, C, h, w}, CV_64F);
-    auto source = [](int d, int in, int outSize, int& i0, int& i1, double& f)
-    {
+    auto source = [](int d, int in, int outSize, int& i0, int& i1, double& f) {
         const double s = std::max((d + 0.5) * in / outSize - 0.5, 0.0);
         i0 = std::min((int)std::floor(s), in - 1);
         i1 = std::min(i0 + 1, in - 1);
@@ -66,15 +67,14 @@ static void PrintTo(const std::tuple<std::vector<int>, Size>& c, std::ostream* o
         << std::get<1>(c).width;
 }
 
-const auto resampleCases = testing::Values(
-    std::make_tuple(std::vector<int>{1, 64, 30, 40}, Size(10, 8)),
-    std::make_tuple(std::vector<int>{1, 128, 15, 20}, Size(10, 8)),
-    std::make_tuple(std::vector<int>{2, 3, 60, 80}, Size(20, 15)),
-    std::make_tuple(std::vector<int>{1, 5, 8, 10}, Size(20, 15)),
-    std::make_tuple(std::vector<int>{3, 2, 7, 9}, Size(4, 3)),
-    std::make_tuple(std::vector<int>{1, 1, 60, 80}, Size(320, 240)),
-    std::make_tuple(std::vector<int>{1, 2, 3, 4}, Size(3, 5)),
-    std::make_tuple(std::vector<int>{1, 2, 1, 1}, Size(6, 5)));
+const auto resampleCases = testing::Values(std::make_tuple(std::vector<int>{1, 64, 30, 40}, Size(10, 8)),
+                                           std::make_tuple(std::vector<int>{1, 128, 15, 20}, Size(10, 8)),
+                                           std::make_tuple(std::vector<int>{2, 3, 60, 80}, Size(20, 15)),
+                                           std::make_tuple(std::vector<int>{1, 5, 8, 10}, Size(20, 15)),
+                                           std::make_tuple(std::vector<int>{3, 2, 7, 9}, Size(4, 3)),
+                                           std::make_tuple(std::vector<int>{1, 1, 60, 80}, Size(320, 240)),
+                                           std::make_tuple(std::vector<int>{1, 2, 3, 4}, Size(3, 5)),
+                                           std::make_tuple(std::vector<int>{1, 2, 1, 1}, Size(6, 5)));
 
 typedef ResampleCase AdaptiveAvgPoolLike;
 TEST_P(AdaptiveAvgPoolLike, matches_pytorch_definition)
@@ -123,7 +123,7 @@ INSTANTIATE_TEST_CASE_P(Tstdepth, ResizeBilinearLikeResidual, resampleCases);
 TEST(AdaptiveAvgPoolLike, overlapping_windows_hand_computed)
 {
     // 5 columns -> 2: windows [0, 3) and [2, 5) share column 2 (PyTorch's floor/ceil bounds).
-    const float data[] = { 1, 2, 3, 4, 5 };
+    const float data[] = {1, 2, 3, 4, 5};
     const Mat x = Mat(std::vector<int>{1, 1, 1, 5}, CV_32F, (void*)data).clone();
     const Mat out = runLayer(cv::tstdepth::AdaptiveAvgPoolLikeLayer::kType, dnn::LayerParams(),
                              {x, Mat(std::vector<int>{1, 1, 1, 2}, CV_32F, Scalar(0))});
@@ -134,11 +134,11 @@ TEST(AdaptiveAvgPoolLike, overlapping_windows_hand_computed)
 TEST(ResizeBilinearLike, half_pixel_centers_hand_computed)
 {
     // 2 -> 4 columns: source x = (d + 0.5) / 2 - 0.5 = -0.25 (clamped to 0), 0.25, 0.75, 1.25.
-    const float data[] = { 0, 8 };
+    const float data[] = {0, 8};
     const Mat x = Mat(std::vector<int>{1, 1, 1, 2}, CV_32F, (void*)data).clone();
     const Mat out = runLayer(cv::tstdepth::ResizeBilinearLikeLayer::kType, dnn::LayerParams(),
                              {x, Mat(std::vector<int>{1, 1, 1, 4}, CV_32F, Scalar(0))});
-    const float expected[] = { 0, 2, 6, 8 };
+    const float expected[] = {0, 2, 6, 8};
     for (int i = 0; i < 4; i++)
         EXPECT_FLOAT_EQ(out.ptr<float>()[i], expected[i]) << i;
 }
@@ -147,11 +147,12 @@ TEST(ResampleLayers, errors_are_exceptions)
 {
     RNG rng(1);
     const Mat x = randomTensor(rng, {1, 2, 4, 4});
-    for (const char* type : {cv::tstdepth::AdaptiveAvgPoolLikeLayer::kType,
-                             cv::tstdepth::ResizeBilinearLikeLayer::kType})
+    for (const char* type :
+         {cv::tstdepth::AdaptiveAvgPoolLikeLayer::kType, cv::tstdepth::ResizeBilinearLikeLayer::kType})
     {
         EXPECT_THROW(runLayer(type, dnn::LayerParams(), {x}), cv::Exception) << type;
-        EXPECT_THROW(runLayer(type, dnn::LayerParams(), {x, randomTensor(rng, {2, 2, 2})}), cv::Exception) << type;
+        EXPECT_THROW(runLayer(type, dnn::LayerParams(), {x, randomTensor(rng, {2, 2, 2})}), cv::Exception)
+            << type;
     }
     // residual = 1 needs a reference with the input's N and C
     dnn::LayerParams lp;
@@ -162,4 +163,4 @@ TEST(ResampleLayers, errors_are_exceptions)
     EXPECT_NO_THROW(runLayer(resize, lp, {x, randomTensor(rng, {1, 2, 8, 8})}));
 }
 
-}} // namespace
+}}  // namespace

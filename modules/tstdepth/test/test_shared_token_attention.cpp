@@ -9,7 +9,11 @@
 namespace opencv_test { namespace {
 using namespace tstdepth_helpers;
 
-struct Projection { Mat W; std::vector<Mat> bn; };  // W: out x in x 1 x 1, bn: gamma beta mean var
+struct Projection
+{
+    Mat W;
+    std::vector<Mat> bn;
+};  // W: out x in x 1 x 1, bn: gamma beta mean var
 
 // BN(W * x) of one sample: x is C x P (double), result O x P.
 static std::vector<double> project(const Projection& p, const std::vector<double>& x, int P, double eps)
@@ -92,9 +96,9 @@ struct AttentionCase
 
 static void PrintTo(const AttentionCase& c, std::ostream* os)
 {
-    *os << "N" << c.batch << "_t" << c.localC << "x" << c.localSize.height << "x" << c.localSize.width
-        << "_g" << c.globalC << "x" << c.globalSize.height << "x" << c.globalSize.width << "_heads"
-        << c.heads << "_scale" << c.scale;
+    *os << "N" << c.batch << "_t" << c.localC << "x" << c.localSize.height << "x" << c.localSize.width << "_g"
+        << c.globalC << "x" << c.globalSize.height << "x" << c.globalSize.width << "_heads" << c.heads
+        << "_scale" << c.scale;
 }
 
 class SharedTokenAttention : public testing::TestWithParam<AttentionCase>
@@ -104,7 +108,7 @@ protected:
     Projection randomProjection(int out, int in)
     {
         const double r = 1.0 / std::sqrt((double)in);
-        return { randomTensor(rng, {out, in, 1, 1}, -r, r), randomBatchNorm(rng, out) };
+        return {randomTensor(rng, {out, in, 1, 1}, -r, r), randomBatchNorm(rng, out)};
     }
 };
 
@@ -138,14 +142,15 @@ TEST_P(SharedTokenAttention, matches_double_precision_reference)
 
 // TST's three blocks (heads 2/4/5, key 16, value 32) at token grids of 480x640 (15x20) and 240x320
 // (8x10), TST-S channels, tokens of different sizes, non-square grids, batch 3 and both scales.
-INSTANTIATE_TEST_CASE_P(Tstdepth, SharedTokenAttention, testing::Values(
-    AttentionCase{1, 64, 160, 2, 16, 32, Size(20, 15), Size(20, 15), 1.0},
-    AttentionCase{1, 128, 160, 4, 16, 32, Size(20, 15), Size(20, 15), 1.0},
-    AttentionCase{1, 160, 160, 5, 16, 32, Size(20, 15), Size(20, 15), 0.25},
-    AttentionCase{3, 48, 128, 2, 16, 32, Size(10, 8), Size(10, 8), 1.0},
-    AttentionCase{3, 96, 128, 4, 16, 32, Size(7, 3), Size(5, 4), 0.25},
-    AttentionCase{1, 128, 128, 5, 16, 32, Size(40, 12), Size(20, 6), 1.0},
-    AttentionCase{2, 8, 12, 3, 4, 5, Size(1, 1), Size(9, 2), 1.0}));
+INSTANTIATE_TEST_CASE_P(
+    Tstdepth, SharedTokenAttention,
+    testing::Values(AttentionCase{1, 64, 160, 2, 16, 32, Size(20, 15), Size(20, 15), 1.0},
+                    AttentionCase{1, 128, 160, 4, 16, 32, Size(20, 15), Size(20, 15), 1.0},
+                    AttentionCase{1, 160, 160, 5, 16, 32, Size(20, 15), Size(20, 15), 0.25},
+                    AttentionCase{3, 48, 128, 2, 16, 32, Size(10, 8), Size(10, 8), 1.0},
+                    AttentionCase{3, 96, 128, 4, 16, 32, Size(7, 3), Size(5, 4), 0.25},
+                    AttentionCase{1, 128, 128, 5, 16, 32, Size(40, 12), Size(20, 6), 1.0},
+                    AttentionCase{2, 8, 12, 3, 4, 5, Size(1, 1), Size(9, 2), 1.0}));
 
 // The folded form (conv weight + bias per projection, as for a net built in code) equals the
 // unfolded one with the BatchNorm folded by hand here.
@@ -161,7 +166,7 @@ TEST(SharedTokenAttention, folded_form_equals_unfolded_form)
         unfolded.set(key, value);
         folded.set(key, value);
     }
-    const int shapes[4][2] = { {heads * kd, C}, {heads * kd, Cg}, {heads * vd, Cg}, {C, heads * vd} };
+    const int shapes[4][2] = {{heads * kd, C}, {heads * kd, Cg}, {heads * vd, Cg}, {C, heads * vd}};
     for (const auto& s : shapes)
     {
         const Mat W = randomTensor(rng, {s[0], s[1], 1, 1});
@@ -196,7 +201,7 @@ protected:
         lp.set("num_heads", heads);
         lp.set("key_dim", kd);
         lp.set("value_dim", vd);
-        const int shapes[4][2] = { {2 * kd, C}, {2 * kd, Cg}, {2 * vd, Cg}, {C, 2 * vd} };
+        const int shapes[4][2] = {{2 * kd, C}, {2 * kd, Cg}, {2 * vd, Cg}, {C, 2 * vd}};
         for (const auto& s : shapes)
         {
             lp.blobs.push_back(randomTensor(rng, {s[0], s[1], 1, 1}));
@@ -212,7 +217,8 @@ protected:
 TEST_F(SharedTokenAttentionErrors, wrong_input_count)
 {
     EXPECT_THROW(runLayer(cv::tstdepth::SharedTokenAttentionLayer::kType, params(), {t}), cv::Exception);
-    EXPECT_THROW(runLayer(cv::tstdepth::SharedTokenAttentionLayer::kType, params(), {t, g, g}), cv::Exception);
+    EXPECT_THROW(runLayer(cv::tstdepth::SharedTokenAttentionLayer::kType, params(), {t, g, g}),
+                 cv::Exception);
 }
 
 TEST_F(SharedTokenAttentionErrors, channel_mismatch_with_weights)
@@ -288,7 +294,7 @@ TEST_F(SharedTokenAttentionErrors, message_names_the_layer_and_the_fix)
     }
 }
 
-}} // namespace
+}}  // namespace
 
 namespace opencv_test { namespace {
 using namespace tstdepth_helpers;
@@ -301,7 +307,7 @@ TEST(SharedTokenAttention, attention_maps_larger_than_a_dnn_blob_are_an_error)
     lp.set("num_heads", 2);
     lp.set("key_dim", 2);
     lp.set("value_dim", 2);
-    const int shapes[4][2] = { {4, 3}, {4, 3}, {4, 3}, {3, 4} };
+    const int shapes[4][2] = {{4, 3}, {4, 3}, {4, 3}, {3, 4}};
     for (const auto& s : shapes)
     {
         lp.blobs.push_back(randomTensor(rng, {s[0], s[1], 1, 1}));
@@ -315,4 +321,4 @@ TEST(SharedTokenAttention, attention_maps_larger_than_a_dnn_blob_are_an_error)
     EXPECT_NO_THROW(layer->getMemoryShapes({ok, ok}, 1, outs, internals));
 }
 
-}} // namespace
+}}  // namespace

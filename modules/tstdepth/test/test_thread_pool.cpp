@@ -30,18 +30,20 @@ static std::vector<int> visitCounts(const cv::Range& range, double nstripes,
 {
     std::vector<std::atomic<int>> counts(range.end + 1);
     std::mutex m;
-    parallelFor(range, [&](const cv::Range& r)
-    {
-        ASSERT_LE(range.start, r.start);
-        ASSERT_LE(r.end, range.end);
-        for (int i = r.start; i < r.end; i++)
-            counts[i]++;
-        if (calls)
-        {
-            std::lock_guard<std::mutex> lock(m);
-            calls->push_back(r);
-        }
-    }, nstripes);
+    parallelFor(
+        range,
+        [&](const cv::Range& r) {
+            ASSERT_LE(range.start, r.start);
+            ASSERT_LE(r.end, range.end);
+            for (int i = r.start; i < r.end; i++)
+                counts[i]++;
+            if (calls)
+            {
+                std::lock_guard<std::mutex> lock(m);
+                calls->push_back(r);
+            }
+        },
+        nstripes);
     std::vector<int> out;
     for (int i = 0; i <= range.end; i++)
         out.push_back(counts[i].load());
@@ -51,11 +53,11 @@ static std::vector<int> visitCounts(const cv::Range& range, double nstripes,
 TEST(Kernels_ParallelFor, runs_every_index_once)
 {
     NumThreadsGuard guard;
-    for (int threads : { 1, 2, 3, 8 })
+    for (int threads : {1, 2, 3, 8})
     {
         setNumThreads(threads);
-        for (const cv::Range& range : { cv::Range(0, 1), cv::Range(0, 7), cv::Range(5, 300), cv::Range(3, 4) })
-            for (double nstripes : { -1., 0., 1., 2., 3., 7., 64., 1000. })
+        for (const cv::Range& range : {cv::Range(0, 1), cv::Range(0, 7), cv::Range(5, 300), cv::Range(3, 4)})
+            for (double nstripes : {-1., 0., 1., 2., 3., 7., 64., 1000.})
             {
                 const std::vector<int> counts = visitCounts(range, nstripes);
                 for (int i = 0; i <= range.end; i++)
@@ -76,7 +78,7 @@ TEST(Kernels_ParallelFor, cuts_the_range_into_nstripes_stripes)
     std::set<int> sizes;
     for (const cv::Range& r : calls)
         sizes.insert(r.size());
-    EXPECT_EQ(12, *sizes.begin());   // 100 / 8 rounded down or up
+    EXPECT_EQ(12, *sizes.begin());  // 100 / 8 rounded down or up
     EXPECT_EQ(13, *sizes.rbegin());
 
     calls.clear();
@@ -90,11 +92,13 @@ TEST(Kernels_ParallelFor, one_thread_runs_the_whole_range_on_the_caller)
     setNumThreads(1);
     std::vector<std::thread::id> ids;
     std::vector<cv::Range> ranges;
-    parallelFor(cv::Range(0, 40), [&](const cv::Range& r)
-    {
-        ids.push_back(std::this_thread::get_id());
-        ranges.push_back(r);
-    }, 8);
+    parallelFor(
+        cv::Range(0, 40),
+        [&](const cv::Range& r) {
+            ids.push_back(std::this_thread::get_id());
+            ranges.push_back(r);
+        },
+        8);
     ASSERT_EQ(1u, ranges.size());
     EXPECT_TRUE(cv::Range(0, 40) == ranges[0]);
     EXPECT_EQ(std::this_thread::get_id(), ids[0]);
@@ -105,15 +109,16 @@ TEST(Kernels_ParallelFor, one_thread_runs_the_whole_range_on_the_caller)
 TEST(Kernels_ParallelFor, follows_opencv_threads_off)
 {
     NumThreadsGuard guard;
-    auto callsOf = [](const cv::Range& range)
-    {
+    auto callsOf = [](const cv::Range& range) {
         std::vector<cv::Range> calls;
         std::mutex m;
-        parallelFor(range, [&](const cv::Range& r)
-        {
-            std::lock_guard<std::mutex> lock(m);
-            calls.push_back(r);
-        }, 8);
+        parallelFor(
+            range,
+            [&](const cv::Range& r) {
+                std::lock_guard<std::mutex> lock(m);
+                calls.push_back(r);
+            },
+            8);
         return calls;
     };
     setNumThreads(0);
@@ -140,18 +145,21 @@ TEST(Kernels_ParallelFor, error_in_a_body_reaches_the_caller_and_the_pool_goes_o
 {
     NumThreadsGuard guard;
     setNumThreads(2);
-    for (int failing : { 0, 5, 15 })  // the caller's share, the worker's, the last stripe
+    for (int failing : {0, 5, 15})  // the caller's share, the worker's, the last stripe
     {
         std::atomic<int> ran{0};
-        EXPECT_THROW(parallelFor(cv::Range(0, 16), [&](const cv::Range& r)
-        {
-            for (int i = r.start; i < r.end; i++)
-            {
-                ran++;
-                if (i == failing)
-                    CV_Error(Error::StsBadArg, "stripe failed");
-            }
-        }, 16), cv::Exception);
+        EXPECT_THROW(parallelFor(
+                         cv::Range(0, 16),
+                         [&](const cv::Range& r) {
+                             for (int i = r.start; i < r.end; i++)
+                             {
+                                 ran++;
+                                 if (i == failing)
+                                     CV_Error(Error::StsBadArg, "stripe failed");
+                             }
+                         },
+                         16),
+                     cv::Exception);
         EXPECT_EQ(16, ran.load()) << "the other stripes still run";
     }
     const std::vector<int> counts = visitCounts(cv::Range(0, 100), 10);
@@ -164,15 +172,19 @@ TEST(Kernels_ParallelFor, nested_call_completes)
     NumThreadsGuard guard;
     setNumThreads(2);
     std::vector<std::atomic<int>> counts(8 * 50);
-    parallelFor(cv::Range(0, 8), [&](const cv::Range& outer)
-    {
-        for (int i = outer.start; i < outer.end; i++)
-            parallelFor(cv::Range(0, 50), [&](const cv::Range& inner)
-            {
-                for (int j = inner.start; j < inner.end; j++)
-                    counts[i * 50 + j]++;
-            }, 5);
-    }, 8);
+    parallelFor(
+        cv::Range(0, 8),
+        [&](const cv::Range& outer) {
+            for (int i = outer.start; i < outer.end; i++)
+                parallelFor(
+                    cv::Range(0, 50),
+                    [&](const cv::Range& inner) {
+                        for (int j = inner.start; j < inner.end; j++)
+                            counts[i * 50 + j]++;
+                    },
+                    5);
+        },
+        8);
     for (size_t i = 0; i < counts.size(); i++)
         ASSERT_EQ(1, counts[i].load()) << i;
 }
@@ -181,17 +193,18 @@ TEST(Kernels_ParallelFor, calls_from_two_threads_at_once_complete)
 {
     NumThreadsGuard guard;
     setNumThreads(2);
-    std::atomic<bool> ok[2] = { {true}, {true} };
-    auto caller = [&](int id)
-    {
+    std::atomic<bool> ok[2] = {{true}, {true}};
+    auto caller = [&](int id) {
         for (int rep = 0; rep < 200; rep++)
         {
             std::vector<std::atomic<int>> counts(64);
-            parallelFor(cv::Range(0, 64), [&](const cv::Range& r)
-            {
-                for (int i = r.start; i < r.end; i++)
-                    counts[i]++;
-            }, 8);
+            parallelFor(
+                cv::Range(0, 64),
+                [&](const cv::Range& r) {
+                    for (int i = r.start; i < r.end; i++)
+                        counts[i]++;
+                },
+                8);
             for (auto& c : counts)
                 if (c.load() != 1)
                     ok[id] = false;
@@ -213,15 +226,18 @@ TEST(Kernels_ParallelFor, stripes_run_on_more_than_one_thread)
     std::set<std::thread::id> ids;
     std::mutex m;
     for (int rep = 0; rep < 50 && ids.size() < 2; rep++)
-        parallelFor(cv::Range(0, 8), [&](const cv::Range&)
-        {
-            // ~50 us of work per stripe, long enough for the other thread to take some
-            const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(50);
-            while (std::chrono::steady_clock::now() < until) {}
-            std::lock_guard<std::mutex> lock(m);
-            ids.insert(std::this_thread::get_id());
-        }, 8);
+        parallelFor(
+            cv::Range(0, 8),
+            [&](const cv::Range&) {
+                // ~50 us of work per stripe, long enough for the other thread to take some
+                const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(50);
+                while (std::chrono::steady_clock::now() < until)
+                {}
+                std::lock_guard<std::mutex> lock(m);
+                ids.insert(std::this_thread::get_id());
+            },
+            8);
     EXPECT_EQ(2u, ids.size());
 }
 
-}} // namespace
+}}  // namespace

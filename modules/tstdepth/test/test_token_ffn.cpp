@@ -9,17 +9,26 @@
 namespace opencv_test { namespace {
 using namespace tstdepth_helpers;
 
-struct FFNWeights { Mat W1; std::vector<Mat> bn1; Mat Wdw, bdw; Mat W2; std::vector<Mat> bn2; };
+struct FFNWeights
+{
+    Mat W1;
+    std::vector<Mat> bn1;
+    Mat Wdw, bdw;
+    Mat W2;
+    std::vector<Mat> bn2;
+};
 
-static double relu6(double x) { return std::min(std::max(x, 0.0), 6.0); }
+static double relu6(double x)
+{
+    return std::min(std::max(x, 0.0), 6.0);
+}
 
 static Mat referenceFFN(const Mat& t, const FFNWeights& w, bool actAfterFc1, double eps)
 {
     const int N = t.size[0], C = t.size[1], H = t.size[2], W = t.size[3], P = H * W;
     const int Hd = w.W1.size[0];
     Mat out(t.dims, t.size.p, CV_64F);
-    auto bn = [&](const std::vector<Mat>& p, int c, double x)
-    {
+    auto bn = [&](const std::vector<Mat>& p, int c, double x) {
         return (x - p[2].at<float>(c)) / std::sqrt(p[3].at<float>(c) + eps) * p[0].at<float>(c) +
                p[1].at<float>(c);
     };
@@ -46,7 +55,8 @@ static Mat referenceFFN(const Mat& t, const FFNWeights& w, bool actAfterFc1, dou
                         {
                             const int sy = y + ky - 1, sx = xx + kx - 1;
                             if (sy >= 0 && sy < H && sx >= 0 && sx < W)
-                                s += (double)w.Wdw.ptr<float>()[o * 9 + ky * 3 + kx] * a[(size_t)o * P + sy * W + sx];
+                                s += (double)w.Wdw.ptr<float>()[o * 9 + ky * 3 + kx] *
+                                     a[(size_t)o * P + sy * W + sx];
                         }
                     d[(size_t)o * P + y * W + xx] = relu6(s);
                 }
@@ -106,10 +116,11 @@ TEST_P(TokenFFN, matches_double_precision_reference)
 
 // TST / TST-S channel counts at the 480x640 (15x20) and 240x320 (8x10) token grids, 1-pixel and
 // non-square planes (the depthwise border paths), batch 3, and the optional ReLU6 after fc1.
-INSTANTIATE_TEST_CASE_P(Tstdepth, TokenFFN, testing::Values(
-    std::make_tuple(1, 64, 15, 20, false), std::make_tuple(1, 160, 15, 20, false),
-    std::make_tuple(3, 48, 8, 10, false), std::make_tuple(1, 96, 1, 1, false),
-    std::make_tuple(2, 16, 1, 7, false), std::make_tuple(1, 16, 6, 2, true)));
+INSTANTIATE_TEST_CASE_P(
+    Tstdepth, TokenFFN,
+    testing::Values(std::make_tuple(1, 64, 15, 20, false), std::make_tuple(1, 160, 15, 20, false),
+                    std::make_tuple(3, 48, 8, 10, false), std::make_tuple(1, 96, 1, 1, false),
+                    std::make_tuple(2, 16, 1, 7, false), std::make_tuple(1, 16, 6, 2, true)));
 
 TEST(TokenFFN, errors_are_exceptions)
 {
@@ -118,22 +129,23 @@ TEST(TokenFFN, errors_are_exceptions)
     const Mat t = randomTensor(rng, {1, 8, 4, 4});
     EXPECT_THROW(runLayer(cv::tstdepth::TokenFFNLayer::kType, ffnParams(w), {t, t}), cv::Exception);
     EXPECT_THROW(runLayer(cv::tstdepth::TokenFFNLayer::kType, ffnParams(w),
-                          {randomTensor(rng, {1, 6, 4, 4})}), cv::Exception);        // channels
-    EXPECT_THROW(runLayer(cv::tstdepth::TokenFFNLayer::kType, ffnParams(w),
-                          {randomTensor(rng, {8, 4, 4})}), cv::Exception);           // 3-D
+                          {randomTensor(rng, {1, 6, 4, 4})}),
+                 cv::Exception);  // channels
+    EXPECT_THROW(runLayer(cv::tstdepth::TokenFFNLayer::kType, ffnParams(w), {randomTensor(rng, {8, 4, 4})}),
+                 cv::Exception);  // 3-D
 
     dnn::LayerParams lp = ffnParams(w);
     lp.blobs.pop_back();
-    EXPECT_THROW(cv::tstdepth::TokenFFNLayer::create(lp), cv::Exception);            // blob count
+    EXPECT_THROW(cv::tstdepth::TokenFFNLayer::create(lp), cv::Exception);  // blob count
     lp = ffnParams(w);
     lp.blobs[5] = randomTensor(rng, {16, 1, 5, 5});
-    EXPECT_THROW(cv::tstdepth::TokenFFNLayer::create(lp), cv::Exception);            // not 3x3
+    EXPECT_THROW(cv::tstdepth::TokenFFNLayer::create(lp), cv::Exception);  // not 3x3
     lp = ffnParams(w);
     lp.blobs[7] = randomTensor(rng, {8, 12, 1, 1});
-    EXPECT_THROW(cv::tstdepth::TokenFFNLayer::create(lp), cv::Exception);            // fc2 vs hidden
+    EXPECT_THROW(cv::tstdepth::TokenFFNLayer::create(lp), cv::Exception);  // fc2 vs hidden
     lp = ffnParams(w);
     lp.blobs[6] = randomTensor(rng, {15});
-    EXPECT_THROW(cv::tstdepth::TokenFFNLayer::create(lp), cv::Exception);            // dw bias length
+    EXPECT_THROW(cv::tstdepth::TokenFFNLayer::create(lp), cv::Exception);  // dw bias length
 }
 
-}} // namespace
+}}  // namespace

@@ -13,7 +13,10 @@
 
 namespace opencv_test { namespace {
 
-struct RoundtripCase { std::string variant, size, onnx, input, output; };
+struct RoundtripCase
+{
+    std::string variant, size, onnx, input, output;
+};
 
 static std::string fixtureDir()
 {
@@ -24,8 +27,10 @@ static std::string fixtureDir()
     const std::string dir = env ? env : "";
 #endif
     if (dir.empty() || !utils::fs::exists(dir + "/manifest.txt"))
-        CV_Error(Error::StsObjectNotFound, "round-trip fixtures not found in '" + dir + "': run "
-                 "`/usr/bin/python3 tools/make_roundtrip_fixtures.py --out " + dir + "` (ctest does)");
+        CV_Error(Error::StsObjectNotFound, "round-trip fixtures not found in '" + dir +
+                                               "': run "
+                                               "`/usr/bin/python3 tools/make_roundtrip_fixtures.py --out " +
+                                               dir + "` (ctest does)");
     return dir;
 }
 
@@ -81,7 +86,8 @@ static void checkCases(const std::vector<RoundtripCase>& cases)
         EXPECT_LE(maxErr, std::max(1e-4, 2.0 * torchErr)) << c.variant << " " << c.size;
         EXPECT_LE(meanErr, 2e-5) << c.variant << " " << c.size;
         std::cout << cv::format("[ ROUNDTRIP ] %-10s %-8s max |cv - torch64| = %.2e m (torch32: %.2e m), "
-                                "mean %.2e m\n", c.variant.c_str(), c.size.c_str(), maxErr, torchErr, meanErr);
+                                "mean %.2e m\n",
+                                c.variant.c_str(), c.size.c_str(), maxErr, torchErr, meanErr);
     }
 }
 
@@ -112,16 +118,22 @@ TEST(TstRoundtrip, plain_ops_export_matches_pytorch)
 // TST_SPEC §5 / the paper's Table I: params and thop-convention GMACs (±1 %).
 TEST(TstRoundtrip, counts_match_the_paper)
 {
-    struct Expected { const char* variant; int64 params; double gmacs[4]; };
-    const Expected table[] = { {"TST", 1795847, {0.67, 2.65, 1.06, 4.25}},
-                               {"TST-S", 1272695, {0.56, 2.21, 0.89, 3.54}} };
-    const Size sizes[] = { Size(320, 240), Size(640, 480), Size(640, 192), Size(1280, 384) };
+    struct Expected
+    {
+        const char* variant;
+        int64 params;
+        double gmacs[4];
+    };
+    const Expected table[] = {{"TST", 1795847, {0.67, 2.65, 1.06, 4.25}},
+                              {"TST-S", 1272695, {0.56, 2.21, 0.89, 3.54}}};
+    const Size sizes[] = {Size(320, 240), Size(640, 480), Size(640, 192), Size(1280, 384)};
     const std::vector<RoundtripCase> cases = readManifest();
     for (const Expected& e : table)
     {
         std::string onnx;
         for (const RoundtripCase& c : cases)
-            if (c.variant == e.variant) onnx = c.onnx;
+            if (c.variant == e.variant)
+                onnx = c.onnx;
         ASSERT_FALSE(onnx.empty()) << e.variant;
         std::string plain = onnx;
         plain.replace(plain.find("_dnn.onnx"), 9, "_plain_dnn.onnx");
@@ -162,4 +174,4 @@ TEST(TstRoundtrip, estimator_reads_the_exported_model)
     EXPECT_LE(hi, 10.0);  // sigmoid * max_depth
 }
 
-}} // namespace
+}}  // namespace

@@ -1,3 +1,5 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # Self-test of the tstdepth_ts shim. Three ways in:
 #   cmake -S test/ts/selftest -B build-ts-selftest      (standalone project)
 #   cmake -S ts -B build-ts                         (shim standalone, selftest ON by default)

@@ -1,22 +1,31 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
 // EXPECT_CV_ERROR.
 #include <opencv2/ts.hpp>
 
 #include <gtest/gtest-spi.h>
 
-namespace opencv_test {
-namespace {
+namespace opencv_test { namespace {
 
-void throwBadArg() { CV_Error(cv::Error::StsBadArg, "image must be 8-bit BGR"); }
+void throwBadArg()
+{
+    CV_Error(cv::Error::StsBadArg, "image must be 8-bit BGR");
+}
 void doNothing() {}
 
-TEST(CvError, passesOnTheExpectedMessage) { EXPECT_CV_ERROR(throwBadArg(), "must be 8-bit"); }
-
-TEST(CvError, failsWhenNothingIsThrown) {
-  EXPECT_NONFATAL_FAILURE(EXPECT_CV_ERROR(doNothing(), "anything"), "no cv::Exception from: doNothing()");
+TEST(CvError, passesOnTheExpectedMessage)
+{
+    EXPECT_CV_ERROR(throwBadArg(), "must be 8-bit");
 }
 
-TEST(CvError, failsOnAnotherMessage) {
-  EXPECT_NONFATAL_FAILURE(EXPECT_CV_ERROR(throwBadArg(), "16-bit"), "image must be 8-bit BGR");
+TEST(CvError, failsWhenNothingIsThrown)
+{
+    EXPECT_NONFATAL_FAILURE(EXPECT_CV_ERROR(doNothing(), "anything"), "no cv::Exception from: doNothing()");
+}
+
+TEST(CvError, failsOnAnotherMessage)
+{
+    EXPECT_NONFATAL_FAILURE(EXPECT_CV_ERROR(throwBadArg(), "16-bit"), "image must be 8-bit BGR");
 }
 
 }  // namespace

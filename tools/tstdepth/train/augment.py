@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Training augmentations (TST paper §IV-A: h-flip, brightness, contrast, gamma, hue, saturation,
 value, each with p 0.5; vertical CutDepth with p 0.25), random crops and resizing, per-batch
 scales, and optional camera effects for synthetic frames (white balance, noise, blur, vignetting,

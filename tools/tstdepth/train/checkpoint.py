@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Checkpoints: atomic save, RNG capture/restore, loading weights into a plain TST."""
 
 import os

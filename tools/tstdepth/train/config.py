@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Command-line options of tools/train.py and the per-dataset defaults they fall back to."""
 
 import argparse

@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Training-curve PNG: train loss, validation delta1 and RMSE per epoch (and the lr).
 
 Uses matplotlib when it is installed (Debian python3-matplotlib), else draws with OpenCV."""

@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Training / validation datasets: BTS-style lists (synthetic, NYU, KITTI) and the NYU labeled .mat.
 
 Every dataset yields ``(rgb, depth)``: ``rgb`` H x W x 3 uint8 in RGB order, ``depth`` H x W float32

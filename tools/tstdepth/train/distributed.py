@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """torch.distributed helpers. Started by torchrun (RANK / WORLD_SIZE / LOCAL_RANK set), the trainer
 joins the process group (NCCL on CUDA, gloo on CPU); started plainly, it runs alone."""
 

@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Scale-invariant log loss (Eigen et al.), as TST_SPEC §2.3 describes.
 
 loss = scale * sqrt(mean(d^2) - lambd * mean(d)^2), d = log(gt) - log(pred) over the valid pixels

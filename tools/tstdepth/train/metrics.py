@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Validation metrics with the BTS / GLPDepth protocol of doc/evaluation.md: the prediction is
 upsampled (bilinear) to the ground truth, valid pixels are min_depth < gt < max_depth (strict)
 inside the protocol's crop, the prediction is clamped to [min_depth, max_depth], each image's

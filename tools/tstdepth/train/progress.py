@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Plain-text progress bar (no tqdm): redraws one line on a terminal, else prints a line every
 ``interval`` seconds and at the end, so logs stay readable."""
 

@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """Learning-rate schedule of the TST paper (§IV-A): "customised cosine annealing warm restarts"
 with T0 = 10, T_mult = 2, gamma = 0.5, lr 3e-4; "100 epochs and the scheduler for an additional
 100 epochs".

@@ -1,3 +1,4 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """The training loop: data, model, optimiser, schedule, validation, checkpoints, exports.
 
 ``Trainer(cfg)`` takes the namespace of tools/train.py (``config.default_config()`` gives the

@@ -44,7 +44,7 @@ Mat scaled16(const Mat& raw, double unitsPerMetre)
         const ushort* s = raw.ptr<ushort>(y);
         float* o = d.ptr<float>(y);
         for (int x = 0; x < raw.cols; x++)
-            o[x] = (float)(s[x] / unitsPerMetre);   // 0 stays 0 = invalid
+            o[x] = (float)(s[x] / unitsPerMetre);  // 0 stays 0 = invalid
     }
     return d;
 }
@@ -91,16 +91,20 @@ Mat readLittleEndianPgm(const std::string& path)
     };
     const long w = nextInt(), h = nextInt(), maxval = nextInt();
     if (magic != "P5" || w <= 0 || h <= 0 || maxval < 256 || maxval > 65535 || !f)
-        CV_Error(Error::StsParseError, "'" + path + "' is not a 16-bit binary PGM (P5, maxval > 255) as "
-                                       "NYU's raw depth frames are");
-    f.get();   // the single whitespace byte after maxval
+        CV_Error(Error::StsParseError, "'" + path +
+                                           "' is not a 16-bit binary PGM (P5, maxval > 255) as "
+                                           "NYU's raw depth frames are");
+    f.get();  // the single whitespace byte after maxval
     if (!f)
         CV_Error(Error::StsParseError, "'" + path + "': truncated PGM payload");
     // Check the declared size against the bytes the file holds before allocating it.
     const long long available = detail::bytesLeft(f);
-    if (w > INT_MAX || h > INT_MAX || (unsigned long long)w * (unsigned long long)h > (unsigned long long)available / 2)
-        CV_Error(Error::StsParseError, format("'%s': truncated PGM payload (%ld x %ld samples declared, %lld bytes "
-                                              "present)", path.c_str(), w, h, (long long)available));
+    if (w > INT_MAX || h > INT_MAX ||
+        (unsigned long long)w * (unsigned long long)h > (unsigned long long)available / 2)
+        CV_Error(Error::StsParseError,
+                 format("'%s': truncated PGM payload (%ld x %ld samples declared, %lld bytes "
+                        "present)",
+                        path.c_str(), w, h, (long long)available));
     Mat raw((int)h, (int)w, CV_16U);
     f.read((char*)raw.data, (std::streamsize)(raw.total() * 2));
     if ((size_t)f.gcount() != raw.total() * 2)
@@ -112,13 +116,15 @@ Mat readLittleEndianPgm(const std::string& path)
 Mat require16U(const Mat& raw, int encoding)
 {
     if (raw.type() != CV_16UC1)
-        CV_Error(Error::StsUnsupportedFormat, format(
-            "%s expects a single-channel 16-bit depth image, got type %s: check the depth encoding "
-            "(--depth-encoding) or the file", encodingName(encoding), typeToString(raw.type()).c_str()));
+        CV_Error(
+            Error::StsUnsupportedFormat,
+            format("%s expects a single-channel 16-bit depth image, got type %s: check the depth encoding "
+                   "(--depth-encoding) or the file",
+                   encodingName(encoding), typeToString(raw.type()).c_str()));
     return raw;
 }
 
-} // namespace
+}  // namespace
 
 Mat decodeDepth(InputArray _raw, int encoding)
 {
@@ -131,8 +137,7 @@ Mat decodeDepth(InputArray _raw, int encoding)
     case DEPTH_KITTI_PNG: return scaled16(require16U(raw, encoding), 256.0);
     case DEPTH_TUM: return scaled16(require16U(raw, encoding), 5000.0);
     case DEPTH_TENTH_MILLIMETRES: return scaled16(require16U(raw, encoding), 10000.0);
-    case DEPTH_SUN_RGBD:
-    {
+    case DEPTH_SUN_RGBD: {
         // SUN RGB-D stores the 13-bit-shifted value rotated by 3 bits.
         Mat r = require16U(raw, encoding).clone();
         for (int y = 0; y < r.rows; y++)
@@ -144,12 +149,11 @@ Mat decodeDepth(InputArray _raw, int encoding)
         return scaled16(r, 1000.0);
     }
     case DEPTH_NYU_RAW_DISPARITY: return nyuDisparityToMetres(require16U(raw, encoding));
-    case DEPTH_METRES:
-    {
+    case DEPTH_METRES: {
         if (raw.channels() != 1 || (raw.depth() != CV_32F && raw.depth() != CV_64F))
-            CV_Error(Error::StsUnsupportedFormat, format(
-                "DEPTH_METRES expects a single-channel float depth map, got type %s",
-                typeToString(raw.type()).c_str()));
+            CV_Error(Error::StsUnsupportedFormat,
+                     format("DEPTH_METRES expects a single-channel float depth map, got type %s",
+                            typeToString(raw.type()).c_str()));
         Mat d;
         raw.convertTo(d, CV_32F);
         for (int y = 0; y < d.rows; y++)
@@ -163,7 +167,8 @@ Mat decodeDepth(InputArray _raw, int encoding)
     }
     default:
         CV_Error(Error::StsBadArg, format("decodeDepth: encoding %s (%d) cannot decode an in-memory "
-                                          "image; name the file's encoding", encodingName(encoding), encoding));
+                                          "image; name the file's encoding",
+                                          encodingName(encoding), encoding));
     }
 }
 
@@ -172,8 +177,9 @@ Mat readDepth(const String& path, int encoding)
     detail::requireFile(path, "Depth file");
     const std::string ext = detail::lowerExtension(path);
     if (encoding == DEPTH_KITTI_VELODYNE || (encoding == DEPTH_AUTO && ext == ".bin"))
-        CV_Error(Error::StsBadArg, "'" + path + "' is a Velodyne scan: it needs the image size and "
-                                   "calibration, use readKittiVelodyneDepth() or readDepthSample()");
+        CV_Error(Error::StsBadArg, "'" + path +
+                                       "' is a Velodyne scan: it needs the image size and "
+                                       "calibration, use readKittiVelodyneDepth() or readDepthSample()");
     if (encoding == DEPTH_NYU_RAW_DISPARITY)
         return decodeDepth(readLittleEndianPgm(path), encoding);
 
@@ -183,8 +189,9 @@ Mat readDepth(const String& path, int encoding)
     else
         raw = imread(path, IMREAD_UNCHANGED | IMREAD_ANYDEPTH);
     if (raw.empty())
-        CV_Error(Error::StsError, "Cannot decode depth file '" + path + "' (not an image OpenCV can "
-                                  "read, or a corrupt file)");
+        CV_Error(Error::StsError, "Cannot decode depth file '" + path +
+                                      "' (not an image OpenCV can "
+                                      "read, or a corrupt file)");
     if (encoding == DEPTH_AUTO)
     {
         if (raw.channels() == 1 && (raw.depth() == CV_32F || raw.depth() == CV_64F))
@@ -192,10 +199,10 @@ Mat readDepth(const String& path, int encoding)
         else if (raw.type() == CV_16UC1)
             encoding = DEPTH_MILLIMETRES;
         else
-            CV_Error(Error::StsUnsupportedFormat, format(
-                "Depth file '%s' has type %s: DEPTH_AUTO reads 16-bit single-channel images as "
-                "millimetres and float maps as metres; an 8-bit or colour image is not depth",
-                path.c_str(), typeToString(raw.type()).c_str()));
+            CV_Error(Error::StsUnsupportedFormat,
+                     format("Depth file '%s' has type %s: DEPTH_AUTO reads 16-bit single-channel images as "
+                            "millimetres and float maps as metres; an 8-bit or colour image is not depth",
+                            path.c_str(), typeToString(raw.type()).c_str()));
     }
     try
     {
@@ -219,8 +226,8 @@ Mat readColorImage(const String& path)
             rgb.convertTo(rgb, CV_8U, 255.0);
         if (rgb.type() != CV_8UC3)
             CV_Error(Error::StsUnsupportedFormat, format("Image '%s': a .npy image must be h x w x 3 "
-                                                         "RGB, uint8 or float in [0, 1]; got %s", path.c_str(),
-                                                         typeToString(rgb.type()).c_str()));
+                                                         "RGB, uint8 or float in [0, 1]; got %s",
+                                                         path.c_str(), typeToString(rgb.type()).c_str()));
         cvtColor(rgb, img, COLOR_RGB2BGR);
         return img;
     }
@@ -230,4 +237,4 @@ Mat readColorImage(const String& path)
     return img;
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

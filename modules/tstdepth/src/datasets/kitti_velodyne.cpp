@@ -18,7 +18,7 @@ namespace cv { namespace tstdepth {
 
 namespace {
 
-typedef std::map<std::string, std::vector<double> > CalibEntries;
+typedef std::map<std::string, std::vector<double>> CalibEntries;
 
 // "KEY: v v v ..." lines; lines whose values are not all numbers (calib_time) are skipped.
 CalibEntries readCalibFile(const std::string& path)
@@ -62,17 +62,18 @@ Mat entryAsMat(const CalibEntries& e, const std::string& key, int rows, int cols
                                               path.c_str(), rows * cols, key.c_str()));
     for (double v : it->second)
         if (!std::isfinite(v))
-            CV_Error(Error::StsParseError, format("KITTI calibration '%s': '%s' holds a NaN or Inf",
-                                                  path.c_str(), key.c_str()));
+            CV_Error(Error::StsParseError,
+                     format("KITTI calibration '%s': '%s' holds a NaN or Inf", path.c_str(), key.c_str()));
     return Mat(rows, cols, CV_64F, (void*)it->second.data()).clone();
 }
 
-} // namespace
+}  // namespace
 
 KittiCalibration readKittiCalibration(const String& path, int camera)
 {
     if (camera != 2 && camera != 3)
-        CV_Error(Error::StsOutOfRange, format("KITTI camera must be 2 (image_02) or 3 (image_03), got %d", camera));
+        CV_Error(Error::StsOutOfRange,
+                 format("KITTI camera must be 2 (image_02) or 3 (image_03), got %d", camera));
     KittiCalibration c;
     if (detail::directoryExists(path))
     {
@@ -104,7 +105,8 @@ Mat readVelodyneScan(const String& path)
     const std::streamoff bytes = f.tellg();
     if (bytes <= 0 || bytes % 16 || bytes / 16 > INT_MAX)
         CV_Error(Error::StsParseError, format("'%s' is %lld bytes, not a whole number of (x, y, z, "
-                                              "reflectance) float32 points", path.c_str(), (long long)bytes));
+                                              "reflectance) float32 points",
+                                              path.c_str(), (long long)bytes));
     Mat pts((int)(bytes / 16), 4, CV_32F);
     f.seekg(0);
     f.read((char*)pts.data, bytes);
@@ -129,7 +131,7 @@ void projectVelodyne(InputArray _points, const KittiCalibration& calib, Size ima
     Mat R4 = Mat::eye(4, 4, CV_64F), T4 = Mat::eye(4, 4, CV_64F);
     R.copyTo(R4(Rect(0, 0, 3, 3)));
     T.copyTo(T4(Rect(0, 0, 4, 3)));
-    const Mat M = P * R4 * T4;   // 3x4: Velodyne -> homogeneous pixel
+    const Mat M = P * R4 * T4;  // 3x4: Velodyne -> homogeneous pixel
     const double* m = M.ptr<double>();
     Mat pts;
     points.convertTo(pts, CV_64F);
@@ -140,7 +142,7 @@ void projectVelodyne(InputArray _points, const KittiCalibration& calib, Size ima
     for (int i = 0; i < pts.rows; i++)
     {
         const double* p = pts.ptr<double>(i);
-        if (p[0] < 0)   // behind the scanner: never in the front cameras' view
+        if (p[0] < 0)  // behind the scanner: never in the front cameras' view
             continue;
         const double u = m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + m[3];
         const double v = m[4] * p[0] + m[5] * p[1] + m[6] * p[2] + m[7];
@@ -161,7 +163,8 @@ void projectVelodyne(InputArray _points, const KittiCalibration& calib, Size ima
         const double* s = depthD.ptr<double>(y);
         float* o = depth.ptr<float>(y);
         for (int x = 0; x < depth.cols; x++)
-            o[x] = (std::isnan(s[x]) || s[x] < 0 || s[x] > FLT_MAX) ? 0.f : (float)s[x];  // no float: no point
+            o[x] =
+                (std::isnan(s[x]) || s[x] < 0 || s[x] > FLT_MAX) ? 0.f : (float)s[x];  // no float: no point
     }
 }
 
@@ -172,4 +175,4 @@ Mat readKittiVelodyneDepth(const String& binPath, const String& calibPath, Size 
     return depth;
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

@@ -17,8 +17,8 @@ namespace {
 std::string findKittiCalibration(const std::string& binPath)
 {
     const std::string scanDir = detail::parentPath(binPath);
-    const std::string objectCalib = detail::joinPath(detail::parentPath(scanDir),
-                                                     "calib/" + detail::fileStem(binPath) + ".txt");
+    const std::string objectCalib =
+        detail::joinPath(detail::parentPath(scanDir), "calib/" + detail::fileStem(binPath) + ".txt");
     if (detail::fileExists(objectCalib))
         return objectCalib;
     std::string dir = scanDir;
@@ -32,17 +32,22 @@ std::string findKittiCalibration(const std::string& binPath)
         dir = parent;
     }
     CV_Error(Error::StsObjectNotFound, "No KITTI calibration for Velodyne scan '" + binPath +
-             "': expected '" + objectCalib + "' (object layout) or calib_cam_to_cam.txt + "
-             "calib_velo_to_cam.txt in a folder above the scan (raw layout)");
+                                           "': expected '" + objectCalib +
+                                           "' (object layout) or calib_cam_to_cam.txt + "
+                                           "calib_velo_to_cam.txt in a folder above the scan (raw layout)");
 }
 
 class ListDataset CV_FINAL : public DepthDataset
 {
 public:
-    struct Entry { std::string image, depth, name; };
+    struct Entry
+    {
+        std::string image, depth, name;
+    };
 
     ListDataset(std::vector<Entry> entries, int encoding, int skipped)
-        : entries_(std::move(entries)), encoding_(encoding), skipped_(skipped) {}
+        : entries_(std::move(entries)), encoding_(encoding), skipped_(skipped)
+    {}
 
     int size() const CV_OVERRIDE { return (int)entries_.size(); }
     int skipped() const CV_OVERRIDE { return skipped_; }
@@ -74,7 +79,7 @@ private:
     int skipped_;
 };
 
-} // namespace
+}  // namespace
 
 DepthDataset::~DepthDataset() {}
 
@@ -135,7 +140,8 @@ Ptr<DepthDataset> DepthDataset::createFromList(const String& listPath, int encod
     {
         // Report every missing file at once: a list usually breaks for one reason (wrong root).
         std::string msg = format("%d file(s) of the dataset list do not exist (paths are relative to "
-                                 "the list's folder '%s'):", (int)missing.size(), root.c_str());
+                                 "the list's folder '%s'):",
+                                 (int)missing.size(), root.c_str());
         for (size_t i = 0; i < missing.size() && i < 10; i++)
             msg += "\n  " + missing[i];
         if (missing.size() > 10)
@@ -143,9 +149,10 @@ Ptr<DepthDataset> DepthDataset::createFromList(const String& listPath, int encod
         CV_Error(Error::StsObjectNotFound, msg);
     }
     if (entries.empty())
-        CV_Error(Error::StsBadArg, "Dataset list '" + listPath + "' has no 'image_path depth_path' line "
-                                   "with ground truth");
+        CV_Error(Error::StsBadArg, "Dataset list '" + listPath +
+                                       "' has no 'image_path depth_path' line "
+                                       "with ground truth");
     return makePtr<ListDataset>(std::move(entries), encoding, skipped);
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

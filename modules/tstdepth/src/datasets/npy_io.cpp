@@ -68,15 +68,23 @@ int parseDimension(const std::string& item, const std::string& shapeText, const 
 int depthFromDescr(const std::string& d, const std::string& path)
 {
     // Byte-order free (1-byte) or little-endian only: this library runs on little-endian hosts.
-    if (d == "'|u1'" || d == "'<u1'") return CV_8U;
-    if (d == "'|i1'" || d == "'<i1'") return CV_8S;
-    if (d == "'<u2'") return CV_16U;
-    if (d == "'<i2'") return CV_16S;
-    if (d == "'<i4'") return CV_32S;
-    if (d == "'<f4'") return CV_32F;
-    if (d == "'<f8'") return CV_64F;
-    npyError(path, "dtype " + d + " is not supported (use uint8, int8, uint16, int16, int32, "
-                   "float32 or float64, little-endian)");
+    if (d == "'|u1'" || d == "'<u1'")
+        return CV_8U;
+    if (d == "'|i1'" || d == "'<i1'")
+        return CV_8S;
+    if (d == "'<u2'")
+        return CV_16U;
+    if (d == "'<i2'")
+        return CV_16S;
+    if (d == "'<i4'")
+        return CV_32S;
+    if (d == "'<f4'")
+        return CV_32F;
+    if (d == "'<f8'")
+        return CV_64F;
+    npyError(path, "dtype " + d +
+                       " is not supported (use uint8, int8, uint16, int16, int32, "
+                       "float32 or float64, little-endian)");
 }
 
 const char* descrFromDepth(int depth)
@@ -94,7 +102,7 @@ const char* descrFromDepth(int depth)
     }
 }
 
-} // namespace
+}  // namespace
 
 namespace {
 
@@ -137,7 +145,8 @@ void openNpy(const String& path, NpyFile& npy)
     // NumPy writes headers of a few hundred bytes; a larger length is a corrupt file, not a
     // reason to allocate gigabytes.
     if (headerLen > kMaxHeaderBytes)
-        npyError(path, format("header length %u is implausible (NumPy writes < %u bytes)", headerLen, kMaxHeaderBytes));
+        npyError(path, format("header length %u is implausible (NumPy writes < %u bytes)", headerLen,
+                              kMaxHeaderBytes));
     std::string header(headerLen, '\0');
     f.read(&header[0], headerLen);
     if (!f)
@@ -171,17 +180,19 @@ Mat readNpyPayload(NpyFile& npy, const String& path, const std::vector<int>& siz
     {
         elements *= (uint64_t)s;
         if (elements > (uint64_t)available / elemBytes)
-            npyError(path, format("payload is %lld bytes, shape %s needs more", available, npy.shapeText.c_str()));
+            npyError(path,
+                     format("payload is %lld bytes, shape %s needs more", available, npy.shapeText.c_str()));
     }
     Mat m((int)sizes.size(), sizes.data(), type);
     const size_t bytes = m.total() * m.elemSize();
     npy.f.read((char*)m.data, (std::streamsize)bytes);
     if ((size_t)npy.f.gcount() != bytes)
-        npyError(path, format("payload is %lld bytes, the shape needs %zu", (long long)npy.f.gcount(), bytes));
+        npyError(path,
+                 format("payload is %lld bytes, the shape needs %zu", (long long)npy.f.gcount(), bytes));
     return m;
 }
 
-} // namespace
+}  // namespace
 
 Mat loadNpy(const String& path)
 {
@@ -199,8 +210,9 @@ Mat loadNpy(const String& path)
     else if (shape.size() == 3 && shape[2] >= 1 && shape[2] <= 4)
         rows = shape[0], cols = shape[1], cn = shape[2];
     else if (!shape.empty())
-        npyError(path, "shape " + npy.shapeText + " is not supported (1-D, 2-D, H x W x C with C <= 4, or "
-                       "those with leading dimensions of size 1; loadNpyBlob() reads any shape)");
+        npyError(path, "shape " + npy.shapeText +
+                           " is not supported (1-D, 2-D, H x W x C with C <= 4, or "
+                           "those with leading dimensions of size 1; loadNpyBlob() reads any shape)");
     return readNpyPayload(npy, path, {rows, cols}, CV_MAKETYPE(npy.depth, cn));
 }
 
@@ -214,7 +226,8 @@ Mat loadNpyBlob(const String& path)
     else if (sizes.size() == 1)
         sizes.push_back(1);  // (n,) as an n x 1 column, as loadNpy() reads it
     if (sizes.size() > kMaxDims)
-        npyError(path, format("shape %s has more than %d dimensions (cv::Mat's limit)", npy.shapeText.c_str(), (int)kMaxDims));
+        npyError(path, format("shape %s has more than %d dimensions (cv::Mat's limit)", npy.shapeText.c_str(),
+                              (int)kMaxDims));
     return readNpyPayload(npy, path, sizes, npy.depth);
 }
 
@@ -224,9 +237,9 @@ void saveNpy(const String& path, InputArray _m)
     CV_Assert(m.dims == 2);
     if (!m.isContinuous())
         m = m.clone();
-    std::string header = format("{'descr': '%s', 'fortran_order': False, 'shape': (%d, %d%s), }",
-                                descrFromDepth(m.depth()), m.rows, m.cols,
-                                m.channels() > 1 ? format(", %d", m.channels()).c_str() : "");
+    std::string header =
+        format("{'descr': '%s', 'fortran_order': False, 'shape': (%d, %d%s), }", descrFromDepth(m.depth()),
+               m.rows, m.cols, m.channels() > 1 ? format(", %d", m.channels()).c_str() : "");
     // Pad so that the payload starts on a 64-byte boundary, as NumPy does.
     const size_t total = 10 + header.size() + 1;
     header.append((64 - total % 64) % 64, ' ');
@@ -243,4 +256,4 @@ void saveNpy(const String& path, InputArray _m)
         CV_Error(Error::StsError, "saveNpy: writing '" + path + "' failed");
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

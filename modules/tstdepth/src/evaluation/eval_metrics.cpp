@@ -34,7 +34,7 @@ double medianOf(std::vector<double> v)
     return 0.5 * (lower + upper);
 }
 
-} // namespace
+}  // namespace
 
 DepthMetrics evaluateDepth(InputArray _pred, InputArray _gt, EvalProtocol protocol, InputArray mask,
                            bool medianScaling)
@@ -45,14 +45,15 @@ DepthMetrics evaluateDepth(InputArray _pred, InputArray _gt, EvalProtocol protoc
         CV_Error(Error::StsBadArg, "Predicted depth must be a non-empty 2-D CV_32FC1 or CV_64FC1 map "
                                    "in metres");
     Mat valid;
-    getEvalMask(gtIn, protocol, valid, mask);   // also checks gt and mask
+    getEvalMask(gtIn, protocol, valid, mask);  // also checks gt and mask
     const int n = countNonZero(valid);
     if (n == 0)
-        CV_Error(Error::StsBadArg, format(
-            "No valid ground-truth pixel to evaluate (%dx%d HxW, protocol %d): the ground truth is "
-            "all zero / out of the protocol's range inside its crop, or the mask removes everything; "
-            "check the depth file's encoding (scale) and the --dataset choice",
-            gtIn.rows, gtIn.cols, (int)protocol));
+        CV_Error(
+            Error::StsBadArg,
+            format("No valid ground-truth pixel to evaluate (%dx%d HxW, protocol %d): the ground truth is "
+                   "all zero / out of the protocol's range inside its crop, or the mask removes everything; "
+                   "check the depth file's encoding (scale) and the --dataset choice",
+                   gtIn.rows, gtIn.cols, (int)protocol));
 
     Mat pred = toDouble(predIn);
     if (pred.size() != gtIn.size())
@@ -101,7 +102,8 @@ DepthMetrics evaluateDepth(InputArray _pred, InputArray _gt, EvalProtocol protoc
         const double mp = medianOf(finitePred);
         if (!(mp > 0))
             CV_Error(Error::StsBadArg, format("Median scaling: the prediction's median over the valid "
-                                              "pixels is %g; it must be positive", mp));
+                                              "pixels is %g; it must be positive",
+                                              mp));
         m.scale = medianOf(g) / mp;
         for (double& v : d)
             v *= m.scale;
@@ -112,7 +114,7 @@ DepthMetrics evaluateDepth(InputArray _pred, InputArray _gt, EvalProtocol protoc
         if (std::isnan(v))
             v = minDepth;
         v = std::min(std::max(v, minDepth), maxDepth);
-        if (std::isinf(v))   // only +inf with EVAL_NONE, which has no cap: no finite metric exists
+        if (std::isinf(v))  // only +inf with EVAL_NONE, which has no cap: no finite metric exists
             CV_Error(Error::StsBadArg, "The prediction is +inf on a valid pixel and EVAL_NONE has no "
                                        "depth cap to clamp it to; fix the prediction or use a protocol");
     }
@@ -150,4 +152,4 @@ DepthMetrics evaluateDepth(InputArray _pred, InputArray _gt, EvalProtocol protoc
     return m;
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

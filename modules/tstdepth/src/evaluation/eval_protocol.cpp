@@ -30,10 +30,11 @@ void checkProtocol(EvalProtocol protocol)
     if (protocol != EVAL_NONE && protocol != EVAL_NYU && protocol != EVAL_KITTI_GARG &&
         protocol != EVAL_KITTI_EIGEN)
         CV_Error(Error::StsOutOfRange, format("Unknown EvalProtocol %d: use EVAL_NONE, EVAL_NYU, "
-                                              "EVAL_KITTI_GARG or EVAL_KITTI_EIGEN", (int)protocol));
+                                              "EVAL_KITTI_GARG or EVAL_KITTI_EIGEN",
+                                              (int)protocol));
 }
 
-} // namespace
+}  // namespace
 
 Rect getEvalCrop(EvalProtocol protocol, Size gtSize)
 {
@@ -45,17 +46,16 @@ Rect getEvalCrop(EvalProtocol protocol, Size gtSize)
         // BTS: eval_mask[45:471, 41:601] on the 480x640 ground truth. The crop removes the white
         // border that the NYU toolbox's projection leaves; it means nothing at other sizes.
         if (gtSize != Size(640, 480))
-            CV_Error(Error::StsBadSize, format(
-                "EVAL_NYU's Eigen crop is defined on the 480x640 NYU ground truth, got %dx%d (HxW): "
-                "evaluate at the ground truth's full resolution (predictions are upsampled to it), "
-                "or use EVAL_NONE for resized / pre-cropped frames", gtSize.height, gtSize.width));
+            CV_Error(
+                Error::StsBadSize,
+                format("EVAL_NYU's Eigen crop is defined on the 480x640 NYU ground truth, got %dx%d (HxW): "
+                       "evaluate at the ground truth's full resolution (predictions are upsampled to it), "
+                       "or use EVAL_NONE for resized / pre-cropped frames",
+                       gtSize.height, gtSize.width));
         return Rect(41, 45, 600 - 41 + 1, 470 - 45 + 1);
-    case EVAL_KITTI_GARG:
-        return fractionalCrop(gtSize, 0.40810811, 0.99189189, 0.03594771, 0.96405229);
-    case EVAL_KITTI_EIGEN:
-        return fractionalCrop(gtSize, 0.3324324, 0.91351351, 0.0359477, 0.96405229);
-    default:
-        return Rect(Point(0, 0), gtSize);
+    case EVAL_KITTI_GARG: return fractionalCrop(gtSize, 0.40810811, 0.99189189, 0.03594771, 0.96405229);
+    case EVAL_KITTI_EIGEN: return fractionalCrop(gtSize, 0.3324324, 0.91351351, 0.0359477, 0.96405229);
+    default: return Rect(Point(0, 0), gtSize);
     }
 }
 
@@ -75,8 +75,7 @@ void getEvalDepthRange(EvalProtocol protocol, double& minDepth, double& maxDepth
 void getEvalMask(InputArray _gt, EvalProtocol protocol, OutputArray _valid, InputArray _mask)
 {
     const Mat gt = _gt.getMat();
-    if (gt.empty() || gt.channels() != 1 || (gt.depth() != CV_32F && gt.depth() != CV_64F) ||
-        gt.dims != 2)
+    if (gt.empty() || gt.channels() != 1 || (gt.depth() != CV_32F && gt.depth() != CV_64F) || gt.dims != 2)
         CV_Error(Error::StsBadArg, "Ground-truth depth must be a non-empty 2-D CV_32FC1 or CV_64FC1 "
                                    "map in metres (convert 16-bit depth with the dataset's scale first)");
     Mat mask;
@@ -85,7 +84,8 @@ void getEvalMask(InputArray _gt, EvalProtocol protocol, OutputArray _valid, Inpu
         mask = _mask.getMat();
         if (mask.type() != CV_8UC1 || mask.size() != gt.size())
             CV_Error(Error::StsBadArg, format("The evaluation mask must be CV_8UC1 of the ground "
-                                              "truth's size %dx%d (HxW)", gt.rows, gt.cols));
+                                              "truth's size %dx%d (HxW)",
+                                              gt.rows, gt.cols));
     }
     const Rect crop = getEvalCrop(protocol, gt.size());
     double minDepth = 0, maxDepth = 0;
@@ -108,4 +108,4 @@ void getEvalMask(InputArray _gt, EvalProtocol protocol, OutputArray _valid, Inpu
     }
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

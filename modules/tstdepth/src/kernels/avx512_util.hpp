@@ -19,7 +19,10 @@ inline __mmask16 lanesInside(int x, int width)
 }
 
 //! The first n lanes (none for n <= 0, all for n >= 16).
-inline __mmask16 firstLanes(int n) { return lanesInside(0, n); }
+inline __mmask16 firstLanes(int n)
+{
+    return lanesInside(0, n);
+}
 
 //! `act` applied to 16 floats (ReLU: max(v, 0); ReLU6: min(max(v, 0), 6)).
 inline __m512 activate(__m512 v, Activation act)
@@ -31,6 +34,6 @@ inline __m512 activate(__m512 v, Activation act)
     return v;
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #endif

@@ -37,4 +37,4 @@ std::vector<uint32_t> packBf16Pairs(const float* W, int rows, int K)
     return packed;
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels

@@ -19,6 +19,6 @@ float bf16ToFloat(uint16_t v);
  *  element of an odd K zero. */
 std::vector<uint32_t> packBf16Pairs(const float* W, int rows, int K);
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #endif

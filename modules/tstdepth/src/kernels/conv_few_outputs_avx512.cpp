@@ -4,10 +4,10 @@
 // the head's 64 -> 1 3x3 at 1/4 resolution and the fusions' 32 -> 2. As a GEMM these are
 // matrix-vector products bound by memory: im2col writes a buffer k*k times the input, and the
 // implicit GEMM that replaced it (perf/NOTES.md change 6) still copied the input once into
-// zero-padded planes (5 MB for the head at 480x640: most of the 64 -> 1 conv's 0.75 ms). Here
-// each block of output positions keeps its accumulators in registers over all input channels
-// and taps and reads the input rows where they are (image edges by load masks). Accumulating a
-// band of rows in memory channel by channel instead was 2x slower (0.87 ms).
+// zero-padded planes, most of the head's time. Here each block of output positions keeps its
+// accumulators in registers over all input channels and taps and reads the input rows where they
+// are (image edges by load masks). Accumulating a band of rows in memory channel by channel
+// instead was slower (perf/NOTES.md, "Measurements behind code choices").
 // Compiled with AVX-512 like gemm_avx512.cpp, chosen at run time (conv_gemm.cpp).
 #include "cpu_dispatch.hpp"
 
@@ -29,7 +29,7 @@ constexpr int kMaxK = 7;
 
 // Output rows [y0, y1) of all CO channels in blocks of 16 NV positions whose accumulators stay
 // in registers over all input channels and taps.
-template<int CO, int NV>
+template <int CO, int NV>
 void convRowBlocks(const float* const* planes, int cin, int height, int width, int k, const float* W,
                    const float* bias, float* out, Activation act, int y0, int y1)
 {
@@ -85,9 +85,9 @@ void convRowBlocks(const float* const* planes, int cin, int height, int width, i
         }
 }
 
-// 8 vectors for one output channel, 4 for more: >= 8 independent FMA chains either way (measured
-// for 64 -> 1 at 120x160: 2 vectors 0.42 ms, 4: 0.39-0.82, 8: 0.43-0.45; the machine is noisy).
-template<int CO>
+// 8 vectors for one output channel, 4 for more: >= 8 independent FMA chains either way (the
+// vector counts compared: perf/NOTES.md, "Measurements behind code choices").
+template <int CO>
 void convRows(const float* const* planes, int cin, int height, int width, int k, const float* W,
               const float* bias, float* out, Activation act, int y0, int y1)
 {
@@ -96,38 +96,43 @@ void convRows(const float* const* planes, int cin, int height, int width, int k,
 
 using ConvRowsFn = void (*)(const float* const*, int, int, int, int, const float*, const float*, float*,
                             Activation, int, int);
-const ConvRowsFn kConvRows[8] = { nullptr, convRows<1>, convRows<2>, convRows<3>, convRows<4>,
-                                  convRows<5>, convRows<6>, convRows<7> };
+const ConvRowsFn kConvRows[8] = {nullptr,     convRows<1>, convRows<2>, convRows<3>,
+                                 convRows<4>, convRows<5>, convRows<6>, convRows<7>};
 
-} // namespace
+}  // namespace
 
 bool convFewOutputsAvx512Applies(int k, int stride, int cout)
 {
     return stride == 1 && k <= kMaxK && cout >= 1 && cout < 8;
 }
 
-void convFewOutputsAvx512(const float* const* planes, int cin, int height, int width, int k,
-                          const float* W, const float* bias, int cout, float* out, Activation act)
+void convFewOutputsAvx512(const float* const* planes, int cin, int height, int width, int k, const float* W,
+                          const float* bias, int cout, float* out, Activation act)
 {
     CV_Assert(convFewOutputsAvx512Applies(k, 1, cout) && k % 2 == 1);
     const ConvRowsFn rows = kConvRows[cout];
     // Bands of rows, several per thread (the rows cost the same, but the threads do not run alike).
     const double work = (double)cout * cin * k * k * height * width;
     const int bands = work < 2e6 ? 1 : std::min(height, 4 * getNumThreads());
-    parallelFor(Range(0, bands), [&](const Range& r)
-    {
-        const int y0 = (int)((int64)height * r.start / bands), y1 = (int)((int64)height * r.end / bands);
-        rows(planes, cin, height, width, k, W, bias, out, act, y0, y1);
-    }, bands);
+    parallelFor(
+        Range(0, bands),
+        [&](const Range& r) {
+            const int y0 = (int)((int64)height * r.start / bands), y1 = (int)((int64)height * r.end / bands);
+            rows(planes, cin, height, width, k, W, bias, out, act, y0, y1);
+        },
+        bands);
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #else
 
 namespace cv { namespace tstdepth { namespace kernels {
 
-bool convFewOutputsAvx512Applies(int, int, int) { return false; }
+bool convFewOutputsAvx512Applies(int, int, int)
+{
+    return false;
+}
 
 void convFewOutputsAvx512(const float* const*, int, int, int, int, const float*, const float*, int, float*,
                           Activation)
@@ -135,6 +140,6 @@ void convFewOutputsAvx512(const float* const*, int, int, int, int, const float*,
     CV_Error(Error::StsInternal, "convFewOutputsAvx512: this build has no AVX-512 kernels");
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #endif

@@ -28,8 +28,8 @@ static void copyEven(const float* s, float* d, int n)
     {
         const __m256 a = _mm256_loadu_ps(s + 2 * x), b = _mm256_loadu_ps(s + 2 * x + 8);
         const __m256 evens = _mm256_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));  // a0 a2 b0 b2 | a4 a6 b4 b6
-        _mm256_storeu_ps(d + x, _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(evens),
-                                                                       _MM_SHUFFLE(3, 1, 2, 0))));
+        _mm256_storeu_ps(d + x, _mm256_castpd_ps(
+                                    _mm256_permute4x64_pd(_mm256_castps_pd(evens), _MM_SHUFFLE(3, 1, 2, 0))));
     }
 #endif
     for (; x < n; x++)
@@ -38,8 +38,8 @@ static void copyEven(const float* s, float* d, int n)
 
 // Unfolds output rows [y0, y1) into col: row (c*k + ky)*k + kx, column (y - y0)*outW + x holds
 // input(c, y*stride + ky - p, x*stride + kx - p), 0 outside the image.
-static void im2colRows(const float* const* planes, int cin, int height, int width, int k, int stride,
-                       int y0, int y1, int outW, float* col)
+static void im2colRows(const float* const* planes, int cin, int height, int width, int k, int stride, int y0,
+                       int y1, int outW, float* col)
 {
     const int p = k / 2, cols = (y1 - y0) * outW;
     for (int c = 0; c < cin; c++)
@@ -81,7 +81,8 @@ void convKxK(const float* const* planes, int cin, int height, int width, int k, 
     // reads the input in place (perf/NOTES.md change 13; before, an implicit GEMM over a padded
     // copy, change 6). With a full 8-row block im2col's aligned, contiguous panel is faster.
     if (useAvx512Kernels() && convFewOutputsAvx512Applies(k, stride, cout))
-        return convFewOutputsAvx512(planes, cin, height, width, k, W.f32, bias, cout, out, act);  // float32 only
+        return convFewOutputsAvx512(planes, cin, height, width, k, W.f32, bias, cout, out,
+                                    act);  // float32 only
     const int outH = convOutputExtent(height, k, stride), outW = convOutputExtent(width, k, stride);
     const int K = cin * k * k;
     const size_t outPlane = (size_t)outH * outW;
@@ -89,16 +90,15 @@ void convKxK(const float* const* planes, int cin, int height, int width, int k, 
     const int budgetCols = std::max(outW, (int)((512 << 10) / (sizeof(float) * K)));
     const int rowsPerTile = std::max(1, std::min(outH, std::max((256 + outW - 1) / outW, budgetCols / outW)));
     const int tiles = (outH + rowsPerTile - 1) / rowsPerTile;
-    auto run = [&](const Range& r)
-    {
+    auto run = [&](const Range& r) {
         float* col = threadScratch(ScratchSlot::ConvTile, (size_t)K * rowsPerTile * outW);
         for (int t = r.start; t < r.end; t++)
         {
             const int y0 = t * rowsPerTile, y1 = std::min(outH, y0 + rowsPerTile);
             const int cols = (y1 - y0) * outW;
             im2colRows(planes, cin, height, width, k, stride, y0, y1, outW, col);
-            pointwiseConvBlock(W, bias, col, cols, nullptr, 0, out + (size_t)y0 * outW,
-                               outPlane, cout, K, cols, act);
+            pointwiseConvBlock(W, bias, col, cols, nullptr, 0, out + (size_t)y0 * outW, outPlane, cout, K,
+                               cols, act);
         }
     };
     if ((double)cout * K * outPlane < 2e6 || tiles < 2)
@@ -107,4 +107,4 @@ void convKxK(const float* const* planes, int cin, int height, int width, int k, 
         parallelFor(Range(0, tiles), run, tiles);
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels

@@ -21,6 +21,6 @@ void convKxK(const float* const* planes, int cin, int height, int width, int k, 
              const GemmWeights& W, const float* bias, int cout, float* out, Activation act,
              const float* winograd = nullptr);
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #endif

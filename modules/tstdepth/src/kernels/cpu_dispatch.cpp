@@ -7,8 +7,7 @@ namespace cv { namespace tstdepth { namespace kernels {
 
 bool useAvx512Kernels()
 {
-    static const bool use = []
-    {
+    static const bool use = [] {
         const char* off = std::getenv("TSTDEPTH_DISABLE_AVX512");
         if ((off && *off && *off != '0') || !avx512KernelsBuilt())
             return false;
@@ -25,8 +24,7 @@ bool useAvx512Kernels()
 
 bool useBf16Kernels()
 {
-    static const bool use = []
-    {
+    static const bool use = [] {
         if (!useAvx512Kernels() || !bf16KernelsBuilt())
             return false;
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
@@ -38,4 +36,4 @@ bool useBf16Kernels()
     return use;
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels

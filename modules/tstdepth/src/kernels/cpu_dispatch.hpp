@@ -31,9 +31,9 @@ bool avx512KernelsBuilt();
 
 //! pointwiseConvBlock (pointwise_conv.hpp) with AVX-512, epilogue included; call only when
 //! useAvx512Kernels().
-void gemmAvx512(const float* W, const float* in, size_t inStride, float* out, size_t outStride,
-                int cout, int cin, int columns, const float* bias, const float* residual,
-                size_t residualStride, Activation act);
+void gemmAvx512(const float* W, const float* in, size_t inStride, float* out, size_t outStride, int cout,
+                int cin, int columns, const float* bias, const float* residual, size_t residualStride,
+                Activation act);
 
 //! Whether convFewOutputsAvx512 takes this convolution: stride 1, k <= 7, 1 <= cout < 8.
 bool convFewOutputsAvx512Applies(int k, int stride, int cout);
@@ -41,17 +41,17 @@ bool convFewOutputsAvx512Applies(int k, int stride, int cout);
 /** convKxK (conv_gemm.hpp) for few output channels, directly on the input planes (no im2col, no
  *  padded copy; conv_few_outputs_avx512.cpp). AVX-512; only when useAvx512Kernels() and
  *  convFewOutputsAvx512Applies(). */
-void convFewOutputsAvx512(const float* const* planes, int cin, int height, int width, int k,
-                          const float* W, const float* bias, int cout, float* out, Activation act);
+void convFewOutputsAvx512(const float* const* planes, int cin, int height, int width, int k, const float* W,
+                          const float* bias, int cout, float* out, Activation act);
 
 /** depthwiseConvRows (depthwise_conv.hpp) with AVX-512 (16-float vectors, 8-float ones for rows
  *  under 16 outputs); call only when
  *  useAvx512Kernels(). `step` is the padded row length depthwise_conv.cpp computes. */
-void depthwiseConvRowsAvx512(const float* src, size_t srcChannelStride, int srcRow0, int height,
-                             int width, const float* W, const float* bias, int k, int stride,
-                             int channels, int y0, int y1, float* dst, size_t dstChannelStride,
-                             Activation act, float* scratch, int step);
+void depthwiseConvRowsAvx512(const float* src, size_t srcChannelStride, int srcRow0, int height, int width,
+                             const float* W, const float* bias, int k, int stride, int channels, int y0,
+                             int y1, float* dst, size_t dstChannelStride, Activation act, float* scratch,
+                             int step);
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #endif

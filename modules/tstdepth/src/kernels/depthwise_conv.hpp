@@ -11,11 +11,14 @@ namespace cv { namespace tstdepth { namespace kernels {
 /** Depthwise 3x3 convolution, stride 1, zero padding 1, with bias, optionally followed by ReLU6,
  *  over `channels` planes of height x width. W: channels x 9 (row-major 3x3 per channel).
  *  depthwiseConvRows over whole planes, channels spread over parallelFor (thread_pool.hpp). */
-void depthwiseConv3x3(const float* in, const float* W, const float* bias, float* out,
-                      int channels, int height, int width, bool relu6);
+void depthwiseConv3x3(const float* in, const float* W, const float* bias, float* out, int channels,
+                      int height, int width, bool relu6);
 
 //! Output extent of a k x k convolution with zero padding k/2 and the given stride (k odd).
-inline int convOutputExtent(int extent, int k, int stride) { return (extent + 2 * (k / 2) - k) / stride + 1; }
+inline int convOutputExtent(int extent, int k, int stride)
+{
+    return (extent + 2 * (k / 2) - k) / stride + 1;
+}
 
 /** Depthwise k x k convolution (k odd, zero padding k/2, stride 1 or 2) + bias + activation, for
  *  output rows [y0, y1) of `channels` planes of an image of height x width; single-threaded.
@@ -25,13 +28,12 @@ inline int convOutputExtent(int extent, int k, int stride) { return (extent + 2 
  *  outW = convOutputExtent(width, k, stride). W: channels x k*k row-major; bias may be null.
  *  `scratch` holds at least depthwiseScratchSize(...) floats. */
 void depthwiseConvRows(const float* src, size_t srcChannelStride, int srcRow0, int height, int width,
-                       const float* W, const float* bias, int k, int stride, int channels,
-                       int y0, int y1, float* dst, size_t dstChannelStride, Activation act,
-                       float* scratch);
+                       const float* W, const float* bias, int k, int stride, int channels, int y0, int y1,
+                       float* dst, size_t dstChannelStride, Activation act, float* scratch);
 
 //! Floats of scratch depthwiseConvRows needs for output rows [y0, y1).
 size_t depthwiseScratchSize(int width, int k, int stride, int y0, int y1);
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #endif

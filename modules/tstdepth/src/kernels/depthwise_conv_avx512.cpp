@@ -27,12 +27,12 @@ namespace narrow {
 #include "depthwise_rows_impl.hpp"
 #undef TSTDEPTH_DW_FLOATS
 }
-} // namespace
+}  // namespace
 
-void depthwiseConvRowsAvx512(const float* src, size_t srcChannelStride, int srcRow0, int height,
-                             int width, const float* W, const float* bias, int k, int stride,
-                             int channels, int y0, int y1, float* dst, size_t dstChannelStride,
-                             Activation act, float* scratch, int step)
+void depthwiseConvRowsAvx512(const float* src, size_t srcChannelStride, int srcRow0, int height, int width,
+                             const float* W, const float* bias, int k, int stride, int channels, int y0,
+                             int y1, float* dst, size_t dstChannelStride, Activation act, float* scratch,
+                             int step)
 {
     if (convOutputExtent(width, k, stride) >= 16)
         wide::depthwiseRowsDispatch(src, srcChannelStride, srcRow0, height, width, W, bias, k, stride,
@@ -42,7 +42,7 @@ void depthwiseConvRowsAvx512(const float* src, size_t srcChannelStride, int srcR
                                       channels, y0, y1, dst, dstChannelStride, act, scratch, step);
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #else
 
@@ -50,12 +50,12 @@ void depthwiseConvRowsAvx512(const float* src, size_t srcChannelStride, int srcR
 
 namespace cv { namespace tstdepth { namespace kernels {
 
-void depthwiseConvRowsAvx512(const float*, size_t, int, int, int, const float*, const float*, int, int,
-                             int, int, int, float*, size_t, Activation, float*, int)
+void depthwiseConvRowsAvx512(const float*, size_t, int, int, int, const float*, const float*, int, int, int,
+                             int, int, float*, size_t, Activation, float*, int)
 {
     CV_Error(Error::StsInternal, "depthwiseConvRowsAvx512: this build has no AVX-512 kernels");
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #endif

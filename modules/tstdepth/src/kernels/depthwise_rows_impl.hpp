@@ -36,8 +36,10 @@ inline void deinterleave(const float* s, float* even, float* odd)
     // per 128-bit lane: a0 a2 b0 b2 | a4 a6 b4 b6, then the 64-bit pairs reordered
     const __m256 e = _mm256_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));
     const __m256 o = _mm256_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1));
-    _mm256_storeu_ps(even, _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(e), _MM_SHUFFLE(3, 1, 2, 0))));
-    _mm256_storeu_ps(odd, _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(o), _MM_SHUFFLE(3, 1, 2, 0))));
+    _mm256_storeu_ps(even,
+                     _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(e), _MM_SHUFFLE(3, 1, 2, 0))));
+    _mm256_storeu_ps(odd,
+                     _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(o), _MM_SHUFFLE(3, 1, 2, 0))));
 #else
     for (int i = 0; i < 8; i++)
     {
@@ -52,9 +54,20 @@ inline void deinterleave(const float* s, float* even, float* odd)
 
 constexpr int V = (int)(sizeof(VF) / sizeof(float));
 
-inline VF loadV(const float* p) { VF v; std::memcpy(&v, p, sizeof(v)); return v; }
-inline void storeV(float* p, VF v) { std::memcpy(p, &v, sizeof(v)); }
-inline VF splat(float x) { return VF{} + x; }
+inline VF loadV(const float* p)
+{
+    VF v;
+    std::memcpy(&v, p, sizeof(v));
+    return v;
+}
+inline void storeV(float* p, VF v)
+{
+    std::memcpy(p, &v, sizeof(v));
+}
+inline VF splat(float x)
+{
+    return VF{} + x;
+}
 
 inline VF activate(VF v, Activation act)
 {
@@ -76,9 +89,9 @@ inline VF activate(VF v, Activation act)
 // row it reaches: R = 4 output rows of k = 5 load 8 x 5 vectors for 100 FMAs, where row by row it
 // would be 100 loads, and loads (most of them unaligned, crossing cache lines) were the limit.
 // R = 1 keeps one accumulator per kernel row instead, so the FMAs still form k independent chains.
-template<int K, int S, int R, int NV>
-inline void depthwiseBlock(const float* base, int step, int half, const float* w, float b, float* d,
-                           int outW, int x0, Activation act)
+template <int K, int S, int R, int NV>
+inline void depthwiseBlock(const float* base, int step, int half, const float* w, float b, float* d, int outW,
+                           int x0, Activation act)
 {
     constexpr int A = R == 1 ? K : R;  // accumulator sets: kernel rows (R = 1) or output rows
     VF acc[A][NV];
@@ -123,8 +136,8 @@ inline void depthwiseBlock(const float* base, int step, int half, const float* w
 
 // Outputs [x0, outW) of one row one at a time (rows narrower than a vector; kernel sizes without
 // a vector instantiation).
-inline void depthwiseScalar(const float* base, int step, int half, const float* w, float b, float* d,
-                            int k, int stride, int x0, int outW, Activation act)
+inline void depthwiseScalar(const float* base, int step, int half, const float* w, float b, float* d, int k,
+                            int stride, int x0, int outW, Activation act)
 {
     for (int x = x0; x < outW; x++)
     {
@@ -145,9 +158,9 @@ inline void depthwiseScalar(const float* base, int step, int half, const float* 
 
 // R whole output rows (outW >= V): blocks of 2 vectors, then 1, then the last vector moved back
 // to end at outW (it recomputes a few outputs instead of a scalar remainder).
-template<int K, int S, int R>
-inline void depthwiseRows(const float* base, int step, int half, const float* w, float b, float* d,
-                          int outW, Activation act)
+template <int K, int S, int R>
+inline void depthwiseRows(const float* base, int step, int half, const float* w, float b, float* d, int outW,
+                          Activation act)
 {
     int x0 = 0;
     for (; x0 + 2 * V <= outW; x0 += 2 * V)
@@ -212,7 +225,7 @@ inline void padRows(const float* src, int srcRow0, int height, int width, int p,
 
 // K = S = 0: a kernel size without a vector instantiation (TST has 3 and 5 only), k and stride at
 // run time, one output at a time.
-template<int K, int S>
+template <int K, int S>
 void depthwiseRowsT(const float* src, size_t srcChannelStride, int srcRow0, int height, int width,
                     const float* W, const float* bias, int k, int stride, int channels, int y0, int y1,
                     float* dst, size_t dstChannelStride, Activation act, float* padded, int step)
@@ -255,15 +268,15 @@ inline void depthwiseRowsDispatch(const float* src, size_t srcChannelStride, int
                                   int channels, int y0, int y1, float* dst, size_t dstChannelStride,
                                   Activation act, float* padded, int step)
 {
-#define TSTDEPTH_DW_CASE(K, S) \
-    if (k == K && stride == S) \
-        return depthwiseRowsT<K, S>(src, srcChannelStride, srcRow0, height, width, W, bias, k, stride, \
+#define TSTDEPTH_DW_CASE(K, S)                                                                               \
+    if (k == K && stride == S)                                                                               \
+        return depthwiseRowsT<K, S>(src, srcChannelStride, srcRow0, height, width, W, bias, k, stride,       \
                                     channels, y0, y1, dst, dstChannelStride, act, padded, step);
     TSTDEPTH_DW_CASE(3, 1)
     TSTDEPTH_DW_CASE(3, 2)
     TSTDEPTH_DW_CASE(5, 1)
     TSTDEPTH_DW_CASE(5, 2)
 #undef TSTDEPTH_DW_CASE
-    depthwiseRowsT<0, 0>(src, srcChannelStride, srcRow0, height, width, W, bias, k, stride, channels,
-                         y0, y1, dst, dstChannelStride, act, padded, step);
+    depthwiseRowsT<0, 0>(src, srcChannelStride, srcRow0, height, width, W, bias, k, stride, channels, y0, y1,
+                         dst, dstChannelStride, act, padded, step);
 }

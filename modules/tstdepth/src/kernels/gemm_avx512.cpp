@@ -23,7 +23,10 @@
 
 namespace cv { namespace tstdepth { namespace kernels {
 
-bool avx512KernelsBuilt() { return true; }
+bool avx512KernelsBuilt()
+{
+    return true;
+}
 
 namespace {
 
@@ -31,7 +34,7 @@ using gemm::Epilogue;
 using gemm::kRows;
 using gemm::vectorsPerBlock;
 
-constexpr int kChunk = 256;   // inner-dimension chunk: 256 x 32 floats of `in` = 32 KB (L1 is 48 KB)
+constexpr int kChunk = 256;  // inner-dimension chunk: 256 x 32 floats of `in` = 32 KB (L1 is 48 KB)
 
 // The right-hand operand: row k starts at base + k * stride.
 struct StridedRows
@@ -43,10 +46,9 @@ struct StridedRows
 
 // C[0..MR) x [x0, x0 + min(n, 16 NV)) over inner indices [k0, k1) (vectors past n masked off).
 // first: start from bias (or 0), else from what C holds; last: add residual, activate.
-template<int MR, int NV>
-inline void microKernel(const float* W, int ldw, const StridedRows& X, float* C, size_t ldc,
-                        int k0, int k1, int x0, int n, bool first, bool last,
-                        const Epilogue& ep, int row0)
+template <int MR, int NV>
+inline void microKernel(const float* W, int ldw, const StridedRows& X, float* C, size_t ldc, int k0, int k1,
+                        int x0, int n, bool first, bool last, const Epilogue& ep, int row0)
 {
     // Every loop over MR / NV is unrolled so that the accumulators live in registers (with one
     // loop left rolled GCC keeps the array on the stack and stores it back on every k step).
@@ -55,9 +57,9 @@ inline void microKernel(const float* W, int ldw, const StridedRows& X, float* C,
 #pragma GCC unroll 8
     for (int j = 0; j < NV; j++)
         lanes[j] = firstLanes(n - 16 * j);
-    #pragma GCC unroll 8
+#pragma GCC unroll 8
     for (int i = 0; i < MR; i++)
-        #pragma GCC unroll 8
+#pragma GCC unroll 8
         for (int j = 0; j < NV; j++)
             acc[i][j] = gemm::startValue(first, ep, row0 + i, C + (size_t)i * ldc + x0 + 16 * j, lanes[j]);
     const float* w = W + k0;
@@ -65,29 +67,29 @@ inline void microKernel(const float* W, int ldw, const StridedRows& X, float* C,
     {
         const float* x = X(k) + x0;
         __m512 in[NV];
-        #pragma GCC unroll 8
+#pragma GCC unroll 8
         for (int j = 0; j < NV; j++)
             in[j] = _mm512_maskz_loadu_ps(lanes[j], x + 16 * j);
-        #pragma GCC unroll 8
+#pragma GCC unroll 8
         for (int i = 0; i < MR; i++)
         {
             const __m512 wi = _mm512_set1_ps(w[(size_t)i * ldw]);
-            #pragma GCC unroll 8
+#pragma GCC unroll 8
             for (int j = 0; j < NV; j++)
                 acc[i][j] = _mm512_fmadd_ps(wi, in[j], acc[i][j]);
         }
     }
-    #pragma GCC unroll 8
+#pragma GCC unroll 8
     for (int i = 0; i < MR; i++)
-        #pragma GCC unroll 8
+#pragma GCC unroll 8
         for (int j = 0; j < NV; j++)
-            gemm::storeResult(acc[i][j], last, ep, row0 + i, x0 + 16 * j, C + (size_t)i * ldc + x0 + 16 * j, lanes[j]);
+            gemm::storeResult(acc[i][j], last, ep, row0 + i, x0 + 16 * j, C + (size_t)i * ldc + x0 + 16 * j,
+                              lanes[j]);
 }
 
-template<int MR>
-inline void rowBlock(const float* W, int ldw, const StridedRows& X, float* C, size_t ldc,
-                     int k0, int k1, int x0, int columns, bool first, bool last, const Epilogue& ep,
-                     int row0)
+template <int MR>
+inline void rowBlock(const float* W, int ldw, const StridedRows& X, float* C, size_t ldc, int k0, int k1,
+                     int x0, int columns, bool first, bool last, const Epilogue& ep, int row0)
 {
     constexpr int NV = vectorsPerBlock(MR);  // 2, 4 or 8: a tail of <= half of it takes NV / 2
     const int n = columns - x0;
@@ -99,12 +101,12 @@ inline void rowBlock(const float* W, int ldw, const StridedRows& X, float* C, si
 
 using RowBlockFn = void (*)(const float*, int, const StridedRows&, float*, size_t, int, int, int, int, bool,
                             bool, const Epilogue&, int);
-const RowBlockFn kRowBlock[kRows + 1] = { nullptr, rowBlock<1>, rowBlock<2>, rowBlock<3>, rowBlock<4>,
-                                          rowBlock<5>, rowBlock<6>, rowBlock<7>, rowBlock<8> };
+const RowBlockFn kRowBlock[kRows + 1] = {nullptr,     rowBlock<1>, rowBlock<2>, rowBlock<3>, rowBlock<4>,
+                                         rowBlock<5>, rowBlock<6>, rowBlock<7>, rowBlock<8>};
 
 // out (cout x columns, row stride outStride) = epilogue(W (cout x K) * rows).
-void gemmDriver(const float* W, const StridedRows& rows, float* out, size_t outStride, int cout, int K, int columns,
-                const Epilogue& ep)
+void gemmDriver(const float* W, const StridedRows& rows, float* out, size_t outStride, int cout, int K,
+                int columns, const Epilogue& ep)
 {
     // Column blocks as wide as the narrowest row block needs (all row blocks share the block's
     // in-panel, which stays in L1 across them).
@@ -122,24 +124,24 @@ void gemmDriver(const float* W, const StridedRows& rows, float* out, size_t outS
                 // a row block narrower than the column block (cout % 8 < 4) steps through it
                 const int step = 16 * vectorsPerBlock(mr);
                 for (int x0 = c0; x0 < c1; x0 += step)
-                    kRowBlock[mr](W + (size_t)r0 * K, K, rows, out + (size_t)r0 * outStride, outStride,
-                                  k0, k1, x0, c1, first, last, ep, r0);
+                    kRowBlock[mr](W + (size_t)r0 * K, K, rows, out + (size_t)r0 * outStride, outStride, k0,
+                                  k1, x0, c1, first, last, ep, r0);
             }
         }
     }
 }
 
-} // namespace
+}  // namespace
 
-void gemmAvx512(const float* W, const float* in, size_t inStride, float* out, size_t outStride,
-                int cout, int cin, int columns, const float* bias, const float* residual,
-                size_t residualStride, Activation act)
+void gemmAvx512(const float* W, const float* in, size_t inStride, float* out, size_t outStride, int cout,
+                int cin, int columns, const float* bias, const float* residual, size_t residualStride,
+                Activation act)
 {
-    gemmDriver(W, StridedRows{ in, inStride }, out, outStride, cout, cin, columns,
-               Epilogue{ bias, residual, residualStride, act });
+    gemmDriver(W, StridedRows{in, inStride}, out, outStride, cout, cin, columns,
+               Epilogue{bias, residual, residualStride, act});
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #else
 
@@ -147,14 +149,17 @@ void gemmAvx512(const float* W, const float* in, size_t inStride, float* out, si
 
 namespace cv { namespace tstdepth { namespace kernels {
 
-bool avx512KernelsBuilt() { return false; }
+bool avx512KernelsBuilt()
+{
+    return false;
+}
 
-void gemmAvx512(const float*, const float*, size_t, float*, size_t, int, int, int, const float*,
-                const float*, size_t, Activation)
+void gemmAvx512(const float*, const float*, size_t, float*, size_t, int, int, int, const float*, const float*,
+                size_t, Activation)
 {
     CV_Error(Error::StsInternal, "gemmAvx512: this build has no AVX-512 kernels");
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #endif

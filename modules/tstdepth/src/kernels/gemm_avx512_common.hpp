@@ -16,7 +16,10 @@ constexpr int kRows = 8;  //!< output channels per micro-kernel call
  *  there are >= 4 channels (>= 8 independent accumulators); fewer channels (the head's 64 -> 1
  *  conv) take 4 or 8 vectors so the FMAs still have enough independent chains to hide their
  *  latency. */
-constexpr int vectorsPerBlock(int rows) { return rows >= 4 ? 2 : rows >= 2 ? 4 : 8; }
+constexpr int vectorsPerBlock(int rows)
+{
+    return rows >= 4 ? 2 : rows >= 2 ? 4 : 8;
+}
 
 //! What is applied to the sums before their only store: bias first (as the start value), then
 //! residual and activation after the last chunk of the inner dimension.
@@ -42,12 +45,13 @@ inline void storeResult(__m512 v, bool last, const Epilogue& ep, int row, int x0
     if (last)
     {
         if (ep.residual)
-            v = _mm512_add_ps(v, _mm512_maskz_loadu_ps(lanes, ep.residual + (size_t)row * ep.residualStride + x0));
+            v = _mm512_add_ps(v, _mm512_maskz_loadu_ps(lanes,
+                                                       ep.residual + (size_t)row * ep.residualStride + x0));
         v = activate(v, ep.act);
     }
     _mm512_mask_storeu_ps(c, lanes, v);
 }
 
-}}}} // namespace cv::tstdepth::kernels::gemm
+}}}}  // namespace cv::tstdepth::kernels::gemm
 
 #endif

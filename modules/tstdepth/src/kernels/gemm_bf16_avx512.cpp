@@ -25,7 +25,10 @@
 
 namespace cv { namespace tstdepth { namespace kernels {
 
-bool bf16KernelsBuilt() { return true; }
+bool bf16KernelsBuilt()
+{
+    return true;
+}
 
 namespace {
 
@@ -33,12 +36,11 @@ using gemm::Epilogue;
 using gemm::kRows;
 using gemm::vectorsPerBlock;
 
-constexpr int kPanelBytes = 32 << 10;     // a panel chunk fills ~2/3 of the 48 KB L1
+constexpr int kPanelBytes = 32 << 10;  // a panel chunk fills ~2/3 of the 48 KB L1
 
 // panel[(p - p0) * 32 * vectors + 32 * j + 2 * l + t] = bf16(in row 2p + t, column x0 + 16 j + l) for
 // the pairs p of rows [k0, k1) (a missing odd row and columns past n are zeros).
-void packPanel(const float* in, size_t inStride, int k0, int k1, int x0, int n, int vectors,
-               uint16_t* panel)
+void packPanel(const float* in, size_t inStride, int k0, int k1, int x0, int n, int vectors, uint16_t* panel)
 {
     // the two rows' lanes interleaved: l0 r0 l1 r1 ... for lanes 0-7 (lo) and 8-15 (hi)
     const __m512i lo = _mm512_setr_epi32(0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23);
@@ -62,10 +64,10 @@ void packPanel(const float* in, size_t inStride, int k0, int k1, int x0, int n, 
 
 // C[0..MR) x [x0, x0 + min(n, 16 NV)) += Wp rows (pairs [p0, p1)) * panel columns [v0, v0 + NV)
 // of a panel NVB vectors wide. first / last: as gemm_avx512.cpp's microKernel.
-template<int MR, int NV>
-inline void microKernel(const uint32_t* Wp, int ldp, const uint16_t* panel, int NVB, int v0,
-                        float* C, size_t ldc, int p0, int p1, int x0, int n, bool first, bool last,
-                        const Epilogue& ep, int row0)
+template <int MR, int NV>
+inline void microKernel(const uint32_t* Wp, int ldp, const uint16_t* panel, int NVB, int v0, float* C,
+                        size_t ldc, int p0, int p1, int x0, int n, bool first, bool last, const Epilogue& ep,
+                        int row0)
 {
     __m512 acc[MR][NV];
     __mmask16 lanes[NV];
@@ -97,13 +99,14 @@ inline void microKernel(const uint32_t* Wp, int ldp, const uint16_t* panel, int 
     for (int i = 0; i < MR; i++)
 #pragma GCC unroll 8
         for (int j = 0; j < NV; j++)
-            gemm::storeResult(acc[i][j], last, ep, row0 + i, x0 + 16 * j, C + (size_t)i * ldc + x0 + 16 * j, lanes[j]);
+            gemm::storeResult(acc[i][j], last, ep, row0 + i, x0 + 16 * j, C + (size_t)i * ldc + x0 + 16 * j,
+                              lanes[j]);
 }
 
-template<int MR>
+template <int MR>
 inline void rowBlock(const uint32_t* Wp, int ldp, const uint16_t* panel, int NVB, float* C, size_t ldc,
-                     int p0, int p1, int c0, int x0, int columns, bool first, bool last,
-                     const Epilogue& ep, int row0)
+                     int p0, int p1, int c0, int x0, int columns, bool first, bool last, const Epilogue& ep,
+                     int row0)
 {
     constexpr int NV = vectorsPerBlock(MR);
     const int n = columns - x0, v0 = (x0 - c0) / 16;
@@ -123,18 +126,18 @@ inline void rowBlock(const uint32_t* Wp, int ldp, const uint16_t* panel, int NVB
         microKernel<MR, NV / 2>(Wp, ldp, panel, NVB, v0, C, ldc, p0, p1, x0, n, first, last, ep, row0);
 }
 
-using RowBlockFn = void (*)(const uint32_t*, int, const uint16_t*, int, float*, size_t, int, int, int,
-                            int, int, bool, bool, const Epilogue&, int);
-const RowBlockFn kRowBlock[kRows + 1] = { nullptr, rowBlock<1>, rowBlock<2>, rowBlock<3>, rowBlock<4>,
-                                          rowBlock<5>, rowBlock<6>, rowBlock<7>, rowBlock<8> };
+using RowBlockFn = void (*)(const uint32_t*, int, const uint16_t*, int, float*, size_t, int, int, int, int,
+                            int, bool, bool, const Epilogue&, int);
+const RowBlockFn kRowBlock[kRows + 1] = {nullptr,     rowBlock<1>, rowBlock<2>, rowBlock<3>, rowBlock<4>,
+                                         rowBlock<5>, rowBlock<6>, rowBlock<7>, rowBlock<8>};
 
-} // namespace
+}  // namespace
 
 void gemmBf16Avx512(const uint32_t* Wp, const float* in, size_t inStride, float* out, size_t outStride,
                     int cout, int cin, int columns, const float* bias, const float* residual,
                     size_t residualStride, Activation act)
 {
-    const Epilogue ep{ bias, residual, residualStride, act };
+    const Epilogue ep{bias, residual, residualStride, act};
     const int ldp = (cin + 1) / 2;
     const int vectors = vectorsPerBlock(cout), blockColumns = 16 * vectors;
     // inner-dimension chunk (even) whose panel fits kPanelBytes
@@ -156,14 +159,14 @@ void gemmBf16Avx512(const uint32_t* Wp, const float* in, size_t inStride, float*
                 const int step = 16 * std::min(vectors, vectorsPerBlock(mr));
                 for (int x0 = c0; x0 < c1; x0 += step)
                     kRowBlock[mr](Wp + (size_t)r0 * ldp + p0, ldp, panel, vectors,
-                                  out + (size_t)r0 * outStride, outStride, 0, p1 - p0, c0, x0, c1,
-                                  first, last, ep, r0);
+                                  out + (size_t)r0 * outStride, outStride, 0, p1 - p0, c0, x0, c1, first,
+                                  last, ep, r0);
             }
         }
     }
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #else
 
@@ -171,7 +174,10 @@ void gemmBf16Avx512(const uint32_t* Wp, const float* in, size_t inStride, float*
 
 namespace cv { namespace tstdepth { namespace kernels {
 
-bool bf16KernelsBuilt() { return false; }
+bool bf16KernelsBuilt()
+{
+    return false;
+}
 
 void gemmBf16Avx512(const uint32_t*, const float*, size_t, float*, size_t, int, int, int, const float*,
                     const float*, size_t, Activation)
@@ -179,6 +185,6 @@ void gemmBf16Avx512(const uint32_t*, const float*, size_t, float*, size_t, int, 
     CV_Error(Error::StsInternal, "gemmBf16Avx512: this build has no AVX512-BF16 kernels");
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #endif

@@ -13,19 +13,19 @@ using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::Row
 using Stride = Eigen::OuterStride<>;
 
 void pointwiseConvBlock(const GemmWeights& weights, const float* bias, const float* in, size_t inStride,
-                        const float* residual, size_t residualStride, float* out, size_t outStride,
-                        int cout, int cin, int columns, Activation act)
+                        const float* residual, size_t residualStride, float* out, size_t outStride, int cout,
+                        int cin, int columns, Activation act)
 {
     if (weights.bf16)
     {
         CV_Assert(useBf16Kernels());  // layers pack bf16 weights only where the CPU runs them
-        return gemmBf16Avx512(weights.bf16, in, inStride, out, outStride, cout, cin, columns, bias,
-                              residual, residualStride, act);
+        return gemmBf16Avx512(weights.bf16, in, inStride, out, outStride, cout, cin, columns, bias, residual,
+                              residualStride, act);
     }
     const float* W = weights.f32;
     if (useAvx512Kernels())
-        return gemmAvx512(W, in, inStride, out, outStride, cout, cin, columns, bias, residual,
-                          residualStride, act);
+        return gemmAvx512(W, in, inStride, out, outStride, cout, cin, columns, bias, residual, residualStride,
+                          act);
     Eigen::Map<const RowMajor> w(W, cout, cin);
     Eigen::Map<const RowMajor, 0, Stride> x(in, cin, columns, Stride((Eigen::Index)inStride));
     Eigen::Map<RowMajor, 0, Stride> y(out, cout, columns, Stride((Eigen::Index)outStride));
@@ -37,23 +37,26 @@ void pointwiseConvBlock(const GemmWeights& weights, const float* bias, const flo
         const float b = bias ? bias[o] : 0.f;
         const float* r = residual ? residual + o * residualStride : nullptr;
         if (r)
-            for (int i = 0; i < columns; i++) d[i] += b + r[i];
+            for (int i = 0; i < columns; i++)
+                d[i] += b + r[i];
         else
-            for (int i = 0; i < columns; i++) d[i] += b;
+            for (int i = 0; i < columns; i++)
+                d[i] += b;
         if (act == Activation::ReLU)
-            for (int i = 0; i < columns; i++) d[i] = std::max(d[i], 0.f);
+            for (int i = 0; i < columns; i++)
+                d[i] = std::max(d[i], 0.f);
         else if (act == Activation::ReLU6)
-            for (int i = 0; i < columns; i++) d[i] = std::min(std::max(d[i], 0.f), 6.f);
+            for (int i = 0; i < columns; i++)
+                d[i] = std::min(std::max(d[i], 0.f), 6.f);
     }
 }
 
 void pointwiseConv(const GemmWeights& W, const float* bias, const float* in, const float* residual,
                    float* out, int cout, int cin, int positions, Activation act)
 {
-    auto block = [&](int p0, int p1)
-    {
-        pointwiseConvBlock(W, bias, in + p0, positions, residual ? residual + p0 : nullptr,
-                           positions, out + p0, positions, cout, cin, p1 - p0, act);
+    auto block = [&](int p0, int p1) {
+        pointwiseConvBlock(W, bias, in + p0, positions, residual ? residual + p0 : nullptr, positions,
+                           out + p0, positions, cout, cin, p1 - p0, act);
     };
 
     // Below ~1 MMAC a second thread costs more than it saves (the tokens of TST are 300 positions).
@@ -66,15 +69,17 @@ void pointwiseConv(const GemmWeights& W, const float* bias, const float* in, con
     const int rowStripes = std::min((cout + 7) / 8, byWork);
     if (columnStripes < 2 * getNumThreads() && rowStripes > columnStripes)
     {
-        parallelFor(Range(0, rowStripes), [&](const Range& r)
-        {
-            const int o0 = blockBoundary(cout, 8, r.start, rowStripes);
-            const int o1 = blockBoundary(cout, 8, r.end, rowStripes);
-            if (o1 > o0)
-                pointwiseConvBlock(W.fromRow(o0, cin), bias ? bias + o0 : nullptr, in, positions,
-                                   residual ? residual + (size_t)o0 * positions : nullptr, positions,
-                                   out + (size_t)o0 * positions, positions, o1 - o0, cin, positions, act);
-        }, rowStripes);
+        parallelFor(
+            Range(0, rowStripes),
+            [&](const Range& r) {
+                const int o0 = blockBoundary(cout, 8, r.start, rowStripes);
+                const int o1 = blockBoundary(cout, 8, r.end, rowStripes);
+                if (o1 > o0)
+                    pointwiseConvBlock(W.fromRow(o0, cin), bias ? bias + o0 : nullptr, in, positions,
+                                       residual ? residual + (size_t)o0 * positions : nullptr, positions,
+                                       out + (size_t)o0 * positions, positions, o1 - o0, cin, positions, act);
+            },
+            rowStripes);
         return;
     }
     const int stripes = columnStripes;
@@ -83,13 +88,16 @@ void pointwiseConv(const GemmWeights& W, const float* bias, const float* in, con
         block(0, positions);
         return;
     }
-    parallelFor(Range(0, stripes), [&](const Range& r)
-    {
-        // Column boundaries rounded to 16 floats keep the blocks' rows vector-aligned.
-        auto edge = [&](int s) { return s == stripes ? positions
-                                                     : (int)((int64)positions * s / stripes) & ~15; };
-        block(edge(r.start), edge(r.end));
-    }, stripes);
+    parallelFor(
+        Range(0, stripes),
+        [&](const Range& r) {
+            // Column boundaries rounded to 16 floats keep the blocks' rows vector-aligned.
+            auto edge = [&](int s) {
+                return s == stripes ? positions : (int)((int64)positions * s / stripes) & ~15;
+            };
+            block(edge(r.start), edge(r.end));
+        },
+        stripes);
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels

@@ -8,7 +8,12 @@
 namespace cv { namespace tstdepth { namespace kernels {
 
 //! The activation a kernel applies to its output (after bias and residual).
-enum class Activation { None, ReLU, ReLU6 };
+enum class Activation
+{
+    None,
+    ReLU,
+    ReLU6
+};
 
 /** The left-hand operand of the GEMMs (a convolution's weights, cout x K row-major) in the
  *  precision the layer computes in: float32, plus its bf16 pairs (bf16.hpp packBf16Pairs) when
@@ -42,9 +47,9 @@ void pointwiseConv(const GemmWeights& W, const float* bias, const float* in, con
  *  residual). out = act(W * in + bias + residual); bias and residual may be null. Used inside the
  *  tiles of the fused layers, which bring their own threads. */
 void pointwiseConvBlock(const GemmWeights& W, const float* bias, const float* in, size_t inStride,
-                        const float* residual, size_t residualStride, float* out, size_t outStride,
-                        int cout, int cin, int columns, Activation act = Activation::None);
+                        const float* residual, size_t residualStride, float* out, size_t outStride, int cout,
+                        int cin, int columns, Activation act = Activation::None);
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #endif

@@ -12,7 +12,10 @@ namespace cv { namespace tstdepth { namespace kernels {
 template <typename PlaneFn>
 static void forEachPlane(int planes, double workPerPlane, PlaneFn fn)
 {
-    auto run = [&](const Range& r) { for (int p = r.start; p < r.end; p++) fn(p); };
+    auto run = [&](const Range& r) {
+        for (int p = r.start; p < r.end; p++)
+            fn(p);
+    };
     if (planes * workPerPlane < 1e5)
         run(Range(0, planes));
     else
@@ -33,8 +36,7 @@ void adaptiveAvgPool(const float* in, float* out, int planes, int inH, int inW, 
         x0[j] = (int)((int64)j * inW / outW);
         x1[j] = (int)(((int64)(j + 1) * inW + outW - 1) / outW);
     }
-    forEachPlane(planes, (double)inH * inW, [&](int p)
-    {
+    forEachPlane(planes, (double)inH * inW, [&](int p) {
         const float* src = in + (size_t)p * inH * inW;
         float* dst = out + (size_t)p * outH * outW;
         for (int i = 0; i < outH; i++)
@@ -50,7 +52,11 @@ void adaptiveAvgPool(const float* in, float* out, int planes, int inH, int inW, 
 }
 
 namespace {
-struct Tap { int i0, i1; float w1; };  // value = (1 - w1) * src[i0] + w1 * src[i1]
+struct Tap
+{
+    int i0, i1;
+    float w1;
+};  // value = (1 - w1) * src[i0] + w1 * src[i1]
 
 std::vector<Tap> bilinearTaps(int in, int out)
 {
@@ -64,11 +70,11 @@ std::vector<Tap> bilinearTaps(int in, int out)
             s = 0.f;
         const int i0 = std::min((int)s, in - 1);
         const int i1 = std::min(i0 + 1, in - 1);
-        taps[d] = Tap{ i0, i1, s - (float)i0 };
+        taps[d] = Tap{i0, i1, s - (float)i0};
     }
     return taps;
 }
-} // namespace
+}  // namespace
 
 void resizeBilinear(const float* in, float* out, int planes, int inH, int inW, int outH, int outW,
                     const float* addend)
@@ -78,8 +84,7 @@ void resizeBilinear(const float* in, float* out, int planes, int inH, int inW, i
     // whole planes per thread would leave to a single core.
     const int threads = std::max(1, getNumThreads());
     const int rowBands = planes >= 2 * threads ? 1 : std::min(outH, (2 * threads + planes - 1) / planes);
-    forEachPlane(planes * rowBands, 4.0 * outH * outW / rowBands, [&](int unit)
-    {
+    forEachPlane(planes * rowBands, 4.0 * outH * outW / rowBands, [&](int unit) {
         const int p = unit / rowBands, band = unit % rowBands;
         const int i0 = (int)((int64)band * outH / rowBands), i1 = (int)((int64)(band + 1) * outH / rowBands);
         const float* src = in + (size_t)p * inH * inW;
@@ -88,12 +93,11 @@ void resizeBilinear(const float* in, float* out, int planes, int inH, int inW, i
         // for two output rows) into one of two row buffers, then output rows blend two buffers
         // in a loop that vectorises. Same arithmetic, in the same order, as blending per pixel.
         AutoBuffer<float> buffers(2 * (size_t)outW);
-        float* rows[2] = { buffers.data(), buffers.data() + outW };
-        int held[2] = { -1, -1 };  // input row in each buffer
+        float* rows[2] = {buffers.data(), buffers.data() + outW};
+        int held[2] = {-1, -1};  // input row in each buffer
         // input row y, interpolated; the buffer holding `keep` (the output row's other input row)
         // is not overwritten
-        auto horizontal = [&](int y, int keep) -> const float*
-        {
+        auto horizontal = [&](int y, int keep) -> const float* {
             for (int b = 0; b < 2; b++)
                 if (held[b] == y)
                     return rows[b];
@@ -127,4 +131,4 @@ void resizeBilinear(const float* in, float* out, int planes, int inH, int inW, i
     });
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels

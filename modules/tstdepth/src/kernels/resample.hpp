@@ -15,6 +15,6 @@ void adaptiveAvgPool(const float* in, float* out, int planes, int inH, int inW, 
 void resizeBilinear(const float* in, float* out, int planes, int inH, int inW, int outH, int outW,
                     const float* addend = nullptr);
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #endif

@@ -18,4 +18,4 @@ float* threadScratch(ScratchSlot slot, size_t floats)
     return b.data();
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels

@@ -7,8 +7,19 @@
 namespace cv { namespace tstdepth { namespace kernels {
 
 //! The scratch buffers a thread can hold at the same time (one per use inside one call chain).
-enum class ScratchSlot { IRExpanded, IRExpandedMap, IRDepthwise, IRDepthwiseMap, DepthwisePadding, ConvTile,
-                         WinogradTiles, WinogradRows, GemmPanel, Count };
+enum class ScratchSlot
+{
+    IRExpanded,
+    IRExpandedMap,
+    IRDepthwise,
+    IRDepthwiseMap,
+    DepthwisePadding,
+    ConvTile,
+    WinogradTiles,
+    WinogradRows,
+    GemmPanel,
+    Count
+};
 
 /** At least `floats` uninitialised floats for this thread and slot, valid until this thread asks
  *  for the same slot again. The buffers are kept (and only grow) for the thread's lifetime.
@@ -19,6 +30,6 @@ enum class ScratchSlot { IRExpanded, IRExpandedMap, IRDepthwise, IRDepthwiseMap,
  *  forwards, 31,000 with the estimator alone). */
 float* threadScratch(ScratchSlot slot, size_t floats);
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #endif

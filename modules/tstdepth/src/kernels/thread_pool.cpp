@@ -1,9 +1,8 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
 // Why the module has its own threads (perf/NOTES.md change 16): Debian's OpenCV runs
-// parallel_for_ on TBB. Measured here, TST's forward at 480x640 ran 1.43x faster on 2 threads than
-// on 1 under TBB, 1.76x with this pool; in a standalone test TBB's second thread took none of 400
-// calls of 2 stripes x 22 us, and 7 of 100 calls of 2 x 230 us. TBB gives no say in which thread
+// parallel_for_ on TBB, whose second thread took few of the short two-stripe loops TST's layers
+// make, so two threads gained much less than with this pool. TBB gives no say in which thread
 // runs which stripe either, and TST's layers cut each feature map into bands of rows: here thread
 // t always starts on the t-th share of the stripes, so that consecutive layers cut their maps
 // alike and a thread can find the rows it wrote in its own cache. An idle worker spins (giving
@@ -48,9 +47,7 @@ constexpr int kMaxThreads = 32;  // worker bits in the 32 low bits of state_, ca
 constexpr std::chrono::microseconds kSpinTime(2000);
 // While it spins, a worker gives its core away every so often: with another process busy on the
 // machine, a worker that only paused was preempted in the middle of its stripes and the caller
-// waited for them (TST 480x640 forward, median of 50, one busy loop beside it: 40-62 ms pausing
-// only, 33.4-37.6 ms yielding every 16 spins, 36.3-37.7 ms under TBB; with the machine idle the
-// two were within noise of each other over five alternations).
+// waited for them (perf/NOTES.md change 19).
 constexpr int kYieldEvery = 16;
 
 thread_local bool insideBody = false;
@@ -108,16 +105,26 @@ public:
     }
 
 private:
-    struct alignas(64) Share { std::atomic<uint64_t> frontBack{0}; };
+    struct alignas(64) Share
+    {
+        std::atomic<uint64_t> frontBack{0};
+    };
 
     static uint64_t pack(int front, int back) { return (uint64_t)(uint32_t)front << 32 | (uint32_t)back; }
-    static int popcount(uint32_t v) { int n = 0; for (; v; v &= v - 1) n++; return n; }
+    static int popcount(uint32_t v)
+    {
+        int n = 0;
+        for (; v; v &= v - 1)
+            n++;
+        return n;
+    }
     int shareBegin(int t) const { return (int)((int64_t)stripes_ * t / threads_); }
 
     Range stripe(int i) const
     {
         const int64_t len = range_.size();
-        return Range(range_.start + (int)(len * i / stripes_), range_.start + (int)(len * (i + 1) / stripes_));
+        return Range(range_.start + (int)(len * i / stripes_),
+                     range_.start + (int)(len * (i + 1) / stripes_));
     }
 
     // One stripe of share t, from its front (own) or back (stolen); -1 when it is empty.
@@ -233,24 +240,31 @@ bool poolDisabled()
 // Whether OpenCV runs its own loops serially: after cv::setNumThreads(0) (threads off), whose
 // TBB backend here still answers getNumThreads() with 2, or inside one of its own parallel loops.
 // The one sign of it: parallel_for_ then calls the body once with the whole range. Asked at most
-// every 100 ms (a 2-stripe parallel_for_ of nothing costs ~0.3 us, but it may wake TBB's workers).
+// every 100 ms (the probe is cheap, but it may wake TBB's workers).
 bool openCVThreadsOff()
 {
-    static std::atomic<int64_t> lastAsked{ -1000000 };  // ms; steady_clock counts from >= 0
-    static std::atomic<bool> off{ false };
+    static std::atomic<int64_t> lastAsked{-1000000};  // ms; steady_clock counts from >= 0
+    static std::atomic<bool> off{false};
     const int64_t now = std::chrono::duration_cast<std::chrono::milliseconds>(
-        std::chrono::steady_clock::now().time_since_epoch()).count();
+                            std::chrono::steady_clock::now().time_since_epoch())
+                            .count();
     int64_t last = lastAsked.load(std::memory_order_relaxed);
     if (now - last >= 100 && lastAsked.compare_exchange_strong(last, now, std::memory_order_relaxed))
     {
-        std::atomic<bool> whole{ false };
-        parallel_for_(Range(0, 2), [&](const Range& r) { if (r.size() == 2) whole = true; }, 2);
+        std::atomic<bool> whole{false};
+        parallel_for_(
+            Range(0, 2),
+            [&](const Range& r) {
+                if (r.size() == 2)
+                    whole = true;
+            },
+            2);
         off.store(whole.load(), std::memory_order_relaxed);
     }
     return off.load(std::memory_order_relaxed);
 }
 
-} // namespace
+}  // namespace
 
 void parallelFor(const Range& range, const std::function<void(const Range&)>& body, double nstripes)
 {
@@ -268,4 +282,4 @@ void parallelFor(const Range& range, const std::function<void(const Range&)>& bo
     body(range);
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels

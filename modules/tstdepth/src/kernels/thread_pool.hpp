@@ -32,6 +32,6 @@ inline int blockBoundary(int n, int block, int s, int parts)
     return std::min(n, (int)(blocks * s / parts) * block);
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #endif

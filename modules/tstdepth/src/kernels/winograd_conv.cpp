@@ -13,12 +13,12 @@ namespace cv { namespace tstdepth { namespace kernels {
 std::vector<float> winogradFilters3x3(const float* W, int cout, int cin)
 {
     // G of F(4x4, 3x3) with the interpolation points 0, +-1, +-2 and infinity (Lavin & Gray 2016).
-    static const double G[6][3] = { {  1. / 4,   0.,       0.     },
-                                    { -1. / 6,  -1. / 6,  -1. / 6 },
-                                    { -1. / 6,   1. / 6,  -1. / 6 },
-                                    {  1. / 24,  1. / 12,  1. / 6 },
-                                    {  1. / 24, -1. / 12,  1. / 6 },
-                                    {  0.,       0.,       1.     } };
+    static const double G[6][3] = {{1. / 4, 0., 0.},
+                                   {-1. / 6, -1. / 6, -1. / 6},
+                                   {-1. / 6, 1. / 6, -1. / 6},
+                                   {1. / 24, 1. / 12, 1. / 6},
+                                   {1. / 24, -1. / 12, 1. / 6},
+                                   {0., 0., 1.}};
     std::vector<float> U((size_t)kWinogradPoints * cout * cin);
     const size_t pointStride = (size_t)cout * cin;
     for (int o = 0; o < cout; o++)
@@ -41,8 +41,7 @@ bool winogradPays(int cin, int cout, int height, int width)
 {
     // TSTDEPTH_DISABLE_WINOGRAD=1: im2col everywhere (A/B timing; bit-for-bit the pre-Winograd
     // numbers). Read once, like TSTDEPTH_DISABLE_AVX512.
-    static const bool disabled = []
-    {
+    static const bool disabled = [] {
         const char* off = std::getenv("TSTDEPTH_DISABLE_WINOGRAD");
         return off && *off && *off != '0';
     }();
@@ -52,4 +51,4 @@ bool winogradPays(int cin, int cout, int height, int width)
     return !disabled && useAvx512Kernels() && cout >= 8 && cin >= 8 && tiles >= 16;
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels

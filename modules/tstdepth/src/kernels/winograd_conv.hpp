@@ -30,6 +30,6 @@ bool winogradPays(int cin, int cout, int height, int width);
 void convWinograd3x3(const float* const* planes, int cin, int height, int width, const float* U,
                      const float* bias, int cout, float* out, Activation act);
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #endif

@@ -39,7 +39,10 @@ constexpr int kBlock = 32;  // tiles per block: V and M of 64 + 64 channels = 59
 // in one L1 set and evict each other.
 constexpr size_t kPointPad = 16;
 
-inline __m512 set1(float v) { return _mm512_set1_ps(v); }
+inline __m512 set1(float v)
+{
+    return _mm512_set1_ps(v);
+}
 
 // B^T of F(4x4, 3x3) applied to six values d[0..5] (rows or columns of a 6x6 patch).
 inline void transformIn(const __m512 d[6], __m512 t[6])
@@ -64,16 +67,19 @@ inline void transformOut(const __m512 m[6], __m512 o[4])
     o[3] = _mm512_add_ps(_mm512_fmadd_ps(set1(8.f), d, b), m[5]);
 }
 
-inline __m512i indices(const int (&v)[16]) { return _mm512_loadu_si512(v); }
+inline __m512i indices(const int (&v)[16])
+{
+    return _mm512_loadu_si512(v);
+}
 
 // p[k][j] = s[4j + k] for k < count (2 or 4), j < 16: the 64 floats at s split by phase.
-template<int count>
+template <int count>
 inline void splitPhases(const float* s, __m512 p[count])
 {
-    static const int q01[16] = { 0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29 };
-    static const int q23[16] = { 2, 6, 10, 14, 18, 22, 26, 30, 3, 7, 11, 15, 19, 23, 27, 31 };
-    static const int lo[16] = { 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23 };
-    static const int hi[16] = { 8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31 };
+    static const int q01[16] = {0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29};
+    static const int q23[16] = {2, 6, 10, 14, 18, 22, 26, 30, 3, 7, 11, 15, 19, 23, 27, 31};
+    static const int lo[16] = {0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23};
+    static const int hi[16] = {8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31};
     const __m512 a0 = _mm512_loadu_ps(s), a1 = _mm512_loadu_ps(s + 16);
     const __m512 a2 = _mm512_loadu_ps(s + 32), a3 = _mm512_loadu_ps(s + 48);
     // phases 0 and 1 (or 2 and 3) of the first and of the second 32 floats, 8 + 8 per vector
@@ -93,30 +99,33 @@ inline void splitPhases(const float* s, __m512 p[count])
 // The inverse of splitPhases<4>: d[4j + k] = y[k][j], 64 floats written under the 4 masks.
 inline void mergePhases(const __m512 y[4], float* d, const __mmask16 m[4])
 {
-    static const int lo[16] = { 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23 };
-    static const int hi[16] = { 8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31 };
-    static const int pairsLo[16] = { 0, 1, 16, 17, 2, 3, 18, 19, 4, 5, 20, 21, 6, 7, 22, 23 };
-    static const int pairsHi[16] = { 8, 9, 24, 25, 10, 11, 26, 27, 12, 13, 28, 29, 14, 15, 30, 31 };
+    static const int lo[16] = {0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23};
+    static const int hi[16] = {8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31};
+    static const int pairsLo[16] = {0, 1, 16, 17, 2, 3, 18, 19, 4, 5, 20, 21, 6, 7, 22, 23};
+    static const int pairsHi[16] = {8, 9, 24, 25, 10, 11, 26, 27, 12, 13, 28, 29, 14, 15, 30, 31};
     const __m512 y01lo = _mm512_permutex2var_ps(y[0], indices(lo), y[1]);  // y0[j] y1[j], j < 8
     const __m512 y01hi = _mm512_permutex2var_ps(y[0], indices(hi), y[1]);
     const __m512 y23lo = _mm512_permutex2var_ps(y[2], indices(lo), y[3]);
     const __m512 y23hi = _mm512_permutex2var_ps(y[2], indices(hi), y[3]);
-    _mm512_mask_storeu_ps(d,      m[0], _mm512_permutex2var_ps(y01lo, indices(pairsLo), y23lo));
+    _mm512_mask_storeu_ps(d, m[0], _mm512_permutex2var_ps(y01lo, indices(pairsLo), y23lo));
     _mm512_mask_storeu_ps(d + 16, m[1], _mm512_permutex2var_ps(y01lo, indices(pairsHi), y23lo));
     _mm512_mask_storeu_ps(d + 32, m[2], _mm512_permutex2var_ps(y01hi, indices(pairsLo), y23hi));
     _mm512_mask_storeu_ps(d + 48, m[3], _mm512_permutex2var_ps(y01hi, indices(pairsHi), y23hi));
 }
 
 // A run of tiles [tx0, tx0 + count) in tile row ty; `local` is the first one's index in the block.
-struct Segment { int ty, tx0, count, local; };
+struct Segment
+{
+    int ty, tx0, count, local;
+};
 
-template<class F>
+template <class F>
 void forEachSegment(int t0, int t1, int tilesX, F f)
 {
     for (int t = t0; t < t1;)
     {
         const int ty = t / tilesX, tx = t % tilesX, end = std::min(t1, (ty + 1) * tilesX);
-        f(Segment{ ty, tx, end - t, t - t0 });
+        f(Segment{ty, tx, end - t, t - t0});
         t = end;
     }
 }
@@ -144,8 +153,8 @@ void prefetchSegment(const float* in, const Geometry& g, const Segment& s)
 }
 
 // V[p][c][local..] for the tiles of one segment and channel c (input plane `in`).
-void transformInputSegment(const float* in, const Geometry& g, const Segment& s, float* rows,
-                           float* V, size_t pointStride)
+void transformInputSegment(const float* in, const Geometry& g, const Segment& s, float* rows, float* V,
+                           size_t pointStride)
 {
     // Vertical pass: rows[i][u] = sum_j B^T[i][j] in(4 ty - 1 + j, x0 + u), x0 = 4 tx0 - 1, for the
     // 4 count + 2 columns the segment reads (0 outside the image).
@@ -204,7 +213,7 @@ void transformOutputSegment(const float* M, size_t pointStride, const Geometry& 
         __m512 y[4][4];  // y[r][q]: output row r, column q of each tile
         for (int q = 0; q < 4; q++)
         {
-            const __m512 col[6] = { z[0][q], z[1][q], z[2][q], z[3][q], z[4][q], z[5][q] };
+            const __m512 col[6] = {z[0][q], z[1][q], z[2][q], z[3][q], z[4][q], z[5][q]};
             __m512 o[4];
             transformOut(col, o);
             for (int r = 0; r < 4; r++)
@@ -213,8 +222,8 @@ void transformOutputSegment(const float* M, size_t pointStride, const Geometry& 
         // columns 4 (tx0 + j0) + [0, 64) of each output row, cut at the image's and the group's end
         const int x = 4 * (s.tx0 + j0);
         const int valid = std::min(g.width - x, 4 * (s.count - j0));
-        const __mmask16 m[4] = { firstLanes(valid), firstLanes(valid - 16), firstLanes(valid - 32),
-                                 firstLanes(valid - 48) };
+        const __mmask16 m[4] = {firstLanes(valid), firstLanes(valid - 16), firstLanes(valid - 32),
+                                firstLanes(valid - 48)};
         for (int r = 0; r < 4; r++)
         {
             const int yy = 4 * s.ty + r;
@@ -234,40 +243,44 @@ void convWinogradWholeMap(const float* const* planes, int cin, int height, int w
                           const float* bias, int cout, float* out, Activation act)
 {
     const int tilesX = (width + 3) / 4, tiles = tilesX * ((height + 3) / 4);
-    const Geometry g{ height, width, tilesX, 4 * std::min(tilesX, tiles) + 80 };
+    const Geometry g{height, width, tilesX, 4 * std::min(tilesX, tiles) + 80};
     const size_t outPlane = (size_t)height * width;
     const size_t vPoint = (size_t)cin * tiles + kPointPad, mPoint = (size_t)cout * tiles + kPointPad;
     // The calling thread's slot: the steps below ask only for WinogradRows, so it stays valid.
     float* V = threadScratch(ScratchSlot::WinogradTiles, kWinogradPoints * (vPoint + mPoint));
     float* M = V + kWinogradPoints * vPoint;
     const int threads = getNumThreads();
-    parallelFor(Range(0, cin), [&](const Range& r)
-    {
-        float* rows = threadScratch(ScratchSlot::WinogradRows, 6 * (size_t)g.rowStep);
-        for (int c = r.start; c < r.end; c++)
-            forEachSegment(0, tiles, tilesX, [&](const Segment& s)
-            {
-                transformInputSegment(planes[c], g, s, rows, V + (size_t)c * tiles, vPoint);
-            });
-    }, std::min(cin, 4 * threads));
-    parallelFor(Range(0, kWinogradPoints), [&](const Range& r)
-    {
-        for (int p = r.start; p < r.end; p++)
-            gemmAvx512(U + (size_t)p * cout * cin, V + p * vPoint, tiles, M + p * mPoint, tiles, cout, cin,
-                       tiles, nullptr, nullptr, 0, Activation::None);
-    }, kWinogradPoints);
-    parallelFor(Range(0, cout), [&](const Range& r)
-    {
-        for (int o = r.start; o < r.end; o++)
-            forEachSegment(0, tiles, tilesX, [&](const Segment& s)
-            {
-                transformOutputSegment(M + (size_t)o * tiles, mPoint, g, s, bias ? bias[o] : 0.f, act,
-                                       out + o * outPlane);
-            });
-    }, std::min(cout, 4 * threads));
+    parallelFor(
+        Range(0, cin),
+        [&](const Range& r) {
+            float* rows = threadScratch(ScratchSlot::WinogradRows, 6 * (size_t)g.rowStep);
+            for (int c = r.start; c < r.end; c++)
+                forEachSegment(0, tiles, tilesX, [&](const Segment& s) {
+                    transformInputSegment(planes[c], g, s, rows, V + (size_t)c * tiles, vPoint);
+                });
+        },
+        std::min(cin, 4 * threads));
+    parallelFor(
+        Range(0, kWinogradPoints),
+        [&](const Range& r) {
+            for (int p = r.start; p < r.end; p++)
+                gemmAvx512(U + (size_t)p * cout * cin, V + p * vPoint, tiles, M + p * mPoint, tiles, cout,
+                           cin, tiles, nullptr, nullptr, 0, Activation::None);
+        },
+        kWinogradPoints);
+    parallelFor(
+        Range(0, cout),
+        [&](const Range& r) {
+            for (int o = r.start; o < r.end; o++)
+                forEachSegment(0, tiles, tilesX, [&](const Segment& s) {
+                    transformOutputSegment(M + (size_t)o * tiles, mPoint, g, s, bias ? bias[o] : 0.f, act,
+                                           out + o * outPlane);
+                });
+        },
+        std::min(cout, 4 * threads));
 }
 
-} // namespace
+}  // namespace
 
 void convWinograd3x3(const float* const* planes, int cin, int height, int width, const float* U,
                      const float* bias, int cout, float* out, Activation act)
@@ -279,20 +292,18 @@ void convWinograd3x3(const float* const* planes, int cin, int height, int width,
     if (worthThreads && tiles <= kWholeMapTiles)
         return convWinogradWholeMap(planes, cin, height, width, U, bias, cout, out, act);
     // room for the segment's 4 * kBlock + 2 columns plus the 64-float reads of the last group
-    const Geometry g{ height, width, tilesX, 4 * kBlock + 80 };
+    const Geometry g{height, width, tilesX, 4 * kBlock + 80};
     const size_t outPlane = (size_t)height * width;
     const size_t vPoint = (size_t)cin * kBlock + kPointPad, mPoint = (size_t)cout * kBlock + kPointPad;
     const size_t vFloats = kWinogradPoints * vPoint, mFloats = kWinogradPoints * mPoint;
-    auto run = [&](const Range& r)
-    {
+    auto run = [&](const Range& r) {
         float* V = threadScratch(ScratchSlot::WinogradTiles, vFloats + mFloats + 6 * (size_t)g.rowStep);
         float* M = V + vFloats;
         float* rows = M + mFloats;
         for (int bIdx = r.start; bIdx < r.end; bIdx++)
         {
             const int t0 = bIdx * kBlock, t1 = std::min(tiles, t0 + kBlock), n = t1 - t0;
-            forEachSegment(t0, t1, tilesX, [&](const Segment& s)
-            {
+            forEachSegment(t0, t1, tilesX, [&](const Segment& s) {
                 // The planes are far apart and each segment reads only a few rows of each: the
                 // loads missed cache (perf: a third of the kernel's time was the input transform,
                 // mostly waiting on them), so the rows of the channel after next are requested
@@ -305,14 +316,12 @@ void convWinograd3x3(const float* const* planes, int cin, int height, int width,
                 }
             });
             for (int p = 0; p < kWinogradPoints; p++)
-                gemmAvx512(U + (size_t)p * cout * cin, V + p * vPoint, kBlock,
-                           M + p * mPoint, kBlock, cout, cin, n, nullptr, nullptr, 0,
-                           Activation::None);
-            forEachSegment(t0, t1, tilesX, [&](const Segment& s)
-            {
+                gemmAvx512(U + (size_t)p * cout * cin, V + p * vPoint, kBlock, M + p * mPoint, kBlock, cout,
+                           cin, n, nullptr, nullptr, 0, Activation::None);
+            forEachSegment(t0, t1, tilesX, [&](const Segment& s) {
                 for (int o = 0; o < cout; o++)
-                    transformOutputSegment(M + (size_t)o * kBlock, mPoint, g, s,
-                                           bias ? bias[o] : 0.f, act, out + o * outPlane);
+                    transformOutputSegment(M + (size_t)o * kBlock, mPoint, g, s, bias ? bias[o] : 0.f, act,
+                                           out + o * outPlane);
             });
         }
     };
@@ -322,7 +331,7 @@ void convWinograd3x3(const float* const* planes, int cin, int height, int width,
         parallelFor(Range(0, blocks), run, blocks);
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #else
 
@@ -333,6 +342,6 @@ void convWinograd3x3(const float* const*, int, int, int, const float*, const flo
     CV_Error(Error::StsInternal, "convWinograd3x3: this build has no AVX-512 kernels");
 }
 
-}}} // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::kernels
 
 #endif

@@ -18,7 +18,8 @@ class AdaptiveAvgPoolLikeLayerImpl CV_FINAL : public ResampleLikeLayer<AdaptiveA
 {
 public:
     explicit AdaptiveAvgPoolLikeLayerImpl(const dnn::LayerParams& params)
-        : ResampleLikeLayer(params, "AdaptiveAvgPoolLike", kernels::adaptiveAvgPool) {}
+        : ResampleLikeLayer(params, "AdaptiveAvgPoolLike", kernels::adaptiveAvgPool)
+    {}
 
     int64 getFLOPS(const std::vector<dnn::MatShape>& inputs,
                    const std::vector<dnn::MatShape>& outputs) const CV_OVERRIDE
@@ -34,11 +35,11 @@ public:
     }
 };
 
-} // namespace
+}  // namespace
 
 Ptr<AdaptiveAvgPoolLikeLayer> AdaptiveAvgPoolLikeLayer::create(const dnn::LayerParams& params)
 {
     return makePtr<AdaptiveAvgPoolLikeLayerImpl>(params);
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

@@ -17,37 +17,39 @@ int64 FoldedConv::learnableParams() const
 double FoldedConv::macs(double positions) const
 {
     const double outElems = positions * outChannels;
-    return outElems * inChannels * kernelArea + ((fromBatchNorm ? 2.0 : 1.0) + (convBias ? 1.0 : 0.0)) * outElems;
+    return outElems * inChannels * kernelArea +
+           ((fromBatchNorm ? 2.0 : 1.0) + (convBias ? 1.0 : 0.0)) * outElems;
 }
 
-static Mat vectorBlob(const std::vector<Mat>& blobs, size_t idx, int expected,
-                      const std::string& what, const char* role)
+static Mat vectorBlob(const std::vector<Mat>& blobs, size_t idx, int expected, const std::string& what,
+                      const char* role)
 {
     const Mat& m = blobs[idx];
     if (m.type() != CV_32F || (int)m.total() != expected)
         CV_Error(Error::StsUnmatchedSizes,
                  format("%s: %s (blob %d) must hold %d float32 values (one per output channel), "
-                        "got %d values of type %d", what.c_str(), role, (int)idx, expected,
-                        (int)m.total(), m.type()));
+                        "got %d values of type %d",
+                        what.c_str(), role, (int)idx, expected, (int)m.total(), m.type()));
     return m.reshape(1, expected);
 }
 
 // W and b of `conv` (read from blobs[first]) absorb the BatchNorm in blobs[first + 1 .. + 4].
-static void foldBatchNorm(const std::vector<Mat>& blobs, size_t first, float eps,
-                          const std::string& what, FoldedConv& conv)
+static void foldBatchNorm(const std::vector<Mat>& blobs, size_t first, float eps, const std::string& what,
+                          FoldedConv& conv)
 {
     const int cols = conv.weights.cols;
     const Mat gamma = vectorBlob(blobs, first + 1, conv.outChannels, what, "BatchNorm gamma");
-    const Mat beta  = vectorBlob(blobs, first + 2, conv.outChannels, what, "BatchNorm beta");
-    const Mat mean  = vectorBlob(blobs, first + 3, conv.outChannels, what, "BatchNorm mean");
-    const Mat var   = vectorBlob(blobs, first + 4, conv.outChannels, what, "BatchNorm variance");
+    const Mat beta = vectorBlob(blobs, first + 2, conv.outChannels, what, "BatchNorm beta");
+    const Mat mean = vectorBlob(blobs, first + 3, conv.outChannels, what, "BatchNorm mean");
+    const Mat var = vectorBlob(blobs, first + 4, conv.outChannels, what, "BatchNorm variance");
     conv.bias.create(conv.outChannels, 1, CV_32F);
     for (int o = 0; o < conv.outChannels; o++)
     {
         const float v = var.at<float>(o);
         if (!(v >= 0.f) || !std::isfinite(v))
             CV_Error(Error::StsBadArg, format("%s: BatchNorm variance of channel %d is %g; it must "
-                                              "be finite and >= 0", what.c_str(), o, v));
+                                              "be finite and >= 0",
+                                              what.c_str(), o, v));
         // Fold in double: the variances of a trained net can be tiny, and the test references are
         // computed in double precision.
         const double s = gamma.at<float>(o) / std::sqrt((double)v + eps);
@@ -58,14 +60,14 @@ static void foldBatchNorm(const std::vector<Mat>& blobs, size_t first, float eps
     }
 }
 
-FoldedConv readConv(const std::vector<Mat>& blobs, size_t first, bool batchNorm, float eps,
-                    int kernelArea, const std::string& what)
+FoldedConv readConv(const std::vector<Mat>& blobs, size_t first, bool batchNorm, float eps, int kernelArea,
+                    const std::string& what)
 {
     const size_t need = batchNorm ? 5 : 2;
     if (blobs.size() < first + need)
         CV_Error(Error::StsBadArg, format("%s: expected %d weight blobs starting at blob %d, "
-                                          "the layer has %d", what.c_str(), (int)need, (int)first,
-                                          (int)blobs.size()));
+                                          "the layer has %d",
+                                          what.c_str(), (int)need, (int)first, (int)blobs.size()));
     const Mat& W = blobs[first];
     // square kernels only: a 1x9 weight must not pass for 3x3
     const bool spatialOk = (W.dims == 4 && W.size[2] == W.size[3] && W.size[2] * W.size[3] == kernelArea) ||
@@ -73,8 +75,9 @@ FoldedConv readConv(const std::vector<Mat>& blobs, size_t first, bool batchNorm,
     if (W.type() != CV_32F || !spatialOk)
         CV_Error(Error::StsUnmatchedSizes,
                  format("%s: weight (blob %d) must be float32 Cout x Cin x k x k with k*k = %d "
-                        "(or Cout x Cin for 1x1), got %s of type %d", what.c_str(), (int)first,
-                        kernelArea, dnn::toString(dnn::shape(W)).c_str(), W.type()));
+                        "(or Cout x Cin for 1x1), got %s of type %d",
+                        what.c_str(), (int)first, kernelArea, dnn::toString(dnn::shape(W)).c_str(),
+                        W.type()));
 
     FoldedConv conv;
     conv.outChannels = W.size[0];
@@ -92,8 +95,8 @@ FoldedConv readConv(const std::vector<Mat>& blobs, size_t first, bool batchNorm,
     // After the fold: the transform is linear, so it is applied to the folded filters. Only where
     // the Winograd kernel can run (it holds 4x the filters' memory).
     if (kernelArea == 9 && conv.inChannels > 1 && kernels::useAvx512Kernels())
-        conv.winograd = kernels::winogradFilters3x3(conv.weights.ptr<float>(), conv.outChannels,
-                                                    conv.inChannels);
+        conv.winograd =
+            kernels::winogradFilters3x3(conv.weights.ptr<float>(), conv.outChannels, conv.inChannels);
     return conv;
 }
 
@@ -103,10 +106,11 @@ FoldedConv readConvBiasBN(const std::vector<Mat>& blobs, size_t first, float eps
     if (blobs.size() < first + 6)
         CV_Error(Error::StsBadArg, format("%s: expected 6 weight blobs (weight, bias, BatchNorm "
                                           "gamma, beta, mean, var) starting at blob %d, the layer "
-                                          "has %d", what.c_str(), (int)first, (int)blobs.size()));
+                                          "has %d",
+                                          what.c_str(), (int)first, (int)blobs.size()));
     // Read W and the BatchNorm as a bias-free conv + BN, then add the conv bias through the fold.
-    std::vector<Mat> convBN = { blobs[first], blobs[first + 2], blobs[first + 3], blobs[first + 4],
-                                blobs[first + 5] };
+    std::vector<Mat> convBN = {blobs[first], blobs[first + 2], blobs[first + 3], blobs[first + 4],
+                               blobs[first + 5]};
     FoldedConv conv = readConv(convBN, 0, true, eps, kernelArea, what);
     const Mat b = vectorBlob(blobs, first + 1, conv.outChannels, what, "bias");
     const Mat gamma = blobs[first + 2].reshape(1, conv.outChannels);
@@ -116,7 +120,8 @@ FoldedConv readConvBiasBN(const std::vector<Mat>& blobs, size_t first, float eps
     for (int o = 0; o < conv.outChannels; o++)
     {
         const double s = gamma.at<float>(o) / std::sqrt((double)var.at<float>(o) + eps);
-        conv.bias.at<float>(o) = (float)(beta.at<float>(o) + ((double)b.at<float>(o) - mean.at<float>(o)) * s);
+        conv.bias.at<float>(o) =
+            (float)(beta.at<float>(o) + ((double)b.at<float>(o) - mean.at<float>(o)) * s);
     }
     conv.convBias = true;
     return conv;
@@ -135,8 +140,8 @@ void checkConvShape(const FoldedConv& conv, int outC, int inC, const std::string
 {
     if (conv.outChannels != outC || conv.inChannels != inC)
         CV_Error(Error::StsUnmatchedSizes,
-                 format("%s: weight must be %d x %d (out x in channels), got %d x %d",
-                        what.c_str(), outC, inC, conv.outChannels, conv.inChannels));
+                 format("%s: weight must be %d x %d (out x in channels), got %d x %d", what.c_str(), outC,
+                        inC, conv.outChannels, conv.inChannels));
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

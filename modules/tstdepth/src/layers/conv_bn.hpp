@@ -16,8 +16,8 @@ namespace cv { namespace tstdepth {
  *  parameter and MAC counts differ between "conv + BN" and "conv with bias". */
 struct FoldedConv
 {
-    Mat weights;         //!< CV_32F, Cout x (Cin*kh*kw), continuous
-    Mat bias;            //!< CV_32F, Cout x 1
+    Mat weights;  //!< CV_32F, Cout x (Cin*kh*kw), continuous
+    Mat bias;  //!< CV_32F, Cout x 1
     //! 3x3 convs with Cin > 1 on CPUs that run the AVX-512 kernels: the filters in the Winograd
     //! domain (kernels/winograd_conv.hpp), for convKxK's `winograd` argument; empty otherwise.
     std::vector<float> winograd;
@@ -28,7 +28,7 @@ struct FoldedConv
     int inChannels = 0;  //!< per group
     int kernelArea = 1;
     bool fromBatchNorm = false;  //!< stored as conv (no bias) + BatchNorm(gamma, beta, mean, var)
-    bool convBias = false;       //!< with fromBatchNorm: the conv has its own bias too (GLPDepth)
+    bool convBias = false;  //!< with fromBatchNorm: the conv has its own bias too (GLPDepth)
 
     //! Learnable parameters as stored in the file: W + (gamma, beta) or W + b.
     int64 learnableParams() const;
@@ -49,8 +49,8 @@ struct FoldedConv
 /** Reads one convolution starting at blobs[first]: either 5 blobs (W, gamma, beta, mean, var) when
  *  `batchNorm`, or 2 blobs (W, b). W may be 4-D (Cout x Cin x kh x kw) or 2-D (Cout x Cin).
  *  `what` names the convolution in error messages ("SharedTokenAttention 'name': q projection"). */
-FoldedConv readConv(const std::vector<Mat>& blobs, size_t first, bool batchNorm, float eps,
-                    int kernelArea, const std::string& what);
+FoldedConv readConv(const std::vector<Mat>& blobs, size_t first, bool batchNorm, float eps, int kernelArea,
+                    const std::string& what);
 
 /** Reads a convolution with bias followed by BatchNorm: 6 blobs (W, b, gamma, beta, mean, var)
  *  from blobs[first], folded in double: b' = beta + (b - mean) * gamma / sqrt(var + eps). */
@@ -60,6 +60,6 @@ FoldedConv readConvBiasBN(const std::vector<Mat>& blobs, size_t first, float eps
 //! Throws a cv::Exception naming `what` unless conv.outChannels == outC and conv.inChannels == inC.
 void checkConvShape(const FoldedConv& conv, int outC, int inC, const std::string& what);
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth
 
 #endif

@@ -2,8 +2,8 @@
 //
 // A dense k x k convolution (zero padding k/2, stride 1 or 2) with its BatchNorm or bias and an
 // activation, on the module's GEMM kernels. TST's stem (3x3 s2 + BN + ReLU) and the decoder's 1x1
-// convs are the network's only convolutions outside the fused ops; OpenCV 4.6 runs the stem at
-// ~40 GFLOP/s here (cin = 3 is a poor case for its blocked convolution).
+// convs are the network's only convolutions outside the fused ops; OpenCV 4.6's blocked
+// convolution handles cin = 3 poorly (perf/NOTES.md change 10).
 // Contract: doc/custom_ops.md §8.
 #include "../precomp.hpp"
 #include "conv_bn.hpp"
@@ -24,11 +24,15 @@ using kernels::Activation;
 static Activation parseActivation(const dnn::LayerParams& params, const std::string& label)
 {
     const std::string name = params.get<String>("activation", "none");
-    if (name == "none") return Activation::None;
-    if (name == "relu") return Activation::ReLU;
-    if (name == "relu6") return Activation::ReLU6;
+    if (name == "none")
+        return Activation::None;
+    if (name == "relu")
+        return Activation::ReLU;
+    if (name == "relu6")
+        return Activation::ReLU6;
     CV_Error(Error::StsBadArg, format("%s: attribute 'activation' must be \"none\", \"relu\" or "
-                                      "\"relu6\", got \"%s\"", label.c_str(), name.c_str()));
+                                      "\"relu6\", got \"%s\"",
+                                      label.c_str(), name.c_str()));
 }
 
 class ConvLayerImpl CV_FINAL : public ConvLayer, public LayerCostReporter, public PrecisionSwitch
@@ -43,18 +47,19 @@ public:
         activation_ = parseActivation(params, label);
         if (blobs.size() != 5 && blobs.size() != 2)
             CV_Error(Error::StsBadArg, format("%s: expects 5 weight blobs (weight, BatchNorm gamma, "
-                "beta, mean, var) or 2 (weight, bias), got %d", label.c_str(), (int)blobs.size()));
+                                              "beta, mean, var) or 2 (weight, bias), got %d",
+                                              label.c_str(), (int)blobs.size()));
         const Mat& W = blobs[0];
         if (W.dims != 4 || W.size[2] != W.size[3] || W.size[2] % 2 != 1)
             CV_Error(Error::StsUnmatchedSizes, format("%s: weight (blob 0) must be Cout x Cin x k x k "
-                "with k odd, got %s", label.c_str(), dnn::toString(dnn::shape(W)).c_str()));
+                                                      "with k odd, got %s",
+                                                      label.c_str(), dnn::toString(dnn::shape(W)).c_str()));
         kernel_ = W.size[2];
         conv_ = readConv(blobs, 0, blobs.size() == 5, eps, kernel_ * kernel_, label + ": conv");
     }
 
     bool getMemoryShapes(const std::vector<dnn::MatShape>& inputs, const int,
-                         std::vector<dnn::MatShape>& outputs,
-                         std::vector<dnn::MatShape>&) const CV_OVERRIDE
+                         std::vector<dnn::MatShape>& outputs, std::vector<dnn::MatShape>&) const CV_OVERRIDE
     {
         outputs.assign(1, outputShape(inputs));
         return false;
@@ -77,8 +82,8 @@ public:
             float* out = outputs[0].ptr<float>(b);
             if (kernel_ == 1 && stride_ == 1)
             {
-                kernels::pointwiseConv(conv_.gemmWeights(), conv_.bias.ptr<float>(), in, nullptr,
-                                       out, conv_.outChannels, cin, (int)plane, activation_);
+                kernels::pointwiseConv(conv_.gemmWeights(), conv_.bias.ptr<float>(), in, nullptr, out,
+                                       conv_.outChannels, cin, (int)plane, activation_);
                 continue;
             }
             for (int c = 0; c < cin; c++)
@@ -105,10 +110,7 @@ public:
         return c;
     }
 
-    void setBf16(bool on) CV_OVERRIDE
-    {
-        conv_.setBf16(on);
-    }
+    void setBf16(bool on) CV_OVERRIDE { conv_.setBf16(on); }
 
 private:
     dnn::MatShape outputShape(const std::vector<dnn::MatShape>& inputs) const
@@ -118,7 +120,8 @@ private:
         const dnn::MatShape& x = inputs[0];
         if (x[1] != conv_.inChannels)
             CV_Error(Error::StsUnmatchedSizes, format("%s: the weights expect %d input channels, the "
-                "input has %d", label.c_str(), conv_.inChannels, x[1]));
+                                                      "input has %d",
+                                                      label.c_str(), conv_.inChannels, x[1]));
         return dnn::shape(x[0], conv_.outChannels, kernels::convOutputExtent(x[2], kernel_, stride_),
                           kernels::convOutputExtent(x[3], kernel_, stride_));
     }
@@ -128,11 +131,11 @@ private:
     FoldedConv conv_;
 };
 
-} // namespace
+}  // namespace
 
 Ptr<ConvLayer> ConvLayer::create(const dnn::LayerParams& params)
 {
     return makePtr<ConvLayerImpl>(params);
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

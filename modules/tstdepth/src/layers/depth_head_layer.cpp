@@ -29,14 +29,17 @@ public:
         setParamsFrom(params);
         const std::string label = layerLabel(*this, "DepthHead");
         if (!params.has("max_depth"))
-            CV_Error(Error::StsBadArg, format("%s: required attribute 'max_depth' is missing", label.c_str()));
+            CV_Error(Error::StsBadArg,
+                     format("%s: required attribute 'max_depth' is missing", label.c_str()));
         maxDepth_ = params.get<float>("max_depth");
         if (!(maxDepth_ > 0.f) || !std::isfinite(maxDepth_))
             CV_Error(Error::StsBadArg, format("%s: attribute 'max_depth' must be finite and > 0, "
-                                              "got %g", label.c_str(), maxDepth_));
+                                              "got %g",
+                                              label.c_str(), maxDepth_));
         if (blobs.size() != 4)
             CV_Error(Error::StsBadArg, format("%s: expects 4 weight blobs (conv1 weight, bias; conv2 "
-                "weight, bias), got %d", label.c_str(), (int)blobs.size()));
+                                              "weight, bias), got %d",
+                                              label.c_str(), (int)blobs.size()));
         conv1_ = readConv(blobs, 0, false, 1e-5f, 9, label + ": conv1 (3x3)");
         conv2_ = readConv(blobs, 2, false, 1e-5f, 9, label + ": conv2 (3x3)");
         channels_ = conv1_.inChannels;
@@ -51,7 +54,8 @@ public:
         checkInputs4D(inputs, 1, label);
         if (inputs[0][1] != channels_)
             CV_Error(Error::StsUnmatchedSizes, format("%s: the weights expect %d input channels, "
-                "the input has %d", label.c_str(), channels_, inputs[0][1]));
+                                                      "the input has %d",
+                                                      label.c_str(), channels_, inputs[0][1]));
         outputs.assign(1, dnn::shape(inputs[0][0], 1, inputs[0][2], inputs[0][3]));
         internals.assign(1, dnn::shape(conv1_.outChannels, inputs[0][2] * inputs[0][3]));
         return false;
@@ -82,8 +86,7 @@ public:
                 planes[c] = y1 + c * plane;
             float* d = outputs[0].ptr<float>(b);
             kernels::convKxK(planes.data(), hidden, h, w, 3, 1, conv2_.gemmWeights(),
-                             conv2_.bias.ptr<float>(), 1, d, Activation::None,
-                             conv2_.winogradFilters());
+                             conv2_.bias.ptr<float>(), 1, d, Activation::None, conv2_.winogradFilters());
             for (size_t i = 0; i < plane; i++)
                 d[i] = maxDepth_ / (1.f + std::exp(-d[i]));
         }
@@ -119,11 +122,11 @@ private:
     FoldedConv conv1_, conv2_;
 };
 
-} // namespace
+}  // namespace
 
 Ptr<DepthHeadLayer> DepthHeadLayer::create(const dnn::LayerParams& params)
 {
     return makePtr<DepthHeadLayerImpl>(params);
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

@@ -29,7 +29,9 @@ namespace {
 
 using kernels::Activation;
 
-class InvertedResidualLayerImpl CV_FINAL : public InvertedResidualLayer, public LayerCostReporter, public PrecisionSwitch
+class InvertedResidualLayerImpl CV_FINAL : public InvertedResidualLayer,
+                                           public LayerCostReporter,
+                                           public PrecisionSwitch
 {
 public:
     explicit InvertedResidualLayerImpl(const dnn::LayerParams& params)
@@ -44,9 +46,12 @@ public:
         else if (blobs.size() == 10)
             expand_ = false;
         else
-            CV_Error(Error::StsBadArg, format("%s: expects 15 weight blobs (expand, depthwise, "
-                "project: conv weight + BatchNorm gamma, beta, mean, var) or 10 (no expand conv), "
-                "got %d", label.c_str(), (int)blobs.size()));
+            CV_Error(
+                Error::StsBadArg,
+                format("%s: expects 15 weight blobs (expand, depthwise, "
+                       "project: conv weight + BatchNorm gamma, beta, mean, var) or 10 (no expand conv), "
+                       "got %d",
+                       label.c_str(), (int)blobs.size()));
         size_t next = 0;
         if (expand_)
         {
@@ -55,9 +60,10 @@ public:
         }
         const Mat& Wdw = blobs[next];
         if (Wdw.dims != 4 || Wdw.size[1] != 1 || Wdw.size[2] != Wdw.size[3] || Wdw.size[2] % 2 != 1)
-            CV_Error(Error::StsUnmatchedSizes, format("%s: depthwise weight (blob %d) must be "
-                "hidden x 1 x k x k with k odd, got %s", label.c_str(), (int)next,
-                dnn::toString(dnn::shape(Wdw)).c_str()));
+            CV_Error(Error::StsUnmatchedSizes,
+                     format("%s: depthwise weight (blob %d) must be "
+                            "hidden x 1 x k x k with k odd, got %s",
+                            label.c_str(), (int)next, dnn::toString(dnn::shape(Wdw)).c_str()));
         kernel_ = Wdw.size[2];
         dwConv_ = readConv(blobs, next, true, eps, kernel_ * kernel_, label + ": depthwise conv");
         projectConv_ = readConv(blobs, next + 5, true, eps, 1, label + ": project conv");
@@ -65,23 +71,24 @@ public:
         inChannels_ = expand_ ? expandConv_.inChannels : hidden_;
         outChannels_ = projectConv_.outChannels;
         if (expand_)
-            checkConvShape(expandConv_, hidden_, inChannels_, label + ": expand conv (hidden = depthwise channels)");
+            checkConvShape(expandConv_, hidden_, inChannels_,
+                           label + ": expand conv (hidden = depthwise channels)");
         checkConvShape(projectConv_, outChannels_, hidden_, label + ": project conv");
         if (residual_ && (stride_ != 1 || inChannels_ != outChannels_))
             CV_Error(Error::StsBadArg, format("%s: residual = 1 needs stride 1 and as many output "
-                "as input channels, got stride %d, %d -> %d channels", label.c_str(), stride_,
-                inChannels_, outChannels_));
+                                              "as input channels, got stride %d, %d -> %d channels",
+                                              label.c_str(), stride_, inChannels_, outChannels_));
     }
 
     bool getMemoryShapes(const std::vector<dnn::MatShape>& inputs, const int,
-                         std::vector<dnn::MatShape>& outputs,
-                         std::vector<dnn::MatShape>&) const CV_OVERRIDE
+                         std::vector<dnn::MatShape>& outputs, std::vector<dnn::MatShape>&) const CV_OVERRIDE
     {
         const std::string label = layerLabel(*this, "InvertedResidual");
         checkInputs4D(inputs, 1, label);
         if (inputs[0][1] != inChannels_)
             CV_Error(Error::StsUnmatchedSizes, format("%s: the weights expect %d input channels, "
-                "the input has %d", label.c_str(), inChannels_, inputs[0][1]));
+                                                      "the input has %d",
+                                                      label.c_str(), inChannels_, inputs[0][1]));
         outputs.assign(1, outputShape(inputs[0]));
         return false;
     }
@@ -148,25 +155,30 @@ private:
     {
         const size_t inPlane = (size_t)h * w, outPlane = (size_t)outH * outW;
         // The calling thread's slots: the groups below never ask for them, so they stay valid.
-        float* expanded = kernels::threadScratch(kernels::ScratchSlot::IRExpandedMap, (size_t)hidden_ * inPlane);
+        float* expanded =
+            kernels::threadScratch(kernels::ScratchSlot::IRExpandedMap, (size_t)hidden_ * inPlane);
         float* dw = kernels::threadScratch(kernels::ScratchSlot::IRDepthwiseMap, (size_t)hidden_ * outPlane);
         // groups of whole 8-row blocks (the GEMM's)
         const int groups = std::min((hidden_ + 7) / 8, 4 * getNumThreads());
-        kernels::parallelFor(Range(0, groups), [&](const Range& r)
-        {
-            float* scratch = kernels::threadScratch(kernels::ScratchSlot::DepthwisePadding,
-                                                    kernels::depthwiseScratchSize(w, kernel_, stride_, 0, outH));
-            const int c0 = kernels::blockBoundary(hidden_, 8, r.start, groups);
-            const int c1 = kernels::blockBoundary(hidden_, 8, r.end, groups);
-            if (c1 <= c0)
-                return;
-            kernels::pointwiseConvBlock(expandConv_.gemmWeights(c0), expandConv_.bias.ptr<float>() + c0,
-                                        x, inPlane, nullptr, 0, expanded + c0 * inPlane, inPlane, c1 - c0,
-                                        inChannels_, (int)inPlane, Activation::ReLU);
-            kernels::depthwiseConvRows(expanded + c0 * inPlane, inPlane, 0, h, w, dwConv_.weights.ptr<float>(c0),
-                                       dwConv_.bias.ptr<float>() + c0, kernel_, stride_, c1 - c0, 0, outH,
-                                       dw + c0 * outPlane, outPlane, Activation::ReLU, scratch);
-        }, groups);
+        kernels::parallelFor(
+            Range(0, groups),
+            [&](const Range& r) {
+                float* scratch =
+                    kernels::threadScratch(kernels::ScratchSlot::DepthwisePadding,
+                                           kernels::depthwiseScratchSize(w, kernel_, stride_, 0, outH));
+                const int c0 = kernels::blockBoundary(hidden_, 8, r.start, groups);
+                const int c1 = kernels::blockBoundary(hidden_, 8, r.end, groups);
+                if (c1 <= c0)
+                    return;
+                kernels::pointwiseConvBlock(expandConv_.gemmWeights(c0), expandConv_.bias.ptr<float>() + c0,
+                                            x, inPlane, nullptr, 0, expanded + c0 * inPlane, inPlane, c1 - c0,
+                                            inChannels_, (int)inPlane, Activation::ReLU);
+                kernels::depthwiseConvRows(expanded + c0 * inPlane, inPlane, 0, h, w,
+                                           dwConv_.weights.ptr<float>(c0), dwConv_.bias.ptr<float>() + c0,
+                                           kernel_, stride_, c1 - c0, 0, outH, dw + c0 * outPlane, outPlane,
+                                           Activation::ReLU, scratch);
+            },
+            groups);
         kernels::pointwiseConv(projectConv_.gemmWeights(), projectConv_.bias.ptr<float>(), dw,
                                residual_ ? x : nullptr, y, outChannels_, hidden_, (int)outPlane);
     }
@@ -181,13 +193,14 @@ private:
         // depthwise output of a tile likewise.
         const size_t budget = (512 << 10) / sizeof(float);
         const int capRows = std::max(k, (int)(budget / ((size_t)hidden_ * w)));
-        int tileRows = std::max(1, std::min({ outH, (capRows - k) / s + 1,
-                                              (int)(budget / ((size_t)hidden_ * outW)) }));
+        int tileRows =
+            std::max(1, std::min({outH, (capRows - k) / s + 1, (int)(budget / ((size_t)hidden_ * outW))}));
         const int cap = (tileRows - 1) * s + k;
         // Bands of output rows run in parallel; more bands than threads so a busy core does not
         // hold the others up. Each band recomputes its first k - s expanded rows.
         const double work = (double)hidden_ * (inChannels_ + outChannels_ + k * k) * outPlane;
-        int bands = std::max(1, std::min({ outH / std::max(1, tileRows), 4 * getNumThreads(), (int)(work / 1e6) }));
+        int bands =
+            std::max(1, std::min({outH / std::max(1, tileRows), 4 * getNumThreads(), (int)(work / 1e6)}));
         // On small maps those recomputed rows become a large share of the expand GEMM (TST's 15-row
         // 1/32 maps at 480x640: 7 bands x 4 rows for layers.8 = 2.6x its rows). Then the whole
         // expanded map is made once, by one GEMM over all positions, and the bands only read it.
@@ -199,30 +212,31 @@ private:
         {
             // The calling thread's slot: the bands below never ask for it, so it stays valid.
             float* map = kernels::threadScratch(kernels::ScratchSlot::IRExpandedMap, expandedFloats);
-            kernels::pointwiseConv(expandConv_.gemmWeights(), expandConv_.bias.ptr<float>(), x,
-                                   nullptr, map, hidden_, inChannels_, (int)inPlane, Activation::ReLU);
+            kernels::pointwiseConv(expandConv_.gemmWeights(), expandConv_.bias.ptr<float>(), x, nullptr, map,
+                                   hidden_, inChannels_, (int)inPlane, Activation::ReLU);
             expandedMap = map;
             // No halo to recompute now: as many bands as the rows and the work allow, but tiles of
             // >= 64 positions (the projection GEMM's columns; 10-column tiles at TST-S's 8 x 10
-            // made layers.7 1.2x slower than recomputing).
-            bands = std::max(1, std::min({ outH, 4 * getNumThreads(), (int)(work / 1e6) }));
+            // were slower than recomputing: perf/NOTES.md, "Measurements behind code choices").
+            bands = std::max(1, std::min({outH, 4 * getNumThreads(), (int)(work / 1e6)}));
             tileRows = std::max((outH + bands - 1) / bands, (64 + outW - 1) / outW);
-            tileRows = std::max(1, std::min({ outH, tileRows, (int)(budget / ((size_t)hidden_ * outW)) }));
+            tileRows = std::max(1, std::min({outH, tileRows, (int)(budget / ((size_t)hidden_ * outW))}));
             bands = std::min(bands, (outH + tileRows - 1) / tileRows);
         }
         const bool tiledExpand = expand_ && !expandOnce;
-        auto run = [&](const Range& r)
-        {
+        auto run = [&](const Range& r) {
             // Per-thread buffers kept between forwards (kernels/scratch.hpp), uninitialised: every
             // float is written before it is read.
             float* expanded = kernels::threadScratch(kernels::ScratchSlot::IRExpanded,
                                                      tiledExpand ? (size_t)hidden_ * cap * w : 0);
-            float* dw = kernels::threadScratch(kernels::ScratchSlot::IRDepthwise, (size_t)hidden_ * tileRows * outW);
+            float* dw =
+                kernels::threadScratch(kernels::ScratchSlot::IRDepthwise, (size_t)hidden_ * tileRows * outW);
             float* scratch = kernels::threadScratch(kernels::ScratchSlot::DepthwisePadding,
                                                     kernels::depthwiseScratchSize(w, k, s, 0, tileRows));
             for (int band = r.start; band < r.end; band++)
             {
-                const int oy0 = (int)((int64)band * outH / bands), oy1 = (int)((int64)(band + 1) * outH / bands);
+                const int oy0 = (int)((int64)band * outH / bands),
+                          oy1 = (int)((int64)(band + 1) * outH / bands);
                 int e0 = 0, e1 = 0;  // image rows [e0, e1) held in `expanded`
                 for (int ty0 = oy0; ty0 < oy1; ty0 += tileRows)
                 {
@@ -248,9 +262,11 @@ private:
                         }
                         if (r1 > from)
                             kernels::pointwiseConvBlock(expandConv_.gemmWeights(),
-                                expandConv_.bias.ptr<float>(), x + (size_t)from * w, inPlane, nullptr, 0,
-                                expanded + (size_t)(from - r0) * w, (size_t)cap * w, hidden_,
-                                inChannels_, (r1 - from) * w, Activation::ReLU);
+                                                        expandConv_.bias.ptr<float>(), x + (size_t)from * w,
+                                                        inPlane, nullptr, 0,
+                                                        expanded + (size_t)(from - r0) * w, (size_t)cap * w,
+                                                        hidden_, inChannels_, (r1 - from) * w,
+                                                        Activation::ReLU);
                         e0 = r0;
                         e1 = r1;
                         src = expanded;
@@ -259,12 +275,12 @@ private:
                     }
                     const size_t dwStride = (size_t)(ty1 - ty0) * outW;
                     kernels::depthwiseConvRows(src, srcStride, srcRow0, h, w, dwConv_.weights.ptr<float>(),
-                                               dwConv_.bias.ptr<float>(), k, s, hidden_, ty0, ty1,
-                                               dw, dwStride, Activation::ReLU, scratch);
-                    kernels::pointwiseConvBlock(projectConv_.gemmWeights(),
-                        projectConv_.bias.ptr<float>(), dw, dwStride,
-                        residual_ ? x + (size_t)ty0 * outW : nullptr, inPlane,
-                        y + (size_t)ty0 * outW, outPlane, outChannels_, hidden_, (int)dwStride);
+                                               dwConv_.bias.ptr<float>(), k, s, hidden_, ty0, ty1, dw,
+                                               dwStride, Activation::ReLU, scratch);
+                    kernels::pointwiseConvBlock(projectConv_.gemmWeights(), projectConv_.bias.ptr<float>(),
+                                                dw, dwStride, residual_ ? x + (size_t)ty0 * outW : nullptr,
+                                                inPlane, y + (size_t)ty0 * outW, outPlane, outChannels_,
+                                                hidden_, (int)dwStride);
                 }
             }
         };
@@ -274,8 +290,8 @@ private:
             kernels::parallelFor(Range(0, bands), run, bands);
     }
 
-    // Measured (perf/NOTES.md change 17): up to 300 positions, TST 240x320 6.8 -> 6.3 ms and
-    // 480x640 19.9 -> 19.5 ms; up to 1200 (the 1/16 rows too), 480x640 became slower than bands.
+    // Maps of up to this many output positions are split by channels instead of rows; the
+    // measurement that chose 300 (and not 1200) is perf/NOTES.md change 17.
     static constexpr size_t kChannelSplitPositions = 300;
 
     bool expand_ = false, residual_ = false;
@@ -283,11 +299,11 @@ private:
     FoldedConv expandConv_, dwConv_, projectConv_;
 };
 
-} // namespace
+}  // namespace
 
 Ptr<InvertedResidualLayer> InvertedResidualLayer::create(const dnn::LayerParams& params)
 {
     return makePtr<InvertedResidualLayerImpl>(params);
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

@@ -12,8 +12,8 @@ std::string layerLabel(const dnn::Layer& layer, const char* op)
 void checkInputs4D(const std::vector<dnn::MatShape>& inputs, size_t count, const std::string& label)
 {
     if (inputs.size() != count)
-        CV_Error(Error::StsBadArg, format("%s: expects %d input(s), got %d", label.c_str(),
-                                          (int)count, (int)inputs.size()));
+        CV_Error(Error::StsBadArg,
+                 format("%s: expects %d input(s), got %d", label.c_str(), (int)count, (int)inputs.size()));
     for (size_t i = 0; i < inputs.size(); i++)
     {
         const dnn::MatShape& s = inputs[i];
@@ -24,8 +24,8 @@ void checkInputs4D(const std::vector<dnn::MatShape>& inputs, size_t count, const
             negative |= d < 0;
         if (s.size() != 4 || negative)
             CV_Error(Error::StsBadArg, format("%s: input %d must be a 4-D N x C x H x W tensor, got "
-                                              "shape %s", label.c_str(), (int)i,
-                                              dnn::toString(s).c_str()));
+                                              "shape %s",
+                                              label.c_str(), (int)i, dnn::toString(s).c_str()));
     }
 }
 
@@ -35,8 +35,7 @@ int requiredPositiveInt(const dnn::LayerParams& params, const char* key, const s
         CV_Error(Error::StsBadArg, format("%s: required attribute '%s' is missing", label.c_str(), key));
     const int v = params.get<int>(key);
     if (v < 1)
-        CV_Error(Error::StsBadArg, format("%s: attribute '%s' must be >= 1, got %d", label.c_str(),
-                                          key, v));
+        CV_Error(Error::StsBadArg, format("%s: attribute '%s' must be >= 1, got %d", label.c_str(), key, v));
     return v;
 }
 
@@ -44,8 +43,8 @@ int requiredStride(const dnn::LayerParams& params, const std::string& label)
 {
     const int stride = requiredPositiveInt(params, "stride", label);
     if (stride > 2)
-        CV_Error(Error::StsBadArg, format("%s: attribute 'stride' must be 1 or 2, got %d",
-                                          label.c_str(), stride));
+        CV_Error(Error::StsBadArg,
+                 format("%s: attribute 'stride' must be 1 or 2, got %d", label.c_str(), stride));
     return stride;
 }
 
@@ -55,4 +54,4 @@ dnn::MatShape shapeLikeReference(const std::vector<dnn::MatShape>& inputs, const
     return dnn::shape(inputs[0][0], inputs[0][1], inputs[1][2], inputs[1][3]);
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

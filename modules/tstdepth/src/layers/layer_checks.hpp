@@ -24,6 +24,6 @@ int requiredStride(const dnn::LayerParams& params, const std::string& label);
  *  Input 1 is only a size reference; its batch and channels are not used. */
 dnn::MatShape shapeLikeReference(const std::vector<dnn::MatShape>& inputs, const std::string& label);
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth
 
 #endif

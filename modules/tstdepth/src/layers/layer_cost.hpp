@@ -15,8 +15,8 @@ namespace cv { namespace tstdepth {
 struct LayerCost
 {
     int64 learnableParams = 0;  //!< weights, biases and BatchNorm gamma/beta (not running statistics)
-    double macs = 0;            //!< thop-convention MACs
-    double attentionMacs = 0;   //!< q k^T and a v multiply-accumulates (excluded from macs)
+    double macs = 0;  //!< thop-convention MACs
+    double attentionMacs = 0;  //!< q k^T and a v multiply-accumulates (excluded from macs)
 };
 
 /** Implemented by the module's custom layers so a model's cost can be counted from the loaded
@@ -28,6 +28,6 @@ public:
     virtual LayerCost cost(const std::vector<dnn::MatShape>& inputs) const = 0;
 };
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth
 
 #endif

@@ -18,6 +18,6 @@ public:
  *  Precision value (layers.hpp) this machine can run. */
 void checkPrecision(int precision, const char* what);
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth
 
 #endif

@@ -23,8 +23,7 @@ public:
     }
 
     bool getMemoryShapes(const std::vector<dnn::MatShape>& inputs, const int,
-                         std::vector<dnn::MatShape>& outputs,
-                         std::vector<dnn::MatShape>&) const CV_OVERRIDE
+                         std::vector<dnn::MatShape>& outputs, std::vector<dnn::MatShape>&) const CV_OVERRIDE
     {
         outputs.assign(1, outputShape(inputs));
         return false;
@@ -39,8 +38,8 @@ public:
         const Mat& x = inputs[0];
         Mat& y = outputs[0];
         CV_Assert(x.type() == CV_32F && x.isContinuous() && y.isContinuous());
-        kernel_(x.ptr<float>(), y.ptr<float>(), x.size[0] * x.size[1], x.size[2], x.size[3],
-                y.size[2], y.size[3]);
+        kernel_(x.ptr<float>(), y.ptr<float>(), x.size[0] * x.size[1], x.size[2], x.size[3], y.size[2],
+                y.size[3]);
     }
 
 protected:
@@ -54,6 +53,6 @@ private:
     PlaneKernel kernel_;
 };
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth
 
 #endif

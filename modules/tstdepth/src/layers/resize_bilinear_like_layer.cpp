@@ -36,10 +36,12 @@ public:
     {
         ResampleLikeLayer::getMemoryShapes(inputs, requiredOutputs, outputs, internals);
         if (residual_ && inputs[1] != outputs[0])
-            CV_Error(Error::StsUnmatchedSizes, format("%s: residual = 1 adds the reference to the "
-                "resized input, so the reference must be N x C x h x w with the input's N and C: "
-                "input %s, reference %s", layerLabel(*this, "ResizeBilinearLike").c_str(),
-                dnn::toString(inputs[0]).c_str(), dnn::toString(inputs[1]).c_str()));
+            CV_Error(Error::StsUnmatchedSizes,
+                     format("%s: residual = 1 adds the reference to the "
+                            "resized input, so the reference must be N x C x h x w with the input's N and C: "
+                            "input %s, reference %s",
+                            layerLabel(*this, "ResizeBilinearLike").c_str(), dnn::toString(inputs[0]).c_str(),
+                            dnn::toString(inputs[1]).c_str()));
         return false;
     }
 
@@ -53,10 +55,10 @@ public:
         outputsArr.getMatVector(outputs);
         const Mat &x = inputs[0], &ref = inputs[1];
         Mat& y = outputs[0];
-        CV_Assert(x.type() == CV_32F && ref.type() == CV_32F && x.isContinuous() &&
-                  ref.isContinuous() && y.isContinuous());
-        kernels::resizeBilinear(x.ptr<float>(), y.ptr<float>(), x.size[0] * x.size[1], x.size[2],
-                                x.size[3], y.size[2], y.size[3], ref.ptr<float>());
+        CV_Assert(x.type() == CV_32F && ref.type() == CV_32F && x.isContinuous() && ref.isContinuous() &&
+                  y.isContinuous());
+        kernels::resizeBilinear(x.ptr<float>(), y.ptr<float>(), x.size[0] * x.size[1], x.size[2], x.size[3],
+                                y.size[2], y.size[3], ref.ptr<float>());
     }
 
     int64 getFLOPS(const std::vector<dnn::MatShape>&,
@@ -79,11 +81,11 @@ private:
     bool residual_ = false;
 };
 
-} // namespace
+}  // namespace
 
 Ptr<ResizeBilinearLikeLayer> ResizeBilinearLikeLayer::create(const dnn::LayerParams& params)
 {
     return makePtr<ResizeBilinearLikeLayerImpl>(params);
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

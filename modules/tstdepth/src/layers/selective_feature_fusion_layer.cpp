@@ -25,7 +25,8 @@ namespace {
 using kernels::Activation;
 
 class SelectiveFeatureFusionLayerImpl CV_FINAL : public SelectiveFeatureFusionLayer,
-                                                 public LayerCostReporter, public PrecisionSwitch
+                                                 public LayerCostReporter,
+                                                 public PrecisionSwitch
 {
 public:
     explicit SelectiveFeatureFusionLayerImpl(const dnn::LayerParams& params)
@@ -34,9 +35,10 @@ public:
         const std::string label = layerLabel(*this, "SelectiveFeatureFusion");
         const float eps = params.get<float>("eps", 1e-5f);
         if (blobs.size() != 14)
-            CV_Error(Error::StsBadArg, format("%s: expects 14 weight blobs (conv1, conv2: weight, "
-                "bias, BatchNorm gamma, beta, mean, var; conv3: weight, bias), got %d",
-                label.c_str(), (int)blobs.size()));
+            CV_Error(Error::StsBadArg,
+                     format("%s: expects 14 weight blobs (conv1, conv2: weight, "
+                            "bias, BatchNorm gamma, beta, mean, var; conv3: weight, bias), got %d",
+                            label.c_str(), (int)blobs.size()));
         conv1_ = readConvBiasBN(blobs, 0, eps, 9, label + ": conv1 (3x3)");
         conv2_ = readConvBiasBN(blobs, 6, eps, 9, label + ": conv2 (3x3)");
         conv3_ = readConv(blobs, 12, false, eps, 9, label + ": conv3 (3x3)");
@@ -54,11 +56,13 @@ public:
         checkInputs4D(inputs, 2, label);
         if (inputs[0] != inputs[1])
             CV_Error(Error::StsUnmatchedSizes, format("%s: local and global features must have the "
-                "same shape, got %s and %s", label.c_str(), dnn::toString(inputs[0]).c_str(),
-                dnn::toString(inputs[1]).c_str()));
+                                                      "same shape, got %s and %s",
+                                                      label.c_str(), dnn::toString(inputs[0]).c_str(),
+                                                      dnn::toString(inputs[1]).c_str()));
         if (inputs[0][1] != channels_)
             CV_Error(Error::StsUnmatchedSizes, format("%s: the weights expect %d channels per "
-                "input, the inputs have %d", label.c_str(), channels_, inputs[0][1]));
+                                                      "input, the inputs have %d",
+                                                      label.c_str(), channels_, inputs[0][1]));
         outputs.assign(1, inputs[0]);
         const int positions = inputs[0][2] * inputs[0][3];
         internals.assign(1, dnn::shape(channels_ + conv2_.outChannels + 2, positions));
@@ -96,39 +100,42 @@ public:
             for (int c = 0; c < channels_; c++)
                 planes[c] = x1 + c * plane;
             kernels::convKxK(planes.data(), channels_, h, w, 3, 1, conv2_.gemmWeights(),
-                             conv2_.bias.ptr<float>(), c2, x2, Activation::ReLU,
-                             conv2_.winogradFilters());
+                             conv2_.bias.ptr<float>(), c2, x2, Activation::ReLU, conv2_.winogradFilters());
             for (int c = 0; c < c2; c++)
                 planes[c] = x2 + c * plane;
-            kernels::convKxK(planes.data(), c2, h, w, 3, 1, conv3_.gemmWeights(),
-                             conv3_.bias.ptr<float>(), 2, a, Activation::None,
-                             conv3_.winogradFilters());
+            kernels::convKxK(planes.data(), c2, h, w, 3, 1, conv3_.gemmWeights(), conv3_.bias.ptr<float>(), 2,
+                             a, Activation::None, conv3_.winogradFilters());
             float* out = outputs[0].ptr<float>(b);
             float* a0 = a;
             float* a1 = a + plane;
             // The attention's sigmoid and the weighted sum in one pass over stripes of positions
             // (before, the sigmoid ran on one core and the sum in stripes of channels).
-            const int stripes = std::max(1, (double)plane * channels_ > 3e4
-                                                ? std::min((int)(plane / 16), 4 * getNumThreads()) : 1);
-            kernels::parallelFor(Range(0, stripes), [&](const Range& r)
-            {
-                // boundaries on multiples of 16 positions: whole vectors per stripe
-                auto edge = [&](int s) { return s == stripes ? plane : (plane * s / stripes) & ~(size_t)15; };
-                const size_t i0 = edge(r.start), i1 = edge(r.end);
-                for (size_t i = i0; i < i1; i++)
-                {
-                    a0[i] = 1.f / (1.f + std::exp(-a0[i]));
-                    a1[i] = 1.f / (1.f + std::exp(-a1[i]));
-                }
-                for (int c = 0; c < channels_; c++)
-                {
-                    const float* lc = lp + c * plane;
-                    const float* gc = gp + c * plane;
-                    float* oc = out + c * plane;
+            const int stripes =
+                std::max(1, (double)plane * channels_ > 3e4 ? std::min((int)(plane / 16), 4 * getNumThreads())
+                                                            : 1);
+            kernels::parallelFor(
+                Range(0, stripes),
+                [&](const Range& r) {
+                    // boundaries on multiples of 16 positions: whole vectors per stripe
+                    auto edge = [&](int s) {
+                        return s == stripes ? plane : (plane * s / stripes) & ~(size_t)15;
+                    };
+                    const size_t i0 = edge(r.start), i1 = edge(r.end);
                     for (size_t i = i0; i < i1; i++)
-                        oc[i] = lc[i] * a0[i] + gc[i] * a1[i];
-                }
-            }, stripes);
+                    {
+                        a0[i] = 1.f / (1.f + std::exp(-a0[i]));
+                        a1[i] = 1.f / (1.f + std::exp(-a1[i]));
+                    }
+                    for (int c = 0; c < channels_; c++)
+                    {
+                        const float* lc = lp + c * plane;
+                        const float* gc = gp + c * plane;
+                        float* oc = out + c * plane;
+                        for (size_t i = i0; i < i1; i++)
+                            oc[i] = lc[i] * a0[i] + gc[i] * a1[i];
+                    }
+                },
+                stripes);
         }
     }
 
@@ -163,11 +170,11 @@ private:
     FoldedConv conv1_, conv2_, conv3_;
 };
 
-} // namespace
+}  // namespace
 
 Ptr<SelectiveFeatureFusionLayer> SelectiveFeatureFusionLayer::create(const dnn::LayerParams& params)
 {
     return makePtr<SelectiveFeatureFusionLayerImpl>(params);
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

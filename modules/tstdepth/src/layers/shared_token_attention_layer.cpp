@@ -21,7 +21,8 @@ const char* const SharedTokenAttentionLayer::kType = "tstdepth.SharedTokenAttent
 namespace {
 
 class SharedTokenAttentionLayerImpl CV_FINAL : public SharedTokenAttentionLayer,
-                                               public LayerCostReporter, public PrecisionSwitch
+                                               public LayerCostReporter,
+                                               public PrecisionSwitch
 {
 public:
     explicit SharedTokenAttentionLayerImpl(const dnn::LayerParams& params)
@@ -40,9 +41,11 @@ public:
         else if (blobs.size() == 8)
             batchNorm = false;
         else
-            CV_Error(Error::StsBadArg, format("%s: expects 20 weight blobs (q, k, v, proj: conv "
-                "weight + BatchNorm gamma, beta, mean, var) or 8 (conv weight + bias each), got %d",
-                label.c_str(), (int)blobs.size()));
+            CV_Error(
+                Error::StsBadArg,
+                format("%s: expects 20 weight blobs (q, k, v, proj: conv "
+                       "weight + BatchNorm gamma, beta, mean, var) or 8 (conv weight + bias each), got %d",
+                       label.c_str(), (int)blobs.size()));
         const size_t step = batchNorm ? 5 : 2;
         q_ = readConv(blobs, 0 * step, batchNorm, eps, 1, label + ": q projection");
         k_ = readConv(blobs, 1 * step, batchNorm, eps, 1, label + ": k projection");
@@ -51,13 +54,16 @@ public:
 
         if (q_.outChannels % numHeads_ != 0 || v_.outChannels % numHeads_ != 0)
             CV_Error(Error::StsBadArg, format("%s: num_heads = %d does not divide the q (%d) and "
-                "v (%d) projection channels", label.c_str(), numHeads_, q_.outChannels,
-                v_.outChannels));
+                                              "v (%d) projection channels",
+                                              label.c_str(), numHeads_, q_.outChannels, v_.outChannels));
         localChannels_ = q_.inChannels;
         globalChannels_ = k_.inChannels;
-        checkConvShape(q_, numHeads_ * keyDim_, localChannels_, label + ": q projection (num_heads * key_dim)");
-        checkConvShape(k_, numHeads_ * keyDim_, globalChannels_, label + ": k projection (num_heads * key_dim)");
-        checkConvShape(v_, numHeads_ * valueDim_, globalChannels_, label + ": v projection (num_heads * value_dim)");
+        checkConvShape(q_, numHeads_ * keyDim_, localChannels_,
+                       label + ": q projection (num_heads * key_dim)");
+        checkConvShape(k_, numHeads_ * keyDim_, globalChannels_,
+                       label + ": k projection (num_heads * key_dim)");
+        checkConvShape(v_, numHeads_ * valueDim_, globalChannels_,
+                       label + ": v projection (num_heads * value_dim)");
         checkConvShape(proj_, localChannels_, numHeads_ * valueDim_, label + ": output projection");
     }
 
@@ -70,25 +76,28 @@ public:
         const dnn::MatShape& t = inputs[0];
         const dnn::MatShape& g = inputs[1];
         if (t[1] != localChannels_ || g[1] != globalChannels_)
-            CV_Error(Error::StsUnmatchedSizes, format("%s: the weights expect %d local-token "
-                "channels and %d global-token channels, the inputs have %d and %d", label.c_str(),
-                localChannels_, globalChannels_, t[1], g[1]));
+            CV_Error(Error::StsUnmatchedSizes,
+                     format("%s: the weights expect %d local-token "
+                            "channels and %d global-token channels, the inputs have %d and %d",
+                            label.c_str(), localChannels_, globalChannels_, t[1], g[1]));
         if (t[0] != g[0])
             CV_Error(Error::StsUnmatchedSizes, format("%s: local and global tokens must have the "
-                "same batch size, got %d and %d", label.c_str(), t[0], g[0]));
+                                                      "same batch size, got %d and %d",
+                                                      label.c_str(), t[0], g[0]));
         const int n = t[0], local = t[2] * t[3], global = g[2] * g[3];
         // cv::dnn sizes blobs with int: refuse token grids whose attention maps would overflow it.
         if ((int64)n * numHeads_ * local * global > INT_MAX)
-            CV_Error(Error::StsOutOfRange, format("%s: %d x %d heads x %d x %d attention weights "
-                "exceed cv::dnn's blob size limit; use a smaller input size", label.c_str(), n,
-                numHeads_, local, global));
+            CV_Error(Error::StsOutOfRange,
+                     format("%s: %d x %d heads x %d x %d attention weights "
+                            "exceed cv::dnn's blob size limit; use a smaller input size",
+                            label.c_str(), n, numHeads_, local, global));
         outputs.assign(1, t);
         internals.clear();
-        internals.push_back(dnn::shape(n, numHeads_ * keyDim_, local));     // q
-        internals.push_back(dnn::shape(n, numHeads_ * keyDim_, global));    // k
+        internals.push_back(dnn::shape(n, numHeads_ * keyDim_, local));  // q
+        internals.push_back(dnn::shape(n, numHeads_ * keyDim_, global));  // k
         internals.push_back(dnn::shape(n, numHeads_ * valueDim_, global));  // v
-        internals.push_back(dnn::shape(n, numHeads_ * valueDim_, local));   // o = attention output
-        internals.push_back(dnn::shape(n * numHeads_, global, local));      // attention weights, transposed
+        internals.push_back(dnn::shape(n, numHeads_ * valueDim_, local));  // o = attention output
+        internals.push_back(dnn::shape(n * numHeads_, global, local));  // attention weights, transposed
         return false;
     }
 
@@ -128,8 +137,7 @@ public:
         // transposed (global x local), so that both products are GEMMs of the 1x1-conv kernel
         // on channel-major operands (scores^T = (scale k)^T q, o = ReLU6(v scores^T)) and the
         // softmax over the global positions runs down columns, across consecutive floats.
-        kernels::parallelFor(Range(0, n * numHeads_), [&](const Range& r)
-        {
+        kernels::parallelFor(Range(0, n * numHeads_), [&](const Range& r) {
             AutoBuffer<float> keysT((size_t)global * keyDim_), columnMax(local), columnScale(local);
             for (int task = r.start; task < r.end; task++)
             {
@@ -182,9 +190,8 @@ public:
         });
 
         for (int b = 0; b < n; b++)  // out = t + BN(Conv1x1(ReLU6(o)))
-            kernels::pointwiseConv(proj_.gemmWeights(), proj_.bias.ptr<float>(),
-                                   o + (size_t)b * vC * local, t.ptr<float>(b), out.ptr<float>(b),
-                                   localChannels_, vC, local);
+            kernels::pointwiseConv(proj_.gemmWeights(), proj_.bias.ptr<float>(), o + (size_t)b * vC * local,
+                                   t.ptr<float>(b), out.ptr<float>(b), localChannels_, vC, local);
     }
 
     int64 getFLOPS(const std::vector<dnn::MatShape>& inputs,
@@ -204,8 +211,8 @@ public:
         const double n = inputs[0][0], local = inputs[0][2] * inputs[0][3];
         const double global = inputs[1][2] * inputs[1][3];
         LayerCost c;
-        c.learnableParams = q_.learnableParams() + k_.learnableParams() + v_.learnableParams() +
-                            proj_.learnableParams();
+        c.learnableParams =
+            q_.learnableParams() + k_.learnableParams() + v_.learnableParams() + proj_.learnableParams();
         c.macs = q_.macs(n * local) + k_.macs(n * global) + v_.macs(n * global) + proj_.macs(n * local);
         c.attentionMacs = n * numHeads_ * local * global * (double)(keyDim_ + valueDim_);
         return c;
@@ -226,11 +233,11 @@ private:
     FoldedConv q_, k_, v_, proj_;
 };
 
-} // namespace
+}  // namespace
 
 Ptr<SharedTokenAttentionLayer> SharedTokenAttentionLayer::create(const dnn::LayerParams& params)
 {
     return makePtr<SharedTokenAttentionLayerImpl>(params);
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

@@ -34,9 +34,11 @@ public:
         else if (blobs.size() == 6)
             batchNorm = false;
         else
-            CV_Error(Error::StsBadArg, format("%s: expects 12 weight blobs (fc1 weight + BatchNorm "
-                "gamma, beta, mean, var; depthwise weight, bias; fc2 weight + BatchNorm) or 6 "
-                "(weight + bias each), got %d", label.c_str(), (int)blobs.size()));
+            CV_Error(Error::StsBadArg,
+                     format("%s: expects 12 weight blobs (fc1 weight + BatchNorm "
+                            "gamma, beta, mean, var; depthwise weight, bias; fc2 weight + BatchNorm) or 6 "
+                            "(weight + bias each), got %d",
+                            label.c_str(), (int)blobs.size()));
         const size_t step = batchNorm ? 5 : 2;
         fc1_ = readConv(blobs, 0, batchNorm, eps, 1, label + ": fc1");
         dw_ = readConv(blobs, step, false, eps, 9, label + ": 3x3 depthwise conv");
@@ -55,7 +57,8 @@ public:
         checkInputs4D(inputs, 1, label);
         if (inputs[0][1] != channels_)
             CV_Error(Error::StsUnmatchedSizes, format("%s: the weights expect %d input channels, "
-                "the input has %d", label.c_str(), channels_, inputs[0][1]));
+                                                      "the input has %d",
+                                                      label.c_str(), channels_, inputs[0][1]));
         const int positions = inputs[0][2] * inputs[0][3];
         outputs.assign(1, inputs[0]);
         // Scratch for one sample at a time: fc1 output and depthwise output.
@@ -77,14 +80,13 @@ public:
         float* d = internals[1].ptr<float>();
         for (int b = 0; b < n; b++)
         {
-            kernels::pointwiseConv(fc1_.gemmWeights(), fc1_.bias.ptr<float>(), t.ptr<float>(b),
-                                   nullptr, a, hidden_, channels_, positions,
+            kernels::pointwiseConv(fc1_.gemmWeights(), fc1_.bias.ptr<float>(), t.ptr<float>(b), nullptr, a,
+                                   hidden_, channels_, positions,
                                    actAfterFc1_ ? kernels::Activation::ReLU6 : kernels::Activation::None);
-            kernels::depthwiseConv3x3(a, dw_.weights.ptr<float>(), dw_.bias.ptr<float>(), d,
-                                      hidden_, h, w, /*relu6=*/true);
-            kernels::pointwiseConv(fc2_.gemmWeights(), fc2_.bias.ptr<float>(), d,
-                                   t.ptr<float>(b), outputs[0].ptr<float>(b), channels_, hidden_,
-                                   positions);
+            kernels::depthwiseConv3x3(a, dw_.weights.ptr<float>(), dw_.bias.ptr<float>(), d, hidden_, h, w,
+                                      /*relu6=*/true);
+            kernels::pointwiseConv(fc2_.gemmWeights(), fc2_.bias.ptr<float>(), d, t.ptr<float>(b),
+                                   outputs[0].ptr<float>(b), channels_, hidden_, positions);
         }
     }
 
@@ -117,11 +119,11 @@ private:
     FoldedConv fc1_, dw_, fc2_;
 };
 
-} // namespace
+}  // namespace
 
 Ptr<TokenFFNLayer> TokenFFNLayer::create(const dnn::LayerParams& params)
 {
     return makePtr<TokenFFNLayerImpl>(params);
 }
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth

@@ -1,3 +1,5 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
 // tstdepth's stand-in for OpenCV's <opencv2/ts.hpp>.
 //
 // Debian ships OpenCV without its test framework (opencv_ts), so this header
@@ -32,15 +34,15 @@ namespace opencv_test {
 using namespace cv;
 using namespace cvtest;
 using namespace perf;
-using ::testing::Bool;
-using ::testing::Combine;
-using ::testing::Range;
-using ::testing::Values;
-using ::testing::ValuesIn;
-using ::testing::TestWithParam;
 using std::get;
 using std::make_tuple;
 using std::tuple;
+using ::testing::Bool;
+using ::testing::Combine;
+using ::testing::Range;
+using ::testing::TestWithParam;
+using ::testing::Values;
+using ::testing::ValuesIn;
 }  // namespace opencv_test
 
 #endif  // TSTDEPTH_OPENCV2_TS_HPP

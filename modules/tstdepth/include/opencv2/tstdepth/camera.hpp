@@ -5,8 +5,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace cv {
-namespace tstdepth {
+namespace cv { namespace tstdepth {
 
 //! @addtogroup tstdepth
 //! @{
@@ -25,10 +24,11 @@ Throws cv::Exception naming the file and what is wrong: unreadable, no camera_ma
 not numbers, focal lengths not finite and > 0, a principal point not finite, a last row other
 than (0, 0, 1), a non-positive or half-given image size.
 */
-CV_EXPORTS_W void readCameraIntrinsics(const String& path, CV_OUT Matx33d& cameraMatrix, CV_OUT Size& imageSize);
+CV_EXPORTS_W void readCameraIntrinsics(const String& path, CV_OUT Matx33d& cameraMatrix,
+                                       CV_OUT Size& imageSize);
 
 //! @}
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth
 
 #endif

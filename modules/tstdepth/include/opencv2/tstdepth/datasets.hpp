@@ -7,8 +7,7 @@
 
 #include <vector>
 
-namespace cv {
-namespace tstdepth {
+namespace cv { namespace tstdepth {
 
 //! @addtogroup tstdepth
 //! @{
@@ -20,17 +19,17 @@ enum DepthEncoding
     /** By file: .npy and 32-bit float images (.tiff, .exr, .pfm) = metres; 16-bit images =
         millimetres; .bin = KITTI Velodyne scan (readDepthSample() projects it). */
     DEPTH_AUTO = 0,
-    DEPTH_MILLIMETRES = 1,         //!< uint16 / 1000: NYU in the BTS / GLPDepth folder layout
-    DEPTH_KITTI_PNG = 2,           //!< uint16 / 256: KITTI's official depth maps, 0 = no point
-    DEPTH_TUM = 3,                 //!< uint16 / 5000: TUM RGB-D
-    DEPTH_SUN_RGBD = 4,            //!< SUN RGB-D: (d >> 3 | d << 13) on 16 bits, / 1000
-    DEPTH_TENTH_MILLIMETRES = 5,   //!< uint16 / 10000: SUN RGB-D as ESANet stores it
+    DEPTH_MILLIMETRES = 1,  //!< uint16 / 1000: NYU in the BTS / GLPDepth folder layout
+    DEPTH_KITTI_PNG = 2,  //!< uint16 / 256: KITTI's official depth maps, 0 = no point
+    DEPTH_TUM = 3,  //!< uint16 / 5000: TUM RGB-D
+    DEPTH_SUN_RGBD = 4,  //!< SUN RGB-D: (d >> 3 | d << 13) on 16 bits, / 1000
+    DEPTH_TENTH_MILLIMETRES = 5,  //!< uint16 / 10000: SUN RGB-D as ESANet stores it
     /** NYU Depth V2 raw Kinect frame: a PGM whose 16-bit samples are little-endian (against the
         PGM spec); metres = 351.3 / (1092.5 - d), d >= 2047 = no measurement. Not registered to
         the RGB image. */
     DEPTH_NYU_RAW_DISPARITY = 6,
-    DEPTH_METRES = 7,              //!< float file (.npy, .tiff, .exr, .pfm) already in metres
-    DEPTH_KITTI_VELODYNE = 8       //!< .bin Velodyne scan, projected with the frame's calibration
+    DEPTH_METRES = 7,  //!< float file (.npy, .tiff, .exr, .pfm) already in metres
+    DEPTH_KITTI_VELODYNE = 8  //!< .bin Velodyne scan, projected with the frame's calibration
 };
 
 /** @brief Converts a raw depth image to metres (CV_32FC1, 0 = invalid).
@@ -60,9 +59,9 @@ CV_EXPORTS_W void saveNpy(const String& path, InputArray m);
 pixel ~ P * [R_rect 0; 0 1] * [Tr_velo_to_cam; 0 0 0 1] * [x y z 1]^T. All CV_64F. */
 struct CV_EXPORTS_W_SIMPLE KittiCalibration
 {
-    CV_PROP_RW Mat P;            //!< 3x4 rectified projection of the chosen camera (P2 / P_rect_02)
-    CV_PROP_RW Mat R_rect;       //!< 3x3 rectifying rotation (R0_rect / R_rect_00)
-    CV_PROP_RW Mat Tr_velo_to_cam; //!< 3x4 Velodyne -> reference camera
+    CV_PROP_RW Mat P;  //!< 3x4 rectified projection of the chosen camera (P2 / P_rect_02)
+    CV_PROP_RW Mat R_rect;  //!< 3x3 rectifying rotation (R0_rect / R_rect_00)
+    CV_PROP_RW Mat Tr_velo_to_cam;  //!< 3x4 Velodyne -> reference camera
 };
 
 /** @brief Reads a KITTI calibration.
@@ -147,7 +146,8 @@ public:
            654 "testNdxs" of NYU's splits.mat for the Eigen test split; empty = every frame.
     Needs OpenCV's contrib hdf module at build time: without it this throws cv::Exception saying so
     (see haveNyuMatSupport()). */
-    CV_WRAP static Ptr<DepthDataset> createNyuLabeled(const String& matPath, const String& splitPath = String());
+    CV_WRAP static Ptr<DepthDataset> createNyuLabeled(const String& matPath,
+                                                      const String& splitPath = String());
 };
 
 //! Whether this build can read NYU's labeled .mat (was built with OpenCV's hdf module).
@@ -155,6 +155,6 @@ CV_EXPORTS_W bool haveNyuMatSupport();
 
 //! @}
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth
 
 #endif

@@ -8,8 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include "opencv2/tstdepth/layers.hpp"
 
-namespace cv {
-namespace tstdepth {
+namespace cv { namespace tstdepth {
 
 //! @addtogroup tstdepth
 //! @{
@@ -123,8 +122,8 @@ CV_EXPORTS_W dnn::Net readModel(const String& modelPath);
 @param minDepth, maxDepth range mapped to the colormap; 0 = the valid depths' 2nd / 98th percentile.
 @param colormap a cv::ColormapTypes value.
 */
-CV_EXPORTS_W void colorizeDepth(InputArray depth, OutputArray bgr, double minDepth = 0,
-                                double maxDepth = 0, int colormap = COLORMAP_TURBO);
+CV_EXPORTS_W void colorizeDepth(InputArray depth, OutputArray bgr, double minDepth = 0, double maxDepth = 0,
+                                int colormap = COLORMAP_TURBO);
 
 /** @brief Back-projects a depth map to 3-D points in the camera frame (x right, y down, z forward).
 @param depth CV_32FC1 depth in metres (z along the optical axis, as TST predicts).
@@ -139,6 +138,6 @@ CV_EXPORTS_W void writePointCloudPLY(const String& path, InputArray xyz, InputAr
 
 //! @}
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth
 
 #endif

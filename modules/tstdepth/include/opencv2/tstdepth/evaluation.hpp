@@ -7,8 +7,7 @@
 
 #include <vector>
 
-namespace cv {
-namespace tstdepth {
+namespace cv { namespace tstdepth {
 
 //! @addtogroup tstdepth
 //! @{
@@ -94,8 +93,7 @@ metrics are computed in double precision over the valid pixels.
        only up to scale); off for the paper's metric-depth numbers.
 Throws cv::Exception if no pixel is valid, or on wrong types / sizes.
 */
-CV_EXPORTS_W DepthMetrics evaluateDepth(InputArray pred, InputArray gt,
-                                        EvalProtocol protocol = EVAL_NONE,
+CV_EXPORTS_W DepthMetrics evaluateDepth(InputArray pred, InputArray gt, EvalProtocol protocol = EVAL_NONE,
                                         InputArray mask = noArray(), bool medianScaling = false);
 
 /** @brief Aggregates metrics over a dataset as the paper's protocol does: every image's metrics
@@ -128,6 +126,6 @@ private:
 
 //! @}
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth
 
 #endif

@@ -6,8 +6,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/dnn.hpp>
 
-namespace cv {
-namespace tstdepth {
+namespace cv { namespace tstdepth {
 
 //! @addtogroup tstdepth
 //! @{
@@ -145,6 +144,6 @@ public:
 
 //! @}
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth
 
 #endif

@@ -6,8 +6,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/dnn.hpp>
 
-namespace cv {
-namespace tstdepth {
+namespace cv { namespace tstdepth {
 
 //! @addtogroup tstdepth
 //! @{
@@ -42,6 +41,6 @@ CV_EXPORTS_W ModelComplexity computeComplexity(const dnn::Net& net, const Size& 
 
 //! @}
 
-}} // namespace cv::tstdepth
+}}  // namespace cv::tstdepth
 
 #endif

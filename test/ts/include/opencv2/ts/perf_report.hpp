@@ -1,3 +1,5 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
 // Collects every perf test's result for the end-of-run table and CSV.
 #ifndef TSTDEPTH_OPENCV2_TS_PERF_REPORT_HPP
 #define TSTDEPTH_OPENCV2_TS_PERF_REPORT_HPP
@@ -8,14 +10,14 @@
 
 #include "opencv2/ts/perf_stats.hpp"
 
-namespace perf {
-namespace detail {
+namespace perf { namespace detail {
 
-struct PerfRecord {
-  std::string name;    // "Suite.test/3"
-  std::string params;  // gtest's printout of GetParam(), "" if not parameterized
-  SampleStats stats;
-  bool failed = false;
+struct PerfRecord
+{
+    std::string name;  // "Suite.test/3"
+    std::string params;  // gtest's printout of GetParam(), "" if not parameterized
+    SampleStats stats;
+    bool failed = false;
 };
 
 // Process-wide list of results, appended to as perf tests finish.

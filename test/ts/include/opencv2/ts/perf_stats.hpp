@@ -1,3 +1,5 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
 // Summary statistics of one perf test's samples.
 #ifndef TSTDEPTH_OPENCV2_TS_PERF_STATS_HPP
 #define TSTDEPTH_OPENCV2_TS_PERF_STATS_HPP
@@ -8,9 +10,10 @@
 
 namespace perf {
 
-struct SampleStats {  // all times in milliseconds
-  std::size_t samples = 0;
-  double mean = 0, median = 0, min = 0, max = 0, stddev = 0;
+struct SampleStats
+{  // all times in milliseconds
+    std::size_t samples = 0;
+    double mean = 0, median = 0, min = 0, max = 0, stddev = 0;
 };
 
 // Median of an even count is the mean of the two middle samples; stddev is the

@@ -1,3 +1,5 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
 // Locating test data files (cvtest::findDataFile and friends).
 //
 // Search order, first hit wins:
@@ -46,13 +48,15 @@ std::string findDataImpl(const std::string& relative, bool required, bool wantDi
 // the top of this header; an existing absolute path is returned unchanged.
 // Not found: throws cv::Exception if required (the test fails with the list
 // of paths tried), otherwise returns an empty string.
-static inline std::string findDataFile(const std::string& relative, bool required = true) {
-  return detail::findDataImpl(relative, required, false, TSTDEPTH_TS_COMPILED_DATA_DIR_);
+static inline std::string findDataFile(const std::string& relative, bool required = true)
+{
+    return detail::findDataImpl(relative, required, false, TSTDEPTH_TS_COMPILED_DATA_DIR_);
 }
 
 // Same as findDataFile, for a directory.
-static inline std::string findDataDirectory(const std::string& relative, bool required = true) {
-  return detail::findDataImpl(relative, required, true, TSTDEPTH_TS_COMPILED_DATA_DIR_);
+static inline std::string findDataDirectory(const std::string& relative, bool required = true)
+{
+    return detail::findDataImpl(relative, required, true, TSTDEPTH_TS_COMPILED_DATA_DIR_);
 }
 
 }  // namespace cvtest

@@ -1,3 +1,5 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
 // EXPECT_CV_ERROR: the error-path assertion the module's tests share.
 #ifndef TSTDEPTH_OPENCV2_TS_TS_ERRORS_HPP
 #define TSTDEPTH_OPENCV2_TS_TS_ERRORS_HPP
@@ -10,15 +12,19 @@
 // Passes when `statement` throws a cv::Exception whose message (cv::Exception::msg: the text plus
 // OpenCV's file / function decoration) contains `fragment`; fails (non-fatally) when it throws
 // nothing or a message without it. Other exception types propagate, as in EXPECT_THROW's callers.
-#define EXPECT_CV_ERROR(statement, fragment)                                                   \
-  do {                                                                                         \
-    try {                                                                                      \
-      statement;                                                                               \
-      ADD_FAILURE() << "no cv::Exception from: " #statement;                                   \
-    } catch (const cv::Exception& cv_error_) {                                                 \
-      EXPECT_NE(cv_error_.msg.find(fragment), std::string::npos)                               \
-          << "message of " #statement ": " << cv_error_.msg;                                   \
-    }                                                                                          \
-  } while (0)
+#define EXPECT_CV_ERROR(statement, fragment)                                                                 \
+    do                                                                                                       \
+    {                                                                                                        \
+        try                                                                                                  \
+        {                                                                                                    \
+            statement;                                                                                       \
+            ADD_FAILURE() << "no cv::Exception from: " #statement;                                           \
+        }                                                                                                    \
+        catch (const cv::Exception& cv_error_)                                                               \
+        {                                                                                                    \
+            EXPECT_NE(cv_error_.msg.find(fragment), std::string::npos)                                       \
+                << "message of " #statement ": " << cv_error_.msg;                                           \
+        }                                                                                                    \
+    } while (0)
 
 #endif  // TSTDEPTH_OPENCV2_TS_TS_ERRORS_HPP

@@ -1,3 +1,5 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
 // Matrix comparison assertions and random fill helpers.
 #ifndef TSTDEPTH_OPENCV2_TS_TS_MAT_HPP
 #define TSTDEPTH_OPENCV2_TS_TS_MAT_HPP
@@ -16,8 +18,9 @@ namespace cvtest {
                                          cv::InputArray a, cv::InputArray b, double eps);
 
 // Fills `m` (already allocated) with uniform values in [lo, hi) per channel.
-inline void randUni(cv::RNG& rng, cv::Mat& m, const cv::Scalar& lo, const cv::Scalar& hi) {
-  rng.fill(m, cv::RNG::UNIFORM, lo, hi);
+inline void randUni(cv::RNG& rng, cv::Mat& m, const cv::Scalar& lo, const cv::Scalar& hi)
+{
+    rng.fill(m, cv::RNG::UNIFORM, lo, hi);
 }
 
 }  // namespace cvtest

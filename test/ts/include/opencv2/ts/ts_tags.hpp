@@ -1,3 +1,5 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
 // OpenCV's test-tag API, accepted and ignored.
 //
 // OpenCV uses tags to skip long / memory-hungry tests under CI filters. We
@@ -18,7 +20,8 @@
 namespace cvtest {
 
 template <class... Tags>
-inline void applyTestTag(const Tags&...) {}
+inline void applyTestTag(const Tags&...)
+{}
 
 }  // namespace cvtest
 
