@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
 # Applies .clang-format (clang-format 14, Debian 12) to every tracked C++ file, or with --check
 # lists the files that differ from it, and the sources without the licence line in their first
 # three lines, and fails on either (ctest format_check).

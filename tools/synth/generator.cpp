@@ -418,6 +418,17 @@ std::string optionsKey(const GeneratorOptions& o)
     return s.str();
 }
 
+// The camera's size and intrinsics as members of the JSON object being written.
+void writeIntrinsics(tstdepth_samples::JsonWriter& js, const Intrinsics& K) {
+    using J = tstdepth_samples::JsonWriter;
+    js.value("width", K.width)
+        .value("height", K.height)
+        .value("fx", J::fixed(K.fx, 6))
+        .value("fy", J::fixed(K.fy, 6))
+        .value("cx", J::fixed(K.cx, 6))
+        .value("cy", J::fixed(K.cy, 6));
+}
+
 void writeInfo(const fs::path& dir, const GeneratorOptions& opt, const Intrinsics& K, int frames)
 {
     using J = tstdepth_samples::JsonWriter;
@@ -428,14 +439,9 @@ void writeInfo(const fs::path& dir, const GeneratorOptions& opt, const Intrinsic
         .value("seed", (unsigned long long)opt.seed)
         .value("count", opt.count)
         .value("frames", frames)
-        .value("views_per_scene", opt.viewsPerScene)
-        .value("width", K.width)
-        .value("height", K.height)
-        .value("fx", J::fixed(K.fx, 6))
-        .value("fy", J::fixed(K.fy, 6))
-        .value("cx", J::fixed(K.cx, 6))
-        .value("cy", J::fixed(K.cy, 6))
-        .value("depth_unit", "mm")
+        .value("views_per_scene", opt.viewsPerScene);
+    writeIntrinsics(js, K);
+    js.value("depth_unit", "mm")
         .value("kinect_noise", opt.kinectNoise)
         .value("options", optionsKey(opt))
         .end();
@@ -576,14 +582,9 @@ std::string frameMetadata(const Scene& scene, Library& lib, const Intrinsics& K,
         .value("instance", instName)
         .value("instance_encoding", "uint16 id, 0 = background/outside, 1 floor, 2 ceiling, 3-6 walls, 7 "
                                     "baseboard, 8 corridor, >= 10 objects");
-    js.beginObject("intrinsics", true)
-        .value("width", K.width)
-        .value("height", K.height)
-        .value("fx", J::fixed(K.fx, 6))
-        .value("fy", J::fixed(K.fy, 6))
-        .value("cx", J::fixed(K.cx, 6))
-        .value("cy", J::fixed(K.cy, 6))
-        .end();
+    js.beginObject("intrinsics", true);
+    writeIntrinsics(js, K);
+    js.end();
     js.value("camera_height_m", m4(hpr[0]))
         .value("camera_pitch_deg", J::fixed(hpr[1], 3))
         .value("camera_roll_deg", J::fixed(hpr[2], 3))
