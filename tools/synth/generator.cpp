@@ -419,7 +419,8 @@ std::string optionsKey(const GeneratorOptions& o)
 }
 
 // The camera's size and intrinsics as members of the JSON object being written.
-void writeIntrinsics(tstdepth_samples::JsonWriter& js, const Intrinsics& K) {
+void writeIntrinsics(tstdepth_samples::JsonWriter& js, const Intrinsics& K)
+{
     using J = tstdepth_samples::JsonWriter;
     js.value("width", K.width)
         .value("height", K.height)
