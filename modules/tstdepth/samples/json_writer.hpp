@@ -96,9 +96,10 @@ public:
     {
         if (!std::isfinite(v.value))
             return raw(key, "null");
-        char b[64];
-        std::snprintf(b, sizeof(b), v.fixed ? "%.*f" : "%.*g", v.digits, v.value);
-        return raw(key, b);
+        const char* format = v.fixed ? "%.*f" : "%.*g";
+        std::string text((size_t)std::snprintf(nullptr, 0, format, v.digits, v.value), '\0');
+        std::snprintf(&text[0], text.size() + 1, format, v.digits, v.value);  // %f of 1e300 is 300+ digits
+        return raw(key, text);
     }
     template <typename T>
     JsonWriter& element(const T& v)

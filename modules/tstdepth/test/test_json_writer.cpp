@@ -60,6 +60,9 @@ TEST(Tstdepth_JsonWriter, numbers_and_non_finite_values)
         .element(-7)
         .end();
     EXPECT_EQ(w.str(), "[0.1, 0.6667, 1234.568, null, null, -7]\n");
+    JsonWriter big;
+    big.beginArray().element(JsonWriter::fixed(1e300, 1)).end();
+    EXPECT_EQ(std::stod(big.str().substr(big.str().find('1'))), 1e300);  // all 301 digits, not cut
 }
 
 TEST(Tstdepth_JsonWriter, misuse_is_an_exception)
