@@ -3,7 +3,7 @@
 // The room grammar's builder: its state (plan, openings, spaces, placed furniture) and the placement
 // primitives the recipes are written in (against a wall, in the centre, beside, in front of, on top).
 // One builder makes one scene from one seed; every random draw comes from its Rng, in a fixed order,
-// so that a seed gives the same room on every machine.
+// so that a seed gives the same room every time (SynthWorld.SeedsMakeTheRoomsOfTheRenderedFrames).
 #pragma once
 
 #include "room_types.hpp"
