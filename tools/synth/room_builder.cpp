@@ -65,19 +65,12 @@ Scene Builder::build(const SceneOptions& opt)
     for (const Placed& p : placed_)
     {
         const FurnitureItem& f = lib_.items[size_t(p.item)];
-        Instance in;
-        in.mesh = lib_.mesh(p.item);
-        if (!in.mesh)
+        std::shared_ptr<Mesh> mesh = lib_.mesh(p.item);
+        if (!mesh)
             continue;
-        in.model = placeMatrix(p.pos, p.yaw);
-        in.id = nextId_++;
-        in.label = roleName(f.role);
-        in.item = p.item;
-        in.center = p.pos;
-        in.size = Vec3(f.width, f.depth, f.height);
-        in.yaw = p.yaw;
-        in.castShadow = !(f.role == Role::CeilingLamp);
-        sc_.instances.push_back(in);
+        addObject(mesh, placeMatrix(p.pos, p.yaw), roleName(f.role), p.pos, Vec3(f.width, f.depth, f.height),
+                  p.yaw, p.item)
+            .castShadow = f.role != Role::CeilingLamp;
     }
     if (lib_.hdriCount() > 0)
     {

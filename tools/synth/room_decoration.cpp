@@ -227,18 +227,11 @@ void Builder::decorate(const RoomType& type)
             if (!freeAt(b, -1, 0.0))
                 continue;
             reserved_.push_back(b);
-            Instance in;
-            in.mesh = lib_.mesh(item);
-            if (!in.mesh)
+            std::shared_ptr<Mesh> mesh = lib_.mesh(item);
+            if (!mesh)
                 continue;
-            in.model = placeMatrix(pos, yaw, pc.second / f.width, 1.0, (top - bottom) / f.height);
-            in.id = nextId_++;
-            in.label = "curtain";
-            in.item = item;
-            in.center = pos;
-            in.size = Vec3(pc.second, f.depth, top - bottom);
-            in.yaw = yaw;
-            sc_.instances.push_back(in);
+            addObject(mesh, placeMatrix(pos, yaw, pc.second / f.width, 1.0, (top - bottom) / f.height),
+                      "curtain", pos, Vec3(pc.second, f.depth, top - bottom), yaw, item);
         }
     }
 }

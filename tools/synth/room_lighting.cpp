@@ -48,18 +48,12 @@ void Builder::lights()
         if (item >= 0)
         {
             const FurnitureItem& fi = lib_.items[size_t(item)];
-            Instance in;
-            in.mesh = lib_.mesh(item);
             bottom = H_ - fi.height;
-            Vec3 p(pos[0], pos[1], bottom);
-            in.model = placeMatrix(p, rng_.uniform(0, CV_PI));
-            in.id = nextId_++;
-            in.label = "ceiling_lamp";
-            in.item = item;
-            in.center = p;
-            in.size = Vec3(fi.width, fi.depth, fi.height);
-            in.castShadow = false;
-            sc_.instances.push_back(in);
+            const Vec3 p(pos[0], pos[1], bottom);
+            // yaw 0 in the metadata: a ceiling lamp's turn is only its look
+            Instance& lamp = addObject(lib_.mesh(item), placeMatrix(p, rng_.uniform(0, CV_PI)),
+                                       "ceiling_lamp", p, Vec3(fi.width, fi.depth, fi.height), 0.0, item);
+            lamp.castShadow = false;
         }
         Light L;
         L.position = Vec3(pos[0], pos[1], std::max(1.7, bottom - 0.08));

@@ -24,21 +24,12 @@ void Builder::furnishLivingRoom()
         if (rug >= 0)
         {
             const FurnitureItem& f = lib_.items[size_t(rug)];
-            Instance in;
-            in.mesh = lib_.mesh(rug);
+            std::shared_ptr<Mesh> mesh = lib_.mesh(rug);
             Vec3 pos(W_ / 2 + rng_.uniform(-0.3, 0.3), L_ / 2 + rng_.uniform(-0.3, 0.3), 0.002);
             double yaw = rng_.randint(2) * CV_PI / 2;
-            if (in.mesh && f.width < W_ - 0.4 && f.depth < L_ - 0.4)
-            {
-                in.model = placeMatrix(pos, yaw);
-                in.id = nextId_++;
-                in.label = "rug";
-                in.item = rug;
-                in.center = pos;
-                in.size = Vec3(f.width, f.depth, f.height);
-                in.yaw = yaw;
-                sc_.instances.push_back(in);
-            }
+            if (mesh && f.width < W_ - 0.4 && f.depth < L_ - 0.4)
+                addObject(mesh, placeMatrix(pos, yaw), "rug", pos, Vec3(f.width, f.depth, f.height), yaw,
+                          rug);
         }
     }
     int table = inFrontOf(sofa, Role::CoffeeTable, rng_.uniform(0.35, 0.6));

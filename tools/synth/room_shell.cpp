@@ -41,16 +41,8 @@ void Builder::addOpenings(int doors, int windows)
             openings_.push_back({wi, s - w / 2, s + w / 2, z0, z1, door});
             double yaw = std::atan2(wd.n[0], -wd.n[1]);
             Vec3 pos = wd.start + wd.dir * s - wd.n * (T_ / 2) + Vec3(0, 0, z0);
-            Instance in;
-            in.mesh = lib_.mesh(item);
-            in.model = placeMatrix(pos, yaw, scale, 1, (z1 - z0) / f.height);
-            in.id = nextId_++;
-            in.label = door ? "door" : "window";
-            in.item = item;
-            in.center = pos;
-            in.size = Vec3(w, f.depth, z1 - z0);
-            in.yaw = yaw;
-            sc_.instances.push_back(in);
+            addObject(lib_.mesh(item), placeMatrix(pos, yaw, scale, 1, (z1 - z0) / f.height),
+                      door ? "door" : "window", pos, Vec3(w, f.depth, z1 - z0), yaw, item);
             if (door)
             {  // keep the floor in front of the door free
                 Vec3 c = wd.start + wd.dir * s + wd.n * 0.45;
