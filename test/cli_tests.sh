@@ -135,7 +135,7 @@ PY
 
 # tstdepth_eval --resume: stopped (SIGTERM, then SIGKILL) part-way and resumed, the final metrics
 # are those of an uninterrupted run; a damaged saved prediction is estimated again.
-heldout="$repo/test/data/heldout_synth/list.txt"
+heldout="$repo/test/data/heldout_synth_v2/list.txt"
 eval_args=(--model="$model" --list="$heldout" --size=480x640 --progress=false)
 expect eval_uninterrupted 0 "images: 10" -- "$bin/tstdepth_eval" "${eval_args[@]}" --json="$tmp/whole.json"
 # --json is JSON that Python reads, with the run's numbers

@@ -98,8 +98,9 @@ void bindParams(py::class_<Estimator>& estimator, py::module_& m)
                "interpolation: cv2.INTER_LINEAR or cv2.INTER_NEAREST, for resizing the depth to the image.\n"
                "precision: PRECISION_FP32 or PRECISION_BF16 (see is_precision_supported).\n"
                "fx, fy: focal lengths in pixels of the images given to estimate(); 0 = the model's training "
-               "camera (fy <= 0: fy = fx). With fx > 0 the network input follows each image's size "
-               "(get_network_input_size) and the depth stays metric for that lens.\n"
+               "camera (fy <= 0: fy = fx). With fx > 0 each image is scaled to the model's focal length and, "
+               "where that leaves it smaller than input_size, padded by reflection up to it "
+               "(get_network_input_size); the depth stays metric for that lens.\n"
                "backend, target: cv2.dnn backend and target (DNN_BACKEND_OPENCV, DNN_TARGET_CPU).");
     params
         .def(py::init([](const py::object& inputSize, const py::object& mean, const py::object& std,
@@ -239,7 +240,8 @@ void bindEstimator(py::module_& m)
             },
             py::arg("image_size"),
             "The network input (width, height) estimate() uses for an image of image_size (width, height): "
-            "Params.input_size, or with Params.fx the size that gives the image the model's focal length.")
+            "Params.input_size, or with Params.fx the size that gives the image the model's focal length, "
+            "padded up to Params.input_size on an axis where it is smaller.")
         .def(
             "get_model_max_depth", [](const Estimator& self) { return self.impl->getModelMaxDepth(); },
             "The network's own depth range in metres: depth = sigmoid(.) * max_depth.")

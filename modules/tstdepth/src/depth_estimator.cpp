@@ -135,32 +135,8 @@ public:
 
     Params getParams() const CV_OVERRIDE { return params_; }
 
-    Size getNetworkInputSize(Size imageSize) const CV_OVERRIDE
-    {
-        if (params_.fx <= 0)
-            return params_.inputSize;
-        if (imageSize.width < 1 || imageSize.height < 1)
-            CV_Error(Error::StsBadArg, format("DepthEstimator::getNetworkInputSize: image size %dx%d (WxH) "
-                                              "must be positive",
-                                              imageSize.width, imageSize.height));
-        // Scale the image so that its focal lengths become the model's at inputSize.
-        const double fy = params_.fy > 0 ? params_.fy : params_.fx;
-        const double sx = focalPerSize_[0] * params_.inputSize.width / params_.fx;
-        const double sy = focalPerSize_[1] * params_.inputSize.height / fy;
-        const Size s(std::max(1, (int)std::lround(imageSize.width * sx)),
-                     std::max(1, (int)std::lround(imageSize.height * sy)));
-        if (s.width < 16 || s.height < 16 || (double)s.width * s.height > 4096.0 * 4096.0)
-            CV_Error(
-                Error::StsOutOfRange,
-                format(
-                    "DepthEstimator: with Params::fx = %g, fy = %g a %dx%d image maps to "
-                    "a %dx%d network input (the model's focal length at inputSize %dx%d is %.1f px), outside "
-                    "16x16 .. 4096x4096; check the focal lengths (pixels of the image given to estimate())",
-                    params_.fx, fy, imageSize.width, imageSize.height, s.width, s.height,
-                    params_.inputSize.width, params_.inputSize.height,
-                    focalPerSize_[0] * params_.inputSize.width));
-        return s;
-    }
+    Size getNetworkInputSize(Size imageSize) const CV_OVERRIDE { return networkPlacement(imageSize).first; }
+
     double getModelMaxDepth() const CV_OVERRIDE { return modelMaxDepth_; }
     String getMetadata(const String& key) const CV_OVERRIDE
     {
@@ -175,6 +151,41 @@ public:
     }
 
 private:
+    /* The network input size for an image, and where the image sits in it. Without fx: inputSize,
+       all of it. With fx: the image is scaled so that its focal lengths become the model's at
+       inputSize; an axis that then falls short of inputSize (a narrower field of view than the
+       training camera's) is padded by reflection to inputSize, centred, because a network trained
+       at two pixel scales of one field of view reads the frame's extent as that field of view
+       (doc/evaluation.md, "Intrinsics": run unpadded at the smaller size, such a network puts
+       everything too near). A wider field of view runs at the larger size, all of it image. */
+    std::pair<Size, Rect> networkPlacement(Size imageSize) const
+    {
+        if (params_.fx <= 0)
+            return {params_.inputSize, Rect(Point(), params_.inputSize)};
+        if (imageSize.width < 1 || imageSize.height < 1)
+            CV_Error(Error::StsBadArg, format("DepthEstimator::getNetworkInputSize: image size %dx%d (WxH) "
+                                              "must be positive",
+                                              imageSize.width, imageSize.height));
+        const double fy = params_.fy > 0 ? params_.fy : params_.fx;
+        const double sx = focalPerSize_[0] * params_.inputSize.width / params_.fx;
+        const double sy = focalPerSize_[1] * params_.inputSize.height / fy;
+        const Size s(std::max(1, (int)std::lround(imageSize.width * sx)),
+                     std::max(1, (int)std::lround(imageSize.height * sy)));
+        if (s.width < 16 || s.height < 16 || (double)s.width * s.height > 4096.0 * 4096.0)
+            CV_Error(
+                Error::StsOutOfRange,
+                format(
+                    "DepthEstimator: with Params::fx = %g, fy = %g a %dx%d image maps to "
+                    "%dx%d pixels at the model's focal length (%.1f px at inputSize %dx%d), outside "
+                    "16x16 .. 4096x4096; check the focal lengths (pixels of the image given to estimate())",
+                    params_.fx, fy, imageSize.width, imageSize.height, s.width, s.height,
+                    focalPerSize_[0] * params_.inputSize.width, params_.inputSize.width,
+                    params_.inputSize.height));
+        const Size net(std::max(s.width, params_.inputSize.width),
+                       std::max(s.height, params_.inputSize.height));
+        return {net, Rect(Point((net.width - s.width) / 2, (net.height - s.height) / 2), s)};
+    }
+
     void init(const Params& requested)
     {
         params_ = requested;
@@ -321,7 +332,9 @@ private:
         const int64 t0 = getTickCount();
         // normalised RGB planes at the network size, straight into the blob; the blob and the
         // buffers are members, so that their memory is reused from frame to frame (see toNetworkInput)
-        const Size netSize = getNetworkInputSize(images[0].size());
+        const std::pair<Size, Rect> placement = networkPlacement(images[0].size());
+        const Size netSize = placement.first;
+        const Rect content = placement.second;
         for (size_t i = 1; i < images.size(); i++)
             if (params_.fx > 0 && images[i].size() != images[0].size())
                 CV_Error(Error::StsBadArg,
@@ -335,9 +348,24 @@ private:
         }
         const int blobShape[4] = {(int)images.size(), 3, netSize.height, netSize.width};
         blob_.create(4, blobShape, CV_32F);
+        const bool padded = content.size() != netSize;
+        if (padded)
+            padWork_.create(3 * content.height, content.width, CV_32F);
         for (size_t i = 0; i < images.size(); i++)
-            toNetworkInput(images[i], netSize, params_.mean, params_.std, format("image %d", (int)i),
-                           buffers_, blob_.ptr<float>((int)i));
+        {
+            float* planes = blob_.ptr<float>((int)i);
+            toNetworkInput(images[i], content.size(), params_.mean, params_.std, format("image %d", (int)i),
+                           buffers_, padded ? padWork_.ptr<float>() : planes);
+            for (int c = 0; padded && c < 3; c++)
+            {
+                Mat dst(netSize, CV_32F, planes + (size_t)c * netSize.area());
+                // BORDER_ISOLATED: a plane is a row range of padWork_, and copyMakeBorder would
+                // otherwise take its border from the neighbouring planes' rows
+                copyMakeBorder(padWork_.rowRange(c * content.height, (c + 1) * content.height), dst,
+                               content.y, netSize.height - content.br().y, content.x,
+                               netSize.width - content.br().x, BORDER_REFLECT_101 | BORDER_ISOLATED);
+            }
+        }
 
         net_.setInput(blob_);
         const int64 t1 = getTickCount();
@@ -350,14 +378,20 @@ private:
                             "for %d images; expected N x 1 x H x W float",
                             dnn::toString(dnn::shape(out)).c_str(), out.type(), (int)images.size()));
         const Size outSize(out.size[3], out.size[2]);
+        if (outSize != netSize)
+            CV_Error(Error::StsInternal,
+                     format("DepthEstimator: the network returned a %dx%d depth map for "
+                            "a %dx%d input",
+                            outSize.width, outSize.height, netSize.width, netSize.height));
         for (size_t i = 0; i < images.size(); i++)
-            sink(i, Mat(outSize, CV_32F, (void*)out.ptr<float>((int)i)));
+            sink(i, Mat(outSize, CV_32F, (void*)out.ptr<float>((int)i))(content));
         lastTotalMs_ = (getTickCount() - t0) * 1000.0 / getTickFrequency();
     }
 
     mutable std::mutex mutex_;  // estimate() / estimateBatch() may be called from several threads
     PreprocessingBuffers buffers_;  // run()'s preprocessing buffers, under mutex_
     Mat blob_;
+    Mat padWork_;  // with Params::fx and a narrow field of view: the image's planes before padding
     dnn::Net net_;
     Params params_;
     Vec2d focalPerSize_;  // the training camera's fx / width, fy / height

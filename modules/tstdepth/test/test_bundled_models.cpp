@@ -1,12 +1,16 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
 // The shipped default models (models/, trained on synthetic scenes only; README
-// "Accuracy") keep what they were shipped for. test/data/heldout_synth/ holds 10 held-out frames:
-// every 20th frame of tstdepth_synth --seed=900002 --size=240x320, a seed never trained or
-// validated on. A constant depth equal to each frame's ground-truth median (an oracle no model
-// has) gets d1 = 0.47 on them; the trained models must be far above it. This catches untrained or
-// swapped weights, broken preprocessing (channel order, mean / std) and a wrong default size,
-// none of which the random-weight round-trip tests can see.
+// "Accuracy") keep what they were shipped for, each on frames of the synthetic world it was trained
+// in: 10 held-out frames per world, every 20th frame of tstdepth_synth --seed=900002
+// --size=240x320, a seed never trained or validated on. test/data/heldout_synth_v1/ comes from the
+// first indoor world (the generator as of commit becb72d; TST-S is still trained there),
+// test/data/heldout_synth_v2/ from today's (TST). A constant depth equal to each frame's ground-truth
+// median (an oracle no model has) gets d1 0.47 and 0.45 on them; the trained models must be well
+// above it. This catches untrained or swapped weights, broken normalisation and a wrong default
+// size, none of which the random-weight round-trip tests can see. (Not a swap of the colour
+// channels: on the v2 frames the TST scores the same either way; the unit tests of the
+// preprocessing pin the channel order.)
 #include "test_precomp.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -21,9 +25,10 @@ struct HeldoutFrame
     Mat depth;  // CV_32F metres, 0 = no ground truth
 };
 
-static std::vector<HeldoutFrame> loadHeldoutFrames()
+// world: "v1" or "v2", the folder test/data/heldout_synth_<world>/
+static std::vector<HeldoutFrame> loadHeldoutFrames(const std::string& world)
 {
-    const std::string list = cvtest::findDataFile("heldout_synth/list.txt");
+    const std::string list = cvtest::findDataFile("heldout_synth_" + world + "/list.txt");
     const std::string dir = list.substr(0, list.find_last_of('/') + 1);
     std::ifstream in(list);
     std::vector<HeldoutFrame> frames;
@@ -68,14 +73,29 @@ static Mat medianConstant(const Mat& gt)
     return Mat(gt.size(), CV_32F, Scalar(v[v.size() / 2]));
 }
 
-static void expectFollowsHeldoutScenes(const std::string& model, const std::string& variant, double minDelta1)
+// The bundled models, the world each was trained in, and the floors of its tests.
+struct BundledModel
 {
-    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(bundledModelPath(model));
-    ASSERT_EQ(est->getMetadata("tstdepth.variant"), variant);
-    // The default input size is the training resolution: 480x640 frames of the same scenes score far
-    // lower (README), as the network ties depth to the apparent size of things.
+    const char* file;
+    const char* variant;
+    const char* world;
+    double minDelta1;  // a little below the mean d1 measured when shipped
+    double minMarginOverOracle;
+};
+// TST: v2 sim-to-real weights (doc/training.md §10), measured 0.565 when shipped (2026-12-17; the
+// v1 TST scores 0.511 on these frames, the network at 120x160 0.419, without normalisation 0.240).
+const BundledModel kTst = {"tst.onnx", "TST", "v2", 0.53, 0.08};
+// TST-S: v1 world, measured 0.683 when shipped.
+const BundledModel kTstS = {"tst-s.onnx", "TST-S", "v1", 0.62, 0.15};
+
+static void expectFollowsHeldoutScenes(const BundledModel& m)
+{
+    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(bundledModelPath(m.file));
+    ASSERT_EQ(est->getMetadata("tstdepth.variant"), m.variant);
+    // The default input size is 240x320: the v1 models tie depth to the apparent size of things
+    // and score far lower at 480x640 (README); the v2 TST holds at both, and 240x320 is 4x cheaper.
     EXPECT_EQ(est->getParams().inputSize, Size(320, 240));
-    const std::vector<HeldoutFrame> frames = loadHeldoutFrames();
+    const std::vector<HeldoutFrame> frames = loadHeldoutFrames(m.world);
     ASSERT_EQ(frames.size(), 10u);
     double model1 = 0, oracle1 = 0;
     for (const HeldoutFrame& f : frames)
@@ -87,27 +107,28 @@ static void expectFollowsHeldoutScenes(const std::string& model, const std::stri
         oracle1 += delta1(medianConstant(f.depth), f.depth) / frames.size();
         std::cout << "    " << f.name << ": d1 " << d << "\n";
     }
-    std::cout << model << ": mean d1 " << model1 << " (ground-truth-median constant: " << oracle1 << ")\n";
-    EXPECT_GE(model1, minDelta1);
-    EXPECT_GE(model1, oracle1 + 0.15);
+    std::cout << m.file << " on the " << m.world << " frames: mean d1 " << model1
+              << " (ground-truth-median constant: " << oracle1 << ")\n";
+    EXPECT_GE(model1, m.minDelta1);
+    EXPECT_GE(model1, oracle1 + m.minMarginOverOracle);
 }
 
 TEST(Tstdepth_BundledModels, tst_follows_heldout_synthetic_scenes)
 {
-    expectFollowsHeldoutScenes("tst.onnx", "TST", 0.74);  // measured 0.793 when shipped
+    expectFollowsHeldoutScenes(kTst);
 }
 
 TEST(Tstdepth_BundledModels, tst_s_follows_heldout_synthetic_scenes)
 {
-    expectFollowsHeldoutScenes("tst-s.onnx", "TST-S", 0.62);  // measured 0.683 when shipped
+    expectFollowsHeldoutScenes(kTstS);
 }
 
-static double heldoutMeanDelta1(const std::string& model, int precision)
+static double heldoutMeanDelta1(const BundledModel& m, int precision)
 {
     tstdepth::DepthEstimator::Params params;
     params.precision = precision;
-    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(bundledModelPath(model), params);
-    const std::vector<HeldoutFrame> frames = loadHeldoutFrames();
+    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(bundledModelPath(m.file), params);
+    const std::vector<HeldoutFrame> frames = loadHeldoutFrames(m.world);
     double mean = 0;
     for (const HeldoutFrame& f : frames)
     {
@@ -120,14 +141,14 @@ static double heldoutMeanDelta1(const std::string& model, int precision)
 
 // The speed work's bar for a reduced-precision path: a d1 loss <= 0.005 against float32. Here on the 10 bundled
 // held-out frames; scripts/evaluate_models.sh measures the 200-frame split (README).
-static void expectBf16KeepsDelta1(const std::string& model)
+static void expectBf16KeepsDelta1(const BundledModel& model)
 {
     if (!tstdepth::isPrecisionSupported(tstdepth::PRECISION_BF16))
         GTEST_SKIP() << "this CPU has no AVX512-BF16";
     const double fp32 = heldoutMeanDelta1(model, tstdepth::PRECISION_FP32);
     const double bf16 = heldoutMeanDelta1(model, tstdepth::PRECISION_BF16);
-    std::cout << model << ": mean d1 FP32 " << fp32 << ", BF16 " << bf16 << "\n";
-    // a loss of at most 0.005 (measured: TST -0.0005, TST-S +0.0045 on these 10 frames); a gain
+    std::cout << model.file << ": mean d1 FP32 " << fp32 << ", BF16 " << bf16 << "\n";
+    // a loss of at most 0.005 (measured: TST +0.0002, TST-S +0.0045 on their 10 frames); a gain
     // that large would be as suspicious as a loss
     EXPECT_LE(fp32 - bf16, 0.005);
     EXPECT_LE(bf16 - fp32, 0.02);
@@ -135,22 +156,22 @@ static void expectBf16KeepsDelta1(const std::string& model)
 
 TEST(Tstdepth_BundledModels, tst_bf16_keeps_heldout_delta1)
 {
-    expectBf16KeepsDelta1("tst.onnx");
+    expectBf16KeepsDelta1(kTst);
 }
 TEST(Tstdepth_BundledModels, tst_s_bf16_keeps_heldout_delta1)
 {
-    expectBf16KeepsDelta1("tst-s.onnx");
+    expectBf16KeepsDelta1(kTstS);
 }
 
 // Two focal lengths of one scene: a central crop of a frame is what a camera with the same focal
 // length but a narrower field of view sees. Told the crop's focal length (Params::fx), the
-// estimator shows the network the crop at the model's focal length, and the depth over the crop
-// agrees with the whole frame's; without it the crop is enlarged to the input size, everything
-// looks twice as large, and the depth comes out far too near.
+// estimator shows the network the crop at the model's focal length, padded to the model's field of
+// view, and the depth over the crop agrees with the whole frame's; without it the crop is enlarged
+// to the input size, everything looks twice as large, and the depth comes out far too near.
 TEST(Tstdepth_BundledModels, tst_depth_is_the_same_through_two_focal_lengths)
 {
-    const std::string model = bundledModelPath("tst.onnx");
-    const std::vector<HeldoutFrame> frames = loadHeldoutFrames();
+    const std::string model = bundledModelPath(kTst.file);
+    const std::vector<HeldoutFrame> frames = loadHeldoutFrames(kTst.world);
     tstdepth::DepthEstimator::Params withFx;
     withFx.fx = 518.8579 * 320 / 640;  // the 240x320 frames' focal length (NYU's camera)
     Ptr<tstdepth::DepthEstimator> plain = tstdepth::DepthEstimator::create(model);
@@ -163,14 +184,15 @@ TEST(Tstdepth_BundledModels, tst_depth_is_the_same_through_two_focal_lengths)
         plain->estimate(f.bgr, whole);
         told->estimate(f.bgr(crop).clone(), cropTold);
         plain->estimate(f.bgr(crop).clone(), cropPlain);
-        ASSERT_EQ(told->getNetworkInputSize(crop.size()), crop.size());
+        ASSERT_EQ(told->getNetworkInputSize(crop.size()), f.bgr.size());  // the crop, padded to 320x240
         ratioTold += mean(cropTold)[0] / mean(whole(crop))[0] / frames.size();
         ratioPlain += mean(cropPlain)[0] / mean(whole(crop))[0] / frames.size();
     }
     std::cout << "crop / whole-frame mean depth: with fx " << ratioTold << ", without " << ratioPlain << "\n";
-    // The crop also loses the room around it, which the network uses, so the bar is "much closer
-    // to 1" (doc/evaluation.md, "Intrinsics" has the measured ratios).
-    EXPECT_NEAR(ratioTold, 1.0, 0.25);
+    // The crop also loses the room around it, which the network uses, so the bar is not 1 exactly
+    // (doc/evaluation.md, "Intrinsics" has the measured ratios: told 1.06 with the padding, 0.78
+    // when the network ran unpadded at the crop's 160x120).
+    EXPECT_NEAR(ratioTold, 1.0, 0.15);
     EXPECT_LT(ratioPlain, 0.8);
     EXPECT_LT(std::abs(ratioTold - 1.0), std::abs(ratioPlain - 1.0) - 0.1);
 }

@@ -236,25 +236,34 @@ TEST(DepthEstimator, bad_params_are_exceptions)
     EXPECT_THROW(tstdepth::DepthEstimator::create(dnn::Net(), identityParams()), cv::Exception);
 }
 
-// With Params::fx the network runs at the size that gives the image the model's focal length
-// (tstdepth.focal_x_per_width x inputSize.width; NYU's 518.8579 / 640 for models without the
-// metadata, as the stand-in network): hand-computed sizes.
+// With Params::fx the image is scaled to the model's focal length (tstdepth.focal_x_per_width x
+// inputSize.width; NYU's 518.8579 / 640 for models without the metadata, as the stand-in network);
+// an axis shorter than inputSize then is padded up to it, a longer one runs as it is: hand-computed
+// sizes.
 TEST(DepthEstimator, intrinsics_choose_the_network_size_that_matches_the_model_focal_length)
 {
     tstdepth::DepthEstimator::Params p = identityParams(Size(320, 240));  // model focal 259.43 px
     Ptr<tstdepth::DepthEstimator> plain = tstdepth::DepthEstimator::create(redChannelNet(), p);
     EXPECT_EQ(plain->getNetworkInputSize(Size(1280, 720)), Size(320, 240));  // no fx: inputSize
     p.fx = 518.8579;  // NYU's Kinect at 640x480
+    p.fy = 519.4696;
     Ptr<tstdepth::DepthEstimator> nyu = tstdepth::DepthEstimator::create(redChannelNet(), p);
     EXPECT_EQ(nyu->getNetworkInputSize(Size(640, 480)), Size(320, 240));
-    p.fx = 2 * 518.8579;  // twice the focal length (half the field of view)
+    EXPECT_EQ(nyu->getNetworkInputSize(Size(1280, 960)), Size(640, 480));  // the same lens, more pixels
+    EXPECT_EQ(nyu->getNetworkInputSize(Size(1280, 240)), Size(640, 240));  // 640x120, the height padded
+    p.fx = 2 * 518.8579;  // twice the focal length (half the field of view): 160x120, padded
+    p.fy = 2 * 519.4696;
     Ptr<tstdepth::DepthEstimator> tele = tstdepth::DepthEstimator::create(redChannelNet(), p);
-    EXPECT_EQ(tele->getNetworkInputSize(Size(640, 480)), Size(160, 120));
-    EXPECT_EQ(tele->getNetworkInputSize(Size(1280, 720)), Size(320, 180));  // the aspect ratio is kept
+    EXPECT_EQ(tele->getNetworkInputSize(Size(640, 480)), Size(320, 240));
+    EXPECT_EQ(tele->getNetworkInputSize(Size(2560, 720)), Size(640, 240));  // 640x180, the height padded
+    p.fx = 518.8579 / 2;  // half the focal length (a wider view than the model's): all of it, larger
+    p.fy = 519.4696 / 2;
+    Ptr<tstdepth::DepthEstimator> wide = tstdepth::DepthEstimator::create(redChannelNet(), p);
+    EXPECT_EQ(wide->getNetworkInputSize(Size(640, 480)), Size(640, 480));
     p.fx = 518.8579;
-    p.fy = 2 * 519.4696;  // non-square pixels: each axis on its own
+    p.fy = 519.4696 / 2;  // non-square pixels: each axis on its own
     Ptr<tstdepth::DepthEstimator> aniso = tstdepth::DepthEstimator::create(redChannelNet(), p);
-    EXPECT_EQ(aniso->getNetworkInputSize(Size(640, 480)), Size(320, 120));
+    EXPECT_EQ(aniso->getNetworkInputSize(Size(640, 480)), Size(320, 480));
     // The depth still comes back at the image's size, unshifted (the ramp of resizing_does_not_shift).
     Mat depth;
     const Size imageSize(517, 333);
@@ -264,7 +273,34 @@ TEST(DepthEstimator, intrinsics_choose_the_network_size_that_matches_the_model_f
     for (int y = 0; y < imageSize.height; y++)
         for (int x = 20; x < imageSize.width - 20; x++)
             worst = std::max(worst, std::abs(depth.at<float>(y, x) - (double)x / (imageSize.width - 1)));
-    EXPECT_LT(worst, 3.0 / 255);  // 129 network columns across 517 pixels
+    EXPECT_LT(worst, 3.0 / 255);  // 129 network columns (in 320, padded) across 517 pixels
+}
+
+// The padding of a narrow field of view repeats the image (a reflection), so that the network sees
+// no frame of constant colour around it: a 9x9 box filter of the red channel over a constant image
+// gives that constant right up to the image's edges (zero padding would halve it there).
+TEST(DepthEstimator, a_narrow_field_of_view_is_padded_with_the_image)
+{
+    dnn::LayerParams box;
+    box.set("kernel_size", 9);
+    box.set("pad", 4);
+    box.set("num_output", 1);
+    box.set("bias_term", false);
+    Mat W(std::vector<int>{1, 3, 9, 9}, CV_32F, Scalar(0));
+    const cv::Range redPlane[4] = {cv::Range(0, 1), cv::Range(0, 1), cv::Range::all(), cv::Range::all()};
+    W(redPlane).setTo(1.f / 81);
+    box.blobs.push_back(W);
+    dnn::Net net;
+    net.addLayerToPrev("box", "Convolution", box);
+    tstdepth::DepthEstimator::Params p = identityParams(Size(320, 240));
+    p.fx = 2 * 518.8579;  // a 640x480 image maps to 160x120 inside the 320x240 input
+    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(net, p);
+    Mat depth;
+    est->estimate(Mat(480, 640, CV_8UC3, Scalar(0, 0, 102)), depth);  // red 0.4
+    double lo, hi;
+    minMaxLoc(depth, &lo, &hi);
+    EXPECT_NEAR(lo, 0.4, 1e-4);
+    EXPECT_NEAR(hi, 0.4, 1e-4);
 }
 
 TEST(DepthEstimator, bad_intrinsics_are_exceptions)

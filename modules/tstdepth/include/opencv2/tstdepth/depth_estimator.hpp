@@ -64,9 +64,11 @@ public:
             0 (default): the image is assumed to come from that camera and is resized to inputSize
             whatever its aspect ratio.
             > 0: the image is resized so that its focal lengths become the model's at inputSize
-            (focal_x_per_width x inputSize.width pixels), the network runs at that size (see
-            getNetworkInputSize()), and the depth comes back at the image's size: metric depth for
-            any lens, and an image of another aspect ratio is not squashed. */
+            (focal_x_per_width x inputSize.width pixels); where it then falls short of inputSize
+            (a narrower field of view than the model's) it is padded up to inputSize by reflecting
+            it, centred, and where it is larger the network runs at the larger size (see
+            getNetworkInputSize()); the depth of the image's own pixels comes back at the image's
+            size: metric depth for any lens, and an image of another aspect ratio is not squashed. */
         CV_PROP_RW double fx = 0;
         CV_PROP_RW double fy = 0;
         CV_PROP_RW int backend = dnn::DNN_BACKEND_OPENCV;
@@ -97,7 +99,8 @@ public:
     //! The parameters in effect (with the defaults resolved from the model).
     CV_WRAP virtual Params getParams() const = 0;
     /** @brief The network input size (width x height) estimate() uses for an image of this size:
-    Params::inputSize, or with Params::fx the size that gives the image the model's focal length.
+    Params::inputSize, or with Params::fx the size that gives the image the model's focal length,
+    padded up to Params::inputSize on an axis where it is smaller.
     Throws cv::Exception where that size is out of the range the network can run. */
     CV_WRAP virtual Size getNetworkInputSize(Size imageSize) const = 0;
     //! The network's own depth range: depth = sigmoid(.) * maxDepth (tstdepth.max_depth metadata).
