@@ -12,6 +12,9 @@ modules/tstdepth/samples/tstdepth_bench.cpp):
   tstdepth_bf16, tstdepth_fwd_bf16
                   the same two at PRECISION_BF16 (the convolutions' GEMMs in bfloat16; left out
                   where the CPU has no AVX512-BF16). Not FP32: not what the 0.8x goal is about
+  tstdepth_avx2, tstdepth_fwd_avx2
+                  the same two with TSTDEPTH_DISABLE_AVX512=1 (the kernels' AVX2 / Eigen path, as on a
+                  CPU without AVX-512; ONNX Runtime keeps what this CPU has)
   tstdepth_plain  the same for the dnn form without the fused ops (--no-fused-ops: the state
                   before the fused InvertedResidual / SFF / DepthHead layers)
   ort             ONNX Runtime (onnxruntime-node, CPU EP) on the standard-op export
@@ -51,10 +54,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 
-ENGINES = ("tstdepth", "tstdepth_fwd", "tstdepth_bf16", "tstdepth_fwd_bf16", "tstdepth_plain", "ort",
-           "cvdnn_std", "torch", "torchscript")
+ENGINES = ("tstdepth", "tstdepth_fwd", "tstdepth_bf16", "tstdepth_fwd_bf16", "tstdepth_avx2", "tstdepth_fwd_avx2",
+           "tstdepth_plain", "ort", "cvdnn_std", "torch", "torchscript")
 LABELS = {"tstdepth": "cv::tstdepth estimate()", "tstdepth_fwd": "cv::tstdepth forward",
           "tstdepth_bf16": "cv::tstdepth estimate(), BF16", "tstdepth_fwd_bf16": "cv::tstdepth forward, BF16",
+          "tstdepth_avx2": "cv::tstdepth estimate(), AVX-512 off",
+          "tstdepth_fwd_avx2": "cv::tstdepth forward, AVX-512 off",
           "tstdepth_plain": "cv::tstdepth forward, --no-fused-ops",
           "ort": "ONNX Runtime 1.31", "cvdnn_std": "plain cv::dnn (std export)",
           "torch": "PyTorch eager", "torchscript": "TorchScript (frozen)"}
@@ -64,9 +69,10 @@ PREFIX = {"TST": "tst", "TST-S": "tst_s"}
 class Server:
     """One engine process speaking the line protocol."""
 
-    def __init__(self, name, argv):
+    def __init__(self, name, argv, env=None):
         self.name = name
-        self.p = subprocess.Popen(argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1)
+        self.p = subprocess.Popen(argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1,
+                                  env=env)
 
     def ask(self, line):
         self.p.stdin.write(line + "\n")
@@ -154,6 +160,7 @@ def plot_png(path, results, variants, sizes, engines):
                 (L, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 0), 1, cv2.LINE_AA)
     colors = {"tstdepth": (0, 0, 220), "tstdepth_fwd": (0, 120, 255), "tstdepth_plain": (0, 200, 255), "ort": (200, 0, 0),
               "tstdepth_bf16": (0, 90, 140), "tstdepth_fwd_bf16": (60, 170, 230),
+              "tstdepth_avx2": (140, 0, 90), "tstdepth_fwd_avx2": (230, 60, 170),
               "cvdnn_std": (120, 120, 120), "torch": (0, 160, 0), "torchscript": (160, 0, 160)}
     ly = T + 10
     for v in variants:
@@ -227,6 +234,11 @@ def main(argv=None):
     torch_server = None
     if "torch" in engines or "torchscript" in engines:
         torch_server = Server("torch", [sys.executable, os.path.join(HERE, "bench_torch.py"), "--threads", th])
+    if "tstdepth_avx2" in engines or "tstdepth_fwd_avx2" in engines:
+        # a second bench process whose kernels take the AVX2 / Eigen path, as on a CPU without AVX-512
+        avx2_server = Server("tstdepth_bench (AVX-512 off)", [bench, "--threads=" + th],
+                             env=dict(os.environ, TSTDEPTH_DISABLE_AVX512="1"))
+        servers["tstdepth_avx2"] = servers["tstdepth_fwd_avx2"] = avx2_server
     for e in engines:
         servers.setdefault(e, torch_server if e in ("torch", "torchscript") else cv_server)
 
@@ -240,9 +252,9 @@ def main(argv=None):
             for v in variants:
                 for e in engines:
                     key = "%s_%dx%d_%s" % (PREFIX[v], h, w, e)
-                    if e == "tstdepth":
+                    if e in ("tstdepth", "tstdepth_avx2"):
                         cmd = "load %s estimate %s %d %d" % (key, files[v]["dnn"], h, w)
-                    elif e == "tstdepth_fwd":
+                    elif e in ("tstdepth_fwd", "tstdepth_fwd_avx2"):
                         cmd = "load %s net %s %d %d" % (key, files[v]["dnn"], h, w)
                     elif e == "tstdepth_bf16":
                         cmd = "load %s estimate %s %d %d bf16" % (key, files[v]["dnn"], h, w)

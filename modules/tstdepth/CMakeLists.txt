@@ -72,12 +72,26 @@ if(TSTDEPTH_BUILD_TESTS)
   # not committed): python3-torch makes them, then the C++ round trip and ONNX Runtime read them.
   set(TSTDEPTH_FIXTURE_DIR ${CMAKE_BINARY_DIR}/tstdepth_fixtures)
   target_compile_definitions(opencv_test_tstdepth PRIVATE TSTDEPTH_ROUNDTRIP_DIR="${TSTDEPTH_FIXTURE_DIR}")
+  # The instruction set the universal-intrinsics kernels must have been built for.
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
+    set(expected_isa NEON)
+  elseif(TSTDEPTH_CPU_BASELINE STREQUAL "NONE")
+    set(expected_isa SSE2)
+  else()
+    set(expected_isa AVX2)
+  endif()
+  target_compile_definitions(opencv_test_tstdepth PRIVATE TSTDEPTH_EXPECTED_UNIVERSAL_ISA="${expected_isa}")
   add_test(NAME opencv_test_tstdepth COMMAND opencv_test_tstdepth --gtest_filter=-TstRoundtrip.*)
   # The kernels and fused layers again on the AVX2 / Eigen path (the run above takes the AVX-512
   # kernels wherever the CPU has them).
   add_test(NAME opencv_test_tstdepth_avx2_kernels
            COMMAND opencv_test_tstdepth --gtest_filter=*Kernels_*:*InvertedResidual*:*SelectiveFeatureFusion*:*DepthHead*)
   set_tests_properties(opencv_test_tstdepth_avx2_kernels PROPERTIES ENVIRONMENT TSTDEPTH_DISABLE_AVX512=1)
+  # ... and the fused layers on the universal-intrinsics GEMM instead of Eigen's.
+  add_test(NAME opencv_test_tstdepth_universal_gemm
+           COMMAND opencv_test_tstdepth --gtest_filter=*Kernels_*:*InvertedResidual*:*SelectiveFeatureFusion*:*DepthHead*:*UniversalIntrinsics*)
+  set_tests_properties(opencv_test_tstdepth_universal_gemm PROPERTIES
+                       ENVIRONMENT "TSTDEPTH_DISABLE_AVX512=1;TSTDEPTH_GEMM=universal")
 
   if(TSTDEPTH_BUILD_SAMPLES)
     add_test(NAME sample_cli COMMAND bash ${PROJECT_SOURCE_DIR}/test/cli_tests.sh

@@ -8,6 +8,7 @@
 #include "kernels/conv_gemm.hpp"
 #include "kernels/depthwise_conv.hpp"
 #include "kernels/pointwise_conv.hpp"
+#include "kernels/softmax.hpp"
 #include "kernels/winograd_conv.hpp"
 #include "kernels/cpu_dispatch.hpp"
 
@@ -141,6 +142,21 @@ PERF_TEST_P(TstKernel_Conv3x3, convWinograd3x3, testing::Values(0, 2, 3))
     TEST_CYCLE()
     kn::convWinograd3x3(planes.data(), c.cin, c.h, c.w, U.data(), bias.data(), c.cout, out.data(),
                         kn::Activation::ReLU);
+    SANITY_CHECK_NOTHING();
+}
+
+// The attention's softmax, one head's scores at 480x640 (global 15x20 tokens x local 15x20
+// positions)
+PERF_TEST(TstKernel_Softmax, softmaxColumns_300x300)
+{
+    const int rows = 300, cols = 300;
+    const std::vector<float> scores = randomFloats((size_t)rows * cols);
+    std::vector<float> m = scores, work(2 * (size_t)cols);
+    TEST_CYCLE()
+    {
+        std::copy(scores.begin(), scores.end(), m.begin());
+        kn::softmaxColumns(m.data(), rows, cols, work.data());
+    }
     SANITY_CHECK_NOTHING();
 }
 

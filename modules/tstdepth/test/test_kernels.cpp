@@ -13,7 +13,8 @@
 #include "kernels/conv_gemm.hpp"
 #include "kernels/depthwise_conv.hpp"
 #include "kernels/pointwise_conv.hpp"
-#include "kernels/scratch.hpp"
+#include "kernels/softmax.hpp"
+#include "runtime/runtime.hpp"
 #include "kernels/winograd_conv.hpp"
 #include "kernels/cpu_dispatch.hpp"
 #include "test_kernel_helpers.hpp"
@@ -29,11 +30,13 @@ using cv::tstdepth::kernels::Activation;
 // cout, cin, columns, activation, with bias, with residual
 typedef testing::TestWithParam<std::tuple<int, int, int, int, bool, bool>> Kernels_PointwiseConvBlock;
 
-TEST_P(Kernels_PointwiseConvBlock, matches_double_precision_reference)
+// The GEMM `gemm` (pointwiseConvBlock's signature) on the shape `param` against double loops.
+template <typename Gemm>
+static void checkGemmBlock(const std::tuple<int, int, int, int, bool, bool>& param, Gemm gemm)
 {
     int cout, cin, columns, actIndex;
     bool withBias, withResidual;
-    std::tie(cout, cin, columns, actIndex, withBias, withResidual) = GetParam();
+    std::tie(cout, cin, columns, actIndex, withBias, withResidual) = param;
     const Activation act = (Activation)actIndex;
     RNG rng(cout * 1000 + cin * 10 + columns);
     // Strided operands (the fused layers pass row tiles of larger planes): rows longer than used.
@@ -44,9 +47,8 @@ TEST_P(Kernels_PointwiseConvBlock, matches_double_precision_reference)
     const float sentinel = -12345.f;
     std::vector<float> out(cout * outStride, sentinel);
 
-    cv::tstdepth::kernels::pointwiseConvBlock(W.data(), withBias ? bias.data() : nullptr, in.data(), inStride,
-                                              withResidual ? residual.data() : nullptr, resStride, out.data(),
-                                              outStride, cout, cin, columns, act);
+    gemm(W.data(), withBias ? bias.data() : nullptr, in.data(), inStride,
+         withResidual ? residual.data() : nullptr, resStride, out.data(), outStride, cout, cin, columns, act);
 
     std::vector<double> ref(out.size(), sentinel);
     std::vector<size_t> where;
@@ -65,6 +67,42 @@ TEST_P(Kernels_PointwiseConvBlock, matches_double_precision_reference)
     for (int o = 0; o < cout; o++)  // the padding between rows is not written
         for (size_t x = columns; x < outStride; x++)
             ASSERT_EQ(out[o * outStride + x], sentinel) << "row " << o << " column " << x;
+}
+
+TEST_P(Kernels_PointwiseConvBlock, matches_double_precision_reference)
+{
+    checkGemmBlock(GetParam(), [](const float* W, const float* bias, const float* in, size_t inStride,
+                                  const float* residual, size_t resStride, float* out, size_t outStride,
+                                  int cout, int cin, int columns, Activation act) {
+        cv::tstdepth::kernels::pointwiseConvBlock(W, bias, in, inStride, residual, resStride, out, outStride,
+                                                  cout, cin, columns, act);
+    });
+}
+
+// The universal-intrinsics GEMM itself, whatever pointwiseConvBlock picks on this CPU (it runs
+// there only without AVX-512 and with TSTDEPTH_GEMM=universal).
+TEST_P(Kernels_PointwiseConvBlock, universal_intrinsics_gemm_matches_double_precision_reference)
+{
+    checkGemmBlock(GetParam(), [](const float* W, const float* bias, const float* in, size_t inStride,
+                                  const float* residual, size_t resStride, float* out, size_t outStride,
+                                  int cout, int cin, int columns, Activation act) {
+        cv::tstdepth::kernels::gemmUniversal(W, in, inStride, out, outStride, cout, cin, columns, bias,
+                                             residual, resStride, act);
+    });
+}
+
+// The universal-intrinsics kernels are built at the full vector width of the build's target (the
+// mapping in kernels/universal_intrinsics.hpp): 256-bit in an AVX2 build, NEON on ARM64.
+TEST(Kernels_UniversalIntrinsics, run_at_the_width_the_build_targets)
+{
+    const std::string isa = cv::tstdepth::kernels::universalIntrinsicsIsa();
+    const int lanes = cv::tstdepth::kernels::universalIntrinsicsLanes();
+    std::cout << "[ KERNELS  ] universal intrinsics: " << isa << ", " << lanes
+              << " floats per vector; AVX-512 kernels "
+              << (cv::tstdepth::kernels::useAvx512Kernels() ? "on" : "off") << std::endl;
+    // what CMake built the library for (TSTDEPTH_CPU_BASELINE, the target processor)
+    EXPECT_EQ(isa, TSTDEPTH_EXPECTED_UNIVERSAL_ISA);
+    EXPECT_EQ(lanes, isa == "AVX2" ? 8 : 4);
 }
 
 INSTANTIATE_TEST_CASE_P(
@@ -289,22 +327,57 @@ TEST(Kernels_ConvKxK, with_winograd_filters_matches_double_precision_reference)
     EXPECT_LE(relativeError(out, ref), 1e-4);
 }
 
+// Softmax down the columns against the definition in double precision, on scores as large as
+// an attention's (|x| up to 80: exp without the max subtracted would overflow float), on widths
+// with and without a vector tail.
+TEST(Kernels_SoftmaxColumns, matches_double_precision_reference)
+{
+    RNG rng(7);
+    for (int cols : {1, 7, 16, 300})
+        for (int rows : {1, 5, 300})
+        {
+            std::vector<float> m = randomVector(rng, (size_t)rows * cols, -80.f, 80.f),
+                               work(2 * (size_t)cols);
+            const std::vector<float> x = m;
+            cv::tstdepth::kernels::softmaxColumns(m.data(), rows, cols, work.data());
+            double worstAbs = 0, worstRel = 0;  // relative where the probability is not tiny
+            for (int i = 0; i < cols; i++)
+            {
+                double mx = -1e300, sum = 0;
+                for (int j = 0; j < rows; j++)
+                    mx = std::max(mx, (double)x[(size_t)j * cols + i]);
+                for (int j = 0; j < rows; j++)
+                    sum += std::exp((double)x[(size_t)j * cols + i] - mx);
+                for (int j = 0; j < rows; j++)
+                {
+                    const double ref = std::exp((double)x[(size_t)j * cols + i] - mx) / sum;
+                    const double err = std::abs(m[(size_t)j * cols + i] - ref);
+                    worstAbs = std::max(worstAbs, err);
+                    if (ref > 1e-3)
+                        worstRel = std::max(worstRel, err / ref);
+                }
+            }
+            EXPECT_LT(worstAbs, 1e-6) << rows << " x " << cols;
+            EXPECT_LT(worstRel, 1e-5) << rows << " x " << cols;
+        }
+}
+
 // The per-thread scratch is what keeps the fused layers from mapping (and page-faulting) fresh
 // buffers in every forward: a slot hands back the same memory while it is big enough, grows when
 // asked for more, and two slots never overlap (one call chain holds several at once).
-TEST(Kernels_ThreadScratch, reuses_a_slot_and_keeps_slots_apart)
+TEST(Runtime_ThreadScratch, reuses_a_slot_and_keeps_slots_apart)
 {
-    namespace kn = cv::tstdepth::kernels;
-    float* a = kn::threadScratch(kn::ScratchSlot::ConvTile, 1000);
-    float* b = kn::threadScratch(kn::ScratchSlot::WinogradTiles, 1000);
-    EXPECT_EQ(kn::threadScratch(kn::ScratchSlot::ConvTile, 500), a);
-    EXPECT_EQ(kn::threadScratch(kn::ScratchSlot::ConvTile, 1000), a);
+    namespace rt = cv::tstdepth::runtime;
+    float* a = rt::threadScratch(rt::ScratchSlot::ConvTile, 1000);
+    float* b = rt::threadScratch(rt::ScratchSlot::WinogradTiles, 1000);
+    EXPECT_EQ(rt::threadScratch(rt::ScratchSlot::ConvTile, 500), a);
+    EXPECT_EQ(rt::threadScratch(rt::ScratchSlot::ConvTile, 1000), a);
     EXPECT_TRUE(b + 1000 <= a || a + 1000 <= b) << "slots overlap";
-    float* grown = kn::threadScratch(kn::ScratchSlot::ConvTile, 1 << 20);
+    float* grown = rt::threadScratch(rt::ScratchSlot::ConvTile, 1 << 20);
     grown[(1 << 20) - 1] = 1.f;  // the whole size is usable (ASan checks the bound in CI)
-    EXPECT_EQ(kn::threadScratch(kn::ScratchSlot::ConvTile, 1 << 19), grown);
+    EXPECT_EQ(rt::threadScratch(rt::ScratchSlot::ConvTile, 1 << 19), grown);
     float* other = nullptr;
-    std::thread([&] { other = kn::threadScratch(kn::ScratchSlot::ConvTile, 1000); }).join();
+    std::thread([&] { other = rt::threadScratch(rt::ScratchSlot::ConvTile, 1000); }).join();
     EXPECT_NE(other, grown) << "threads must not share a slot";
 }
 

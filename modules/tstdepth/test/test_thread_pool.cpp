@@ -1,11 +1,11 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// kernels::parallelFor, the module's own threads under every fused layer: each index of the range
+// runtime::parallelFor, the module's own threads under every fused layer: each index of the range
 // runs exactly once whatever the stripes and threads, errors in a body reach the caller, calls
 // from inside a body and from two threads at once complete, and the work is shared.
 #include "test_precomp.hpp"
 
-#include "kernels/thread_pool.hpp"
+#include "runtime/runtime.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -15,7 +15,7 @@
 #include <vector>
 
 namespace opencv_test { namespace {
-using cv::tstdepth::kernels::parallelFor;
+using cv::tstdepth::runtime::parallelFor;
 
 // Restores cv::getNumThreads() when a test changes it.
 struct NumThreadsGuard

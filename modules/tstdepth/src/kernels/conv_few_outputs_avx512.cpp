@@ -15,7 +15,7 @@
 
 #if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__) && defined(__AVX512BW__)
 #include "avx512_util.hpp"
-#include "thread_pool.hpp"
+#include "../runtime/runtime.hpp"
 
 #include <opencv2/core/utility.hpp>
 #include <immintrin.h>
@@ -114,7 +114,7 @@ void convFewOutputsAvx512(const float* const* planes, int cin, int height, int w
     // Bands of rows, several per thread (the rows cost the same, but the threads do not run alike).
     const double work = (double)cout * cin * k * k * height * width;
     const int bands = work < 2e6 ? 1 : std::min(height, 4 * getNumThreads());
-    parallelFor(
+    runtime::parallelFor(
         Range(0, bands),
         [&](const Range& r) {
             const int y0 = (int)((int64)height * r.start / bands), y1 = (int)((int64)height * r.end / bands);

@@ -2,8 +2,7 @@
 #include "conv_gemm.hpp"
 #include "depthwise_conv.hpp"
 #include "cpu_dispatch.hpp"
-#include "scratch.hpp"
-#include "thread_pool.hpp"
+#include "../runtime/runtime.hpp"
 #include "winograd_conv.hpp"
 
 #include <opencv2/core.hpp>
@@ -91,7 +90,7 @@ void convKxK(const float* const* planes, int cin, int height, int width, int k, 
     const int rowsPerTile = std::max(1, std::min(outH, std::max((256 + outW - 1) / outW, budgetCols / outW)));
     const int tiles = (outH + rowsPerTile - 1) / rowsPerTile;
     auto run = [&](const Range& r) {
-        float* col = threadScratch(ScratchSlot::ConvTile, (size_t)K * rowsPerTile * outW);
+        float* col = runtime::threadScratch(runtime::ScratchSlot::ConvTile, (size_t)K * rowsPerTile * outW);
         for (int t = r.start; t < r.end; t++)
         {
             const int y0 = t * rowsPerTile, y1 = std::min(outH, y0 + rowsPerTile);
@@ -104,7 +103,7 @@ void convKxK(const float* const* planes, int cin, int height, int width, int k, 
     if ((double)cout * K * outPlane < 2e6 || tiles < 2)
         run(Range(0, tiles));
     else
-        parallelFor(Range(0, tiles), run, tiles);
+        runtime::parallelFor(Range(0, tiles), run, tiles);
 }
 
 }}}  // namespace cv::tstdepth::kernels

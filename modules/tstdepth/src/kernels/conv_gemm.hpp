@@ -8,7 +8,7 @@ namespace cv { namespace tstdepth { namespace kernels {
 
 /** Dense k x k convolution (k odd, zero padding k/2, stride 1 or 2) + bias + activation of one
  *  sample as a blocked GEMM: output row tiles are unfolded (im2col) into a cache-sized buffer and
- *  multiplied by W with pointwiseConvBlock, tiles spread over parallelFor (thread_pool.hpp). Stride 1 with
+ *  multiplied by W with pointwiseConvBlock, tiles spread over parallelFor (runtime/runtime.hpp). Stride 1 with
  *  cout < 8 on AVX-512 CPUs: a direct kernel that reads the input planes in place instead.
  *  3x3 stride 1 where winogradPays() and the caller passes `winograd` (winogradFilters3x3 of W):
  *  Winograd F(4x4, 3x3) (winograd_conv.hpp), always in float32: its transforms amplify rounding

@@ -26,6 +26,24 @@ void gemmBf16Avx512(const uint32_t* Wp, const float* in, size_t inStride, float*
                     int cout, int cin, int columns, const float* bias, const float* residual,
                     size_t residualStride, Activation act);
 
+//! The instruction set the universal-intrinsics kernels of this build run on (as built; see
+//! universal_intrinsics.hpp): "AVX2", "SSE2", "NEON", another SIMD, or "none" (scalar loops).
+const char* universalIntrinsicsIsa();
+
+//! Floats per universal-intrinsics vector in this build (8 for AVX2, 4 for SSE2 / NEON; 1: none).
+int universalIntrinsicsLanes();
+
+/** pointwiseConvBlock's GEMM, epilogue included, in OpenCV's universal intrinsics
+ *  (gemm_universal.cpp; AVX2, SSE2 or NEON as built): on CPUs without the AVX-512 kernels, in
+ *  place of Eigen's GEMM where useUniversalGemm(). */
+void gemmUniversal(const float* W, const float* in, size_t inStride, float* out, size_t outStride, int cout,
+                   int cin, int columns, const float* bias, const float* residual, size_t residualStride,
+                   Activation act);
+
+//! Whether pointwiseConvBlock runs gemmUniversal instead of Eigen's GEMM when the AVX-512 kernels
+//! are off: TSTDEPTH_GEMM=universal in the environment, read once.
+bool useUniversalGemm();
+
 //! Whether the AVX-512 files were compiled with AVX-512 enabled (says nothing of the CPU).
 bool avx512KernelsBuilt();
 

@@ -1,8 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 #include "depthwise_conv.hpp"
 #include "cpu_dispatch.hpp"
-#include "scratch.hpp"
-#include "thread_pool.hpp"
+#include "../runtime/runtime.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
@@ -20,8 +19,8 @@ void depthwiseConv3x3(const float* in, const float* W, const float* bias, float*
     const size_t plane = (size_t)height * width;
     const Activation act = relu6 ? Activation::ReLU6 : Activation::None;
     auto run = [&](const Range& r) {
-        float* scratch =
-            threadScratch(ScratchSlot::DepthwisePadding, depthwiseScratchSize(width, 3, 1, 0, height));
+        float* scratch = runtime::threadScratch(runtime::ScratchSlot::DepthwisePadding,
+                                                depthwiseScratchSize(width, 3, 1, 0, height));
         depthwiseConvRows(in + r.start * plane, plane, 0, height, width, W + (size_t)r.start * 9,
                           bias ? bias + r.start : nullptr, 3, 1, r.end - r.start, 0, height,
                           out + r.start * plane, plane, act, scratch);
@@ -31,7 +30,7 @@ void depthwiseConv3x3(const float* in, const float* W, const float* bias, float*
     if ((double)channels * plane < 3e4)
         run(Range(0, channels));
     else
-        parallelFor(Range(0, channels), run, std::min(channels, 4 * getNumThreads()));
+        runtime::parallelFor(Range(0, channels), run, std::min(channels, 4 * getNumThreads()));
 }
 
 // The padded rows of one channel: (rows) x (rowStep) floats. Stride 1: the row with k/2 zeros on

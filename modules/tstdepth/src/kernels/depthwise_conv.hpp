@@ -10,7 +10,7 @@ namespace cv { namespace tstdepth { namespace kernels {
 
 /** Depthwise 3x3 convolution, stride 1, zero padding 1, with bias, optionally followed by ReLU6,
  *  over `channels` planes of height x width. W: channels x 9 (row-major 3x3 per channel).
- *  depthwiseConvRows over whole planes, channels spread over parallelFor (thread_pool.hpp). */
+ *  depthwiseConvRows over whole planes, channels spread over parallelFor (runtime/runtime.hpp). */
 void depthwiseConv3x3(const float* in, const float* W, const float* bias, float* out, int channels,
                       int height, int width, bool relu6);
 

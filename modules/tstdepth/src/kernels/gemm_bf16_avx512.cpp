@@ -19,7 +19,7 @@
 
 #if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512BF16__)
 #include "gemm_avx512_common.hpp"
-#include "scratch.hpp"
+#include "../runtime/runtime.hpp"
 
 #include <immintrin.h>
 
@@ -143,7 +143,8 @@ void gemmBf16Avx512(const uint32_t* Wp, const float* in, size_t inStride, float*
     // inner-dimension chunk (even) whose panel fits kPanelBytes
     const int chunk = std::max(2, (kPanelBytes / (int)sizeof(uint16_t) / blockColumns) & ~1);
     uint16_t* panel = reinterpret_cast<uint16_t*>(
-        threadScratch(ScratchSlot::GemmPanel, (size_t)std::min(chunk, cin + 1) * blockColumns / 2 + 16));
+        runtime::threadScratch(runtime::ScratchSlot::GemmPanel,
+                               (size_t)std::min(chunk, cin + 1) * blockColumns / 2 + 16));
     for (int c0 = 0; c0 < columns; c0 += blockColumns)
     {
         const int c1 = std::min(columns, c0 + blockColumns);

@@ -1,36 +1,40 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 #include "pointwise_conv.hpp"
 #include "cpu_dispatch.hpp"
-#include "thread_pool.hpp"
+#include "../runtime/runtime.hpp"
 
 #include <opencv2/core/utility.hpp>
 #include <Eigen/Core>
 #include <algorithm>
+#include <cstdlib>
+#include <cstring>
 
 namespace cv { namespace tstdepth { namespace kernels {
 
 using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using Stride = Eigen::OuterStride<>;
 
-void pointwiseConvBlock(const GemmWeights& weights, const float* bias, const float* in, size_t inStride,
-                        const float* residual, size_t residualStride, float* out, size_t outStride, int cout,
-                        int cin, int columns, Activation act)
+bool useUniversalGemm()
 {
-    if (weights.bf16)
-    {
-        CV_Assert(useBf16Kernels());  // layers pack bf16 weights only where the CPU runs them
-        return gemmBf16Avx512(weights.bf16, in, inStride, out, outStride, cout, cin, columns, bias, residual,
-                              residualStride, act);
-    }
-    const float* W = weights.f32;
-    if (useAvx512Kernels())
-        return gemmAvx512(W, in, inStride, out, outStride, cout, cin, columns, bias, residual, residualStride,
-                          act);
+    // Eigen's GEMM unless TSTDEPTH_GEMM=universal: on this project's AVX2 machine Eigen's packed
+    // GEMM ran TST's forward ~10 % faster than the universal-intrinsics kernel (perf/NOTES.md).
+    static const bool use = [] {
+        const char* choice = std::getenv("TSTDEPTH_GEMM");
+        return choice && std::strcmp(choice, "universal") == 0;
+    }();
+    return use;
+}
+
+// Eigen's product, then one pass over the result (still in cache) for bias, residual and
+// activation.
+static void gemmEigen(const float* W, const float* in, size_t inStride, float* out, size_t outStride,
+                      int cout, int cin, int columns, const float* bias, const float* residual,
+                      size_t residualStride, Activation act)
+{
     Eigen::Map<const RowMajor> w(W, cout, cin);
     Eigen::Map<const RowMajor, 0, Stride> x(in, cin, columns, Stride((Eigen::Index)inStride));
     Eigen::Map<RowMajor, 0, Stride> y(out, cout, columns, Stride((Eigen::Index)outStride));
     y.noalias() = w * x;
-    // One pass over the result for bias, residual and activation (it is still in cache).
     for (int o = 0; o < cout; o++)
     {
         float* d = out + o * outStride;
@@ -51,6 +55,24 @@ void pointwiseConvBlock(const GemmWeights& weights, const float* bias, const flo
     }
 }
 
+void pointwiseConvBlock(const GemmWeights& weights, const float* bias, const float* in, size_t inStride,
+                        const float* residual, size_t residualStride, float* out, size_t outStride, int cout,
+                        int cin, int columns, Activation act)
+{
+    if (weights.bf16)
+    {
+        CV_Assert(useBf16Kernels());  // layers pack bf16 weights only where the CPU runs them
+        return gemmBf16Avx512(weights.bf16, in, inStride, out, outStride, cout, cin, columns, bias, residual,
+                              residualStride, act);
+    }
+    const float* W = weights.f32;
+    if (useAvx512Kernels())
+        return gemmAvx512(W, in, inStride, out, outStride, cout, cin, columns, bias, residual, residualStride,
+                          act);
+    (useUniversalGemm() ? gemmUniversal : gemmEigen)(W, in, inStride, out, outStride, cout, cin, columns,
+                                                     bias, residual, residualStride, act);
+}
+
 void pointwiseConv(const GemmWeights& W, const float* bias, const float* in, const float* residual,
                    float* out, int cout, int cin, int positions, Activation act)
 {
@@ -69,11 +91,11 @@ void pointwiseConv(const GemmWeights& W, const float* bias, const float* in, con
     const int rowStripes = std::min((cout + 7) / 8, byWork);
     if (columnStripes < 2 * getNumThreads() && rowStripes > columnStripes)
     {
-        parallelFor(
+        runtime::parallelFor(
             Range(0, rowStripes),
             [&](const Range& r) {
-                const int o0 = blockBoundary(cout, 8, r.start, rowStripes);
-                const int o1 = blockBoundary(cout, 8, r.end, rowStripes);
+                const int o0 = runtime::blockBoundary(cout, 8, r.start, rowStripes);
+                const int o1 = runtime::blockBoundary(cout, 8, r.end, rowStripes);
                 if (o1 > o0)
                     pointwiseConvBlock(W.fromRow(o0, cin), bias ? bias + o0 : nullptr, in, positions,
                                        residual ? residual + (size_t)o0 * positions : nullptr, positions,
@@ -88,7 +110,7 @@ void pointwiseConv(const GemmWeights& W, const float* bias, const float* in, con
         block(0, positions);
         return;
     }
-    parallelFor(
+    runtime::parallelFor(
         Range(0, stripes),
         [&](const Range& r) {
             // Column boundaries rounded to 16 floats keep the blocks' rows vector-aligned.

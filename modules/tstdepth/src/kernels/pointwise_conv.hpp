@@ -38,7 +38,7 @@ struct GemmWeights
  *  partial sums between chunks of the inner dimension). Runs on pointwiseConvBlock (the AVX-512
  *  micro-kernel, or Eigen's GEMM; cv::gemm is the reference BLAS on Debian, ~5 GFLOP/s), split
  *  over column blocks (over blocks of output channels where the positions are few) with
- *  parallelFor (thread_pool.hpp) when the product is large enough to pay for the threads. */
+ *  parallelFor (runtime/runtime.hpp) when the product is large enough to pay for the threads. */
 void pointwiseConv(const GemmWeights& W, const float* bias, const float* in, const float* residual,
                    float* out, int cout, int cin, int positions, Activation act = Activation::None);
 

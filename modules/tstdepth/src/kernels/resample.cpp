@@ -1,6 +1,6 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 #include "resample.hpp"
-#include "thread_pool.hpp"
+#include "../runtime/runtime.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
@@ -19,7 +19,7 @@ static void forEachPlane(int planes, double workPerPlane, PlaneFn fn)
     if (planes * workPerPlane < 1e5)
         run(Range(0, planes));
     else
-        parallelFor(Range(0, planes), run);
+        runtime::parallelFor(Range(0, planes), run);
 }
 
 void adaptiveAvgPool(const float* in, float* out, int planes, int inH, int inW, int outH, int outW)

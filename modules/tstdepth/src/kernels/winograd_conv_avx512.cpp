@@ -21,8 +21,7 @@
 
 #if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__) && defined(__AVX512BW__)
 #include "avx512_util.hpp"
-#include "scratch.hpp"
-#include "thread_pool.hpp"
+#include "../runtime/runtime.hpp"
 
 #include <opencv2/core/utility.hpp>
 #include <immintrin.h>
@@ -247,20 +246,21 @@ void convWinogradWholeMap(const float* const* planes, int cin, int height, int w
     const size_t outPlane = (size_t)height * width;
     const size_t vPoint = (size_t)cin * tiles + kPointPad, mPoint = (size_t)cout * tiles + kPointPad;
     // The calling thread's slot: the steps below ask only for WinogradRows, so it stays valid.
-    float* V = threadScratch(ScratchSlot::WinogradTiles, kWinogradPoints * (vPoint + mPoint));
+    float* V =
+        runtime::threadScratch(runtime::ScratchSlot::WinogradTiles, kWinogradPoints * (vPoint + mPoint));
     float* M = V + kWinogradPoints * vPoint;
     const int threads = getNumThreads();
-    parallelFor(
+    runtime::parallelFor(
         Range(0, cin),
         [&](const Range& r) {
-            float* rows = threadScratch(ScratchSlot::WinogradRows, 6 * (size_t)g.rowStep);
+            float* rows = runtime::threadScratch(runtime::ScratchSlot::WinogradRows, 6 * (size_t)g.rowStep);
             for (int c = r.start; c < r.end; c++)
                 forEachSegment(0, tiles, tilesX, [&](const Segment& s) {
                     transformInputSegment(planes[c], g, s, rows, V + (size_t)c * tiles, vPoint);
                 });
         },
         std::min(cin, 4 * threads));
-    parallelFor(
+    runtime::parallelFor(
         Range(0, kWinogradPoints),
         [&](const Range& r) {
             for (int p = r.start; p < r.end; p++)
@@ -268,7 +268,7 @@ void convWinogradWholeMap(const float* const* planes, int cin, int height, int w
                            cin, tiles, nullptr, nullptr, 0, Activation::None);
         },
         kWinogradPoints);
-    parallelFor(
+    runtime::parallelFor(
         Range(0, cout),
         [&](const Range& r) {
             for (int o = r.start; o < r.end; o++)
@@ -297,7 +297,8 @@ void convWinograd3x3(const float* const* planes, int cin, int height, int width,
     const size_t vPoint = (size_t)cin * kBlock + kPointPad, mPoint = (size_t)cout * kBlock + kPointPad;
     const size_t vFloats = kWinogradPoints * vPoint, mFloats = kWinogradPoints * mPoint;
     auto run = [&](const Range& r) {
-        float* V = threadScratch(ScratchSlot::WinogradTiles, vFloats + mFloats + 6 * (size_t)g.rowStep);
+        float* V = runtime::threadScratch(runtime::ScratchSlot::WinogradTiles,
+                                          vFloats + mFloats + 6 * (size_t)g.rowStep);
         float* M = V + vFloats;
         float* rows = M + mFloats;
         for (int bIdx = r.start; bIdx < r.end; bIdx++)
@@ -328,7 +329,7 @@ void convWinograd3x3(const float* const* planes, int cin, int height, int width,
     if (!worthThreads || blocks < 2)
         run(Range(0, blocks));
     else
-        parallelFor(Range(0, blocks), run, blocks);
+        runtime::parallelFor(Range(0, blocks), run, blocks);
 }
 
 }}}  // namespace cv::tstdepth::kernels

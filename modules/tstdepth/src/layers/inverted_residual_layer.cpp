@@ -6,17 +6,19 @@
 // needs are made by one GEMM (rows shared with the previous tile are kept, not recomputed), the
 // depthwise conv reads them from cache, and the projection GEMM writes the output rows. No
 // full-size depthwise tensor exists, and no full-size expanded one except on small maps, where
-// the rows each band would recompute cost more than making the map once.
+// the rows each band would recompute cost more than making the map once. finalize() makes the
+// plan (inverted_residual_plan.hpp: bands, tiles, by channels or expand-once) for the input size,
+// and forward() walks it.
 // Contract: doc/custom_ops.md §5.
 #include "../precomp.hpp"
 #include "conv_bn.hpp"
+#include "inverted_residual_plan.hpp"
 #include "layer_checks.hpp"
 #include "layer_cost.hpp"
 #include "precision_switch.hpp"
 #include "../kernels/depthwise_conv.hpp"
 #include "../kernels/pointwise_conv.hpp"
-#include "../kernels/scratch.hpp"
-#include "../kernels/thread_pool.hpp"
+#include "../runtime/runtime.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -93,6 +95,14 @@ public:
         return false;
     }
 
+    void finalize(InputArrayOfArrays inputsArr, OutputArrayOfArrays) CV_OVERRIDE
+    {
+        std::vector<Mat> inputs;
+        inputsArr.getMatVector(inputs);
+        if (!inputs.empty() && inputs[0].dims == 4)
+            plan(inputs[0].size[2], inputs[0].size[3]);
+    }
+
     void forward(InputArrayOfArrays inputsArr, OutputArrayOfArrays outputsArr,
                  OutputArrayOfArrays) CV_OVERRIDE
     {
@@ -102,10 +112,11 @@ public:
         const Mat& x = inputs[0];
         CV_Assert(x.type() == CV_32F && x.isContinuous());
         const int n = x.size[0], h = x.size[2], w = x.size[3];
-        const int outH = kernels::convOutputExtent(h, kernel_, stride_);
-        const int outW = kernels::convOutputExtent(w, kernel_, stride_);
+        // finalize() planned for this size; plan again if the size or the thread count changed since
+        if (h != plannedHeight_ || w != plannedWidth_ || getNumThreads() != plannedThreads_)
+            plan(h, w);
         for (int b = 0; b < n; b++)
-            forwardSample(x.ptr<float>(b), outputs[0].ptr<float>(b), h, w, outH, outW);
+            forwardSample(x.ptr<float>(b), outputs[0].ptr<float>(b), h, w);
     }
 
     int64 getFLOPS(const std::vector<dnn::MatShape>& inputs,
@@ -146,28 +157,38 @@ private:
         return dnn::shape(in[0], outChannels_, extent(in[2]), extent(in[3]));
     }
 
+    void plan(int h, int w)
+    {
+        const InvertedResidualShape shape = {inChannels_, hidden_, outChannels_, kernel_, stride_, expand_,
+                                             h,           w};
+        plannedThreads_ = getNumThreads();
+        plan_ = planInvertedResidual(shape, std::max(1, plannedThreads_));
+        plannedHeight_ = h;
+        plannedWidth_ = w;
+    }
+
     // Small maps (TST's 1/32 rows: 80 output positions at 240x320, 300 at 480x640) have too few
     // rows for bands that keep both threads busy (at 240x320 the 1/32 rows ran on one core: 8
     // rows, bands of >= 64 positions), but hundreds of hidden channels. There the hidden
     // channels are split: each thread expands and depthwise-convolves its groups of channels over
     // the whole map (no dependency between channels), then the projection splits its outputs.
-    void forwardByChannels(const float* x, float* y, int h, int w, int outH, int outW) const
+    void forwardByChannels(const float* x, float* y, int h, int w) const
     {
+        const int outH = plan_.outHeight, outW = plan_.outWidth;
         const size_t inPlane = (size_t)h * w, outPlane = (size_t)outH * outW;
         // The calling thread's slots: the groups below never ask for them, so they stay valid.
         float* expanded =
-            kernels::threadScratch(kernels::ScratchSlot::IRExpandedMap, (size_t)hidden_ * inPlane);
-        float* dw = kernels::threadScratch(kernels::ScratchSlot::IRDepthwiseMap, (size_t)hidden_ * outPlane);
-        // groups of whole 8-row blocks (the GEMM's)
-        const int groups = std::min((hidden_ + 7) / 8, 4 * getNumThreads());
-        kernels::parallelFor(
+            runtime::threadScratch(runtime::ScratchSlot::IRExpandedMap, (size_t)hidden_ * inPlane);
+        float* dw = runtime::threadScratch(runtime::ScratchSlot::IRDepthwiseMap, (size_t)hidden_ * outPlane);
+        const int groups = plan_.groups;
+        runtime::parallelFor(
             Range(0, groups),
             [&](const Range& r) {
                 float* scratch =
-                    kernels::threadScratch(kernels::ScratchSlot::DepthwisePadding,
+                    runtime::threadScratch(runtime::ScratchSlot::DepthwisePadding,
                                            kernels::depthwiseScratchSize(w, kernel_, stride_, 0, outH));
-                const int c0 = kernels::blockBoundary(hidden_, 8, r.start, groups);
-                const int c1 = kernels::blockBoundary(hidden_, 8, r.end, groups);
+                const int c0 = runtime::blockBoundary(hidden_, 8, r.start, groups);
+                const int c1 = runtime::blockBoundary(hidden_, 8, r.end, groups);
                 if (c1 <= c0)
                     return;
                 kernels::pointwiseConvBlock(expandConv_.gemmWeights(c0), expandConv_.bias.ptr<float>() + c0,
@@ -183,55 +204,34 @@ private:
                                residual_ ? x : nullptr, y, outChannels_, hidden_, (int)outPlane);
     }
 
-    void forwardSample(const float* x, float* y, int h, int w, int outH, int outW) const
+    void forwardSample(const float* x, float* y, int h, int w) const
     {
-        if (expand_ && (size_t)outH * outW <= kChannelSplitPositions)
-            return forwardByChannels(x, y, h, w, outH, outW);
+        if (plan_.byChannels)
+            return forwardByChannels(x, y, h, w);
         const int k = kernel_, s = stride_, p = k / 2;
+        const int outH = plan_.outHeight, outW = plan_.outWidth;
         const size_t inPlane = (size_t)h * w, outPlane = (size_t)outH * outW;
-        // Tile height: the expanded rows of a tile (hidden x rows x w) within ~512 KB, the
-        // depthwise output of a tile likewise.
-        const size_t budget = (512 << 10) / sizeof(float);
-        const int capRows = std::max(k, (int)(budget / ((size_t)hidden_ * w)));
-        int tileRows =
-            std::max(1, std::min({outH, (capRows - k) / s + 1, (int)(budget / ((size_t)hidden_ * outW))}));
-        const int cap = (tileRows - 1) * s + k;
-        // Bands of output rows run in parallel; more bands than threads so a busy core does not
-        // hold the others up. Each band recomputes its first k - s expanded rows.
-        const double work = (double)hidden_ * (inChannels_ + outChannels_ + k * k) * outPlane;
-        int bands =
-            std::max(1, std::min({outH / std::max(1, tileRows), 4 * getNumThreads(), (int)(work / 1e6)}));
-        // On small maps those recomputed rows become a large share of the expand GEMM (TST's 15-row
-        // 1/32 maps at 480x640: 7 bands x 4 rows for layers.8 = 2.6x its rows). Then the whole
-        // expanded map is made once, by one GEMM over all positions, and the bands only read it.
-        const size_t expandedFloats = (size_t)hidden_ * inPlane;
-        const bool expandOnce = expand_ && bands > 1 && bands * (k - s) > h / 5 &&
-                                expandedFloats <= ((size_t)16 << 20) / sizeof(float);
+        const int tileRows = plan_.tileRows, bands = plan_.bands, cap = plan_.expandedRows;
+        const bool expandOnce = plan_.expandOnce;
         const float* expandedMap = nullptr;
         if (expandOnce)
         {
             // The calling thread's slot: the bands below never ask for it, so it stays valid.
-            float* map = kernels::threadScratch(kernels::ScratchSlot::IRExpandedMap, expandedFloats);
+            float* map =
+                runtime::threadScratch(runtime::ScratchSlot::IRExpandedMap, (size_t)hidden_ * inPlane);
             kernels::pointwiseConv(expandConv_.gemmWeights(), expandConv_.bias.ptr<float>(), x, nullptr, map,
                                    hidden_, inChannels_, (int)inPlane, Activation::ReLU);
             expandedMap = map;
-            // No halo to recompute now: as many bands as the rows and the work allow, but tiles of
-            // >= 64 positions (the projection GEMM's columns; 10-column tiles at TST-S's 8 x 10
-            // were slower than recomputing: perf/NOTES.md, "Measurements behind code choices").
-            bands = std::max(1, std::min({outH, 4 * getNumThreads(), (int)(work / 1e6)}));
-            tileRows = std::max((outH + bands - 1) / bands, (64 + outW - 1) / outW);
-            tileRows = std::max(1, std::min({outH, tileRows, (int)(budget / ((size_t)hidden_ * outW))}));
-            bands = std::min(bands, (outH + tileRows - 1) / tileRows);
         }
         const bool tiledExpand = expand_ && !expandOnce;
         auto run = [&](const Range& r) {
-            // Per-thread buffers kept between forwards (kernels/scratch.hpp), uninitialised: every
+            // Per-thread buffers kept between forwards (runtime/runtime.hpp), uninitialised: every
             // float is written before it is read.
-            float* expanded = kernels::threadScratch(kernels::ScratchSlot::IRExpanded,
+            float* expanded = runtime::threadScratch(runtime::ScratchSlot::IRExpanded,
                                                      tiledExpand ? (size_t)hidden_ * cap * w : 0);
             float* dw =
-                kernels::threadScratch(kernels::ScratchSlot::IRDepthwise, (size_t)hidden_ * tileRows * outW);
-            float* scratch = kernels::threadScratch(kernels::ScratchSlot::DepthwisePadding,
+                runtime::threadScratch(runtime::ScratchSlot::IRDepthwise, (size_t)hidden_ * tileRows * outW);
+            float* scratch = runtime::threadScratch(runtime::ScratchSlot::DepthwisePadding,
                                                     kernels::depthwiseScratchSize(w, k, s, 0, tileRows));
             for (int band = r.start; band < r.end; band++)
             {
@@ -287,16 +287,14 @@ private:
         if (bands < 2)
             run(Range(0, 1));
         else
-            kernels::parallelFor(Range(0, bands), run, bands);
+            runtime::parallelFor(Range(0, bands), run, bands);
     }
-
-    // Maps of up to this many output positions are split by channels instead of rows; the
-    // measurement that chose 300 (and not 1200) is perf/NOTES.md change 17.
-    static constexpr size_t kChannelSplitPositions = 300;
 
     bool expand_ = false, residual_ = false;
     int stride_ = 1, kernel_ = 3, inChannels_ = 0, hidden_ = 0, outChannels_ = 0;
     FoldedConv expandConv_, dwConv_, projectConv_;
+    InvertedResidualPlan plan_;
+    int plannedHeight_ = -1, plannedWidth_ = -1, plannedThreads_ = -1;
 };
 
 }  // namespace

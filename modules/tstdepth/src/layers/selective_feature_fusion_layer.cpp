@@ -12,7 +12,7 @@
 #include "layer_cost.hpp"
 #include "precision_switch.hpp"
 #include "../kernels/conv_gemm.hpp"
-#include "../kernels/thread_pool.hpp"
+#include "../runtime/runtime.hpp"
 
 #include <cmath>
 
@@ -113,7 +113,7 @@ public:
             const int stripes =
                 std::max(1, (double)plane * channels_ > 3e4 ? std::min((int)(plane / 16), 4 * getNumThreads())
                                                             : 1);
-            kernels::parallelFor(
+            runtime::parallelFor(
                 Range(0, stripes),
                 [&](const Range& r) {
                     // boundaries on multiples of 16 positions: whole vectors per stripe

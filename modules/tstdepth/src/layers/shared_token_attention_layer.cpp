@@ -9,7 +9,8 @@
 #include "layer_cost.hpp"
 #include "precision_switch.hpp"
 #include "../kernels/pointwise_conv.hpp"
-#include "../kernels/thread_pool.hpp"
+#include "../kernels/softmax.hpp"
+#include "../runtime/runtime.hpp"
 
 #include <algorithm>
 #include <climits>
@@ -137,8 +138,8 @@ public:
         // transposed (global x local), so that both products are GEMMs of the 1x1-conv kernel
         // on channel-major operands (scores^T = (scale k)^T q, o = ReLU6(v scores^T)) and the
         // softmax over the global positions runs down columns, across consecutive floats.
-        kernels::parallelFor(Range(0, n * numHeads_), [&](const Range& r) {
-            AutoBuffer<float> keysT((size_t)global * keyDim_), columnMax(local), columnScale(local);
+        runtime::parallelFor(Range(0, n * numHeads_), [&](const Range& r) {
+            AutoBuffer<float> keysT((size_t)global * keyDim_), softmaxWork(2 * (size_t)local);
             for (int task = r.start; task < r.end; task++)
             {
                 const int b = task / numHeads_, h = task % numHeads_;
@@ -153,36 +154,7 @@ public:
                 kernels::pointwiseConvBlock(keysT.data(), nullptr, qh, local, nullptr, 0, scoresT, local,
                                             global, keyDim_, local);
                 // softmax over the global positions (the rows), for every local position
-                std::copy(scoresT, scoresT + local, columnMax.data());
-                for (int j = 1; j < global; j++)
-                {
-                    const float* row = scoresT + (size_t)j * local;
-                    for (int i = 0; i < local; i++)
-                        columnMax[i] = std::max(columnMax[i], row[i]);
-                }
-                for (int j = 0; j < global; j++)
-                {
-                    float* row = scoresT + (size_t)j * local;
-                    for (int i = 0; i < local; i++)
-                        row[i] -= columnMax[i];
-                }
-                Mat all(global, local, CV_32F, scoresT);
-                cv::exp(all, all);
-                std::fill(columnScale.data(), columnScale.data() + local, 0.f);
-                for (int j = 0; j < global; j++)
-                {
-                    const float* row = scoresT + (size_t)j * local;
-                    for (int i = 0; i < local; i++)
-                        columnScale[i] += row[i];
-                }
-                for (int i = 0; i < local; i++)
-                    columnScale[i] = 1.f / columnScale[i];
-                for (int j = 0; j < global; j++)
-                {
-                    float* row = scoresT + (size_t)j * local;
-                    for (int i = 0; i < local; i++)
-                        row[i] *= columnScale[i];
-                }
+                kernels::softmaxColumns(scoresT, global, local, softmaxWork.data());
                 // ReLU6 before the projection (TopFormer)
                 kernels::pointwiseConvBlock(vh, nullptr, scoresT, local, nullptr, 0, oh, local, valueDim_,
                                             global, local, kernels::Activation::ReLU6);

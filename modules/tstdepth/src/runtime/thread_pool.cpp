@@ -14,7 +14,7 @@
 // has closed the job (all bits cleared) no worker can join late, and the caller waits only for
 // those that joined. Stripes are claimed per share from its front (the owner) or its back (the
 // others), one CAS on the share's packed (front, back) each.
-#include "thread_pool.hpp"
+#include "runtime.hpp"
 
 #include <opencv2/core/utility.hpp>
 
@@ -36,7 +36,7 @@
 #define TSTDEPTH_PAUSE() std::this_thread::yield()
 #endif
 
-namespace cv { namespace tstdepth { namespace kernels {
+namespace cv { namespace tstdepth { namespace runtime {
 
 namespace {
 
@@ -282,4 +282,4 @@ void parallelFor(const Range& range, const std::function<void(const Range&)>& bo
     body(range);
 }
 
-}}}  // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::runtime

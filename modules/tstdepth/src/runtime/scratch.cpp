@@ -1,9 +1,9 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
-#include "scratch.hpp"
+#include "runtime.hpp"
 
 #include <vector>
 
-namespace cv { namespace tstdepth { namespace kernels {
+namespace cv { namespace tstdepth { namespace runtime {
 
 float* threadScratch(ScratchSlot slot, size_t floats)
 {
@@ -18,4 +18,4 @@ float* threadScratch(ScratchSlot slot, size_t floats)
     return b.data();
 }
 
-}}}  // namespace cv::tstdepth::kernels
+}}}  // namespace cv::tstdepth::runtime
