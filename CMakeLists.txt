@@ -19,9 +19,15 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-# The layers' kernels are written for Eigen's vectorised paths; AVX2+FMA is the baseline of every
-# x86-64 CPU this targets (robot PCs, Jetson-class ARM builds pass NONE).
-set(TSTDEPTH_CPU_BASELINE "AVX2" CACHE STRING "Instruction set baseline: NONE, AVX2, AVX512 or NATIVE")
+# x86-64: AVX2+FMA is the baseline of every x86-64 CPU this targets (robot PCs); the AVX-512 kernels
+# are built beside it and chosen at run time. Other processors (ARM64: NEON is part of the ISA)
+# take the compiler's own baseline (NONE).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  set(tstdepth_default_baseline AVX2)
+else()
+  set(tstdepth_default_baseline NONE)
+endif()
+set(TSTDEPTH_CPU_BASELINE "${tstdepth_default_baseline}" CACHE STRING "Instruction set baseline: NONE, AVX2, AVX512 or NATIVE")
 set_property(CACHE TSTDEPTH_CPU_BASELINE PROPERTY STRINGS NONE AVX2 AVX512 NATIVE)
 option(TSTDEPTH_BUILD_TESTS "Build opencv_test_tstdepth and opencv_perf_tstdepth" ON)
 option(TSTDEPTH_BUILD_SAMPLES "Build the sample binaries" ON)

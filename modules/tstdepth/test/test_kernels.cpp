@@ -97,9 +97,14 @@ TEST(Kernels_UniversalIntrinsics, run_at_the_width_the_build_targets)
 {
     const std::string isa = cv::tstdepth::kernels::universalIntrinsicsIsa();
     const int lanes = cv::tstdepth::kernels::universalIntrinsicsLanes();
+    namespace kn = cv::tstdepth::kernels;
+    const char* gemm = kn::useAvx512Kernels()
+                           ? (kn::useBf16Kernels() ? "AVX-512 (BF16 available)" : "AVX-512")
+                       : kn::useUniversalGemm() ? "universal intrinsics"
+                                                : "Eigen";
     std::cout << "[ KERNELS  ] universal intrinsics: " << isa << ", " << lanes
-              << " floats per vector; AVX-512 kernels "
-              << (cv::tstdepth::kernels::useAvx512Kernels() ? "on" : "off") << std::endl;
+              << " floats per vector; AVX-512 kernels " << (kn::useAvx512Kernels() ? "on" : "off")
+              << "; 1x1 GEMM: " << gemm << std::endl;
     // what CMake built the library for (TSTDEPTH_CPU_BASELINE, the target processor)
     EXPECT_EQ(isa, TSTDEPTH_EXPECTED_UNIVERSAL_ISA);
     EXPECT_EQ(lanes, isa == "AVX2" ? 8 : 4);
