@@ -1,23 +1,74 @@
 # This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 #
-# cv::tstdepth — Token-Sharing Transformer monocular depth estimation.
+# cv::tstdepth — Token-Sharing Transformer (TST) monocular depth estimation.
 #
 # Two ways to build this folder:
-#  * in-tree: copied into an opencv_contrib checkout and found through OPENCV_EXTRA_MODULES_PATH.
-#    OpenCV's build system defines ocv_define_module, which globs include/, src/ (recursively),
-#    test/ and perf/ by itself and builds opencv_tstdepth, opencv_test_tstdepth and
-#    opencv_perf_tstdepth with the real opencv_ts. OpenCV must be configured WITH_EIGEN.
-#    (Not testable on Debian, which ships no OpenCV sources: keep this branch minimal.)
+#  * in-tree: found through OPENCV_EXTRA_MODULES_PATH=<repo>/modules by OpenCV's own build, whose
+#    ocv_define_module globs include/, src/ (recursively), test/ and perf/ and builds
+#    opencv_tstdepth, opencv_test_tstdepth and opencv_perf_tstdepth with the real opencv_ts.
+#    OpenCV must be configured WITH_EIGEN. scripts/build_intree.sh does it (doc/platforms.md).
 #  * standalone: from the repository's top-level CMakeLists.txt against an installed OpenCV.
 set(the_description "Token-Sharing Transformer (TST) monocular depth estimation")
+
+# The GEMM, depthwise, Winograd and few-output kernels are also built for AVX-512 and chosen at
+# run time (cpuid), whatever the baseline; the BF16 GEMM also needs AVX512-BF16 (GCC >= 10,
+# Clang >= 9). Without these flags the *_avx512.cpp files compile to stubs that say so.
+function(tstdepth_set_avx512_flags)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag("-mavx512f -mavx512bw -mavx512vl -mavx512dq" TSTDEPTH_HAVE_AVX512_FLAGS)
+  if(NOT TSTDEPTH_HAVE_AVX512_FLAGS)
+    return()
+  endif()
+  set(kernels ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels)
+  set(gnu_quiet "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
+  set_source_files_properties(${kernels}/gemm_avx512.cpp ${kernels}/depthwise_conv_avx512.cpp
+                              ${kernels}/winograd_conv_avx512.cpp ${kernels}/conv_few_outputs_avx512.cpp
+    PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mfma;${gnu_quiet}")
+  check_cxx_compiler_flag("-mavx512f -mavx512bw -mavx512bf16" TSTDEPTH_HAVE_AVX512BF16_FLAGS)
+  if(TSTDEPTH_HAVE_AVX512BF16_FLAGS)
+    set_source_files_properties(${kernels}/gemm_bf16_avx512.cpp PROPERTIES
+      COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mavx512bf16;-mfma;${gnu_quiet}")
+  endif()
+endfunction()
+
+# What the tests need to know of the build: where the repository's data is, and the instruction
+# set the universal-intrinsics kernels were built for (`baseline`: AVX2 when the x86 baseline has
+# it, NEON on ARM64, else SSE2).
+function(tstdepth_configure_test_target target baseline_has_avx2)
+  get_filename_component(repo ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
+    set(isa NEON)
+  elseif(baseline_has_avx2)
+    set(isa AVX2)
+  else()
+    set(isa SSE2)
+  endif()
+  target_compile_definitions(${target} PRIVATE TSTDEPTH_TEST_DATA_DIR="${repo}/test/data"
+    TSTDEPTH_MODELS_DIR="${repo}/models" TSTDEPTH_ROUNDTRIP_DIR="${CMAKE_BINARY_DIR}/tstdepth_fixtures"
+    TSTDEPTH_EXPECTED_UNIVERSAL_ISA="${isa}")
+endfunction()
 
 if(COMMAND ocv_define_module)
   if(NOT HAVE_EIGEN)
     ocv_module_disable(tstdepth)
   endif()
+  set(CMAKE_CXX_STANDARD 17)  # OpenCV 4.6 builds its modules as C++11
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
   ocv_define_module(tstdepth opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn
                     OPTIONAL opencv_videoio WRAP python)
   ocv_include_directories(${EIGEN_INCLUDE_PATH})
+  tstdepth_set_avx512_flags()
+  list(FIND CPU_BASELINE_FINAL AVX2 avx2_index)
+  if(avx2_index GREATER -1)
+    set(baseline_has_avx2 TRUE)
+  else()
+    set(baseline_has_avx2 FALSE)
+  endif()
+  foreach(target opencv_test_tstdepth opencv_perf_tstdepth)
+    if(TARGET ${target})
+      tstdepth_configure_test_target(${target} ${baseline_has_avx2})
+    endif()
+  endforeach()
   return()
 endif()
 
@@ -40,47 +91,26 @@ elseif(TSTDEPTH_CPU_BASELINE STREQUAL "NATIVE")
   target_compile_options(opencv_tstdepth PRIVATE -march=native)
 endif()
 
-# The GEMM and depthwise kernels are also built for AVX-512 and chosen at run time (cpuid),
-# whatever the baseline.
-include(CheckCXXCompilerFlag)
-check_cxx_compiler_flag("-mavx512f -mavx512bw -mavx512vl -mavx512dq" TSTDEPTH_HAVE_AVX512_FLAGS)
-if(TSTDEPTH_HAVE_AVX512_FLAGS AND NOT TSTDEPTH_CPU_BASELINE STREQUAL "NONE")
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/gemm_avx512.cpp
-                              ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/depthwise_conv_avx512.cpp
-                              ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/winograd_conv_avx512.cpp
-                              ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/conv_few_outputs_avx512.cpp PROPERTIES
-    COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mfma;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
-  # The BF16 GEMM (precision PRECISION_BF16) also needs AVX512-BF16 (GCC >= 10, Clang >= 9).
-  check_cxx_compiler_flag("-mavx512f -mavx512bw -mavx512bf16" TSTDEPTH_HAVE_AVX512BF16_FLAGS)
-  if(TSTDEPTH_HAVE_AVX512BF16_FLAGS)
-    set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/gemm_bf16_avx512.cpp PROPERTIES
-      COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mavx512bf16;-mfma;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
-  endif()
+if(NOT TSTDEPTH_CPU_BASELINE STREQUAL "NONE")
+  tstdepth_set_avx512_flags()
 endif()
 
 if(TSTDEPTH_BUILD_TESTS)
-  set(TSTDEPTH_TESTDATA_DIR ${PROJECT_SOURCE_DIR}/test/data)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*.cpp)
   add_executable(opencv_test_tstdepth ${test_sources})
   target_link_libraries(opencv_test_tstdepth PRIVATE opencv_tstdepth tstdepth_ts)
-  # src/ too: test_kernels.cpp tests the internal kernels directly
-  target_include_directories(opencv_test_tstdepth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test
-                                                          ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_compile_definitions(opencv_test_tstdepth PRIVATE
-    TSTDEPTH_TEST_DATA_DIR="${TSTDEPTH_TESTDATA_DIR}" TSTDEPTH_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
-  # Whole-model tests read fixtures that the PyTorch reference writes at test time (tens of MB,
-  # not committed): python3-torch makes them, then the C++ round trip and ONNX Runtime read them.
-  set(TSTDEPTH_FIXTURE_DIR ${CMAKE_BINARY_DIR}/tstdepth_fixtures)
-  target_compile_definitions(opencv_test_tstdepth PRIVATE TSTDEPTH_ROUNDTRIP_DIR="${TSTDEPTH_FIXTURE_DIR}")
-  # The instruction set the universal-intrinsics kernels must have been built for.
-  if(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
-    set(expected_isa NEON)
-  elseif(TSTDEPTH_CPU_BASELINE STREQUAL "NONE")
-    set(expected_isa SSE2)
+  # (the kernel tests include the internal headers as ../src/..., which works in-tree too)
+  target_include_directories(opencv_test_tstdepth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  if(TSTDEPTH_CPU_BASELINE STREQUAL "NONE")
+    set(baseline_has_avx2 FALSE)
   else()
-    set(expected_isa AVX2)
+    set(baseline_has_avx2 TRUE)
   endif()
-  target_compile_definitions(opencv_test_tstdepth PRIVATE TSTDEPTH_EXPECTED_UNIVERSAL_ISA="${expected_isa}")
+  # Whole-model tests read fixtures that the PyTorch reference writes at test time (tens of MB,
+  # not committed) into the build's tstdepth_fixtures/: python3-torch makes them, then the C++
+  # round trip and ONNX Runtime read them.
+  set(TSTDEPTH_FIXTURE_DIR ${CMAKE_BINARY_DIR}/tstdepth_fixtures)
+  tstdepth_configure_test_target(opencv_test_tstdepth ${baseline_has_avx2})
   add_test(NAME opencv_test_tstdepth COMMAND opencv_test_tstdepth --gtest_filter=-TstRoundtrip.*)
   # The kernels and fused layers again on the AVX2 / Eigen path (the run above takes the AVX-512
   # kernels wherever the CPU has them).
@@ -131,11 +161,8 @@ if(TSTDEPTH_BUILD_TESTS)
   file(GLOB perf_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/perf/*.cpp)
   add_executable(opencv_perf_tstdepth ${perf_sources})
   target_link_libraries(opencv_perf_tstdepth PRIVATE opencv_tstdepth tstdepth_ts)
-  # src/ too: perf_kernels.cpp times the internal kernels directly
-  target_include_directories(opencv_perf_tstdepth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/perf
-                                                          ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_compile_definitions(opencv_perf_tstdepth PRIVATE
-    TSTDEPTH_TEST_DATA_DIR="${TSTDEPTH_TESTDATA_DIR}" TSTDEPTH_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  target_include_directories(opencv_perf_tstdepth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/perf)
+  tstdepth_configure_test_target(opencv_perf_tstdepth ${baseline_has_avx2})
   # A smoke run so a broken perf binary is caught by ctest; timings are read from the binary itself.
   add_test(NAME opencv_perf_tstdepth_smoke
            COMMAND opencv_perf_tstdepth --perf_min_samples=1 --perf_time_limit=0.01 --perf_warmup=0)

@@ -4,13 +4,13 @@
 // accuracy tests: test/test_kernels.cpp). TSTDEPTH_DISABLE_AVX512=1 times the AVX2 / Eigen path.
 #include "perf_precomp.hpp"
 
-#include "kernels/bf16.hpp"
-#include "kernels/conv_gemm.hpp"
-#include "kernels/depthwise_conv.hpp"
-#include "kernels/pointwise_conv.hpp"
-#include "kernels/softmax.hpp"
-#include "kernels/winograd_conv.hpp"
-#include "kernels/cpu_dispatch.hpp"
+#include "../src/kernels/bf16.hpp"
+#include "../src/kernels/conv_gemm.hpp"
+#include "../src/kernels/depthwise_conv.hpp"
+#include "../src/kernels/pointwise_conv.hpp"
+#include "../src/kernels/softmax.hpp"
+#include "../src/kernels/winograd_conv.hpp"
+#include "../src/kernels/cpu_dispatch.hpp"
 
 #include <vector>
 

@@ -7,7 +7,7 @@
 // checked against the double reference in test_fused_layers.cpp.
 #include "test_precomp.hpp"
 
-#include "layers/inverted_residual_plan.hpp"
+#include "../src/layers/inverted_residual_plan.hpp"
 
 namespace opencv_test { namespace {
 

@@ -6,7 +6,7 @@
 // test_precision.cpp).
 #include "test_precomp.hpp"
 
-#include "kernels/pointwise_conv.hpp"
+#include "../src/kernels/pointwise_conv.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -10,13 +10,13 @@
 // TSTDEPTH_DISABLE_AVX512=1 (the AVX2 / Eigen path).
 #include "test_precomp.hpp"
 
-#include "kernels/conv_gemm.hpp"
-#include "kernels/depthwise_conv.hpp"
-#include "kernels/pointwise_conv.hpp"
-#include "kernels/softmax.hpp"
-#include "runtime/runtime.hpp"
-#include "kernels/winograd_conv.hpp"
-#include "kernels/cpu_dispatch.hpp"
+#include "../src/kernels/conv_gemm.hpp"
+#include "../src/kernels/depthwise_conv.hpp"
+#include "../src/kernels/pointwise_conv.hpp"
+#include "../src/kernels/softmax.hpp"
+#include "../src/runtime/runtime.hpp"
+#include "../src/kernels/winograd_conv.hpp"
+#include "../src/kernels/cpu_dispatch.hpp"
 #include "test_kernel_helpers.hpp"
 
 #include <algorithm>

@@ -9,11 +9,11 @@
 // with TSTDEPTH_DISABLE_AVX512=1, where BF16 must be refused.
 #include "test_precomp.hpp"
 
-#include "kernels/bf16.hpp"
-#include "kernels/conv_gemm.hpp"
-#include "kernels/cpu_dispatch.hpp"
-#include "kernels/pointwise_conv.hpp"
-#include "kernels/winograd_conv.hpp"
+#include "../src/kernels/bf16.hpp"
+#include "../src/kernels/conv_gemm.hpp"
+#include "../src/kernels/cpu_dispatch.hpp"
+#include "../src/kernels/pointwise_conv.hpp"
+#include "../src/kernels/winograd_conv.hpp"
 #include "test_kernel_helpers.hpp"
 
 #include <cmath>

@@ -4,6 +4,7 @@
 
 #include "opencv2/ts.hpp"
 #include "opencv2/tstdepth.hpp"
+#include "test_cv_error.hpp"
 #include <opencv2/dnn.hpp>
 #include <opencv2/dnn/shape_utils.hpp>
 #include <opencv2/core/utils/filesystem.hpp>

@@ -5,7 +5,7 @@
 // from inside a body and from two threads at once complete, and the work is shared.
 #include "test_precomp.hpp"
 
-#include "runtime/runtime.hpp"
+#include "../src/runtime/runtime.hpp"
 
 #include <atomic>
 #include <chrono>

@@ -27,7 +27,6 @@ endif()
 add_executable(tstdepth_ts_selftest
   test_main.cpp
   test_data_path.cpp
-  test_cv_error.cpp
   test_mat_near.cpp
   test_options.cpp
   test_perf_logic.cpp

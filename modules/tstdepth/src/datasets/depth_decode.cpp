@@ -2,7 +2,7 @@
 //
 // Depth file encodings -> metres (doc/evaluation.md §4). Every path returns CV_32FC1 with 0 where
 // the sensor measured nothing, which is what the evaluation treats as invalid.
-#include "precomp.hpp"
+#include "../precomp.hpp"
 #include "opencv2/tstdepth/datasets.hpp"
 #include "../file_utils.hpp"
 

@@ -2,7 +2,7 @@
 //
 // KITTI ground truth from raw Velodyne scans (doc/evaluation.md §4.3), as the Eigen-split
 // evaluation builds it (Monodepth's generate_depth_map, after the KITTI devkit's MATLAB code).
-#include "precomp.hpp"
+#include "../precomp.hpp"
 #include "opencv2/tstdepth/datasets.hpp"
 #include "../file_utils.hpp"
 

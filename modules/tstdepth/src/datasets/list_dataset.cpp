@@ -2,7 +2,7 @@
 //
 // The list-file dataset ("image_path depth_path" lines relative to the list's folder, the BTS /
 // GLPDepth layout) and readDepthSample(), which every reader goes through for one frame.
-#include "precomp.hpp"
+#include "../precomp.hpp"
 #include "opencv2/tstdepth/datasets.hpp"
 #include "../file_utils.hpp"
 

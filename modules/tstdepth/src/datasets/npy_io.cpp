@@ -2,7 +2,7 @@
 //
 // NumPy .npy reading and writing: ground truth and predictions saved from Python (loadNpy, image
 // shaped), and tensors of any shape (loadNpyBlob: PyTorch references, layer fixtures).
-#include "precomp.hpp"
+#include "../precomp.hpp"
 #include "opencv2/tstdepth/datasets.hpp"
 #include "../file_utils.hpp"
 

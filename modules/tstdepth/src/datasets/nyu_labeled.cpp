@@ -3,7 +3,7 @@
 // NYU Depth V2's official nyu_depth_v2_labeled.mat. MATLAB v7.3 files are HDF5 (after a 512-byte
 // user block the HDF5 library skips), read here with OpenCV contrib's hdf module when the build
 // found it (TSTDEPTH_HAVE_HDF); otherwise createNyuLabeled() says how to get it.
-#include "precomp.hpp"
+#include "../precomp.hpp"
 #include "opencv2/tstdepth/datasets.hpp"
 #include "../file_utils.hpp"
 

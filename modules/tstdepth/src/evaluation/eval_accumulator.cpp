@@ -1,7 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
 // DepthMetricsAccumulator: the dataset-level average of per-image metrics (doc/evaluation.md §3).
-#include "precomp.hpp"
+#include "../precomp.hpp"
 #include "opencv2/tstdepth/evaluation.hpp"
 
 namespace cv { namespace tstdepth {

@@ -2,7 +2,7 @@
 //
 // evaluateDepth(): one image's metrics, computed as BTS's compute_errors() does (doc/evaluation.md
 // §2), in double precision so that a 480x640 image's sums do not lose digits.
-#include "precomp.hpp"
+#include "../precomp.hpp"
 #include "opencv2/tstdepth/evaluation.hpp"
 
 #include <opencv2/imgproc.hpp>

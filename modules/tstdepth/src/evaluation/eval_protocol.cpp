@@ -2,7 +2,7 @@
 //
 // The protocols' crops and depth ranges (doc/evaluation.md §1). The constants are those of the
 // BTS / GLPDepth / Monodepth2 evaluation scripts the paper follows, so that numbers compare.
-#include "precomp.hpp"
+#include "../precomp.hpp"
 #include "opencv2/tstdepth/evaluation.hpp"
 
 #include <cmath>

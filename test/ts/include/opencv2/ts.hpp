@@ -23,7 +23,6 @@
 #include "opencv2/ts/ts_tags.hpp"
 #include "opencv2/ts/ts_data.hpp"
 #include "opencv2/ts/ts_mat.hpp"
-#include "opencv2/ts/ts_errors.hpp"
 #include "opencv2/ts/ts_main.hpp"
 #include "opencv2/ts/ts_perf.hpp"
 

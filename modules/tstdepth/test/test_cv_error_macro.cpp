@@ -1,7 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// EXPECT_CV_ERROR.
-#include <opencv2/ts.hpp>
+// EXPECT_CV_ERROR (test_cv_error.hpp), the tests' error-path assertion.
+#include "test_precomp.hpp"
 
 #include <gtest/gtest-spi.h>
 

@@ -1,8 +1,9 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// EXPECT_CV_ERROR: the error-path assertion the module's tests share.
-#ifndef TSTDEPTH_OPENCV2_TS_TS_ERRORS_HPP
-#define TSTDEPTH_OPENCV2_TS_TS_ERRORS_HPP
+// EXPECT_CV_ERROR: the error-path assertion the module's tests share. The module's own (OpenCV's
+// ts has no such macro), so the tests build against either ts: OpenCV's, in-tree, or test/ts/.
+#ifndef OPENCV_TSTDEPTH_TEST_CV_ERROR_HPP
+#define OPENCV_TSTDEPTH_TEST_CV_ERROR_HPP
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -27,4 +28,4 @@
         }                                                                                                    \
     } while (0)
 
-#endif  // TSTDEPTH_OPENCV2_TS_TS_ERRORS_HPP
+#endif  // OPENCV_TSTDEPTH_TEST_CV_ERROR_HPP

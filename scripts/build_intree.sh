@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#
+# The in-tree build (doc/platforms.md): OpenCV 4.6.0 from Debian's source package, built with
+# this repository's modules/ as OPENCV_EXTRA_MODULES_PATH, so that opencv_tstdepth,
+# opencv_test_tstdepth and opencv_perf_tstdepth are made by OpenCV's own CMake and linked with
+# OpenCV's real opencv_ts; then both test binaries run.
+#   bash scripts/build_intree.sh [WORK_DIR]        (default: build-intree)
+# Needs apt's deb-src entry for bookworm main (added here if missing) and ~2 GB of disk. OpenCV
+# is built with Debian's system libraries only: the +dfsg tarball has no 3rdparty/ and nothing
+# may be downloaded.
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+work=$(mkdir -p "${1:-$repo/build-intree}" && cd "${1:-$repo/build-intree}" && pwd)
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+
+# 1. OpenCV's source (Debian's 4.6.0+dfsg, the version the standalone build links) and the
+#    libraries its dnn module needs to build.
+if [ ! -d "$work/opencv-4.6.0" ]; then
+  if ! apt-get source --download-only --print-uris opencv >/dev/null 2>&1; then
+    $SUDO tee /etc/apt/sources.list.d/tstdepth-opencv-src.sources >/dev/null <<'EOF'
+Types: deb-src
+URIs: http://deb.debian.org/debian
+Suites: bookworm
+Components: main
+Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
+EOF
+    $SUDO apt-get update -qq
+  fi
+  (cd "$work" && apt-get source --download-only -qq opencv && tar xJf opencv_4.6.0+dfsg.orig.tar.xz)
+fi
+need=()
+for p in libprotobuf-dev protobuf-compiler; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
+done
+if [ ${#need[@]} -gt 0 ]; then $SUDO apt-get install -y -qq --no-install-recommends "${need[@]}"; fi
+
+# 2. Configure: only the modules tstdepth needs (highgui and videoio come with ts), C++17, no
+#    optional backend that would look for a bundled 3rdparty/ library.
+cmake -S "$work/opencv-4.6.0" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_STANDARD=17 \
+  -DBUILD_LIST=core,imgproc,imgcodecs,dnn,ts,tstdepth -DOPENCV_EXTRA_MODULES_PATH="$repo/modules" \
+  -DWITH_EIGEN=ON -DBUILD_TESTS=ON -DBUILD_PERF_TESTS=ON -DBUILD_EXAMPLES=OFF -DBUILD_DOCS=OFF \
+  -DBUILD_PROTOBUF=OFF -DPROTOBUF_UPDATE_FILES=ON -DWITH_PROTOBUF=ON \
+  -DBUILD_ZLIB=OFF -DBUILD_PNG=OFF -DBUILD_JPEG=OFF -DBUILD_TIFF=OFF -DBUILD_WEBP=OFF -DBUILD_OPENJPEG=OFF \
+  -DWITH_OPENJPEG=OFF -DWITH_JASPER=OFF -DWITH_OPENEXR=OFF -DWITH_IPP=OFF -DWITH_ADE=OFF -DWITH_ITT=OFF \
+  -DWITH_LAPACK=OFF -DWITH_OPENCL=OFF -DWITH_GTK=OFF -DWITH_QT=OFF -DWITH_FFMPEG=OFF -DWITH_GSTREAMER=OFF \
+  -DWITH_V4L=OFF -DWITH_QUIRC=OFF -DWITH_VTK=OFF -DWITH_1394=OFF -DWITH_VA=OFF -DBUILD_JAVA=OFF \
+  -DBUILD_opencv_python3=OFF -DBUILD_opencv_python2=OFF -DOPENCV_DOWNLOAD_TRIES_LIST= >"$work/configure.log"
+
+# 3. Build the module's binaries (and what they link), not every module's tests.
+cmake --build "$work/build" -j"$(nproc)" --target opencv_test_tstdepth opencv_perf_tstdepth
+
+# 4. Run them with OpenCV's ts: the unit tests (the round trip needs the PyTorch fixtures of the
+#    standalone ctest run, the memory-growth test runs there too) and one short perf pass.
+export OPENCV_TEST_DATA_PATH="$repo/test/data"
+"$work/build/bin/opencv_test_tstdepth" --gtest_filter='-TstRoundtrip.*:Reliability_Memory.*'
+"$work/build/bin/opencv_perf_tstdepth" --perf_min_samples=1 --perf_time_limit=0.01 --perf_force_samples=1 \
+  --gtest_filter='TstKernel_*:TstModel_Size_network_forward.*/0'
+echo "build_intree: opencv_test_tstdepth and opencv_perf_tstdepth, built in-tree with OpenCV's ts, passed"
