@@ -3,14 +3,16 @@
 #
 # The ARM64 build (doc/platforms.md): cross-compiles the module, its tests and samples with Debian's
 # aarch64 cross compiler against Debian 12's own arm64 OpenCV, and runs them under qemu-user.
-#   bash scripts/build_arm64.sh [BUILD_DIR]        (default: build-arm64; the sysroot: BUILD_DIR-sysroot)
+#   bash scripts/build_arm64.sh [BUILD_DIR]        (default: build-arm64)
 # Debian's arm64 libopencv-dev cannot be installed beside the amd64 one (the two conflict through
 # their dependencies), so the arm64 packages are only downloaded and unpacked into
-# BUILD_DIR-sysroot (~170 MB of packages, kept for the next run; outside the build tree, which
-# CMake's exports may not point into); the host installs nothing but
+# a sysroot, $TSTDEPTH_ARM64_SYSROOT or ~/.cache/tstdepth/arm64-sysroot (~170 MB of packages,
+# kept for the next run; outside the source and build trees, which CMake's exports may not
+# point into); the host installs nothing but
 # the cross compiler and qemu. The unit tests print which kernels ran ("[ KERNELS  ]").
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
+source "$repo/scripts/apt_missing.sh"
 out=$(mkdir -p "${1:-$repo/build-arm64}" && cd "${1:-$repo/build-arm64}" && pwd)
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
@@ -19,16 +21,12 @@ export DEBIAN_FRONTEND=noninteractive
 # 1. The cross compiler and qemu (amd64 packages), and apt's arm64 package lists.
 if ! dpkg --print-foreign-architectures | grep -qx arm64; then $SUDO dpkg --add-architecture arm64; fi
 if ! apt-cache show libopencv-core406:arm64 >/dev/null 2>&1; then $SUDO apt-get update -qq; fi
-need=()
-for p in crossbuild-essential-arm64 qemu-user-static; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
-done
-if [ ${#need[@]} -gt 0 ]; then $SUDO apt-get install -y -qq --no-install-recommends "${need[@]}"; fi
+apt_install_missing crossbuild-essential-arm64 qemu-user-static
 
 # 2. The sysroot: the OpenCV modules the project links, GoogleTest and Eigen, with every
 #    dependency, unpacked (not installed).
-sysroot=$out-sysroot
-debs=$out-debs
+sysroot=${TSTDEPTH_ARM64_SYSROOT:-${XDG_CACHE_HOME:-$HOME/.cache}/tstdepth/arm64-sysroot}
+debs=$sysroot.debs
 roots=(libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-dnn-dev
        libopencv-videoio-dev libgtest-dev libstdc++-12-dev)
 if [ ! -f "$sysroot/.complete" ]; then

@@ -11,6 +11,7 @@
 # may be downloaded.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
+source "$repo/scripts/apt_missing.sh"
 work=$(mkdir -p "${1:-$repo/build-intree}" && cd "${1:-$repo/build-intree}" && pwd)
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
@@ -31,11 +32,7 @@ EOF
   fi
   (cd "$work" && apt-get source --download-only -qq opencv && tar xJf opencv_4.6.0+dfsg.orig.tar.xz)
 fi
-need=()
-for p in libprotobuf-dev protobuf-compiler; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
-done
-if [ ${#need[@]} -gt 0 ]; then $SUDO apt-get install -y -qq --no-install-recommends "${need[@]}"; fi
+apt_install_missing libprotobuf-dev protobuf-compiler
 
 # 2. Configure: only the modules tstdepth needs (highgui and videoio come with ts), C++17, no
 #    optional backend that would look for a bundled 3rdparty/ library.
@@ -52,10 +49,14 @@ cmake -S "$work/opencv-4.6.0" -B "$work/build" -DCMAKE_BUILD_TYPE=Release -DCMAK
 # 3. Build the module's binaries (and what they link), not every module's tests.
 cmake --build "$work/build" -j"$(nproc)" --target opencv_test_tstdepth opencv_perf_tstdepth
 
-# 4. Run them with OpenCV's ts: the unit tests (the round trip needs the PyTorch fixtures of the
-#    standalone ctest run, the memory-growth test runs there too) and one short perf pass.
-export OPENCV_TEST_DATA_PATH="$repo/test/data"
-"$work/build/bin/opencv_test_tstdepth" --gtest_filter='-TstRoundtrip.*:Reliability_Memory.*'
+# 4. Run them with OpenCV's ts: the unit tests (but the round trip, whose fixtures the standalone
+#    ctest run makes with PyTorch) and one short perf pass.
+#    OpenCV's ts looks for a module's data in $OPENCV_TEST_DATA_PATH/<module>/ (opencv_extra's
+#    layout): a link to test/data stands in for it.
+mkdir -p "$work/testdata"
+ln -sfn "$repo/test/data" "$work/testdata/tstdepth"
+export OPENCV_TEST_DATA_PATH="$work/testdata"
+"$work/build/bin/opencv_test_tstdepth" --gtest_filter='-TstRoundtrip.*'
 "$work/build/bin/opencv_perf_tstdepth" --perf_min_samples=1 --perf_time_limit=0.01 --perf_force_samples=1 \
   --gtest_filter='TstKernel_*:TstModel_Size_network_forward.*/0'
 echo "build_intree: opencv_test_tstdepth and opencv_perf_tstdepth, built in-tree with OpenCV's ts, passed"

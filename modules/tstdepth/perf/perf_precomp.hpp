@@ -3,6 +3,7 @@
 #define OPENCV_TSTDEPTH_PERF_PRECOMP_HPP
 
 #include "opencv2/ts.hpp"
+#include "../test/test_ts_compat.hpp"
 #include "opencv2/tstdepth.hpp"
 #include <opencv2/dnn.hpp>
 

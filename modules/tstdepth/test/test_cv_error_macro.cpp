@@ -3,6 +3,9 @@
 // EXPECT_CV_ERROR (test_cv_error.hpp), the tests' error-path assertion.
 #include "test_precomp.hpp"
 
+// EXPECT_NONFATAL_FAILURE comes from gtest-spi.h, which OpenCV's ts (its own copy of GoogleTest)
+// does not export: the self-test builds with the shim (test/ts/) only.
+#ifdef TSTDEPTH_TS_SHIM
 #include <gtest/gtest-spi.h>
 
 namespace opencv_test { namespace {
@@ -30,3 +33,4 @@ TEST(CvError, failsOnAnotherMessage)
 
 }  // namespace
 }  // namespace opencv_test
+#endif  // TSTDEPTH_TS_SHIM

@@ -133,7 +133,8 @@ TEST(Dataset_Encodings, npy_roundtrip_keeps_values_and_shape)
     const std::string path = cv::tempfile(".npy");
     saveNpy(path, m);
     const Mat back = loadNpy(path);
-    EXPECT_MAT_NEAR(m, back, 0);
+    ASSERT_EQ(m.type(), back.type());
+    EXPECT_EQ(0, cv::norm(m, back, NORM_INF));  // bit-exact
     const Mat blob = loadNpyBlob(path);  // (3, 5, 3): three dimensions, one channel
     ASSERT_EQ(3, blob.dims);
     EXPECT_EQ((std::vector<int>{3, 5, 3}), std::vector<int>(blob.size.p, blob.size.p + 3));

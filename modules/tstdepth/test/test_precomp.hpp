@@ -4,7 +4,7 @@
 
 #include "opencv2/ts.hpp"
 #include "opencv2/tstdepth.hpp"
-#include "test_cv_error.hpp"
+#include "test_ts_compat.hpp"
 #include <opencv2/dnn.hpp>
 #include <opencv2/dnn/shape_utils.hpp>
 #include <opencv2/core/utils/filesystem.hpp>
@@ -13,6 +13,7 @@
 namespace opencv_test {
 using namespace cv;
 using namespace cvtest;
+
 
 // A bundled model (the top-level models/ folder, which the build passes as TSTDEPTH_MODELS_DIR;
 // the test data root holds only test data).

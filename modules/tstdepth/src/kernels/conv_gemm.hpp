@@ -2,6 +2,9 @@
 #ifndef OPENCV_TSTDEPTH_KERNELS_CONV_GEMM_HPP
 #define OPENCV_TSTDEPTH_KERNELS_CONV_GEMM_HPP
 
+// CV_EXPORTS: the unit tests call these directly, and OpenCV's own build hides what is not exported
+#include <opencv2/core/cvdef.h>
+
 #include "pointwise_conv.hpp"
 
 namespace cv { namespace tstdepth { namespace kernels {
@@ -17,9 +20,9 @@ namespace cv { namespace tstdepth { namespace kernels {
  *  planes[c] is input channel c (height x width, contiguous): the input may be a concatenation
  *  of several tensors without copying them. W: cout x (cin*k*k) row-major (Cout x Cin x kh x kw);
  *  bias may be null. out: cout contiguous planes of outH x outW (convOutputExtent). */
-void convKxK(const float* const* planes, int cin, int height, int width, int k, int stride,
-             const GemmWeights& W, const float* bias, int cout, float* out, Activation act,
-             const float* winograd = nullptr);
+CV_EXPORTS void convKxK(const float* const* planes, int cin, int height, int width, int k, int stride,
+                        const GemmWeights& W, const float* bias, int cout, float* out, Activation act,
+                        const float* winograd = nullptr);
 
 }}}  // namespace cv::tstdepth::kernels
 

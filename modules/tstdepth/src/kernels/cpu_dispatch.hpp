@@ -2,6 +2,9 @@
 #ifndef OPENCV_TSTDEPTH_KERNELS_CPU_DISPATCH_HPP
 #define OPENCV_TSTDEPTH_KERNELS_CPU_DISPATCH_HPP
 
+// CV_EXPORTS: the unit tests call these directly, and OpenCV's own build hides what is not exported
+#include <opencv2/core/cvdef.h>
+
 #include "pointwise_conv.hpp"
 
 #include <cstddef>
@@ -11,11 +14,11 @@ namespace cv { namespace tstdepth { namespace kernels {
 /** Whether the kernels built for AVX-512 (the *_avx512.cpp files, compiled with -mavx512f/bw/vl/dq)
  *  exist in this build and the CPU runs them; decided once by cpuid. TSTDEPTH_DISABLE_AVX512=1
  *  in the environment turns them off (A/B timing, or a CPU that downclocks on 512-bit code). */
-bool useAvx512Kernels();
+CV_EXPORTS bool useAvx512Kernels();
 
 /** Whether the BF16 GEMM (gemm_bf16_avx512.cpp) is built and the CPU has AVX512-BF16 (and the
  *  AVX-512 kernels are in use: TSTDEPTH_DISABLE_AVX512=1 turns it off too). */
-bool useBf16Kernels();
+CV_EXPORTS bool useBf16Kernels();
 
 //! Whether gemm_bf16_avx512.cpp was compiled with AVX512-BF16 enabled.
 bool bf16KernelsBuilt();
@@ -28,21 +31,21 @@ void gemmBf16Avx512(const uint32_t* Wp, const float* in, size_t inStride, float*
 
 //! The instruction set the universal-intrinsics kernels of this build run on (as built; see
 //! universal_intrinsics.hpp): "AVX2", "SSE2", "NEON", another SIMD, or "none" (scalar loops).
-const char* universalIntrinsicsIsa();
+CV_EXPORTS const char* universalIntrinsicsIsa();
 
 //! Floats per universal-intrinsics vector in this build (8 for AVX2, 4 for SSE2 / NEON; 1: none).
-int universalIntrinsicsLanes();
+CV_EXPORTS int universalIntrinsicsLanes();
 
 /** pointwiseConvBlock's GEMM, epilogue included, in OpenCV's universal intrinsics
  *  (gemm_universal.cpp; AVX2, SSE2 or NEON as built): on CPUs without the AVX-512 kernels, in
  *  place of Eigen's GEMM where useUniversalGemm(). */
-void gemmUniversal(const float* W, const float* in, size_t inStride, float* out, size_t outStride, int cout,
-                   int cin, int columns, const float* bias, const float* residual, size_t residualStride,
-                   Activation act);
+CV_EXPORTS void gemmUniversal(const float* W, const float* in, size_t inStride, float* out, size_t outStride,
+                              int cout, int cin, int columns, const float* bias, const float* residual,
+                              size_t residualStride, Activation act);
 
 //! Whether pointwiseConvBlock runs gemmUniversal instead of Eigen's GEMM when the AVX-512 kernels
 //! are off: TSTDEPTH_GEMM=universal in the environment, read once.
-bool useUniversalGemm();
+CV_EXPORTS bool useUniversalGemm();
 
 //! Whether the AVX-512 files were compiled with AVX-512 enabled (says nothing of the CPU).
 bool avx512KernelsBuilt();

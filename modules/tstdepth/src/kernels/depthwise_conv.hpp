@@ -2,6 +2,9 @@
 #ifndef OPENCV_TSTDEPTH_KERNELS_DEPTHWISE_CONV_HPP
 #define OPENCV_TSTDEPTH_KERNELS_DEPTHWISE_CONV_HPP
 
+// CV_EXPORTS: the unit tests call these directly, and OpenCV's own build hides what is not exported
+#include <opencv2/core/cvdef.h>
+
 #include "pointwise_conv.hpp"
 
 #include <cstddef>
@@ -27,12 +30,13 @@ inline int convOutputExtent(int extent, int k, int stride)
  *  zero padding). Output row y of channel c goes to dst + c * dstChannelStride + (y - y0) * outW,
  *  outW = convOutputExtent(width, k, stride). W: channels x k*k row-major; bias may be null.
  *  `scratch` holds at least depthwiseScratchSize(...) floats. */
-void depthwiseConvRows(const float* src, size_t srcChannelStride, int srcRow0, int height, int width,
-                       const float* W, const float* bias, int k, int stride, int channels, int y0, int y1,
-                       float* dst, size_t dstChannelStride, Activation act, float* scratch);
+CV_EXPORTS void depthwiseConvRows(const float* src, size_t srcChannelStride, int srcRow0, int height,
+                                  int width, const float* W, const float* bias, int k, int stride,
+                                  int channels, int y0, int y1, float* dst, size_t dstChannelStride,
+                                  Activation act, float* scratch);
 
 //! Floats of scratch depthwiseConvRows needs for output rows [y0, y1).
-size_t depthwiseScratchSize(int width, int k, int stride, int y0, int y1);
+CV_EXPORTS size_t depthwiseScratchSize(int width, int k, int stride, int y0, int y1);
 
 }}}  // namespace cv::tstdepth::kernels
 

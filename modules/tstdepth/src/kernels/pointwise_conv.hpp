@@ -2,6 +2,9 @@
 #ifndef OPENCV_TSTDEPTH_KERNELS_POINTWISE_CONV_HPP
 #define OPENCV_TSTDEPTH_KERNELS_POINTWISE_CONV_HPP
 
+// CV_EXPORTS: the unit tests call these directly, and OpenCV's own build hides what is not exported
+#include <opencv2/core/cvdef.h>
+
 #include <cstddef>
 #include <cstdint>
 
@@ -39,16 +42,17 @@ struct GemmWeights
  *  micro-kernel, or Eigen's GEMM; cv::gemm is the reference BLAS on Debian, ~5 GFLOP/s), split
  *  over column blocks (over blocks of output channels where the positions are few) with
  *  parallelFor (runtime/runtime.hpp) when the product is large enough to pay for the threads. */
-void pointwiseConv(const GemmWeights& W, const float* bias, const float* in, const float* residual,
-                   float* out, int cout, int cin, int positions, Activation act = Activation::None);
+CV_EXPORTS void pointwiseConv(const GemmWeights& W, const float* bias, const float* in, const float* residual,
+                              float* out, int cout, int cin, int positions,
+                              Activation act = Activation::None);
 
 /** The single-threaded block behind pointwiseConv, on strided operands: row c of `in` (cin rows
  *  of `columns` values) starts at in + c * inStride, row o of out at out + o * outStride (same for
  *  residual). out = act(W * in + bias + residual); bias and residual may be null. Used inside the
  *  tiles of the fused layers, which bring their own threads. */
-void pointwiseConvBlock(const GemmWeights& W, const float* bias, const float* in, size_t inStride,
-                        const float* residual, size_t residualStride, float* out, size_t outStride, int cout,
-                        int cin, int columns, Activation act = Activation::None);
+CV_EXPORTS void pointwiseConvBlock(const GemmWeights& W, const float* bias, const float* in, size_t inStride,
+                                   const float* residual, size_t residualStride, float* out, size_t outStride,
+                                   int cout, int cin, int columns, Activation act = Activation::None);
 
 }}}  // namespace cv::tstdepth::kernels
 

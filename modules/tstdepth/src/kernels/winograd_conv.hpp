@@ -2,6 +2,9 @@
 #ifndef OPENCV_TSTDEPTH_KERNELS_WINOGRAD_CONV_HPP
 #define OPENCV_TSTDEPTH_KERNELS_WINOGRAD_CONV_HPP
 
+// CV_EXPORTS: the unit tests call these directly, and OpenCV's own build hides what is not exported
+#include <opencv2/core/cvdef.h>
+
 #include "pointwise_conv.hpp"
 
 #include <vector>
@@ -14,11 +17,11 @@ constexpr int kWinogradPoints = 36;
 /** The filters of a 3x3 convolution (W: cout x cin x 3 x 3, row-major) in the Winograd F(4x4, 3x3)
  *  domain, U = G g G^T per filter, computed in double: kWinogradPoints matrices of cout x cin,
  *  point (i, j) of the 6x6 grid at index i * 6 + j. Made once when a layer is read. */
-std::vector<float> winogradFilters3x3(const float* W, int cout, int cin);
+CV_EXPORTS std::vector<float> winogradFilters3x3(const float* W, int cout, int cin);
 
 /** Whether convWinograd3x3 is expected to beat the im2col GEMM for this 3x3 stride-1 convolution
  *  here (AVX-512 kernels in use, enough output channels and tiles; perf/NOTES.md change 13). */
-bool winogradPays(int cin, int cout, int height, int width);
+CV_EXPORTS bool winogradPays(int cin, int cout, int height, int width);
 
 /** The 3x3 stride-1 convolution (zero padding 1) + bias + activation of one sample by Winograd
  *  F(4x4, 3x3): per block of 4x4 output tiles, the 6x6 input patches are transformed (B^T d B),
@@ -27,8 +30,8 @@ bool winogradPays(int cin, int cout, int height, int width);
  *  direct product; the rounding error is a few times float32's (see test_kernels.cpp).
  *  planes / bias / out as for convKxK; U from winogradFilters3x3. AVX-512 only: call only when
  *  useAvx512Kernels(). */
-void convWinograd3x3(const float* const* planes, int cin, int height, int width, const float* U,
-                     const float* bias, int cout, float* out, Activation act);
+CV_EXPORTS void convWinograd3x3(const float* const* planes, int cin, int height, int width, const float* U,
+                                const float* bias, int cout, float* out, Activation act);
 
 }}}  // namespace cv::tstdepth::kernels
 

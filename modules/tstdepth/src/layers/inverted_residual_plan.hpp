@@ -2,6 +2,9 @@
 #ifndef OPENCV_TSTDEPTH_LAYERS_INVERTED_RESIDUAL_PLAN_HPP
 #define OPENCV_TSTDEPTH_LAYERS_INVERTED_RESIDUAL_PLAN_HPP
 
+// CV_EXPORTS: the unit tests call these directly, and OpenCV's own build hides what is not exported
+#include <opencv2/core/cvdef.h>
+
 #include <cstddef>
 
 namespace cv { namespace tstdepth {
@@ -32,7 +35,7 @@ struct InvertedResidualPlan
 /** The plan for `shape` on `threads` threads. Its limits, each set by a measurement on this
  *  project's 2-core Zen 5 machine (perf/NOTES.md, "Measurements behind code choices" and the
  *  changes it names), are the constants below: the one place to change them. */
-InvertedResidualPlan planInvertedResidual(const InvertedResidualShape& shape, int threads);
+CV_EXPORTS InvertedResidualPlan planInvertedResidual(const InvertedResidualShape& shape, int threads);
 
 namespace inverted_residual_limits {
 //! A tile's expanded rows (hidden x rows x width), and its depthwise output, stay within this (L2).

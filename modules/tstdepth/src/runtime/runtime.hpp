@@ -25,7 +25,8 @@ namespace cv { namespace tstdepth { namespace runtime {
  *  the calling thread; so it does when OpenCV's own threads are off (cv::setNumThreads(0), noticed
  *  within 100 ms) or when called inside one of OpenCV's parallel loops. TSTDEPTH_THREAD_POOL=0 in
  *  the environment hands every call to cv::parallel_for_ instead (A/B timing). */
-void parallelFor(const Range& range, const std::function<void(const Range&)>& body, double nstripes = -1.);
+CV_EXPORTS void parallelFor(const Range& range, const std::function<void(const Range&)>& body,
+                            double nstripes = -1.);
 
 /** Where part s of `parts` starts when [0, n) is shared out in whole blocks of `block` items (the
  *  last block may be partial): boundaries on multiples of `block`, parts differing by at most one
@@ -59,7 +60,7 @@ enum class ScratchSlot
  *  again in every forward: measured at 384x1280, TST's estimate() took 90 ms instead of 46 once a
  *  second network in the process had raised the heap (70,000 page faults for loading both and 6
  *  forwards, 31,000 with the estimator alone). */
-float* threadScratch(ScratchSlot slot, size_t floats);
+CV_EXPORTS float* threadScratch(ScratchSlot slot, size_t floats);
 
 }}}  // namespace cv::tstdepth::runtime
 

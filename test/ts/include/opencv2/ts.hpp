@@ -16,6 +16,9 @@
 #ifndef TSTDEPTH_OPENCV2_TS_HPP
 #define TSTDEPTH_OPENCV2_TS_HPP
 
+//! Tests can tell this stand-in from OpenCV's ts (which exports no gtest-spi.h, for one).
+#define TSTDEPTH_TS_SHIM 1
+
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
