@@ -122,6 +122,11 @@ if(TSTDEPTH_BUILD_TESTS)
            COMMAND opencv_test_tstdepth --gtest_filter=*Kernels_*:*InvertedResidual*:*SelectiveFeatureFusion*:*DepthHead*:*UniversalIntrinsics*)
   set_tests_properties(opencv_test_tstdepth_universal_gemm PROPERTIES
                        ENVIRONMENT "TSTDEPTH_DISABLE_AVX512=1;TSTDEPTH_GEMM=universal")
+  # The AVX-512 kernels follow OpenCV's CPU detection, its OPENCV_CPU_DISABLE switch included.
+  add_test(NAME opencv_cpu_disable_turns_avx512_kernels_off
+           COMMAND opencv_test_tstdepth --gtest_filter=*UniversalIntrinsics*)
+  set_tests_properties(opencv_cpu_disable_turns_avx512_kernels_off PROPERTIES
+                       ENVIRONMENT OPENCV_CPU_DISABLE=AVX512F PASS_REGULAR_EXPRESSION "AVX-512 kernels off")
 
   if(TSTDEPTH_BUILD_SAMPLES)
     add_test(NAME sample_cli COMMAND bash ${PROJECT_SOURCE_DIR}/test/cli_tests.sh

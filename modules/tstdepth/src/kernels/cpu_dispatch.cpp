@@ -1,6 +1,8 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 #include "cpu_dispatch.hpp"
 
+#include <opencv2/core/utility.hpp>
+
 #include <cstdlib>
 
 namespace cv { namespace tstdepth { namespace kernels {
@@ -11,13 +13,9 @@ bool useAvx512Kernels()
         const char* off = std::getenv("TSTDEPTH_DISABLE_AVX512");
         if ((off && *off && *off != '0') || !avx512KernelsBuilt())
             return false;
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-        __builtin_cpu_init();
-        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-               __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
-#else
-        return false;
-#endif
+        // OpenCV's own detection (cpuid, and its OPENCV_CPU_DISABLE list)
+        return cv::checkHardwareSupport(CV_CPU_AVX_512F) && cv::checkHardwareSupport(CV_CPU_AVX_512BW) &&
+               cv::checkHardwareSupport(CV_CPU_AVX_512DQ) && cv::checkHardwareSupport(CV_CPU_AVX_512VL);
     }();
     return use;
 }
@@ -27,7 +25,9 @@ bool useBf16Kernels()
     static const bool use = [] {
         if (!useAvx512Kernels() || !bf16KernelsBuilt())
             return false;
+            // OpenCV 4.6 does not detect AVX512-BF16: ask the compiler's cpuid helper
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+        __builtin_cpu_init();
         return __builtin_cpu_supports("avx512bf16") != 0;
 #else
         return false;
