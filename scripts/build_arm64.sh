@@ -12,10 +12,8 @@
 # the cross compiler and qemu. The unit tests print which kernels ran ("[ KERNELS  ]").
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
-source "$repo/scripts/apt_missing.sh"
+source "$repo/scripts/apt_missing.sh"  # SUDO, apt_install_missing
 out=$(mkdir -p "${1:-$repo/build-arm64}" && cd "${1:-$repo/build-arm64}" && pwd)
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 
 # 1. The cross compiler and qemu (amd64 packages), and apt's arm64 package lists.

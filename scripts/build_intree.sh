@@ -11,10 +11,8 @@
 # may be downloaded.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
-source "$repo/scripts/apt_missing.sh"
+source "$repo/scripts/apt_missing.sh"  # SUDO, apt_install_missing
 work=$(mkdir -p "${1:-$repo/build-intree}" && cd "${1:-$repo/build-intree}" && pwd)
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 
 # 1. OpenCV's source (Debian's 4.6.0+dfsg, the version the standalone build links) and the

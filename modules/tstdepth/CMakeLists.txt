@@ -11,7 +11,7 @@
 set(the_description "Token-Sharing Transformer (TST) monocular depth estimation")
 
 # The GEMM, depthwise, Winograd and few-output kernels are also built for AVX-512 and chosen at
-# run time (cpuid), whatever the baseline; the BF16 GEMM also needs AVX512-BF16 (GCC >= 10,
+# run time (OpenCV's CPU detection), whatever the baseline; the BF16 GEMM also needs AVX512-BF16 (GCC >= 10,
 # Clang >= 9). Without these flags the *_avx512.cpp files compile to stubs that say so.
 function(tstdepth_set_avx512_flags)
   include(CheckCXXCompilerFlag)
@@ -31,9 +31,14 @@ function(tstdepth_set_avx512_flags)
   endif()
 endfunction()
 
+# Whole-model tests read fixtures that the PyTorch reference writes at test time (tens of MB, not
+# committed) into the build's tstdepth_fixtures/: python3-torch makes them (ctest
+# roundtrip_fixtures), then the C++ round trip and ONNX Runtime read them.
+set(TSTDEPTH_FIXTURE_DIR ${CMAKE_BINARY_DIR}/tstdepth_fixtures)
+
 # What the tests need to know of the build: where the repository's data is, and the instruction
-# set the universal-intrinsics kernels were built for (`baseline`: AVX2 when the x86 baseline has
-# it, NEON on ARM64, else SSE2).
+# set the universal-intrinsics kernels were built for (AVX2 where baseline_has_avx2, NEON on ARM64,
+# else SSE2).
 function(tstdepth_configure_test_target target baseline_has_avx2)
   get_filename_component(repo ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
@@ -44,7 +49,7 @@ function(tstdepth_configure_test_target target baseline_has_avx2)
     set(isa SSE2)
   endif()
   target_compile_definitions(${target} PRIVATE TSTDEPTH_TEST_DATA_DIR="${repo}/test/data"
-    TSTDEPTH_MODELS_DIR="${repo}/models" TSTDEPTH_ROUNDTRIP_DIR="${CMAKE_BINARY_DIR}/tstdepth_fixtures"
+    TSTDEPTH_MODELS_DIR="${repo}/models" TSTDEPTH_ROUNDTRIP_DIR="${TSTDEPTH_FIXTURE_DIR}"
     TSTDEPTH_EXPECTED_UNIVERSAL_ISA="${isa}")
 endfunction()
 
@@ -106,10 +111,6 @@ if(TSTDEPTH_BUILD_TESTS)
   else()
     set(baseline_has_avx2 TRUE)
   endif()
-  # Whole-model tests read fixtures that the PyTorch reference writes at test time (tens of MB,
-  # not committed) into the build's tstdepth_fixtures/: python3-torch makes them, then the C++
-  # round trip and ONNX Runtime read them.
-  set(TSTDEPTH_FIXTURE_DIR ${CMAKE_BINARY_DIR}/tstdepth_fixtures)
   tstdepth_configure_test_target(opencv_test_tstdepth ${baseline_has_avx2})
   add_test(NAME opencv_test_tstdepth COMMAND opencv_test_tstdepth --gtest_filter=-TstRoundtrip.*)
   # The kernels and fused layers again on the AVX2 / Eigen path (the run above takes the AVX-512

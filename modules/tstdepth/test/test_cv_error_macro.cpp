@@ -1,6 +1,6 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// EXPECT_CV_ERROR (test_cv_error.hpp), the tests' error-path assertion.
+// EXPECT_CV_ERROR (test_ts_compat.hpp), the tests' error-path assertion.
 #include "test_precomp.hpp"
 
 // EXPECT_NONFATAL_FAILURE comes from gtest-spi.h, which OpenCV's ts (its own copy of GoogleTest)

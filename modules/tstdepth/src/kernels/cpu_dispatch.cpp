@@ -25,8 +25,8 @@ bool useBf16Kernels()
     static const bool use = [] {
         if (!useAvx512Kernels() || !bf16KernelsBuilt())
             return false;
-            // OpenCV 4.6 does not detect AVX512-BF16: ask the compiler's cpuid helper
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+        // OpenCV 4.6 does not detect AVX512-BF16: ask the compiler's cpuid helper
         __builtin_cpu_init();
         return __builtin_cpu_supports("avx512bf16") != 0;
 #else

@@ -12,7 +12,7 @@
 namespace cv { namespace tstdepth { namespace kernels {
 
 /** Whether the kernels built for AVX-512 (the *_avx512.cpp files, compiled with -mavx512f/bw/vl/dq)
- *  exist in this build and the CPU runs them; decided once by cpuid. TSTDEPTH_DISABLE_AVX512=1
+ *  exist in this build and the CPU runs them; decided once by cv::checkHardwareSupport. TSTDEPTH_DISABLE_AVX512=1
  *  in the environment turns them off (A/B timing, or a CPU that downclocks on 512-bit code). */
 CV_EXPORTS bool useAvx512Kernels();
 

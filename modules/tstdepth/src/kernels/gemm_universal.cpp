@@ -167,7 +167,7 @@ void driver(const float* W, const float* X, size_t ldx, float* C, size_t ldc, in
             const int k1 = std::min(K, k0 + kChunk);
             const float* x = X + (size_t)k0 * ldx + b0;
             size_t lx = ldx;
-            if (pack)
+            if (pack && ldx != (size_t)w)  // (rows already w apart: the panel as it is)
             {
                 for (int k = k0; k < k1; k++)
                     std::copy(X + (size_t)k * ldx + b0, X + (size_t)k * ldx + b0 + w,

@@ -1,8 +1,6 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#include "universal_intrinsics.hpp"  // first: the build's full vector width
 #include "softmax.hpp"
-
-#include <opencv2/core.hpp>
-#include <opencv2/core/hal/intrin.hpp>
 
 #include <algorithm>
 
