@@ -126,11 +126,12 @@ PERF_TEST_P(TstKernel_Conv3x3, convKxK, testing::Values(0, 1, 2, 3))
     SANITY_CHECK_NOTHING();
 }
 
-// The same 3x3s by Winograd F(4x4, 3x3) (the path the layers take for cout >= 8 on AVX-512)
+// The same 3x3s by Winograd F(4x4, 3x3) (the path the layers take for cout >= 8; AVX-512, or
+// universal intrinsics with TSTDEPTH_DISABLE_AVX512=1)
 PERF_TEST_P(TstKernel_Conv3x3, convWinograd3x3, testing::Values(0, 2, 3))
 {
-    if (!kn::useAvx512Kernels())
-        GTEST_SKIP() << "Winograd F(4x4, 3x3) is built for AVX-512 CPUs only";
+    if (!kn::useAvx512Kernels() && !kn::universalKernelsBuilt())
+        GTEST_SKIP() << "Winograd F(4x4, 3x3) needs the AVX-512 kernels or universal intrinsics";
     const ConvShape c = kConvs[GetParam()];
     const std::vector<float> in = randomFloats((size_t)c.cin * c.h * c.w);
     const std::vector<float> W = randomFloats((size_t)c.cout * c.cin * 9), bias = randomFloats(c.cout);

@@ -2,8 +2,9 @@
 //
 // The compute kernels under the fused layers, each against a double-precision loop written here:
 // the GEMM of the 1x1 convolutions (pointwiseConvBlock: AVX-512 micro-kernel or Eigen), the
-// dense k x k convolution (convKxK: im2col; on AVX-512 a direct kernel for cout < 8), Winograd
-// F(4x4, 3x3) (AVX-512) and the depthwise convolution (depthwiseConvRows). The shapes are the edges of their blocking: output
+// dense k x k convolution (convKxK: im2col, or a direct kernel for cout < 8), Winograd F(4x4, 3x3)
+// (the direct kernel and Winograd in AVX-512 and in universal intrinsics, both checked on every
+// CPU) and the depthwise convolution (depthwiseConvRows). The shapes are the edges of their blocking: output
 // channels around the 8-row block, positions around the 16/32-float vectors, inner dimensions past
 // the 256 chunk, rows around the 4- and 2-row blocks, widths under one vector, strided operands.
 // ctest runs this file twice: as it is (AVX-512 where the CPU has it) and with
@@ -232,23 +233,33 @@ TEST_P(Kernels_ConvKxK, matches_double_precision_reference)
     kn::convKxK(p.planes.data(), cin, h, w, k, s, p.W.data(), p.bias.data(), cout, out.data(), act);
 
     const std::vector<double> ref = convReference(p.in, p.W, p.bias, cin, cout, h, w, k, s, act, false);
-    EXPECT_LE(relativeError(out, ref), 1e-5);
+    EXPECT_LE(relativeError(out, ref), 1e-5) << "the kernel this CPU runs";
+    // the universal-intrinsics direct kernel as well, which an AVX-512 CPU would otherwise never run
+    if (kn::convFewOutputsApplies(k, s, cout) && kn::universalKernelsBuilt())
+    {
+        std::fill(out.begin(), out.end(), 1e30f);
+        kn::convFewOutputsUniversal(p.planes.data(), cin, h, w, k, p.W.data(), p.bias.data(), cout,
+                                    out.data(), act);
+        EXPECT_LE(relativeError(out, ref), 1e-5)
+            << "universal intrinsics (" << kn::universalIntrinsicsIsa() << ")";
+    }
 }
 
 INSTANTIATE_TEST_CASE_P(
     Tstdepth, Kernels_ConvKxK,
     testing::Values(
         // im2col (cout >= 8): the head's 64 -> 64, the SFF's 128 -> 64 (K = 1152, past the 256
-        // chunk), odd sizes, a 5x5, stride 2; the direct kernel on AVX-512 (cout < 8): the head's
-        // 64 -> 1 and the SFF's 32 -> 2 (several bands of rows), a 5x5, a 7x7 (its largest k),
-        // 1-pixel and 1-row planes, rows of several 128-position blocks
+        // chunk), odd sizes, a 5x5, stride 2; the direct kernels (cout < 8): the head's 64 -> 1
+        // and the SFF's 32 -> 2 (several bands of rows), a 5x5, a 7x7 (its largest k), 1-pixel and
+        // 1-row planes, rows of several 128-position blocks, widths that end in part of a vector
         std::make_tuple(64, 64, 13, 160, 3, 1, 1), std::make_tuple(64, 1, 9, 70, 3, 1, 0),
         std::make_tuple(128, 64, 7, 20, 3, 1, 1), std::make_tuple(5, 9, 11, 17, 5, 1, 2),
         std::make_tuple(16, 8, 9, 33, 3, 1, 2), std::make_tuple(8, 8, 1, 1, 3, 1, 1),
         std::make_tuple(32, 2, 13, 50, 3, 1, 0), std::make_tuple(5, 3, 11, 17, 5, 1, 2),
         std::make_tuple(3, 4, 1, 1, 3, 1, 0), std::make_tuple(2, 3, 1, 40, 3, 1, 1),
         std::make_tuple(3, 16, 15, 21, 3, 2, 1), std::make_tuple(4, 2, 9, 20, 7, 1, 0),
-        std::make_tuple(16, 1, 5, 300, 3, 1, 1)));
+        std::make_tuple(16, 1, 5, 300, 3, 1, 1), std::make_tuple(6, 3, 4, 45, 3, 1, 2),
+        std::make_tuple(7, 5, 6, 29, 5, 1, 1), std::make_tuple(4, 7, 3, 11, 3, 1, 0)));
 
 // U = G g G^T, checked by hand for the centre tap: g = e_11 gives U = G[:, 1] G[:, 1]^T with
 // G[:, 1] = (0, -1/6, 1/6, 1/12, -1/12, 0); and the transform is linear per filter (filter 1 of 2
@@ -284,19 +295,28 @@ typedef testing::TestWithParam<std::tuple<int, int, int, int, int>> Kernels_Wino
 TEST_P(Kernels_Winograd3x3, matches_double_precision_reference)
 {
     namespace kn = cv::tstdepth::kernels;
-    if (!kn::useAvx512Kernels())
-        GTEST_SKIP() << "Winograd F(4x4, 3x3) is built for AVX-512 CPUs only";
+    if (!kn::useAvx512Kernels() && !kn::universalKernelsBuilt())
+        GTEST_SKIP() << "Winograd F(4x4, 3x3) needs the AVX-512 kernels or universal intrinsics";
     int cin, cout, h, w, actIndex;
     std::tie(cin, cout, h, w, actIndex) = GetParam();
     const Activation act = (Activation)actIndex;
     RNG rng(cin * 1000 + cout * 10 + h * 7 + w);
     const ConvProblem p(rng, cin, cout, h, w, 3);
     const std::vector<float> U = kn::winogradFilters3x3(p.W.data(), cout, cin);
+    const std::vector<double> ref = convReference(p.in, p.W, p.bias, cin, cout, h, w, 3, 1, act, false);
     // the output is pre-filled so that a pixel the kernel never writes shows up
     std::vector<float> out((size_t)cout * h * w, 1e30f);
     kn::convWinograd3x3(p.planes.data(), cin, h, w, U.data(), p.bias.data(), cout, out.data(), act);
-    const std::vector<double> ref = convReference(p.in, p.W, p.bias, cin, cout, h, w, 3, 1, act, false);
-    EXPECT_LE(relativeError(out, ref), 1e-4);
+    EXPECT_LE(relativeError(out, ref), 1e-4) << "the kernel this CPU runs";
+    // the universal-intrinsics kernel as well, which an AVX-512 CPU would otherwise never run
+    if (kn::universalKernelsBuilt())
+    {
+        std::fill(out.begin(), out.end(), 1e30f);
+        kn::convWinograd3x3Universal(p.planes.data(), cin, h, w, U.data(), p.bias.data(), cout, out.data(),
+                                     act);
+        EXPECT_LE(relativeError(out, ref), 1e-4)
+            << "universal intrinsics (" << kn::universalIntrinsicsIsa() << ")";
+    }
 }
 
 INSTANTIATE_TEST_CASE_P(
@@ -320,7 +340,7 @@ TEST(Kernels_ConvKxK, with_winograd_filters_matches_double_precision_reference)
 {
     namespace kn = cv::tstdepth::kernels;
     const int cin = 32, cout = 16, h = 36, w = 44;
-    ASSERT_EQ(kn::winogradPays(cin, cout, h, w), kn::useAvx512Kernels()) << "the case must reach Winograd";
+    ASSERT_EQ(kn::winogradPays(cin, cout, h, w), kn::winogradAvailable()) << "the case must reach Winograd";
     RNG rng(7);
     const ConvProblem p(rng, cin, cout, h, w, 3);
     const std::vector<float> U = kn::winogradFilters3x3(p.W.data(), cout, cin);

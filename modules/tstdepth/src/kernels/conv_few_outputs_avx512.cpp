@@ -8,7 +8,8 @@
 // accumulators in registers over all input channels and taps and reads the input rows where they
 // are (image edges by load masks). Accumulating a band of rows in memory channel by channel
 // instead was slower (perf/NOTES.md, "Measurements behind code choices").
-// Compiled with AVX-512 like gemm_avx512.cpp, chosen at run time (conv_gemm.cpp).
+// Compiled with AVX-512 like gemm_avx512.cpp, chosen at run time (conv_gemm.cpp); the
+// universal-intrinsics version for other CPUs is conv_few_outputs_universal.cpp.
 #include "cpu_dispatch.hpp"
 
 #include <opencv2/core.hpp>
@@ -25,8 +26,6 @@ namespace cv { namespace tstdepth { namespace kernels {
 
 namespace {
 
-constexpr int kMaxK = 7;
-
 // Output rows [y0, y1) of all CO channels in blocks of 16 NV positions whose accumulators stay
 // in registers over all input channels and taps.
 template <int CO, int NV>
@@ -38,7 +37,7 @@ void convRowBlocks(const float* const* planes, int cin, int height, int width, i
     for (int y = y0; y < y1; y++)
         for (int x0 = 0; x0 < width; x0 += 16 * NV)
         {
-            __mmask16 load[kMaxK][NV], store[NV];
+            __mmask16 load[kFewOutputsMaxK][NV], store[NV];
             for (int j = 0; j < NV; j++)
             {
                 store[j] = lanesInside(x0 + 16 * j, width);
@@ -101,15 +100,10 @@ const ConvRowsFn kConvRows[8] = {nullptr,     convRows<1>, convRows<2>, convRows
 
 }  // namespace
 
-bool convFewOutputsAvx512Applies(int k, int stride, int cout)
-{
-    return stride == 1 && k <= kMaxK && cout >= 1 && cout < 8;
-}
-
 void convFewOutputsAvx512(const float* const* planes, int cin, int height, int width, int k, const float* W,
                           const float* bias, int cout, float* out, Activation act)
 {
-    CV_Assert(convFewOutputsAvx512Applies(k, 1, cout) && k % 2 == 1);
+    CV_Assert(convFewOutputsApplies(k, 1, cout));
     const ConvRowsFn rows = kConvRows[cout];
     // Bands of rows, several per thread (the rows cost the same, but the threads do not run alike).
     const double work = (double)cout * cin * k * k * height * width;
@@ -128,11 +122,6 @@ void convFewOutputsAvx512(const float* const* planes, int cin, int height, int w
 #else
 
 namespace cv { namespace tstdepth { namespace kernels {
-
-bool convFewOutputsAvx512Applies(int, int, int)
-{
-    return false;
-}
 
 void convFewOutputsAvx512(const float* const*, int, int, int, int, const float*, const float*, int, float*,
                           Activation)

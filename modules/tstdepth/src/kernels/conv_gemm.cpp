@@ -79,9 +79,11 @@ void convKxK(const float* const* planes, int cin, int height, int width, int k, 
     // Few output channels: the product is bound by reading its operand, so the direct kernel that
     // reads the input in place (perf/NOTES.md change 13; before, an implicit GEMM over a padded
     // copy, change 6). With a full 8-row block im2col's aligned, contiguous panel is faster.
-    if (useAvx512Kernels() && convFewOutputsAvx512Applies(k, stride, cout))
-        return convFewOutputsAvx512(planes, cin, height, width, k, W.f32, bias, cout, out,
-                                    act);  // float32 only
+    // (float32 only: they ignore bf16 weights)
+    if (convFewOutputsApplies(k, stride, cout) && useAvx512Kernels())
+        return convFewOutputsAvx512(planes, cin, height, width, k, W.f32, bias, cout, out, act);
+    if (convFewOutputsApplies(k, stride, cout) && universalKernelsBuilt())
+        return convFewOutputsUniversal(planes, cin, height, width, k, W.f32, bias, cout, out, act);
     const int outH = convOutputExtent(height, k, stride), outW = convOutputExtent(width, k, stride);
     const int K = cin * k * k;
     const size_t outPlane = (size_t)outH * outW;

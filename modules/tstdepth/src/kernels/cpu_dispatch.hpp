@@ -47,6 +47,21 @@ CV_EXPORTS void gemmUniversal(const float* W, const float* in, size_t inStride, 
 //! are off: TSTDEPTH_GEMM=universal in the environment, read once.
 CV_EXPORTS bool useUniversalGemm();
 
+/** convWinograd3x3 (winograd_conv.hpp) with AVX-512 (winograd_conv_avx512.cpp); call only when
+ *  useAvx512Kernels(). */
+void convWinograd3x3Avx512(const float* const* planes, int cin, int height, int width, const float* U,
+                           const float* bias, int cout, float* out, Activation act);
+
+/** convWinograd3x3 in universal intrinsics (winograd_conv_universal.cpp; AVX2, SSE2 or NEON as
+ *  built), the path on CPUs without the AVX-512 kernels; call only when universalKernelsBuilt(). */
+CV_EXPORTS void convWinograd3x3Universal(const float* const* planes, int cin, int height, int width,
+                                         const float* U, const float* bias, int cout, float* out,
+                                         Activation act);
+
+//! Whether this build has universal intrinsics (CV_SIMD): without, the *Universal kernels
+//! other than gemmUniversal (which has plain loops) say so with an error.
+CV_EXPORTS bool universalKernelsBuilt();
+
 //! Whether the AVX-512 files were compiled with AVX-512 enabled (says nothing of the CPU).
 bool avx512KernelsBuilt();
 
@@ -56,14 +71,24 @@ void gemmAvx512(const float* W, const float* in, size_t inStride, float* out, si
                 int cin, int columns, const float* bias, const float* residual, size_t residualStride,
                 Activation act);
 
-//! Whether convFewOutputsAvx512 takes this convolution: stride 1, k <= 7, 1 <= cout < 8.
-bool convFewOutputsAvx512Applies(int k, int stride, int cout);
+//! The largest kernel the direct few-output convolutions take.
+constexpr int kFewOutputsMaxK = 7;
+
+//! Whether the direct few-output convolutions (convFewOutputsAvx512 / convFewOutputsUniversal)
+//! take this convolution: stride 1, odd k <= kFewOutputsMaxK, 1 <= cout < 8.
+CV_EXPORTS bool convFewOutputsApplies(int k, int stride, int cout);
 
 /** convKxK (conv_gemm.hpp) for few output channels, directly on the input planes (no im2col, no
  *  padded copy; conv_few_outputs_avx512.cpp). AVX-512; only when useAvx512Kernels() and
- *  convFewOutputsAvx512Applies(). */
+ *  convFewOutputsApplies(). */
 void convFewOutputsAvx512(const float* const* planes, int cin, int height, int width, int k, const float* W,
                           const float* bias, int cout, float* out, Activation act);
+
+/** The same in universal intrinsics (conv_few_outputs_universal.cpp; AVX2, SSE2 or NEON as
+ *  built); only when universalKernelsBuilt() and convFewOutputsApplies(). */
+CV_EXPORTS void convFewOutputsUniversal(const float* const* planes, int cin, int height, int width, int k,
+                                        const float* W, const float* bias, int cout, float* out,
+                                        Activation act);
 
 /** depthwiseConvRows (depthwise_conv.hpp) with AVX-512 (16-float vectors, 8-float ones for rows
  *  under 16 outputs); call only when

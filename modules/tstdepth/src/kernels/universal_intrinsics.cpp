@@ -19,6 +19,11 @@ const char* universalIntrinsicsIsa()
 #endif
 }
 
+bool universalKernelsBuilt()
+{
+    return CV_SIMD != 0;
+}
+
 int universalIntrinsicsLanes()
 {
 #if CV_SIMD

@@ -1,10 +1,12 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// The parts of Winograd F(4x4, 3x3) that are not AVX-512 code: the filter transform (run once per
-// layer, on any CPU) and the choice of when the transform pays. The convolution itself is in
-// winograd_conv_avx512.cpp.
+// The parts of Winograd F(4x4, 3x3) that are not vector code: the filter transform (run once per
+// layer, on any CPU), the choice of when the transform pays, and of the kernel: AVX-512
+// (winograd_conv_avx512.cpp) or universal intrinsics (winograd_conv_universal.cpp).
 #include "winograd_conv.hpp"
 #include "cpu_dispatch.hpp"
+
+#include <opencv2/core.hpp>
 
 #include <cstdlib>
 
@@ -48,7 +50,23 @@ bool winogradPays(int cin, int cout, int height, int width)
     // Measured (perf/NOTES.md change 13): 1.5-2.1x im2col from 20 tiles (15x20) up, level at 6
     // tiles (8x10); cout < 8 takes the direct kernel, which reads the input only once.
     const int tiles = ((height + 3) / 4) * ((width + 3) / 4);
-    return !disabled && useAvx512Kernels() && cout >= 8 && cin >= 8 && tiles >= 16;
+    return !disabled && winogradAvailable() && cout >= 8 && cin >= 8 && tiles >= 16;
+}
+
+bool winogradAvailable()
+{
+    return useAvx512Kernels() || universalKernelsBuilt();
+}
+
+void convWinograd3x3(const float* const* planes, int cin, int height, int width, const float* U,
+                     const float* bias, int cout, float* out, Activation act)
+{
+    if (useAvx512Kernels())
+        return convWinograd3x3Avx512(planes, cin, height, width, U, bias, cout, out, act);
+    if (!universalKernelsBuilt())
+        CV_Error(Error::StsNotImplemented, "convWinograd3x3: this build has neither AVX-512 nor universal "
+                                           "intrinsics; take convKxK's im2col path (winogradPays is false)");
+    convWinograd3x3Universal(planes, cin, height, width, U, bias, cout, out, act);
 }
 
 }}}  // namespace cv::tstdepth::kernels

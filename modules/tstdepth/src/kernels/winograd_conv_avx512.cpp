@@ -2,7 +2,8 @@
 //
 // Winograd F(4x4, 3x3) for the 3x3 stride-1 convolutions of the decoder (the head's 64 -> 64 and
 // the last fusion's convs: 43 % of TST's FLOPs, already at the FP32 FMA peak as im2col GEMMs).
-// Compiled with AVX-512 like gemm_avx512.cpp, chosen at run time (winogradPays).
+// Compiled with AVX-512 like gemm_avx512.cpp, chosen at run time (winograd_conv.cpp); the
+// universal-intrinsics version for other CPUs is winograd_conv_universal.cpp.
 //
 // Layout. Tiles (4x4 outputs) are numbered in raster order and processed in blocks of kBlock
 // consecutive tiles; a block may span several tile rows, so it is walked as segments (runs of
@@ -282,8 +283,8 @@ void convWinogradWholeMap(const float* const* planes, int cin, int height, int w
 
 }  // namespace
 
-void convWinograd3x3(const float* const* planes, int cin, int height, int width, const float* U,
-                     const float* bias, int cout, float* out, Activation act)
+void convWinograd3x3Avx512(const float* const* planes, int cin, int height, int width, const float* U,
+                           const float* bias, int cout, float* out, Activation act)
 {
     CV_Assert(cin > 0 && cout > 0 && height > 0 && width > 0);
     const int tilesX = (width + 3) / 4, tilesY = (height + 3) / 4, tiles = tilesX * tilesY;
@@ -338,9 +339,10 @@ void convWinograd3x3(const float* const* planes, int cin, int height, int width,
 
 namespace cv { namespace tstdepth { namespace kernels {
 
-void convWinograd3x3(const float* const*, int, int, int, const float*, const float*, int, float*, Activation)
+void convWinograd3x3Avx512(const float* const*, int, int, int, const float*, const float*, int, float*,
+                           Activation)
 {
-    CV_Error(Error::StsInternal, "convWinograd3x3: this build has no AVX-512 kernels");
+    CV_Error(Error::StsInternal, "convWinograd3x3Avx512: this build has no AVX-512 kernels");
 }
 
 }}}  // namespace cv::tstdepth::kernels

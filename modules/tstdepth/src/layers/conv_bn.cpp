@@ -94,7 +94,7 @@ FoldedConv readConv(const std::vector<Mat>& blobs, size_t first, bool batchNorm,
         foldBatchNorm(blobs, first, eps, what, conv);
     // After the fold: the transform is linear, so it is applied to the folded filters. Only where
     // the Winograd kernel can run (it holds 4x the filters' memory).
-    if (kernelArea == 9 && conv.inChannels > 1 && kernels::useAvx512Kernels())
+    if (kernelArea == 9 && conv.inChannels > 1 && kernels::winogradAvailable())
         conv.winograd =
             kernels::winogradFilters3x3(conv.weights.ptr<float>(), conv.outChannels, conv.inChannels);
     return conv;

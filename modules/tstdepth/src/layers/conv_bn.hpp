@@ -18,8 +18,9 @@ struct FoldedConv
 {
     Mat weights;  //!< CV_32F, Cout x (Cin*kh*kw), continuous
     Mat bias;  //!< CV_32F, Cout x 1
-    //! 3x3 convs with Cin > 1 on CPUs that run the AVX-512 kernels: the filters in the Winograd
-    //! domain (kernels/winograd_conv.hpp), for convKxK's `winograd` argument; empty otherwise.
+    //! 3x3 convs with Cin > 1 where a Winograd kernel runs (winogradAvailable): the filters in
+    //! the Winograd domain (kernels/winograd_conv.hpp), for convKxK's `winograd` argument; empty
+    //! otherwise.
     std::vector<float> winograd;
     //! At PRECISION_BF16 (setBf16): the weights as bf16 pairs (kernels/bf16.hpp); empty in
     //! float32. The Winograd filters stay float32 (kernels/conv_gemm.hpp says why).
