@@ -20,15 +20,17 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 # x86-64: AVX2+FMA is the baseline of every x86-64 CPU this targets (robot PCs); the AVX-512 kernels
-# are built beside it and chosen at run time. Other processors (ARM64: NEON is part of the ISA)
-# take the compiler's own baseline (NONE).
+# are built beside it and chosen at run time. SSE2 builds for any x86-64 CPU, with the AVX2 and
+# AVX-512 builds of the universal-intrinsics kernels dispatched (a portable binary; the rest of
+# the library, Eigen's GEMM included, at SSE2). NONE: the compiler's baseline and nothing else,
+# which other processors take (ARM64: NEON is part of the ISA).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   set(tstdepth_default_baseline AVX2)
 else()
   set(tstdepth_default_baseline NONE)
 endif()
-set(TSTDEPTH_CPU_BASELINE "${tstdepth_default_baseline}" CACHE STRING "Instruction set baseline: NONE, AVX2, AVX512 or NATIVE")
-set_property(CACHE TSTDEPTH_CPU_BASELINE PROPERTY STRINGS NONE AVX2 AVX512 NATIVE)
+set(TSTDEPTH_CPU_BASELINE "${tstdepth_default_baseline}" CACHE STRING "Instruction set baseline: NONE, SSE2, AVX2, AVX512 or NATIVE")
+set_property(CACHE TSTDEPTH_CPU_BASELINE PROPERTY STRINGS NONE SSE2 AVX2 AVX512 NATIVE)
 option(TSTDEPTH_BUILD_TESTS "Build opencv_test_tstdepth and opencv_perf_tstdepth" ON)
 option(TSTDEPTH_BUILD_SAMPLES "Build the sample binaries" ON)
 

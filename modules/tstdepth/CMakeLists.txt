@@ -36,21 +36,22 @@ endfunction()
 # roundtrip_fixtures), then the C++ round trip and ONNX Runtime read them.
 set(TSTDEPTH_FIXTURE_DIR ${CMAKE_BINARY_DIR}/tstdepth_fixtures)
 
-# What the tests need to know of the build: where the repository's data is, and the instruction
-# set the universal-intrinsics kernels were built for (AVX2 where baseline_has_avx2, NEON on ARM64,
-# else SSE2).
-function(tstdepth_configure_test_target target baseline_has_avx2)
+# The universal-intrinsics kernels: src/kernels/<name>.simd.hpp, built at the baseline inside
+# <name>.dispatch.cpp and again for each dispatched instruction set, chosen at run time
+# (src/kernels/kernel_dispatch.hpp). In-tree, OpenCV's ocv_add_dispatched_file builds them for
+# the sets of its CPU_DISPATCH; standalone, tstdepth_add_dispatched_files below does the same.
+set(tstdepth_dispatched_kernels gemm_universal winograd_conv_universal conv_few_outputs_universal softmax
+    universal_isa)
+
+# What the tests need to know of the build: where the repository's data is, and what the
+# universal-intrinsics kernels were built for: the baseline's instruction set (AVX-512, AVX2,
+# SSE2, NEON; NATIVE: whatever -march=native gives) and the dispatched ones (AVX2, AVX512_SKX).
+function(tstdepth_configure_test_target target baseline_isa dispatched)
   get_filename_component(repo ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
-  if(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
-    set(isa NEON)
-  elseif(baseline_has_avx2)
-    set(isa AVX2)
-  else()
-    set(isa SSE2)
-  endif()
+  string(REPLACE ";" " " dispatched "${dispatched}")
   target_compile_definitions(${target} PRIVATE TSTDEPTH_TEST_DATA_DIR="${repo}/test/data"
     TSTDEPTH_MODELS_DIR="${repo}/models" TSTDEPTH_ROUNDTRIP_DIR="${TSTDEPTH_FIXTURE_DIR}"
-    TSTDEPTH_EXPECTED_UNIVERSAL_ISA="${isa}")
+    TSTDEPTH_EXPECTED_UNIVERSAL_ISA="${baseline_isa}" TSTDEPTH_EXPECTED_DISPATCHED_SETS="${dispatched}")
 endfunction()
 
 if(COMMAND ocv_define_module)
@@ -59,19 +60,31 @@ if(COMMAND ocv_define_module)
   endif()
   set(CMAKE_CXX_STANDARD 17)  # OpenCV 4.6 builds its modules as C++11
   set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  foreach(name ${tstdepth_dispatched_kernels})
+    ocv_add_dispatched_file(kernels/${name} AVX2 AVX512_SKX)
+  endforeach()
   ocv_define_module(tstdepth opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn
                     OPTIONAL opencv_videoio WRAP python)
   ocv_include_directories(${EIGEN_INCLUDE_PATH})
   tstdepth_set_avx512_flags()
-  list(FIND CPU_BASELINE_FINAL AVX2 avx2_index)
-  if(avx2_index GREATER -1)
-    set(baseline_has_avx2 TRUE)
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
+    set(baseline_isa NEON)
+  elseif(";${CPU_BASELINE_FINAL};" MATCHES ";AVX512_SKX;")
+    set(baseline_isa AVX-512)
+  elseif(";${CPU_BASELINE_FINAL};" MATCHES ";AVX2;")
+    set(baseline_isa AVX2)
   else()
-    set(baseline_has_avx2 FALSE)
+    set(baseline_isa SSE2)
   endif()
+  set(dispatched "")
+  foreach(set_name AVX2 AVX512_SKX)
+    if(";${CPU_DISPATCH_FINAL};" MATCHES ";${set_name};")
+      list(APPEND dispatched ${set_name})
+    endif()
+  endforeach()
   foreach(target opencv_test_tstdepth opencv_perf_tstdepth)
     if(TARGET ${target})
-      tstdepth_configure_test_target(${target} ${baseline_has_avx2})
+      tstdepth_configure_test_target(${target} "${baseline_isa}" "${dispatched}")
     endif()
   endforeach()
   return()
@@ -88,17 +101,64 @@ target_compile_options(opencv_tstdepth PRIVATE -Wall -Wextra)
 # reaches cv::dnn (--as-needed would otherwise drop it).
 target_link_options(opencv_tstdepth INTERFACE "LINKER:--no-as-needed")
 
-if(TSTDEPTH_CPU_BASELINE STREQUAL "AVX2")
-  target_compile_options(opencv_tstdepth PRIVATE -mavx2 -mfma -mf16c)
+set(tstdepth_avx2_flags -mavx2 -mfma -mf16c)
+set(tstdepth_avx512_skx_flags -mavx512f -mavx512cd -mavx512bw -mavx512vl -mavx512dq ${tstdepth_avx2_flags})
+set(tstdepth_dispatch "")
+if(TSTDEPTH_CPU_BASELINE STREQUAL "SSE2")
+  set(tstdepth_dispatch AVX2 AVX512_SKX)
+elseif(TSTDEPTH_CPU_BASELINE STREQUAL "AVX2")
+  target_compile_options(opencv_tstdepth PRIVATE ${tstdepth_avx2_flags})
+  set(tstdepth_dispatch AVX512_SKX)
 elseif(TSTDEPTH_CPU_BASELINE STREQUAL "AVX512")
-  target_compile_options(opencv_tstdepth PRIVATE -mavx512f -mavx512bw -mavx512vl -mavx512dq -mfma -mf16c)
+  target_compile_options(opencv_tstdepth PRIVATE ${tstdepth_avx512_skx_flags})
 elseif(TSTDEPTH_CPU_BASELINE STREQUAL "NATIVE")
   target_compile_options(opencv_tstdepth PRIVATE -march=native)
+elseif(NOT TSTDEPTH_CPU_BASELINE STREQUAL "NONE")
+  message(FATAL_ERROR "TSTDEPTH_CPU_BASELINE=${TSTDEPTH_CPU_BASELINE}: use NONE, SSE2, AVX2, AVX512 or NATIVE")
 endif()
-
 if(NOT TSTDEPTH_CPU_BASELINE STREQUAL "NONE")
   tstdepth_set_avx512_flags()
 endif()
+
+# What ocv_add_dispatched_file does in-tree: per kernel and dispatched set, a file that compiles
+# src/kernels/<name>.simd.hpp with that set's flags, and <name>.simd_declarations.hpp, which
+# declares each build's functions for the dispatcher (written only when their text changes, so
+# that a re-configure rebuilds nothing).
+function(tstdepth_write_if_changed path text)
+  if(EXISTS "${path}")
+    file(READ "${path}" old)
+    if(old STREQUAL text)
+      return()
+    endif()
+  endif()
+  file(WRITE "${path}" "${text}")
+endfunction()
+set(generated ${CMAKE_CURRENT_BINARY_DIR}/dispatch)
+foreach(name ${tstdepth_dispatched_kernels})
+  set(simd ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/${name}.simd.hpp)
+  set(declarations "#define CV_CPU_SIMD_FILENAME \"${simd}\"\n")
+  set(modes "BASELINE")
+  foreach(set_name ${tstdepth_dispatch})
+    string(TOLOWER ${set_name} lower)
+    set(source ${generated}/kernels/${name}.${lower}.cpp)
+    tstdepth_write_if_changed(${source} "#define CV_CPU_DISPATCH_MODE ${set_name}\n#include \"${simd}\"\n")
+    target_sources(opencv_tstdepth PRIVATE ${source})
+    # (GCC 12 warns of uninitialised lanes inside its own AVX-512 headers, as for *_avx512.cpp)
+    set_source_files_properties(${source} PROPERTIES COMPILE_OPTIONS
+      "${tstdepth_${lower}_flags};$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
+    string(APPEND declarations "#define CV_CPU_DISPATCH_MODE ${set_name}\n"
+           "#include \"${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/simd_declarations.hpp\"\n")
+    set(modes "${set_name}, ${modes}")
+  endforeach()
+  string(APPEND declarations "#define CV_CPU_DISPATCH_MODES_ALL ${modes}\n#undef CV_CPU_SIMD_FILENAME\n")
+  tstdepth_write_if_changed(${generated}/kernels/${name}.simd_declarations.hpp "${declarations}")
+endforeach()
+target_include_directories(opencv_tstdepth PRIVATE ${generated})
+foreach(set_name AVX2 AVX512_SKX)
+  if(set_name IN_LIST tstdepth_dispatch)
+    target_compile_definitions(opencv_tstdepth PRIVATE TSTDEPTH_DISPATCHED_${set_name}=1)
+  endif()
+endforeach()
 
 if(TSTDEPTH_BUILD_TESTS)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*.cpp)
@@ -106,12 +166,16 @@ if(TSTDEPTH_BUILD_TESTS)
   target_link_libraries(opencv_test_tstdepth PRIVATE opencv_tstdepth tstdepth_ts)
   # (the kernel tests include the internal headers as ../src/..., which works in-tree too)
   target_include_directories(opencv_test_tstdepth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
-  if(TSTDEPTH_CPU_BASELINE STREQUAL "NONE")
-    set(baseline_has_avx2 FALSE)
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
+    set(baseline_isa NEON)
+  elseif(TSTDEPTH_CPU_BASELINE MATCHES "NONE|SSE2")
+    set(baseline_isa SSE2)
+  elseif(TSTDEPTH_CPU_BASELINE STREQUAL "AVX512")
+    set(baseline_isa AVX-512)
   else()
-    set(baseline_has_avx2 TRUE)
+    set(baseline_isa ${TSTDEPTH_CPU_BASELINE})
   endif()
-  tstdepth_configure_test_target(opencv_test_tstdepth ${baseline_has_avx2})
+  tstdepth_configure_test_target(opencv_test_tstdepth "${baseline_isa}" "${tstdepth_dispatch}")
   add_test(NAME opencv_test_tstdepth COMMAND opencv_test_tstdepth --gtest_filter=-TstRoundtrip.*)
   # The kernels and fused layers again on the AVX2 / Eigen path (the run above takes the AVX-512
   # kernels wherever the CPU has them).
@@ -168,7 +232,7 @@ if(TSTDEPTH_BUILD_TESTS)
   add_executable(opencv_perf_tstdepth ${perf_sources})
   target_link_libraries(opencv_perf_tstdepth PRIVATE opencv_tstdepth tstdepth_ts)
   target_include_directories(opencv_perf_tstdepth PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/perf)
-  tstdepth_configure_test_target(opencv_perf_tstdepth ${baseline_has_avx2})
+  tstdepth_configure_test_target(opencv_perf_tstdepth "${baseline_isa}" "${tstdepth_dispatch}")
   # A smoke run so a broken perf binary is caught by ctest; timings are read from the binary itself.
   add_test(NAME opencv_perf_tstdepth_smoke
            COMMAND opencv_perf_tstdepth --perf_min_samples=1 --perf_time_limit=0.01 --perf_warmup=0)

@@ -146,6 +146,26 @@ PERF_TEST_P(TstKernel_Conv3x3, convWinograd3x3, testing::Values(0, 2, 3))
     SANITY_CHECK_NOTHING();
 }
 
+// The universal-intrinsics Winograd (the build the CPU runs: AVX-512 width here, where the layers
+// take the hand-written AVX-512 kernel above), against the AVX-512 one
+PERF_TEST_P(TstKernel_Conv3x3, convWinograd3x3Universal, testing::Values(0, 2, 3))
+{
+    if (!kn::universalKernelsBuilt())
+        GTEST_SKIP() << "this build has no universal intrinsics";
+    const ConvShape c = kConvs[GetParam()];
+    const std::vector<float> in = randomFloats((size_t)c.cin * c.h * c.w);
+    const std::vector<float> W = randomFloats((size_t)c.cout * c.cin * 9), bias = randomFloats(c.cout);
+    const std::vector<float> U = kn::winogradFilters3x3(W.data(), c.cout, c.cin);
+    std::vector<const float*> planes;
+    for (int i = 0; i < c.cin; i++)
+        planes.push_back(in.data() + (size_t)i * c.h * c.w);
+    std::vector<float> out((size_t)c.cout * c.h * c.w);
+    TEST_CYCLE()
+    kn::convWinograd3x3Universal(planes.data(), c.cin, c.h, c.w, U.data(), bias.data(), c.cout, out.data(),
+                                 kn::Activation::ReLU);
+    SANITY_CHECK_NOTHING();
+}
+
 // The attention's softmax, one head's scores at 480x640 (global 15x20 tokens x local 15x20
 // positions)
 PERF_TEST(TstKernel_Softmax, softmaxColumns_300x300)

@@ -92,9 +92,11 @@ TEST_P(Kernels_PointwiseConvBlock, universal_intrinsics_gemm_matches_double_prec
     });
 }
 
-// The universal-intrinsics kernels are built at the full vector width of the build's target (the
-// mapping in kernels/universal_intrinsics.hpp): 256-bit in an AVX2 build, NEON on ARM64.
-TEST(Kernels_UniversalIntrinsics, run_at_the_width_the_build_targets)
+// The universal-intrinsics kernels run at the full vector width of the best build the CPU can run
+// (kernels/universal_intrinsics.hpp, kernel_dispatch.hpp): the baseline's (256-bit in an AVX2
+// build, NEON on ARM64), or a dispatched AVX2 or AVX-512 build where the CPU has the set (and,
+// for AVX-512, the AVX-512 kernels are on).
+TEST(Kernels_UniversalIntrinsics, run_at_the_width_of_the_best_build_the_cpu_runs)
 {
     const std::string isa = cv::tstdepth::kernels::universalIntrinsicsIsa();
     const int lanes = cv::tstdepth::kernels::universalIntrinsicsLanes();
@@ -105,10 +107,22 @@ TEST(Kernels_UniversalIntrinsics, run_at_the_width_the_build_targets)
                                                 : "Eigen";
     std::cout << "[ KERNELS  ] universal intrinsics: " << isa << ", " << lanes
               << " floats per vector; AVX-512 kernels " << (kn::useAvx512Kernels() ? "on" : "off")
-              << "; 1x1 GEMM: " << gemm << std::endl;
-    // what CMake built the library for (TSTDEPTH_CPU_BASELINE, the target processor)
-    EXPECT_EQ(isa, TSTDEPTH_EXPECTED_UNIVERSAL_ISA);
-    EXPECT_EQ(lanes, isa == "AVX2" ? 8 : 4);
+              << "; 1x1 GEMM: " << gemm << "; dispatched builds: [" << TSTDEPTH_EXPECTED_DISPATCHED_SETS
+              << "]" << std::endl;
+    // what CMake built (TSTDEPTH_CPU_BASELINE or OpenCV's CPU_BASELINE / CPU_DISPATCH, the target
+    // processor) and what this CPU offers
+    const std::string dispatched = std::string(" ") + TSTDEPTH_EXPECTED_DISPATCHED_SETS + " ";
+    std::string expected = TSTDEPTH_EXPECTED_UNIVERSAL_ISA;
+    if (dispatched.find(" AVX2 ") != std::string::npos && cv::checkHardwareSupport(CV_CPU_AVX2) &&
+        cv::checkHardwareSupport(CV_CPU_FMA3))
+        expected = "AVX2";
+    if (dispatched.find(" AVX512_SKX ") != std::string::npos && kn::useAvx512Kernels())
+        expected = "AVX-512";
+    if (expected == "NATIVE")  // -march=native: whatever this machine has
+        EXPECT_TRUE(isa == "AVX-512" || isa == "AVX2" || isa == "SSE2" || isa == "NEON") << isa;
+    else
+        EXPECT_EQ(isa, expected);
+    EXPECT_EQ(lanes, isa == "AVX-512" ? 16 : isa == "AVX2" ? 8 : 4);
 }
 
 INSTANTIATE_TEST_CASE_P(

@@ -1,5 +1,5 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
-#include "cpu_dispatch.hpp"
+#include "kernel_dispatch.hpp"
 
 #include <opencv2/core/utility.hpp>
 
@@ -18,6 +18,22 @@ bool useAvx512Kernels()
                cv::checkHardwareSupport(CV_CPU_AVX_512DQ) && cv::checkHardwareSupport(CV_CPU_AVX_512VL);
     }();
     return use;
+}
+
+DispatchMode universalDispatchMode()
+{
+    static const DispatchMode mode = [] {
+#if TSTDEPTH_DISPATCHED_AVX512_SKX
+        if (useAvx512Kernels())
+            return DispatchMode::AVX512;
+#endif
+#if TSTDEPTH_DISPATCHED_AVX2
+        if (cv::checkHardwareSupport(CV_CPU_AVX2) && cv::checkHardwareSupport(CV_CPU_FMA3))
+            return DispatchMode::AVX2;
+#endif
+        return DispatchMode::Baseline;
+    }();
+    return mode;
 }
 
 bool useBf16Kernels()

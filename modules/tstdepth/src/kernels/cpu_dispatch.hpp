@@ -29,11 +29,26 @@ void gemmBf16Avx512(const uint32_t* Wp, const float* in, size_t inStride, float*
                     int cout, int cin, int columns, const float* bias, const float* residual,
                     size_t residualStride, Activation act);
 
-//! The instruction set the universal-intrinsics kernels of this build run on (as built; see
-//! universal_intrinsics.hpp): "AVX2", "SSE2", "NEON", another SIMD, or "none" (scalar loops).
+//! The builds of the universal-intrinsics kernels (kernel_dispatch.hpp): the baseline's, or one
+//! dispatched instruction set's.
+enum class DispatchMode
+{
+    Baseline,
+    AVX2,
+    AVX512
+};
+
+/** Which build of the universal-intrinsics kernels runs here, chosen once: AVX512 where that set
+ *  was compiled and useAvx512Kernels(), else AVX2 where compiled and the CPU has AVX2 and FMA3
+ *  (cv::checkHardwareSupport), else Baseline. */
+CV_EXPORTS DispatchMode universalDispatchMode();
+
+//! The instruction set the universal-intrinsics kernels run on here (the build universalDispatchMode
+//! chose; universal_intrinsics.hpp): "AVX-512", "AVX2", "SSE2", "NEON", another SIMD, or "none".
 CV_EXPORTS const char* universalIntrinsicsIsa();
 
-//! Floats per universal-intrinsics vector in this build (8 for AVX2, 4 for SSE2 / NEON; 1: none).
+//! Floats per universal-intrinsics vector there (16 for AVX-512, 8 for AVX2, 4 for SSE2 / NEON;
+//! 1: none).
 CV_EXPORTS int universalIntrinsicsLanes();
 
 /** pointwiseConvBlock's GEMM, epilogue included, in OpenCV's universal intrinsics
@@ -58,8 +73,8 @@ CV_EXPORTS void convWinograd3x3Universal(const float* const* planes, int cin, in
                                          const float* U, const float* bias, int cout, float* out,
                                          Activation act);
 
-//! Whether this build has universal intrinsics (CV_SIMD): without, the *Universal kernels
-//! other than gemmUniversal (which has plain loops) say so with an error.
+//! Whether the universal-intrinsics kernels that run here have vectors (CV_SIMD): without, the
+//! *Universal kernels other than gemmUniversal (which has plain loops) say so with an error.
 CV_EXPORTS bool universalKernelsBuilt();
 
 //! Whether the AVX-512 files were compiled with AVX-512 enabled (says nothing of the CPU).

@@ -8,9 +8,10 @@
 // Why: outside OpenCV's own build, <opencv2/core/hal/intrin.hpp> takes its instruction set from
 // a compatibility block that knows only SSE2 and NEON, so a file compiled with -mavx2 still gets
 // 128-bit vectors. Inside OpenCV's build (the in-tree module) its cv_cpu_config.h decides, and
-// this header leaves everything to it. Here the compiler's own macros (__AVX2__, __FMA__ ...) are
-// mapped onto OpenCV's CV_* switches, and CV_CPU_DISPATCH_MODE names intrin.hpp's namespace after
-// the instruction set so that files built for different ones never share an inline function.
+// this header leaves everything to it. Here the compiler's own macros (__AVX2__, __AVX512F__ ...)
+// are mapped onto OpenCV's CV_* switches, and intrin.hpp's inline functions get a namespace named
+// after the instruction set (CV_CPU_DISPATCH_MODE in the dispatched builds of kernel_dispatch.hpp,
+// else ours), so that files built for different sets never share an inline function.
 #if !defined(__OPENCV_BUILD)
 #if defined(OPENCV_CORE_CVDEF_H)
 #error "universal_intrinsics.hpp must come before every OpenCV header of the file"
@@ -25,7 +26,25 @@
 #define CV_AVX 1
 #define CV_FMA3 1
 #define CV_AVX2 1
-#define CV_CPU_DISPATCH_MODE TSTDEPTH_AVX2
+#if defined(__AVX512F__) && defined(__AVX512CD__) && defined(__AVX512BW__) && defined(__AVX512DQ__) &&       \
+    defined(__AVX512VL__)
+#define CV_AVX_512F 1
+#define CV_AVX_512CD 1
+#define CV_AVX_512BW 1
+#define CV_AVX_512DQ 1
+#define CV_AVX_512VL 1
+#define CV_AVX512_SKX 1
+#define TSTDEPTH_INTRINSICS_SET AVX512_SKX
+#else
+#define TSTDEPTH_INTRINSICS_SET AVX2
+#endif
+#endif
+#if defined(TSTDEPTH_INTRINSICS_SET) && !defined(CV_CPU_DISPATCH_MODE)
+#define CV_CPU_OPTIMIZATION_HAL_NAMESPACE __CV_CAT(hal_tstdepth_, TSTDEPTH_INTRINSICS_SET)
+#define CV_CPU_OPTIMIZATION_HAL_NAMESPACE_BEGIN                                                              \
+    namespace __CV_CAT(hal_tstdepth_, TSTDEPTH_INTRINSICS_SET)                                               \
+    {
+#define CV_CPU_OPTIMIZATION_HAL_NAMESPACE_END }
 #endif
 #endif
 

@@ -1,10 +1,19 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
+// softmaxColumns (softmax.hpp) in universal intrinsics, one build per instruction set
+// (kernel_dispatch.hpp).
 #include "universal_intrinsics.hpp"  // first: the build's full vector width
 #include "softmax.hpp"
+#include "kernel_dispatch.hpp"
 
 #include <algorithm>
 
 namespace cv { namespace tstdepth { namespace kernels {
+CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
+
+void softmaxColumns(float* m, int rows, int cols, float* work);
+
+#ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 
 void softmaxColumns(float* m, int rows, int cols, float* work)
 {
@@ -63,4 +72,7 @@ void softmaxColumns(float* m, int rows, int cols, float* work)
     }
 }
 
+#endif  // CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
+
+CV_CPU_OPTIMIZATION_NAMESPACE_END
 }}}  // namespace cv::tstdepth::kernels

@@ -1,12 +1,23 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
+// What each build of the universal-intrinsics kernels runs on (kernel_dispatch.hpp): its
+// instruction set and vector width, as the kernels of the same build see them.
 #include "universal_intrinsics.hpp"
-#include "cpu_dispatch.hpp"
+#include "kernel_dispatch.hpp"
 
 namespace cv { namespace tstdepth { namespace kernels {
+CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
+
+const char* universalIntrinsicsIsa();
+int universalIntrinsicsLanes();
+
+#ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 
 const char* universalIntrinsicsIsa()
 {
-#if CV_AVX2
+#if CV_AVX512_SKX
+    return "AVX-512";
+#elif CV_AVX2
     return "AVX2";
 #elif CV_NEON
     return "NEON";
@@ -19,11 +30,6 @@ const char* universalIntrinsicsIsa()
 #endif
 }
 
-bool universalKernelsBuilt()
-{
-    return CV_SIMD != 0;
-}
-
 int universalIntrinsicsLanes()
 {
 #if CV_SIMD
@@ -33,4 +39,7 @@ int universalIntrinsicsLanes()
 #endif
 }
 
+#endif  // CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
+
+CV_CPU_OPTIMIZATION_NAMESPACE_END
 }}}  // namespace cv::tstdepth::kernels

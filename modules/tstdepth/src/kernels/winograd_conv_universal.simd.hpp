@@ -9,18 +9,29 @@
 //   v_load_deinterleave, and the output tiles' four columns merged back with v_store_interleave;
 // - loads that straddle the image's edge go through loadInside (zeros outside), and the last
 //   vector of a segment is stored in part through storeFirst;
-// - the 36 point GEMMs run on gemmUniversal.
+// - the 36 point GEMMs run on gemmUniversal, the build of the same instruction set.
+// One build per instruction set (kernel_dispatch.hpp).
 #include "universal_intrinsics.hpp"
 #include "universal_util.hpp"
 #include "winograd_conv.hpp"
-#include "cpu_dispatch.hpp"
+#include "kernel_dispatch.hpp"
 #include "../runtime/runtime.hpp"
 
 #include <opencv2/core/utility.hpp>
 #include <algorithm>
 
 namespace cv { namespace tstdepth { namespace kernels {
+CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 
+void convWinograd3x3Universal(const float* const* planes, int cin, int height, int width, const float* U,
+                              const float* bias, int cout, float* out, Activation act);
+
+// (gemm_universal.simd.hpp, built for the same instruction set)
+void gemmUniversal(const float* W, const float* in, size_t inStride, float* out, size_t outStride, int cout,
+                   int cin, int columns, const float* bias, const float* residual, size_t residualStride,
+                   Activation act);
+
+#ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 #if CV_SIMD
 
 namespace {
@@ -183,8 +194,9 @@ void convWinograd3x3Universal(const float* const* planes, int cin, int height, i
                     transformInputSegment(planes[c], height, width, s, rows, V + (size_t)c * kBlock, vPoint);
             });
             for (int p = 0; p < kWinogradPoints; p++)
-                gemmUniversal(U + (size_t)p * cout * cin, V + p * vPoint, kBlock, M + p * mPoint, kBlock,
-                              cout, cin, n, nullptr, nullptr, 0, Activation::None);
+                CV_CPU_OPTIMIZATION_NAMESPACE::gemmUniversal(U + (size_t)p * cout * cin, V + p * vPoint,
+                                                             kBlock, M + p * mPoint, kBlock, cout, cin, n,
+                                                             nullptr, nullptr, 0, Activation::None);
             forEachSegment(t0, t1, tilesX, [&](const Segment& s) {
                 for (int o = 0; o < cout; o++)
                     transformOutputSegment(M + (size_t)o * kBlock, mPoint, height, width, s,
@@ -208,6 +220,8 @@ void convWinograd3x3Universal(const float* const*, int, int, int, const float*, 
              "convWinograd3x3Universal: this build has no universal intrinsics (CV_SIMD)");
 }
 
-#endif
+#endif  // CV_SIMD
+#endif  // CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 
+CV_CPU_OPTIMIZATION_NAMESPACE_END
 }}}  // namespace cv::tstdepth::kernels

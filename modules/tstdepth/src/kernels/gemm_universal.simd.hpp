@@ -1,9 +1,10 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
 // The GEMM of pointwiseConvBlock in OpenCV's universal intrinsics: out = act(W * in + bias +
-// residual) with a register-blocked kernel at the width the file is built for (AVX2, SSE2, NEON;
-// universal_intrinsics.hpp), for CPUs without the AVX-512 kernels (TSTDEPTH_GEMM=universal picks
-// it over Eigen's GEMM: cpu_dispatch.hpp).
+// residual) with a register-blocked kernel at the width the file is built for (one build per
+// instruction set: kernel_dispatch.hpp), for CPUs without the AVX-512 kernels
+// (TSTDEPTH_GEMM=universal picks it over Eigen's GEMM: cpu_dispatch.hpp) and for the universal
+// Winograd's point GEMMs.
 //
 // The shape follows gemm_avx512.cpp: a micro-kernel keeps kRows output channels x kVectors
 // vectors of positions in registers, broadcasting one weight per row and loading kVectors
@@ -13,12 +14,20 @@
 // chunks of kChunk; each such panel of `in` is packed into contiguous rows once and read by
 // every row block. The last columns, fewer than one vector, run on a zero-padded copy.
 #include "universal_intrinsics.hpp"
-#include "cpu_dispatch.hpp"
+#include "universal_util.hpp"
+#include "kernel_dispatch.hpp"
 #include "../runtime/runtime.hpp"
 
 #include <algorithm>
 
 namespace cv { namespace tstdepth { namespace kernels {
+CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
+
+void gemmUniversal(const float* W, const float* in, size_t inStride, float* out, size_t outStride, int cout,
+                   int cin, int columns, const float* bias, const float* residual, size_t residualStride,
+                   Activation act);
+
+#ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 
 namespace {
 
@@ -35,16 +44,7 @@ struct Epilogue
 };
 
 #if CV_SIMD
-constexpr int kLanes = v_float32::nlanes;
-
-inline v_float32 activate(const v_float32& v, Activation act)
-{
-    if (act == Activation::ReLU)
-        return v_max(v, vx_setzero_f32());
-    if (act == Activation::ReLU6)
-        return v_min(v_max(v, vx_setzero_f32()), vx_setall_f32(6.f));
-    return v;
-}
+constexpr int kLanes = kUniversalLanes;
 
 // The operands of one micro-kernel call, already offset to its first row and column.
 struct Block
@@ -221,15 +221,6 @@ void tailColumns(const float* W, const float* X, size_t ldx, float* C, size_t ld
         std::copy(c + (size_t)o * kLanes, c + (size_t)o * kLanes + n, C + (size_t)o * ldc + x0);
 }
 #else
-inline float activateScalar(float v, Activation act)
-{
-    if (act == Activation::ReLU)
-        return std::max(v, 0.f);
-    if (act == Activation::ReLU6)
-        return std::min(std::max(v, 0.f), 6.f);
-    return v;
-}
-
 // No SIMD in this build: plain loops.
 void tailColumns(const float* W, const float* X, size_t ldx, float* C, size_t ldc, int cout, int K, int x0,
                  int columns, const Epilogue& ep)
@@ -254,13 +245,17 @@ void gemmUniversal(const float* W, const float* in, size_t inStride, float* out,
                    Activation act)
 {
     const Epilogue ep{bias, residual, residualStride, act};
-    const int lanes = universalIntrinsicsLanes();
-    const int vectorColumns = columns / lanes * lanes;
 #if CV_SIMD
+    const int vectorColumns = columns / kLanes * kLanes;
     driver(W, in, inStride, out, outStride, cout, cin, 0, vectorColumns, ep);
+#else
+    const int vectorColumns = 0;
 #endif
     if (vectorColumns < columns)
         tailColumns(W, in, inStride, out, outStride, cout, cin, vectorColumns, columns, ep);
 }
 
+#endif  // CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
+
+CV_CPU_OPTIMIZATION_NAMESPACE_END
 }}}  // namespace cv::tstdepth::kernels

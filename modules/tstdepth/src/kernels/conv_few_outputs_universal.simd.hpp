@@ -7,21 +7,22 @@
 // AVX-512 masks its loads at the image's edges, a block that reaches past an edge here reads its
 // input row from a zero-padded copy of the span it needs (made once per channel and row, read by
 // the k taps), and its last vector is stored in part.
+// One build per instruction set (kernel_dispatch.hpp).
 #include "universal_intrinsics.hpp"
 #include "universal_util.hpp"
-#include "cpu_dispatch.hpp"
+#include "kernel_dispatch.hpp"
 #include "../runtime/runtime.hpp"
 
 #include <opencv2/core/utility.hpp>
 #include <algorithm>
 
 namespace cv { namespace tstdepth { namespace kernels {
+CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 
-bool convFewOutputsApplies(int k, int stride, int cout)
-{
-    return stride == 1 && k % 2 == 1 && k <= kFewOutputsMaxK && cout >= 1 && cout < 8;
-}
+void convFewOutputsUniversal(const float* const* planes, int cin, int height, int width, int k,
+                             const float* W, const float* bias, int cout, float* out, Activation act);
 
+#ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 #if CV_SIMD
 
 namespace {
@@ -158,6 +159,8 @@ void convFewOutputsUniversal(const float* const*, int, int, int, int, const floa
     CV_Error(Error::StsInternal, "convFewOutputsUniversal: this build has no universal intrinsics (CV_SIMD)");
 }
 
-#endif
+#endif  // CV_SIMD
+#endif  // CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 
+CV_CPU_OPTIMIZATION_NAMESPACE_END
 }}}  // namespace cv::tstdepth::kernels
