@@ -55,6 +55,10 @@ mkdir -p "$work/testdata"
 ln -sfn "$repo/test/data" "$work/testdata/tstdepth"
 export OPENCV_TEST_DATA_PATH="$work/testdata"
 "$work/build/bin/opencv_test_tstdepth" --gtest_filter='-TstRoundtrip.*'
+#    The kernels and layers again with the AVX-512 kernels off: the universal-intrinsics kernels
+#    then run OpenCV's dispatched AVX2 build (its baseline here is SSE3), which the test prints.
+TSTDEPTH_DISABLE_AVX512=1 "$work/build/bin/opencv_test_tstdepth" \
+  --gtest_filter='*Kernels_*:*InvertedResidual*:*SelectiveFeatureFusion*:*DepthHead*'
 "$work/build/bin/opencv_perf_tstdepth" --perf_min_samples=1 --perf_time_limit=0.01 --perf_force_samples=1 \
   --gtest_filter='TstKernel_*:TstModel_Size_network_forward.*/0'
 echo "build_intree: opencv_test_tstdepth and opencv_perf_tstdepth, built in-tree with OpenCV's ts, passed"
