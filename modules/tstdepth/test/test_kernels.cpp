@@ -275,6 +275,43 @@ INSTANTIATE_TEST_CASE_P(
         std::make_tuple(16, 1, 5, 300, 3, 1, 1), std::make_tuple(6, 3, 4, 45, 3, 1, 2),
         std::make_tuple(7, 5, 6, 29, 5, 1, 1), std::make_tuple(4, 7, 3, 11, 3, 1, 0)));
 
+// The plan convKxK follows, by hand: the stem (3 -> 16, 3x3 stride 2, 120x160) unfolds its 60
+// output rows in one tile (K = 27: 512 KB holds 4854 columns); a 128-channel 3x3 at width 160
+// (K = 1152, 113 columns in 512 KB) takes 2 rows (the >= 256 columns rule); 64 -> 1 takes the direct
+// kernel, 64 -> 64 Winograd when given its filters, where a vector build runs them.
+TEST(Kernels_ConvPlan, follows_the_documented_rules)
+{
+    namespace kn = cv::tstdepth::kernels;
+    const kn::ConvPlan stem = kn::planConvKxK(3, 120, 160, 3, 2, 16, false);
+    EXPECT_EQ(stem.algorithm, kn::ConvAlgorithm::Im2col);
+    EXPECT_EQ(stem.rowsPerTile, 60);
+    EXPECT_EQ(stem.height, 120);
+    EXPECT_EQ(stem.width, 160);
+    const kn::ConvPlan wide = kn::planConvKxK(128, 40, 160, 3, 1, 64, false);
+    EXPECT_EQ(wide.algorithm, kn::ConvAlgorithm::Im2col) << "no Winograd without the filters";
+    EXPECT_EQ(wide.rowsPerTile, 2);
+    const bool vectors = kn::useAvx512Kernels() || kn::universalKernelsBuilt();
+    EXPECT_EQ(kn::planConvKxK(64, 120, 160, 3, 1, 1, true).algorithm,
+              vectors ? kn::ConvAlgorithm::DirectFewOutputs : kn::ConvAlgorithm::Im2col);
+    EXPECT_EQ(kn::planConvKxK(64, 120, 160, 3, 1, 64, true).algorithm,
+              kn::winogradAvailable() ? kn::ConvAlgorithm::Winograd : kn::ConvAlgorithm::Im2col);
+    EXPECT_EQ(kn::planConvKxK(64, 120, 160, 3, 2, 64, true).algorithm, kn::ConvAlgorithm::Im2col)
+        << "stride 2 has no Winograd";
+}
+
+// A plan made for one input size refuses another (a layer re-plans when cv::dnn brings a new size).
+TEST(Kernels_ConvPlan, refuses_an_input_of_another_size)
+{
+    namespace kn = cv::tstdepth::kernels;
+    RNG rng(3);
+    const ConvProblem p(rng, 4, 8, 9, 12, 3);
+    const kn::ConvPlan plan = kn::planConvKxK(4, 9, 13, 3, 1, 8, false);
+    std::vector<float> out((size_t)8 * 9 * 12);
+    EXPECT_CV_ERROR(kn::convKxK(plan, p.planes.data(), 4, 9, 12, 3, 1, p.W.data(), p.bias.data(), 8,
+                                out.data(), Activation::None),
+                    "another input size");
+}
+
 // U = G g G^T, checked by hand for the centre tap: g = e_11 gives U = G[:, 1] G[:, 1]^T with
 // G[:, 1] = (0, -1/6, 1/6, 1/12, -1/12, 0); and the transform is linear per filter (filter 1 of 2
 // is 2x filter 0, in the second of its two input channels).

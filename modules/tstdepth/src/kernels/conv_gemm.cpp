@@ -69,27 +69,55 @@ static void im2colRows(const float* const* planes, int cin, int height, int widt
             }
 }
 
+ConvPlan planConvKxK(int cin, int height, int width, int k, int stride, int cout, bool haveWinogradFilters)
+{
+    CV_Assert(k % 2 == 1 && (stride == 1 || stride == 2) && cin > 0 && cout > 0 && height > 0 && width > 0);
+    ConvPlan plan;
+    plan.height = height;
+    plan.width = width;
+    if (haveWinogradFilters && k == 3 && stride == 1 && winogradPays(cin, cout, height, width))
+        plan.algorithm = ConvAlgorithm::Winograd;
+    // Few output channels: the product is bound by reading its operand, so the direct kernel that
+    // reads the input in place (perf/NOTES.md change 13; before, an implicit GEMM over a padded
+    // copy, change 6). With a full 8-row block im2col's aligned, contiguous panel is faster.
+    else if (convFewOutputsApplies(k, stride, cout) && (useAvx512Kernels() || universalKernelsBuilt()))
+        plan.algorithm = ConvAlgorithm::DirectFewOutputs;
+    const int outH = convOutputExtent(height, k, stride), outW = convOutputExtent(width, k, stride);
+    const int K = cin * k * k;
+    // Tiles of whole output rows: at least ~256 GEMM columns, the unfolded tile within ~512 KB.
+    const int budgetCols = std::max(outW, (int)((512 << 10) / (sizeof(float) * K)));
+    plan.rowsPerTile = std::max(1, std::min(outH, std::max((256 + outW - 1) / outW, budgetCols / outW)));
+    return plan;
+}
+
 void convKxK(const float* const* planes, int cin, int height, int width, int k, int stride,
              const GemmWeights& W, const float* bias, int cout, float* out, Activation act,
              const float* winograd)
 {
+    convKxK(planConvKxK(cin, height, width, k, stride, cout, winograd != nullptr), planes, cin, height, width,
+            k, stride, W, bias, cout, out, act, winograd);
+}
+
+void convKxK(const ConvPlan& plan, const float* const* planes, int cin, int height, int width, int k,
+             int stride, const GemmWeights& W, const float* bias, int cout, float* out, Activation act,
+             const float* winograd)
+{
     CV_Assert(k % 2 == 1 && (stride == 1 || stride == 2) && cin > 0 && cout > 0);
-    if (winograd && k == 3 && stride == 1 && winogradPays(cin, cout, height, width))
+    CV_Assert(plan.height == height && plan.width == width && "the plan was made for another input size");
+    if (plan.algorithm == ConvAlgorithm::Winograd)
+    {
+        CV_Assert(winograd && "a Winograd plan needs the transformed filters");
         return convWinograd3x3(planes, cin, height, width, winograd, bias, cout, out, act);
-    // Few output channels: the product is bound by reading its operand, so the direct kernel that
-    // reads the input in place (perf/NOTES.md change 13; before, an implicit GEMM over a padded
-    // copy, change 6). With a full 8-row block im2col's aligned, contiguous panel is faster.
-    // (float32 only: they ignore bf16 weights)
-    if (convFewOutputsApplies(k, stride, cout) && useAvx512Kernels())
+    }
+    // (float32 only: the direct kernels ignore bf16 weights)
+    if (plan.algorithm == ConvAlgorithm::DirectFewOutputs && useAvx512Kernels())
         return convFewOutputsAvx512(planes, cin, height, width, k, W.f32, bias, cout, out, act);
-    if (convFewOutputsApplies(k, stride, cout) && universalKernelsBuilt())
+    if (plan.algorithm == ConvAlgorithm::DirectFewOutputs)
         return convFewOutputsUniversal(planes, cin, height, width, k, W.f32, bias, cout, out, act);
     const int outH = convOutputExtent(height, k, stride), outW = convOutputExtent(width, k, stride);
     const int K = cin * k * k;
     const size_t outPlane = (size_t)outH * outW;
-    // Tiles of whole output rows: at least ~256 GEMM columns, the unfolded tile within ~512 KB.
-    const int budgetCols = std::max(outW, (int)((512 << 10) / (sizeof(float) * K)));
-    const int rowsPerTile = std::max(1, std::min(outH, std::max((256 + outW - 1) / outW, budgetCols / outW)));
+    const int rowsPerTile = plan.rowsPerTile;
     const int tiles = (outH + rowsPerTile - 1) / rowsPerTile;
     auto run = [&](const Range& r) {
         float* col = runtime::threadScratch(runtime::ScratchSlot::ConvTile, (size_t)K * rowsPerTile * outW);

@@ -2,6 +2,7 @@
 #ifndef OPENCV_TSTDEPTH_CONV_BN_HPP
 #define OPENCV_TSTDEPTH_CONV_BN_HPP
 
+#include "../kernels/conv_gemm.hpp"
 #include "../kernels/pointwise_conv.hpp"
 
 #include <opencv2/core.hpp>
@@ -41,6 +42,16 @@ struct FoldedConv
         return kernels::GemmWeights(weights.ptr<float>(), weightsBf16.empty() ? nullptr : weightsBf16.data())
             .fromRow(row, weights.cols);
     }
+    /** convKxK's plan (kernels/conv_gemm.hpp) for a height x width input of this k x k conv:
+     *  made once per input size and kept (the layers ask for it in finalize(), with the sizes
+     *  cv::dnn gives; a forward with another size makes a new one). */
+    const kernels::ConvPlan& planFor(int height, int width, int k, int stride)
+    {
+        if (plan.height != height || plan.width != width)
+            plan = kernels::planConvKxK(inChannels, height, width, k, stride, outChannels, !winograd.empty());
+        return plan;
+    }
+    kernels::ConvPlan plan;  //!< the last planFor's
     //! BF16 on: makes the bf16 pairs of the weights; off: frees them. Not while a forward runs.
     void setBf16(bool on);
     //! thop-convention MACs for `positions` output pixels: conv + (BN: 2/elem, bias: 1/elem).

@@ -65,6 +65,19 @@ public:
         return false;
     }
 
+    void finalize(InputArrayOfArrays inputsArr, OutputArrayOfArrays) CV_OVERRIDE
+    {
+        // the convolutions' plans for the input size cv::dnn allocated (forward re-plans if another comes)
+        std::vector<Mat> inputs;
+        inputsArr.getMatVector(inputs);
+        if (!inputs.empty() && inputs[0].dims == 4)
+        {
+            const int h = inputs[0].size[2], w = inputs[0].size[3];
+            if (kernel_ != 1 || stride_ != 1)
+                conv_.planFor(h, w, kernel_, stride_);
+        }
+    }
+
     void forward(InputArrayOfArrays inputsArr, OutputArrayOfArrays outputsArr,
                  OutputArrayOfArrays) CV_OVERRIDE
     {
@@ -88,9 +101,9 @@ public:
             }
             for (int c = 0; c < cin; c++)
                 planes[c] = in + c * plane;
-            kernels::convKxK(planes.data(), cin, h, w, kernel_, stride_, conv_.gemmWeights(),
-                             conv_.bias.ptr<float>(), conv_.outChannels, out, activation_,
-                             conv_.winogradFilters());
+            kernels::convKxK(conv_.planFor(h, w, kernel_, stride_), planes.data(), cin, h, w, kernel_,
+                             stride_, conv_.gemmWeights(), conv_.bias.ptr<float>(), conv_.outChannels, out,
+                             activation_, conv_.winogradFilters());
         }
     }
 

@@ -61,6 +61,19 @@ public:
         return false;
     }
 
+    void finalize(InputArrayOfArrays inputsArr, OutputArrayOfArrays) CV_OVERRIDE
+    {
+        // the convolutions' plans for the input size cv::dnn allocated (forward re-plans if another comes)
+        std::vector<Mat> inputs;
+        inputsArr.getMatVector(inputs);
+        if (!inputs.empty() && inputs[0].dims == 4)
+        {
+            const int h = inputs[0].size[2], w = inputs[0].size[3];
+            conv1_.planFor(h, w, 3, 1);
+            conv2_.planFor(h, w, 3, 1);
+        }
+    }
+
     void forward(InputArrayOfArrays inputsArr, OutputArrayOfArrays outputsArr,
                  OutputArrayOfArrays internalsArr) CV_OVERRIDE
     {
@@ -79,14 +92,15 @@ public:
         {
             for (int c = 0; c < channels_; c++)
                 planes[c] = x.ptr<float>(b) + c * plane;
-            kernels::convKxK(planes.data(), channels_, h, w, 3, 1, conv1_.gemmWeights(),
-                             conv1_.bias.ptr<float>(), hidden, y1, Activation::ReLU,
+            kernels::convKxK(conv1_.planFor(h, w, 3, 1), planes.data(), channels_, h, w, 3, 1,
+                             conv1_.gemmWeights(), conv1_.bias.ptr<float>(), hidden, y1, Activation::ReLU,
                              conv1_.winogradFilters());
             for (int c = 0; c < hidden; c++)
                 planes[c] = y1 + c * plane;
             float* d = outputs[0].ptr<float>(b);
-            kernels::convKxK(planes.data(), hidden, h, w, 3, 1, conv2_.gemmWeights(),
-                             conv2_.bias.ptr<float>(), 1, d, Activation::None, conv2_.winogradFilters());
+            kernels::convKxK(conv2_.planFor(h, w, 3, 1), planes.data(), hidden, h, w, 3, 1,
+                             conv2_.gemmWeights(), conv2_.bias.ptr<float>(), 1, d, Activation::None,
+                             conv2_.winogradFilters());
             for (size_t i = 0; i < plane; i++)
                 d[i] = maxDepth_ / (1.f + std::exp(-d[i]));
         }

@@ -69,6 +69,20 @@ public:
         return false;
     }
 
+    void finalize(InputArrayOfArrays inputsArr, OutputArrayOfArrays) CV_OVERRIDE
+    {
+        // the convolutions' plans for the input size cv::dnn allocated (forward re-plans if another comes)
+        std::vector<Mat> inputs;
+        inputsArr.getMatVector(inputs);
+        if (!inputs.empty() && inputs[0].dims == 4)
+        {
+            const int h = inputs[0].size[2], w = inputs[0].size[3];
+            conv1_.planFor(h, w, 3, 1);
+            conv2_.planFor(h, w, 3, 1);
+            conv3_.planFor(h, w, 3, 1);
+        }
+    }
+
     void forward(InputArrayOfArrays inputsArr, OutputArrayOfArrays outputsArr,
                  OutputArrayOfArrays internalsArr) CV_OVERRIDE
     {
@@ -94,17 +108,18 @@ public:
                 planes[c] = lp + c * plane;
                 planes[channels_ + c] = gp + c * plane;
             }
-            kernels::convKxK(planes.data(), 2 * channels_, h, w, 3, 1, conv1_.gemmWeights(),
-                             conv1_.bias.ptr<float>(), channels_, x1, Activation::ReLU,
+            kernels::convKxK(conv1_.planFor(h, w, 3, 1), planes.data(), 2 * channels_, h, w, 3, 1,
+                             conv1_.gemmWeights(), conv1_.bias.ptr<float>(), channels_, x1, Activation::ReLU,
                              conv1_.winogradFilters());
             for (int c = 0; c < channels_; c++)
                 planes[c] = x1 + c * plane;
-            kernels::convKxK(planes.data(), channels_, h, w, 3, 1, conv2_.gemmWeights(),
-                             conv2_.bias.ptr<float>(), c2, x2, Activation::ReLU, conv2_.winogradFilters());
+            kernels::convKxK(conv2_.planFor(h, w, 3, 1), planes.data(), channels_, h, w, 3, 1,
+                             conv2_.gemmWeights(), conv2_.bias.ptr<float>(), c2, x2, Activation::ReLU,
+                             conv2_.winogradFilters());
             for (int c = 0; c < c2; c++)
                 planes[c] = x2 + c * plane;
-            kernels::convKxK(planes.data(), c2, h, w, 3, 1, conv3_.gemmWeights(), conv3_.bias.ptr<float>(), 2,
-                             a, Activation::None, conv3_.winogradFilters());
+            kernels::convKxK(conv3_.planFor(h, w, 3, 1), planes.data(), c2, h, w, 3, 1, conv3_.gemmWeights(),
+                             conv3_.bias.ptr<float>(), 2, a, Activation::None, conv3_.winogradFilters());
             float* out = outputs[0].ptr<float>(b);
             float* a0 = a;
             float* a1 = a + plane;
