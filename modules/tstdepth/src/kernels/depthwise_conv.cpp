@@ -1,4 +1,5 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+#include "universal_intrinsics.hpp"  // first: the build's full vector width
 #include "depthwise_conv.hpp"
 #include "cpu_dispatch.hpp"
 #include "../runtime/runtime.hpp"

@@ -1,7 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
 // depthwiseConvRows with AVX-512 (16- and 8-float vectors): this file alone gets -mavx512f -mavx512bw -mavx512vl
-// -mavx512dq from CMake; depthwise_conv.cpp calls it when useAvx512Kernels() (cpuid).
+// -mavx512dq from CMake; depthwise_conv.cpp calls it when useAvx512Kernels() (OpenCV's CPU detection).
 #include "cpu_dispatch.hpp"
 #include "depthwise_conv.hpp"
 

@@ -4,7 +4,8 @@
 // anonymous namespace, by depthwise_conv.cpp (8 floats, AVX2 build) and depthwise_conv_avx512.cpp
 // (16 and 8 floats, built with -mavx512f): internal linkage keeps the instantiations apart, so the
 // linker cannot hand the AVX-512 code to a CPU without it. The includer defines
-// TSTDEPTH_DW_FLOATS (8 or 16) and includes <immintrin.h> first where the ISA has it.
+// TSTDEPTH_DW_FLOATS (8 or 16) and includes <immintrin.h> first where the ISA has it, and
+// OpenCV's intrin.hpp (the 8-float stride-2 split uses universal intrinsics without AVX2).
 //
 // Why it is shaped like this (perf/NOTES.md): a depthwise output costs k*k FMAs on data
 // already in cache, so the limits are the FMA latency chain and the loads. Each block of outputs
@@ -40,6 +41,15 @@ inline void deinterleave(const float* s, float* even, float* odd)
                      _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(e), _MM_SHUFFLE(3, 1, 2, 0))));
     _mm256_storeu_ps(odd,
                      _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(o), _MM_SHUFFLE(3, 1, 2, 0))));
+#elif CV_SIMD128
+    // SSE2 or NEON (universal intrinsics: vld2q on ARM), two 4-float halves
+    for (int h = 0; h < 8; h += 4)
+    {
+        v_float32x4 e, o;
+        v_load_deinterleave(s + 2 * h, e, o);
+        v_store(even + h, e);
+        v_store(odd + h, o);
+    }
 #else
     for (int i = 0; i < 8; i++)
     {
