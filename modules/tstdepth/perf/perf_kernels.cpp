@@ -126,23 +126,36 @@ PERF_TEST_P(TstKernel_Conv3x3, convKxK, testing::Values(0, 1, 2, 3))
     SANITY_CHECK_NOTHING();
 }
 
+// The operands of one Winograd kernel call (convWinograd3x3's signature) on shape c.
+struct WinogradProblem
+{
+    explicit WinogradProblem(const ConvShape& shape)
+        : c(shape), in(randomFloats((size_t)c.cin * c.h * c.w)), W(randomFloats((size_t)c.cout * c.cin * 9)),
+          bias(randomFloats(c.cout)), U(kn::winogradFilters3x3(W.data(), c.cout, c.cin)),
+          out((size_t)c.cout * c.h * c.w)
+    {
+        for (int i = 0; i < c.cin; i++)
+            planes.push_back(in.data() + (size_t)i * c.h * c.w);
+    }
+    template <class WinogradFn>
+    void run(WinogradFn winograd)
+    {
+        winograd(planes.data(), c.cin, c.h, c.w, U.data(), bias.data(), c.cout, out.data(),
+                 kn::Activation::ReLU);
+    }
+    ConvShape c;
+    std::vector<float> in, W, bias, U, out;
+    std::vector<const float*> planes;
+};
+
 // The same 3x3s by Winograd F(4x4, 3x3) (the path the layers take for cout >= 8; AVX-512, or
 // universal intrinsics with TSTDEPTH_DISABLE_AVX512=1)
 PERF_TEST_P(TstKernel_Conv3x3, convWinograd3x3, testing::Values(0, 2, 3))
 {
-    if (!kn::useAvx512Kernels() && !kn::universalKernelsBuilt())
+    if (!kn::winogradAvailable())
         GTEST_SKIP() << "Winograd F(4x4, 3x3) needs the AVX-512 kernels or universal intrinsics";
-    const ConvShape c = kConvs[GetParam()];
-    const std::vector<float> in = randomFloats((size_t)c.cin * c.h * c.w);
-    const std::vector<float> W = randomFloats((size_t)c.cout * c.cin * 9), bias = randomFloats(c.cout);
-    const std::vector<float> U = kn::winogradFilters3x3(W.data(), c.cout, c.cin);
-    std::vector<const float*> planes;
-    for (int i = 0; i < c.cin; i++)
-        planes.push_back(in.data() + (size_t)i * c.h * c.w);
-    std::vector<float> out((size_t)c.cout * c.h * c.w);
-    TEST_CYCLE()
-    kn::convWinograd3x3(planes.data(), c.cin, c.h, c.w, U.data(), bias.data(), c.cout, out.data(),
-                        kn::Activation::ReLU);
+    WinogradProblem p(kConvs[GetParam()]);
+    TEST_CYCLE() p.run(kn::convWinograd3x3);
     SANITY_CHECK_NOTHING();
 }
 
@@ -152,17 +165,8 @@ PERF_TEST_P(TstKernel_Conv3x3, convWinograd3x3Universal, testing::Values(0, 2, 3
 {
     if (!kn::universalKernelsBuilt())
         GTEST_SKIP() << "this build has no universal intrinsics";
-    const ConvShape c = kConvs[GetParam()];
-    const std::vector<float> in = randomFloats((size_t)c.cin * c.h * c.w);
-    const std::vector<float> W = randomFloats((size_t)c.cout * c.cin * 9), bias = randomFloats(c.cout);
-    const std::vector<float> U = kn::winogradFilters3x3(W.data(), c.cout, c.cin);
-    std::vector<const float*> planes;
-    for (int i = 0; i < c.cin; i++)
-        planes.push_back(in.data() + (size_t)i * c.h * c.w);
-    std::vector<float> out((size_t)c.cout * c.h * c.w);
-    TEST_CYCLE()
-    kn::convWinograd3x3Universal(planes.data(), c.cin, c.h, c.w, U.data(), bias.data(), c.cout, out.data(),
-                                 kn::Activation::ReLU);
+    WinogradProblem p(kConvs[GetParam()]);
+    TEST_CYCLE() p.run(kn::convWinograd3x3Universal);
     SANITY_CHECK_NOTHING();
 }
 

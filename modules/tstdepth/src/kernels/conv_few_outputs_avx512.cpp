@@ -105,16 +105,9 @@ void convFewOutputsAvx512(const float* const* planes, int cin, int height, int w
 {
     CV_Assert(convFewOutputsApplies(k, 1, cout));
     const ConvRowsFn rows = kConvRows[cout];
-    // Bands of rows, several per thread (the rows cost the same, but the threads do not run alike).
-    const double work = (double)cout * cin * k * k * height * width;
-    const int bands = work < 2e6 ? 1 : std::min(height, 4 * getNumThreads());
-    runtime::parallelFor(
-        Range(0, bands),
-        [&](const Range& r) {
-            const int y0 = (int)((int64)height * r.start / bands), y1 = (int)((int64)height * r.end / bands);
-            rows(planes, cin, height, width, k, W, bias, out, act, y0, y1);
-        },
-        bands);
+    runtime::parallelRowBands(height, (double)cout * cin * k * k * height * width, [&](int y0, int y1) {
+        rows(planes, cin, height, width, k, W, bias, out, act, y0, y1);
+    });
 }
 
 }}}  // namespace cv::tstdepth::kernels

@@ -139,16 +139,8 @@ void convFewOutputsUniversal(const float* const* planes, int cin, int height, in
     CV_Assert(convFewOutputsApplies(k, 1, cout) && cin > 0 && height > 0 && width > 0);
     const Problem q{planes, cin, height, width, k, W, bias, out, act};
     const ConvRowsFn rows = kConvRows[cout];
-    // Bands of rows, several per thread, as on AVX-512.
-    const double work = (double)cout * cin * k * k * height * width;
-    const int bands = work < 2e6 ? 1 : std::min(height, 4 * getNumThreads());
-    runtime::parallelFor(
-        Range(0, bands),
-        [&](const Range& r) {
-            const int y0 = (int)((int64)height * r.start / bands), y1 = (int)((int64)height * r.end / bands);
-            rows(q, y0, y1);
-        },
-        bands);
+    runtime::parallelRowBands(height, (double)cout * cin * k * k * height * width,
+                              [&](int y0, int y1) { rows(q, y0, y1); });
 }
 
 #else

@@ -17,6 +17,7 @@
 // adds the bias, activates, and interleaves the four columns of each tile back into output rows.
 #include "winograd_conv.hpp"
 #include "cpu_dispatch.hpp"
+#include "winograd_tiles.hpp"
 
 #include <opencv2/core.hpp>
 
@@ -113,22 +114,8 @@ inline void mergePhases(const __m512 y[4], float* d, const __mmask16 m[4])
     _mm512_mask_storeu_ps(d + 48, m[3], _mm512_permutex2var_ps(y01hi, indices(pairsHi), y23hi));
 }
 
-// A run of tiles [tx0, tx0 + count) in tile row ty; `local` is the first one's index in the block.
-struct Segment
-{
-    int ty, tx0, count, local;
-};
-
-template <class F>
-void forEachSegment(int t0, int t1, int tilesX, F f)
-{
-    for (int t = t0; t < t1;)
-    {
-        const int ty = t / tilesX, tx = t % tilesX, end = std::min(t1, (ty + 1) * tilesX);
-        f(Segment{ty, tx, end - t, t - t0});
-        t = end;
-    }
-}
+using winograd::forEachSegment;
+using winograd::Segment;
 
 struct Geometry
 {

@@ -14,6 +14,7 @@
 #include "universal_intrinsics.hpp"
 #include "universal_util.hpp"
 #include "winograd_conv.hpp"
+#include "winograd_tiles.hpp"
 #include "kernel_dispatch.hpp"
 #include "../runtime/runtime.hpp"
 
@@ -64,22 +65,8 @@ inline void transformOut(const v_float32 m[6], v_float32 o[4])
     o[3] = v_fma(vx_setall_f32(8.f), d, b) + m[5];
 }
 
-// A run of tiles [tx0, tx0 + count) in tile row ty; `local` is the first one's index in the block.
-struct Segment
-{
-    int ty, tx0, count, local;
-};
-
-template <class F>
-void forEachSegment(int t0, int t1, int tilesX, F f)
-{
-    for (int t = t0; t < t1;)
-    {
-        const int ty = t / tilesX, tx = t % tilesX, end = std::min(t1, (ty + 1) * tilesX);
-        f(Segment{ty, tx, end - t, t - t0});
-        t = end;
-    }
-}
+using winograd::forEachSegment;
+using winograd::Segment;
 
 // V[p][local..] for the tiles of one segment of plane `in` (V already at the channel's slice).
 void transformInputSegment(const float* in, int height, int width, const Segment& s, float* rows, float* V,

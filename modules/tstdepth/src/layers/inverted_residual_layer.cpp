@@ -95,12 +95,11 @@ public:
         return false;
     }
 
-    void finalize(InputArrayOfArrays inputsArr, OutputArrayOfArrays) CV_OVERRIDE
+    void finalize(InputArrayOfArrays inputs, OutputArrayOfArrays) CV_OVERRIDE
     {
-        std::vector<Mat> inputs;
-        inputsArr.getMatVector(inputs);
-        if (!inputs.empty() && inputs[0].dims == 4)
-            plan(inputs[0].size[2], inputs[0].size[3]);
+        int h = 0, w = 0;
+        if (finalizedInputSize(inputs, h, w))
+            plan(h, w);
     }
 
     void forward(InputArrayOfArrays inputsArr, OutputArrayOfArrays outputsArr,

@@ -54,4 +54,15 @@ dnn::MatShape shapeLikeReference(const std::vector<dnn::MatShape>& inputs, const
     return dnn::shape(inputs[0][0], inputs[0][1], inputs[1][2], inputs[1][3]);
 }
 
+bool finalizedInputSize(InputArrayOfArrays inputsArr, int& height, int& width)
+{
+    std::vector<Mat> inputs;
+    inputsArr.getMatVector(inputs);
+    if (inputs.empty() || inputs[0].dims != 4)
+        return false;
+    height = inputs[0].size[2];
+    width = inputs[0].size[3];
+    return true;
+}
+
 }}  // namespace cv::tstdepth

@@ -24,6 +24,9 @@ int requiredStride(const dnn::LayerParams& params, const std::string& label);
  *  Input 1 is only a size reference; its batch and channels are not used. */
 dnn::MatShape shapeLikeReference(const std::vector<dnn::MatShape>& inputs, const std::string& label);
 
+//! Input 0's H x W as finalize() receives it; false when it is not a 4-D blob (not sized yet).
+bool finalizedInputSize(InputArrayOfArrays inputs, int& height, int& width);
+
 }}  // namespace cv::tstdepth
 
 #endif

@@ -69,14 +69,12 @@ public:
         return false;
     }
 
-    void finalize(InputArrayOfArrays inputsArr, OutputArrayOfArrays) CV_OVERRIDE
+    void finalize(InputArrayOfArrays inputs, OutputArrayOfArrays) CV_OVERRIDE
     {
         // the convolutions' plans for the input size cv::dnn allocated (forward re-plans if another comes)
-        std::vector<Mat> inputs;
-        inputsArr.getMatVector(inputs);
-        if (!inputs.empty() && inputs[0].dims == 4)
+        int h = 0, w = 0;
+        if (finalizedInputSize(inputs, h, w))
         {
-            const int h = inputs[0].size[2], w = inputs[0].size[3];
             conv1_.planFor(h, w, 3, 1);
             conv2_.planFor(h, w, 3, 1);
             conv3_.planFor(h, w, 3, 1);

@@ -6,6 +6,7 @@
 // (parallelFor, thread_pool.cpp) and per-thread scratch memory (threadScratch, scratch.cpp).
 
 #include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include <algorithm>
 #include <cstddef>
@@ -27,6 +28,21 @@ namespace cv { namespace tstdepth { namespace runtime {
  *  the environment hands every call to cv::parallel_for_ instead (A/B timing). */
 CV_EXPORTS void parallelFor(const Range& range, const std::function<void(const Range&)>& body,
                             double nstripes = -1.);
+
+/** rows(y0, y1) over bands of the rows [0, height), several bands per thread (rows that cost the
+ *  same still run at different speeds on a shared machine), or all rows at once where `macs`, the
+ *  work of all rows, is under ~2e6 and threads would not pay. */
+template <class RowsFn>
+inline void parallelRowBands(int height, double macs, RowsFn rows)
+{
+    const int bands = macs < 2e6 ? 1 : std::min(height, 4 * getNumThreads());
+    parallelFor(
+        Range(0, bands),
+        [&](const Range& r) {
+            rows((int)((int64_t)height * r.start / bands), (int)((int64_t)height * r.end / bands));
+        },
+        bands);
+}
 
 /** Where part s of `parts` starts when [0, n) is shared out in whole blocks of `block` items (the
  *  last block may be partial): boundaries on multiples of `block`, parts differing by at most one
