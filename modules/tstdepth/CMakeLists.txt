@@ -12,7 +12,7 @@ set(the_description "Token-Sharing Transformer (TST) monocular depth estimation"
 
 # The GEMM, depthwise, Winograd and few-output kernels are also built for AVX-512 and chosen at
 # run time (OpenCV's CPU detection), whatever the baseline; the BF16 GEMM also needs AVX512-BF16 (GCC >= 10,
-# Clang >= 9). Without these flags the *_avx512.cpp files compile to stubs that say so.
+# Clang >= 9), the int8 GEMM AVX512-VNNI. Without these flags the *_avx512.cpp files compile to stubs that say so.
 function(tstdepth_set_avx512_flags)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag("-mavx512f -mavx512bw -mavx512vl -mavx512dq" TSTDEPTH_HAVE_AVX512_FLAGS)
@@ -24,6 +24,11 @@ function(tstdepth_set_avx512_flags)
   set_source_files_properties(${kernels}/gemm_avx512.cpp ${kernels}/depthwise_conv_avx512.cpp
                               ${kernels}/winograd_conv_avx512.cpp ${kernels}/conv_few_outputs_avx512.cpp
     PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mfma;${gnu_quiet}")
+  check_cxx_compiler_flag("-mavx512f -mavx512bw -mavx512vnni" TSTDEPTH_HAVE_AVX512VNNI_FLAGS)
+  if(TSTDEPTH_HAVE_AVX512VNNI_FLAGS)
+    set_source_files_properties(${kernels}/gemm_int8_vnni.cpp PROPERTIES
+      COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mavx512vnni;-mfma;${gnu_quiet}")
+  endif()
   check_cxx_compiler_flag("-mavx512f -mavx512bw -mavx512bf16" TSTDEPTH_HAVE_AVX512BF16_FLAGS)
   if(TSTDEPTH_HAVE_AVX512BF16_FLAGS)
     set_source_files_properties(${kernels}/gemm_bf16_avx512.cpp PROPERTIES
@@ -39,7 +44,7 @@ set(TSTDEPTH_FIXTURE_DIR ${CMAKE_BINARY_DIR}/tstdepth_fixtures)
 # The universal-intrinsics kernels: src/kernels/<name>.simd.hpp, built at the baseline inside
 # <name>.dispatch.cpp and again for each dispatched instruction set, chosen at run time
 # (src/kernels/kernel_dispatch.hpp). In-tree, OpenCV's ocv_add_dispatched_file builds them for
-# the sets of its CPU_DISPATCH; standalone, tstdepth_add_dispatched_files below does the same.
+# the sets of its CPU_DISPATCH; standalone, the loop after add_library below does the same.
 set(tstdepth_dispatched_kernels gemm_universal winograd_conv_universal conv_few_outputs_universal softmax
     universal_isa)
 

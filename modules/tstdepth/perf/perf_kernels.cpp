@@ -11,6 +11,7 @@
 #include "../src/kernels/softmax.hpp"
 #include "../src/kernels/winograd_conv.hpp"
 #include "../src/kernels/cpu_dispatch.hpp"
+#include "../src/kernels/int8.hpp"
 
 #include <vector>
 
@@ -65,6 +66,45 @@ PERF_TEST_P(TstKernel_Gemm, pointwiseConvBlock_bf16, testing::Values(0, 1, 2, 3)
     if (!kn::useBf16Kernels())
         GTEST_SKIP() << "no AVX512-BF16 here";
     timeGemm(true);
+    SANITY_CHECK_NOTHING();
+}
+
+// The same shapes on the int8 GEMM (AVX512-VNNI; accuracy: test/test_int8.cpp): the product
+// alone on an operand already quantised and packed, and with the packing (what a layer whose
+// input comes in float32 pays).
+struct TstKernel_GemmInt8 : perf::TestBaseWithParam<int>
+{
+    void timeInt8(bool withPacking)
+    {
+        if (!kn::useVnniKernels())
+            GTEST_SKIP() << "no AVX512-VNNI kernels here";
+        const GemmShape g = kGemms[GetParam()];
+        const std::vector<float> W = randomFloats((size_t)g.cout * g.cin),
+                                 in = randomFloats((size_t)g.cin * g.positions), bias = randomFloats(g.cout);
+        const kn::Int8Weights q = kn::quantizeWeightsInt8(W.data(), g.cout, g.cin);
+        std::vector<uint8_t> packed((size_t)q.K4 * g.positions);
+        const float xScale = 1.f / 127;
+        kn::packActivationsU8(in.data(), g.positions, g.cin, g.positions, xScale, packed.data());
+        std::vector<float> out((size_t)g.cout * g.positions);
+        TEST_CYCLE()
+        {
+            if (withPacking)
+                kn::packActivationsU8(in.data(), g.positions, g.cin, g.positions, xScale, packed.data());
+            kn::gemmInt8Vnni(q, packed.data(), g.positions, xScale, bias.data(), out.data(), g.positions,
+                             kn::Activation::ReLU);
+        }
+    }
+};
+
+PERF_TEST_P(TstKernel_GemmInt8, gemmInt8Vnni, testing::Values(0, 1, 2, 3))
+{
+    timeInt8(false);
+    SANITY_CHECK_NOTHING();
+}
+
+PERF_TEST_P(TstKernel_GemmInt8, gemmInt8Vnni_with_packing, testing::Values(0, 1, 2, 3))
+{
+    timeInt8(true);
     SANITY_CHECK_NOTHING();
 }
 

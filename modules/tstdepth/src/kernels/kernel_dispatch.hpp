@@ -7,7 +7,7 @@
 // `*.dispatch.cpp` file's public function picks one at run time with TSTDEPTH_UNIVERSAL_DISPATCH.
 // - In OpenCV's own build (in-tree), ocv_add_dispatched_file generates the per-instruction-set
 //   files and `<name>.simd_declarations.hpp`, and cv_cpu_dispatch.h defines the namespaces.
-// - Standalone, the top-level CMake does the same (tstdepth_add_dispatched_file), and this
+// - Standalone, the module's CMakeLists.txt writes the same files (build/.../dispatch/), and this
 //   header defines the namespaces the way cv_cpu_dispatch.h does.
 // Which set runs is chosen once (universalDispatchMode, cpu_dispatch.hpp): AVX-512 where the
 // AVX-512 kernels are in use (OpenCV's detection, TSTDEPTH_DISABLE_AVX512), else AVX2 where the

@@ -1,0 +1,126 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
+// gemmInt8Vnni (int8.hpp): the int8 GEMM on AVX512-VNNI. Compiled with -mavx512vnni on top of
+// gemm_avx512.cpp's flags, chosen at run time (useVnniKernels).
+//
+// Shape: like the float32 micro-kernel, a block of output rows x vectors of 16 positions keeps its
+// int32 sums in registers over the whole inner dimension; per group of 4 inner indices it loads
+// each vector of the operand once (16 positions x 4 codes, 64 bytes, as packActivationsU8 lays
+// them out) and, per row, broadcasts the row's 4 weights as one int32 for vpdpbusd. The epilogue
+// removes the operand's +128 offset (128 x the row's weight sum), scales by both scales, adds the
+// bias and activates, in float32.
+#include "int8.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <cstring>
+
+#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VNNI__)
+#include "avx512_util.hpp"
+
+#include <immintrin.h>
+
+namespace cv { namespace tstdepth { namespace kernels {
+
+bool vnniKernelsBuilt()
+{
+    return true;
+}
+
+namespace {
+
+constexpr int kRows = 4;  // output rows per block: 4 x 4 vectors = 16 accumulators of 32 registers
+constexpr int kVectors = 4;
+
+inline int32_t fourWeights(const int8_t* q)
+{
+    int32_t v;
+    std::memcpy(&v, q, sizeof(v));
+    return v;
+}
+
+// Rows [o0, o0 + MR) x columns [n0, n0 + 16 kVectors) (cut at `columns`).
+template <int MR>
+void block(const Int8Weights& W, int o0, const uint8_t* X, int columns, int n0, float xScale,
+           const float* bias, float* out, size_t ldo, Activation act)
+{
+    __mmask16 lanes[kVectors];
+    for (int j = 0; j < kVectors; j++)
+        lanes[j] = firstLanes(columns - n0 - 16 * j);
+    __m512i acc[MR][kVectors];
+#pragma GCC unroll 4
+    for (int i = 0; i < MR; i++)
+#pragma GCC unroll 4
+        for (int j = 0; j < kVectors; j++)
+            acc[i][j] = _mm512_setzero_si512();
+    const int groups = W.K4 / 4;
+    const int8_t* q = W.q.data() + (size_t)o0 * W.K4;
+    for (int g = 0; g < groups; g++)
+    {
+        const uint8_t* x = X + ((size_t)g * columns + n0) * 4;
+        __m512i in[kVectors];
+#pragma GCC unroll 4
+        for (int j = 0; j < kVectors; j++)
+            in[j] = _mm512_maskz_loadu_epi32(lanes[j], x + 64 * j);
+#pragma GCC unroll 4
+        for (int i = 0; i < MR; i++)
+        {
+            const __m512i w = _mm512_set1_epi32(fourWeights(q + (size_t)i * W.K4 + 4 * g));
+#pragma GCC unroll 4
+            for (int j = 0; j < kVectors; j++)
+                acc[i][j] = _mm512_dpbusd_epi32(acc[i][j], in[j], w);
+        }
+    }
+#pragma GCC unroll 4
+    for (int i = 0; i < MR; i++)
+    {
+        const int o = o0 + i;
+        const __m512i offset = _mm512_set1_epi32(128 * W.rowSum[o]);
+        const __m512 scale = _mm512_set1_ps(W.scale[o] * xScale), b = _mm512_set1_ps(bias ? bias[o] : 0.f);
+#pragma GCC unroll 4
+        for (int j = 0; j < kVectors; j++)
+        {
+            // (the maskz form: the plain one reads an undefined register that GCC 12 warns of)
+            const __m512 v = _mm512_maskz_cvtepi32_ps(0xffff, _mm512_sub_epi32(acc[i][j], offset));
+            _mm512_mask_storeu_ps(out + (size_t)o * ldo + n0 + 16 * j, lanes[j],
+                                  activate(_mm512_fmadd_ps(v, scale, b), act));
+        }
+    }
+}
+
+using BlockFn = void (*)(const Int8Weights&, int, const uint8_t*, int, int, float, const float*, float*,
+                         size_t, Activation);
+const BlockFn kBlock[kRows + 1] = {nullptr, block<1>, block<2>, block<3>, block<4>};
+
+}  // namespace
+
+void gemmInt8Vnni(const Int8Weights& W, const uint8_t* packedX, int columns, float xScale, const float* bias,
+                  float* out, size_t ldo, Activation act)
+{
+    CV_Assert(W.rows > 0 && W.K4 % 4 == 0 && packedX && out && columns > 0 && xScale > 0.f);
+    for (int n0 = 0; n0 < columns; n0 += 16 * kVectors)
+        for (int o0 = 0; o0 < W.rows; o0 += kRows)
+            kBlock[std::min(kRows, W.rows - o0)](W, o0, packedX, columns, n0, xScale, bias, out, ldo, act);
+}
+
+}}}  // namespace cv::tstdepth::kernels
+
+#else
+
+namespace cv { namespace tstdepth { namespace kernels {
+
+bool vnniKernelsBuilt()
+{
+    return false;
+}
+
+void gemmInt8Vnni(const Int8Weights&, const uint8_t*, int, float, const float*, float*, size_t, Activation)
+{
+    CV_Error(Error::StsNotImplemented, "gemmInt8Vnni: this build has no AVX512-VNNI kernels (the compiler "
+                                       "lacks -mavx512vnni, or TSTDEPTH_CPU_BASELINE=NONE)");
+}
+
+}}}  // namespace cv::tstdepth::kernels
+
+#endif

@@ -1,0 +1,170 @@
+// This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+//
+// The int8 GEMM for AVX512-VNNI (kernels/int8.hpp): the quantisation of weights and activations
+// against hand-computed values, the operand's interleaved layout, the kernel against a double
+// evaluation of the same integers (what the hardware is meant to compute: exact integer sums, a
+// float32 epilogue), and how far the whole int8 product lands from the float32 one. ctest also
+// runs the Kernels_ tests with TSTDEPTH_DISABLE_AVX512=1, where the kernel must not be chosen.
+#include "test_precomp.hpp"
+
+#include "../src/kernels/cpu_dispatch.hpp"
+#include "../src/kernels/int8.hpp"
+#include "test_kernel_helpers.hpp"
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace opencv_test { namespace {
+namespace kn = cv::tstdepth::kernels;
+
+// Row 0: max |w| 1.27, so scale 0.01 and q = 50, -127, 0, 25 (25.4 rounded); row 1 is all zeros
+// (scale 1, q 0); K = 5 pads each row to 8 values with zeros.
+TEST(Kernels_Int8Quantize, weights_per_row_match_hand_computed_values)
+{
+    const float W[2 * 5] = {0.5f, -1.27f, 0.f, 0.254f, 0.1f, 0.f, 0.f, 0.f, 0.f, 0.f};
+    const kn::Int8Weights q = kn::quantizeWeightsInt8(W, 2, 5);
+    ASSERT_EQ(q.rows, 2);
+    ASSERT_EQ(q.K, 5);
+    ASSERT_EQ(q.K4, 8);
+    ASSERT_EQ(q.q.size(), 16u);
+    EXPECT_NEAR(q.scale[0], 0.01f, 1e-9);
+    EXPECT_EQ(q.scale[1], 1.f);
+    const int expected0[8] = {50, -127, 0, 25, 10, 0, 0, 0};
+    for (int k = 0; k < 8; k++)
+    {
+        EXPECT_EQ(q.q[k], expected0[k]) << "row 0, k " << k;
+        EXPECT_EQ(q.q[8 + k], 0) << "row 1, k " << k;
+    }
+    EXPECT_EQ(q.rowSum[0], 50 - 127 + 25 + 10);
+    EXPECT_EQ(q.rowSum[1], 0);
+}
+
+TEST(Kernels_Int8Quantize, refuses_weights_that_are_not_finite)
+{
+    const float W[3] = {0.5f, std::numeric_limits<float>::infinity(), 0.f};
+    EXPECT_CV_ERROR(kn::quantizeWeightsInt8(W, 1, 3), "finite");
+}
+
+// Codes are round(x / scale) clamped to [-127, 127], plus 128; ties go to even; NaN to the lowest.
+TEST(Kernels_Int8Quantize, activation_codes_match_hand_computed_values)
+{
+    const float inv = 0.5f;  // scale 2
+    EXPECT_EQ(kn::quantizeActivationU8(0.f, inv), 128);
+    EXPECT_EQ(kn::quantizeActivationU8(3.f, inv), 130);  // 1.5 -> 2
+    EXPECT_EQ(kn::quantizeActivationU8(1.f, inv), 128);  // 0.5 -> 0
+    EXPECT_EQ(kn::quantizeActivationU8(5.f, inv), 130);  // 2.5 -> 2
+    EXPECT_EQ(kn::quantizeActivationU8(-5.f, inv), 126);
+    EXPECT_EQ(kn::quantizeActivationU8(1e6f, inv), 255);
+    EXPECT_EQ(kn::quantizeActivationU8(-1e6f, inv), 1);
+    EXPECT_EQ(kn::quantizeActivationU8(std::numeric_limits<float>::quiet_NaN(), inv), 1);
+}
+
+// K = 5 rows of 3 columns: code (k, n) at ((k / 4) * 3 + n) * 4 + k % 4; rows 5-7 read as zero.
+TEST(Kernels_Int8Quantize, packs_activations_four_rows_per_column)
+{
+    std::vector<float> X(5 * 3);
+    for (int k = 0; k < 5; k++)
+        for (int n = 0; n < 3; n++)
+            X[k * 3 + n] = (float)(10 * k + n);  // scale 1: the code is the value + 128
+    std::vector<uint8_t> packed(2 * 3 * 4, 0);
+    kn::packActivationsU8(X.data(), 3, 5, 3, 1.f, packed.data());
+    for (int k = 0; k < 8; k++)
+        for (int n = 0; n < 3; n++)
+            EXPECT_EQ(packed[((k / 4) * 3 + n) * 4 + k % 4], k < 5 ? 128 + 10 * k + n : 128)
+                << "k " << k << ", n " << n;
+}
+
+// rows, K, columns, activation
+typedef testing::TestWithParam<std::tuple<int, int, int, int>> Kernels_GemmInt8;
+
+TEST_P(Kernels_GemmInt8, matches_double_evaluation_of_the_integers)
+{
+    if (!kn::useVnniKernels())
+        GTEST_SKIP() << "no AVX512-VNNI kernels here";
+    int rows, K, columns, actIndex;
+    std::tie(rows, K, columns, actIndex) = GetParam();
+    const Activation act = (Activation)actIndex;
+    RNG rng(rows * 1000 + K * 10 + columns);
+    const std::vector<float> W = randomVector(rng, (size_t)rows * K),
+                             X = randomVector(rng, (size_t)K * columns, -3, 3);
+    const std::vector<float> bias = randomVector(rng, rows);
+    const float xScale = 3.f / 127;
+    const kn::Int8Weights q = kn::quantizeWeightsInt8(W.data(), rows, K);
+    std::vector<uint8_t> packed((size_t)q.K4 * columns);
+    kn::packActivationsU8(X.data(), columns, K, columns, xScale, packed.data());
+    // output rows 3 floats apart from each other's ends, pre-filled: a write past a row shows up
+    const size_t ldo = columns + 3;
+    std::vector<float> out((size_t)rows * ldo, 1e30f);
+    kn::gemmInt8Vnni(q, packed.data(), columns, xScale, bias.data(), out.data(), ldo, act);
+
+    std::vector<double> ref(out.size(), 1e30);
+    std::vector<size_t> rowCells;
+    for (int o = 0; o < rows; o++)
+        for (int n = 0; n < columns; n++)
+        {
+            double s = 0;
+            for (int k = 0; k < K; k++)
+                s += (double)q.q[(size_t)o * q.K4 + k] *
+                     ((int)packed[((k / 4) * columns + n) * 4 + k % 4] - 128);
+            ref[o * ldo + n] = activate((double)q.scale[o] * xScale * s + bias[o], act);
+            rowCells.push_back(o * ldo + n);
+        }
+    EXPECT_LE(relativeError(out, ref, rowCells), 1e-6);
+    for (int o = 0; o < rows; o++)
+        for (size_t n = columns; n < ldo; n++)
+            ASSERT_EQ(out[o * ldo + n], 1e30f) << "written past row " << o;
+}
+
+INSTANTIATE_TEST_CASE_P(
+    Tstdepth, Kernels_GemmInt8,
+    testing::Values(
+        // TST's 1x1 shapes (16 -> 64, 96 -> 32, 160 -> 960 on 300 positions, the head's im2col'd
+        // 576 -> 64); rows around the 4-row block (1, 3, 5), K not a multiple of 4 (1, 3, 7),
+        // columns around the 16-column vectors and the 64-column block (1, 15, 17, 65)
+        std::make_tuple(64, 16, 640, 1), std::make_tuple(32, 96, 97, 2), std::make_tuple(960, 160, 300, 0),
+        std::make_tuple(64, 576, 160, 1), std::make_tuple(1, 1, 1, 0), std::make_tuple(3, 3, 15, 1),
+        std::make_tuple(5, 7, 17, 2), std::make_tuple(9, 64, 65, 0), std::make_tuple(2, 5, 64, 1)));
+
+// The whole int8 product against the float32 one in double: per-row weights and an activation
+// scale that covers the data keep the error near the quantisation step (~1 % of the output's
+// scale on random operands); a wrong scale or offset gives errors of order 1.
+TEST(Kernels_GemmInt8, stays_within_quantisation_error_of_float32)
+{
+    if (!kn::useVnniKernels())
+        GTEST_SKIP() << "no AVX512-VNNI kernels here";
+    const int rows = 64, K = 160, columns = 300;
+    RNG rng(11);
+    const std::vector<float> W = randomVector(rng, (size_t)rows * K),
+                             X = randomVector(rng, (size_t)K * columns, -2, 2);
+    const float xScale = 2.f / 127;
+    const kn::Int8Weights q = kn::quantizeWeightsInt8(W.data(), rows, K);
+    std::vector<uint8_t> packed((size_t)q.K4 * columns);
+    kn::packActivationsU8(X.data(), columns, K, columns, xScale, packed.data());
+    std::vector<float> out((size_t)rows * columns);
+    kn::gemmInt8Vnni(q, packed.data(), columns, xScale, nullptr, out.data(), columns, Activation::None);
+    std::vector<double> ref(out.size());
+    for (int o = 0; o < rows; o++)
+        for (int n = 0; n < columns; n++)
+        {
+            double s = 0;
+            for (int k = 0; k < K; k++)
+                s += (double)W[(size_t)o * K + k] * X[(size_t)k * columns + n];
+            ref[(size_t)o * columns + n] = s;
+        }
+    const double err = relativeError(out, ref);
+    EXPECT_LE(err, 0.02);
+    EXPECT_GE(err, 1e-4) << "no quantisation error at all: the product did not run in int8";
+}
+
+// Without AVX-512 (TSTDEPTH_DISABLE_AVX512=1 in ctest's second run) the VNNI kernel is never chosen.
+TEST(Kernels_GemmInt8, is_off_without_the_avx512_kernels)
+{
+    if (!kn::useAvx512Kernels())
+        EXPECT_FALSE(kn::useVnniKernels());
+    else
+        EXPECT_EQ(kn::useVnniKernels(), cv::checkHardwareSupport(CV_CPU_AVX_512VNNI))
+            << "built with -mavx512vnni";
+}
+
+}}  // namespace
