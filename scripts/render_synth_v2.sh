@@ -8,9 +8,13 @@
 # Resumable: run it again after an interruption and it continues each split where it stopped
 # (tstdepth_synth --resume); one SIGTERM to this script's process group stops it cleanly.
 #   bash scripts/render_synth_v2.sh [BUILD_DIR=build] [OUT=data/synth_v2]
-# Environment: SEEDS ("101 102 103 104"), COUNT (3000), VAL_COUNT (300), THREADS (2).
+# Environment: SEEDS ("101 102 103 104"), COUNT (3000), VAL_COUNT (300), THREADS (2), BACKGROUND
+# (below).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
+# BACKGROUND=1: yield the CPU to everything else. nice alone does not, against other sessions:
+# the kernel shares the CPU between session groups first (autogroup; doc/training.md §10).
+if [ -n "${BACKGROUND:-}" ] && [ -w /proc/self/autogroup ]; then echo 19 > /proc/self/autogroup; fi
 build=$(cd "${1:-$repo/build}" && pwd)
 out=${2:-$repo/data/synth_v2}
 seeds=${SEEDS:-101 102 103 104}

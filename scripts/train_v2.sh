@@ -5,11 +5,16 @@
 # multi-scale batches (whole frames at 240x320 with 224x288 crops, or 480x640 with 384x512 crops,
 # half each), the sim-to-real camera effects, validation at both sizes (the mean d1 chooses the
 # model), a compressed cosine cycle from the bundled weights. Resumable: run it again and it
-# continues from OUT/last.pt; one SIGTERM to its process group stops it with a checkpoint.
+# continues from OUT/last.pt; one SIGTERM to its pid (it execs Python) stops it with a checkpoint
+# (not to its process group: that also kills the data loader worker, and the run ends in an error).
 #   bash scripts/train_v2.sh VARIANT(TST|TST-S) TRAIN_LIST [OUT=runs/<variant>_v2]
-# Environment: EPOCHS (8), LR (1e-4), VAL (data/synth_v2/val/list.txt), INIT (models/<variant>.pt).
+# Environment: EPOCHS (8), LR (1e-4), VAL (data/synth_v2/val/list.txt), INIT (models/<variant>.pt),
+# BACKGROUND (below).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
+# BACKGROUND=1: yield the CPU to everything else. nice alone does not, against other sessions:
+# the kernel shares the CPU between session groups first (autogroup; doc/training.md §10).
+if [ -n "${BACKGROUND:-}" ] && [ -w /proc/self/autogroup ]; then echo 19 > /proc/self/autogroup; fi
 variant=$1; list=$2
 name=$(echo "$variant" | tr 'A-Z' 'a-z')
 out=${3:-$repo/runs/${name}_v2}
