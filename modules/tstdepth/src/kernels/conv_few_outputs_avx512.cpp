@@ -9,7 +9,7 @@
 // are (image edges by load masks). Accumulating a band of rows in memory channel by channel
 // instead was slower (perf/NOTES.md, "Measurements behind code choices").
 // Compiled with AVX-512 like gemm_avx512.cpp, chosen at run time (conv_gemm.cpp); the
-// universal-intrinsics version for other CPUs is conv_few_outputs_universal.cpp.
+// universal-intrinsics version for other CPUs is conv_few_outputs_universal.simd.hpp.
 #include "cpu_dispatch.hpp"
 
 #include <opencv2/core.hpp>

@@ -52,7 +52,7 @@ CV_EXPORTS const char* universalIntrinsicsIsa();
 CV_EXPORTS int universalIntrinsicsLanes();
 
 /** pointwiseConvBlock's GEMM, epilogue included, in OpenCV's universal intrinsics
- *  (gemm_universal.cpp; AVX2, SSE2 or NEON as built): on CPUs without the AVX-512 kernels, in
+ *  (gemm_universal.simd.hpp; the build universalDispatchMode chose): on CPUs without the AVX-512 kernels, in
  *  place of Eigen's GEMM where useUniversalGemm(). */
 CV_EXPORTS void gemmUniversal(const float* W, const float* in, size_t inStride, float* out, size_t outStride,
                               int cout, int cin, int columns, const float* bias, const float* residual,
@@ -67,7 +67,7 @@ CV_EXPORTS bool useUniversalGemm();
 void convWinograd3x3Avx512(const float* const* planes, int cin, int height, int width, const float* U,
                            const float* bias, int cout, float* out, Activation act);
 
-/** convWinograd3x3 in universal intrinsics (winograd_conv_universal.cpp; AVX2, SSE2 or NEON as
+/** convWinograd3x3 in universal intrinsics (winograd_conv_universal.simd.hpp; AVX2, SSE2 or NEON as
  *  built), the path on CPUs without the AVX-512 kernels; call only when universalKernelsBuilt(). */
 CV_EXPORTS void convWinograd3x3Universal(const float* const* planes, int cin, int height, int width,
                                          const float* U, const float* bias, int cout, float* out,
@@ -99,7 +99,7 @@ CV_EXPORTS bool convFewOutputsApplies(int k, int stride, int cout);
 void convFewOutputsAvx512(const float* const* planes, int cin, int height, int width, int k, const float* W,
                           const float* bias, int cout, float* out, Activation act);
 
-/** The same in universal intrinsics (conv_few_outputs_universal.cpp; AVX2, SSE2 or NEON as
+/** The same in universal intrinsics (conv_few_outputs_universal.simd.hpp; AVX2, SSE2 or NEON as
  *  built); only when universalKernelsBuilt() and convFewOutputsApplies(). */
 CV_EXPORTS void convFewOutputsUniversal(const float* const* planes, int cin, int height, int width, int k,
                                         const float* W, const float* bias, int cout, float* out,

@@ -2,7 +2,7 @@
 //
 // The parts of Winograd F(4x4, 3x3) that are not vector code: the filter transform (run once per
 // layer, on any CPU), the choice of when the transform pays, and of the kernel: AVX-512
-// (winograd_conv_avx512.cpp) or universal intrinsics (winograd_conv_universal.cpp).
+// (winograd_conv_avx512.cpp) or universal intrinsics (winograd_conv_universal.simd.hpp).
 #include "winograd_conv.hpp"
 #include "cpu_dispatch.hpp"
 

@@ -3,7 +3,7 @@
 // Winograd F(4x4, 3x3) for the 3x3 stride-1 convolutions of the decoder (the head's 64 -> 64 and
 // the last fusion's convs: 43 % of TST's FLOPs, already at the FP32 FMA peak as im2col GEMMs).
 // Compiled with AVX-512 like gemm_avx512.cpp, chosen at run time (winograd_conv.cpp); the
-// universal-intrinsics version for other CPUs is winograd_conv_universal.cpp.
+// universal-intrinsics version for other CPUs is winograd_conv_universal.simd.hpp.
 //
 // Layout. Tiles (4x4 outputs) are numbered in raster order and processed in blocks of kBlock
 // consecutive tiles; a block may span several tile rows, so it is walked as segments (runs of
