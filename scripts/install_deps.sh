@@ -25,6 +25,8 @@ packages=(
   sweethome3d-furniture sweethome3d blender-data libassimp-dev libzip-dev
   # ... its real photographs (posters, prints) and photo-derived floor / wall / ceiling textures.
   lomiri-wallpapers-16.04 lomiri-wallpapers-20.04 mate-backgrounds ufoai-textures
+  # ... and its street world (--world=street): the TORCS race tracks and cars.
+  torcs-data
   libegl-dev libopengl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
 )
 # Node.js runs ONNX Runtime (npm onnxruntime-node) for the standard-op export check; keep a newer

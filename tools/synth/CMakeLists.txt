@@ -38,7 +38,9 @@ endif()
 add_library(tstdepth_synth_core STATIC
   catalog.cpp model_loader.cpp asset_library.cpp scene_geometry.cpp room_types.cpp room_builder.cpp room_shell.cpp
   room_recipes.cpp room_decoration.cpp room_lighting.cpp camera_sampling.cpp renderer.cpp generator.cpp
-  synth.hpp scene_geometry.hpp room_types.hpp room_builder.hpp)
+  frame_output.cpp ac3d_reader.cpp sgi_image.cpp street_world.cpp street_generator.cpp
+  synth.hpp scene_geometry.hpp room_types.hpp room_builder.hpp frame_output.hpp ac3d_reader.hpp sgi_image.hpp
+  street_world.hpp)
 # json_writer.hpp: the JSON writer the module's CLIs use too
 target_include_directories(tstdepth_synth_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/modules/tstdepth/samples
                            ${OpenCV_INCLUDE_DIRS} ${SYNTH_LIBZIP_INCLUDE_DIR})
@@ -56,7 +58,7 @@ if(NOT TARGET GTest::gtest_main)
   find_package(GTest QUIET)
 endif()
 if(TARGET GTest::gtest_main)
-  add_executable(tstdepth_synth_test test_synth.cpp)
+  add_executable(tstdepth_synth_test test_synth.cpp test_street.cpp)
   target_link_libraries(tstdepth_synth_test PRIVATE tstdepth_synth_core GTest::gtest_main)
   target_compile_definitions(tstdepth_synth_test PRIVATE TSTDEPTH_SYNTH_BIN="$<TARGET_FILE:tstdepth_synth>")
   add_dependencies(tstdepth_synth_test tstdepth_synth)

@@ -1,8 +1,8 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
 // Frame generation loop, post-processing and the BTS-style writer (list.txt + per-frame JSON).
+#include "frame_output.hpp"
 #include "synth.hpp"
-#include "json_writer.hpp"
 #include "room_types.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -203,86 +203,6 @@ cv::Mat kinectDepth(const cv::Mat& d, const cv::Mat& inst, Rng& rng)
 // ---------------------------------------------------------------------------------------------
 namespace {
 
-std::string num(double v, int prec = 6)
-{
-    char b[64];
-    std::snprintf(b, sizeof(b), "%.*f", prec, v);
-    return b;
-}
-
-class WorkQueue
-{
-public:
-    explicit WorkQueue(int n)
-    {
-        for (int i = 0; i < std::max(1, n); ++i)
-            th_.emplace_back([this] { loop(); });
-    }
-    ~WorkQueue()
-    {
-        try
-        {
-            finish();
-        }
-        catch (...)
-        {}
-    }
-    void push(std::function<void()> f)
-    {
-        std::unique_lock<std::mutex> lk(mu_);
-        cvFull_.wait(lk, [&] { return q_.size() < 8; });
-        q_.push_back(std::move(f));
-        cv_.notify_one();
-    }
-    void finish()
-    {
-        {
-            std::lock_guard<std::mutex> lk(mu_);
-            if (done_)
-                return;
-            done_ = true;
-        }
-        cv_.notify_all();
-        for (auto& t : th_)
-            t.join();
-        if (!error_.empty())
-            throw std::runtime_error(error_);
-    }
-
-private:
-    void loop()
-    {
-        for (;;)
-        {
-            std::function<void()> f;
-            {
-                std::unique_lock<std::mutex> lk(mu_);
-                cv_.wait(lk, [&] { return done_ || !q_.empty(); });
-                if (q_.empty())
-                    return;
-                f = std::move(q_.front());
-                q_.pop_front();
-                cvFull_.notify_one();
-            }
-            try
-            {
-                f();
-            }
-            catch (const std::exception& e)
-            {
-                std::lock_guard<std::mutex> lk(mu_);
-                error_ = e.what();
-            }
-        }
-    }
-    std::vector<std::thread> th_;
-    std::deque<std::function<void()>> q_;
-    std::mutex mu_;
-    std::condition_variable cv_, cvFull_;
-    bool done_ = false;
-    std::string error_;
-};
-
 bool acceptView(const RenderOutput& o, const Scene& s, int objectsInScene)
 {
     const int N = o.depth.rows * o.depth.cols;
@@ -368,42 +288,9 @@ cv::Mat contactSheet(const std::string& dir, int maxFrames, int pairsPerRow)
 
 namespace {
 
-std::atomic<bool> gStop{false};
-
-// list.txt, written as frames finish: a row is appended (and flushed) only once its frame's files
-// are on disk and every earlier frame's row is, so an interrupted run leaves a valid list of the
-// frames written so far, in frame order.
-class FrameList
-{
-public:
-    FrameList(const fs::path& path, bool append, int firstFrame)
-        : path_(path), out_(path, append ? std::ios::app : std::ios::trunc), next_(firstFrame)
-    {
-        if (!out_)
-            throw std::runtime_error("cannot write " + path.string() + ": choose a writable --output folder");
-    }
-    // Frame `frame`'s files are on disk: its row, and those of the finished frames after it, go out in order.
-    void done(int frame, const std::string& rgb, const std::string& depth)
-    {
-        std::lock_guard<std::mutex> lk(mu_);
-        waiting_[frame] = rgb + " " + depth + "\n";
-        for (auto it = waiting_.find(next_); it != waiting_.end(); it = waiting_.find(++next_))
-        {
-            out_ << it->second;
-            waiting_.erase(it);
-        }
-        out_.flush();
-        if (!out_)
-            throw std::runtime_error("cannot write " + path_.string() + " (disk full?)");
-    }
-
-private:
-    fs::path path_;
-    std::ofstream out_;
-    std::mutex mu_;
-    std::map<int, std::string> waiting_;  // finished frames whose predecessors are not yet all written
-    int next_;  // the next frame list.txt needs
-};
+using output::num;
+using output::poseAngles;
+using output::writeIntrinsics;
 
 // Everything that changes the frames except --count (a longer run starts with the same frames).
 std::string optionsKey(const GeneratorOptions& o)
@@ -416,18 +303,6 @@ std::string optionsKey(const GeneratorOptions& o)
       << " shadows=" << o.render.shadows << " shadow_size=" << o.render.shadowSize
       << " ssao=" << o.render.ssao << " assets=" << (o.allowMissingAssets ? "any" : "all");
     return s.str();
-}
-
-// The camera's size and intrinsics as members of the JSON object being written.
-void writeIntrinsics(tstdepth_samples::JsonWriter& js, const Intrinsics& K)
-{
-    using J = tstdepth_samples::JsonWriter;
-    js.value("width", K.width)
-        .value("height", K.height)
-        .value("fx", J::fixed(K.fx, 6))
-        .value("fy", J::fixed(K.fy, 6))
-        .value("cx", J::fixed(K.cx, 6))
-        .value("cy", J::fixed(K.cy, 6));
 }
 
 void writeInfo(const fs::path& dir, const GeneratorOptions& opt, const Intrinsics& K, int frames)
@@ -447,89 +322,6 @@ void writeInfo(const fs::path& dir, const GeneratorOptions& opt, const Intrinsic
         .value("options", optionsKey(opt))
         .end();
     std::ofstream(dir / "info.json", std::ios::binary) << js.str();
-}
-
-// Where an interrupted run stopped: the frames listed, and the scene and view of the last one.
-struct ResumePoint
-{
-    int frames = 0;  // rows in list.txt
-    int sceneIndex = 0;  // scene of the last listed frame
-    int lastView = -1;  // its view index
-    int sceneFirstFrame = 0;  // the frame count when that scene began
-};
-
-std::string readMetaString(const cv::FileStorage& fsr, const char* key)
-{
-    cv::FileNode n = fsr[key];
-    return n.isString() ? std::string(n) : std::string();
-}
-
-ResumePoint findResumePoint(const fs::path& dir, const GeneratorOptions& opt,
-                            std::map<std::string, std::string>& credits)
-{
-    ResumePoint rp;
-    const fs::path info = dir / "info.json";
-    if (!fs::exists(info))
-        return rp;  // nothing written yet: start afresh
-    {
-        cv::FileStorage fsr(info.string(), cv::FileStorage::READ | cv::FileStorage::FORMAT_JSON);
-        if (!fsr.isOpened())
-            throw std::runtime_error(info.string() +
-                                     " is not readable JSON: remove the folder or choose another --output");
-        const std::string was = readMetaString(fsr, "options");
-        if (was != optionsKey(opt))
-            throw std::runtime_error("--resume: " + dir.string() + " was made with other options (" +
-                                     (was.empty() ? "unknown" : was) + "), not " + optionsKey(opt) +
-                                     ": repeat the first run's options");
-    }
-    // Rows up to the last complete line (a kill -9 can leave a partial last line).
-    std::ifstream lf(dir / "list.txt", std::ios::binary);
-    std::string text((std::istreambuf_iterator<char>(lf)), std::istreambuf_iterator<char>());
-    text.resize(text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
-    std::vector<std::string> rows;
-    std::istringstream ss(text);
-    for (std::string line; std::getline(ss, line);)
-        if (!line.empty())
-            rows.push_back(line);
-    std::ofstream(dir / "list.txt", std::ios::binary | std::ios::trunc) << text;
-    rp.frames = int(rows.size());
-    std::string lastScene;
-    int lastSceneFrames = 0;
-    for (size_t i = 0; i < rows.size(); ++i)
-    {
-        const std::string rgb = rows[i].substr(0, rows[i].find(' '));
-        const std::string scene = rgb.substr(0, rgb.find('/'));
-        const std::string stem = rgb.substr(rgb.find("rgb_") + 4, 5);
-        cv::FileStorage meta((dir / scene / ("meta_" + stem + ".json")).string(),
-                             cv::FileStorage::READ | cv::FileStorage::FORMAT_JSON);
-        if (!meta.isOpened())
-            throw std::runtime_error("--resume: the metadata of listed frame " + rgb +
-                                     " is missing: the folder is damaged");
-        for (const char* key : {"credits", "asset_credits"})
-            for (const auto& n : meta[key])
-                if (n.isString())
-                    credits[std::string(n)] = std::string(n);
-        lastSceneFrames = scene == lastScene ? lastSceneFrames + 1 : 1;
-        lastScene = scene;
-        if (i + 1 == rows.size())
-        {
-            rp.sceneIndex = int(meta["scene_index"]);
-            rp.lastView = int(meta["view"]);
-        }
-    }
-    rp.sceneFirstFrame = rp.frames - lastSceneFrames;
-    return rp;
-}
-
-// Camera height, pitch and roll (degrees) of a pose from cameraPose().
-cv::Vec3d poseAngles(const Mat4& T)
-{
-    const Vec3 f(T(0, 2), T(1, 2), T(2, 2)), x(T(0, 0), T(1, 0), T(2, 0));
-    Vec3 h = f.cross(Vec3(0, 0, 1));
-    h /= std::max(1e-12, cv::norm(h));
-    const Vec3 y0 = f.cross(h);
-    return {T(2, 3), std::asin(std::clamp(f[2], -1.0, 1.0)) * 180 / CV_PI,
-            std::atan2(x.dot(y0), x.dot(h)) * 180 / CV_PI};
 }
 
 // The per-frame metadata (meta_*.json); fills `creditLines` with the attributions the frame needs.
@@ -673,13 +465,12 @@ std::string frameMetadata(const Scene& scene, Library& lib, const Intrinsics& K,
 
 }  // namespace
 
-void requestStop()
-{
-    gStop = true;
-}
-
 GeneratorStats runGenerator(const GeneratorOptions& opt)
 {
+    if (opt.world == "street")
+        return runStreetGenerator(opt);
+    if (opt.world != "indoor")
+        throw std::runtime_error("--world: unknown world '" + opt.world + "': choose indoor or street");
     if (opt.output.empty())
         throw std::runtime_error("--output=DIR is required");
     if (opt.count < 1)
@@ -714,25 +505,12 @@ GeneratorStats runGenerator(const GeneratorOptions& opt)
     const Intrinsics K = Intrinsics::nyu().scaled(opt.width, opt.height);
 
     const fs::path dir = fs::path(opt.output);
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir))
-        throw std::runtime_error("cannot create the output folder " + dir.string() + ": " + ec.message());
-    {
-        const fs::path probe = dir / ".tstdepth_synth_write_test";
-        if (!std::ofstream(probe))
-            throw std::runtime_error("the output folder " + dir.string() +
-                                     " is not writable: choose another --output");
-        fs::remove(probe, ec);
-    }
+    output::prepareOutputFolder(dir, opt.resume);
     std::mutex creditsMu;
     std::map<std::string, std::string> credits;  // key -> line
-    ResumePoint rp;
+    output::ResumePoint rp;
     if (opt.resume)
-        rp = findResumePoint(dir, opt, credits);
-    else if (fs::exists(dir / "list.txt") && fs::file_size(dir / "list.txt", ec) > 0)
-        throw std::runtime_error(dir.string() + " already holds frames (list.txt): pass --resume to continue "
-                                                "that run, or choose an empty --output");
+        rp = output::findResumePoint(dir, optionsKey(opt), credits);
     GeneratorStats st;
     st.frames = rp.frames;
     if (st.frames >= opt.count)
@@ -742,17 +520,17 @@ GeneratorStats runGenerator(const GeneratorOptions& opt)
         return st;
     }
     writeInfo(dir, opt, K, st.frames);
-    FrameList list(dir / "list.txt", rp.frames > 0, rp.frames);
+    output::FrameList list(dir / "list.txt", rp.frames > 0, rp.frames);
 
     Renderer R(K, opt.render);
     if (opt.progress)
         std::cerr << "tstdepth_synth: " << lib.items.size() << " furniture models, renderer "
                   << R.glRenderer() << "\n";
-    WorkQueue pool(std::max(1, opt.threads));
+    output::WorkQueue pool(std::max(1, opt.threads));
     const std::string ext = opt.jpeg ? ".jpg" : ".png";
     int sceneIdx = rp.sceneIndex, emptyScenes = 0, firstView = rp.lastView + 1,
         sceneFirstFrame = rp.frames > 0 ? rp.sceneFirstFrame : 0;
-    while (st.frames < opt.count && !gStop)
+    while (st.frames < opt.count && !output::stopRequested())
     {
         const uint64_t sceneSeed = hashCombine(opt.seed, uint64_t(sceneIdx));
         SceneOptions so;
@@ -771,7 +549,7 @@ GeneratorStats runGenerator(const GeneratorOptions& opt)
         // The number of views a scene gets depends on the frames made before it, so that a resumed
         // run walks the same views as an uninterrupted one.
         const int views = std::min(opt.viewsPerScene, opt.count - sceneFirstFrame);
-        for (int v = firstView; v < views && st.frames < opt.count && !gStop; ++v)
+        for (int v = firstView; v < views && st.frames < opt.count && !output::stopRequested(); ++v)
         {
             Rng vr(hashCombine(sceneSeed, 1000 + uint64_t(v)));
             RenderOutput out;

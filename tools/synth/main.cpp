@@ -20,6 +20,9 @@ static void usage()
            "                      [--no-blur] [--no-ssao] [--no-shadows] [--msaa=N] [--shadow-size=N]\n"
            "                      [--furniture-dir=DIR] [--resume] [--allow-missing-assets] [--hardware] "
            "[--quiet]\n"
+           "       tstdepth_synth --world=street --output=DIR [--count=N] [--seed=S] [--size=HxW] "
+           "[--track=NAME]\n"
+           "                      [--max-depth=M] [--lidar] [--torcs-dir=DIR] [--jpeg] [--noise=SIGMA] ...\n"
            "       tstdepth_synth --output=DIR --contact-sheet=OUT.png [--sheet-frames=N]\n"
            "Writes DIR/list.txt ('rgb_path depth_path' per line, relative to DIR), "
            "DIR/<scene>/rgb_*.png|jpg,\n"
@@ -36,7 +39,16 @@ static void usage()
            "(photos),\n"
            "ufoai-textures (photo textures), libegl-mesa0 libgl1-mesa-dri (headless OpenGL); "
            "--allow-missing-assets\n"
-           "renders without the optional ones.\n";
+           "renders without the optional ones.\n"
+           "--world=street: KITTI-like driving frames on the TORCS road tracks (package torcs-data) with "
+           "TORCS "
+           "cars and\n"
+           "HDRI skies: KITTI's camera scaled to --size (default 384x1280), 1.65 m above the road, depth "
+           "PNGs in "
+           "1/256 m\n"
+           "as KITTI's (0 = sky or beyond --max-depth, default 80 m); --lidar adds lidar_depth_*.png "
+           "(64-beam pattern)\n"
+           "and list_lidar.txt.\n";
 }
 
 int main(int argc, char** argv)
@@ -45,6 +57,7 @@ int main(int argc, char** argv)
     bool hardware = false;
     std::string sheetOut;
     int sheetFrames = 12;
+    bool sizeGiven = false;
     for (int i = 1; i < argc; ++i)
     {
         std::string a = argv[i];
@@ -80,7 +93,18 @@ int main(int argc, char** argv)
                 o.width = std::stoi(s.substr(x + 1), &end2);
                 if (end1 != x || end2 != s.size() - x - 1)
                     throw std::invalid_argument("size");
+                sizeGiven = true;
             }
+            else if ((v = val("--world")))
+                o.world = v;
+            else if ((v = val("--track")))
+                o.track = v;
+            else if ((v = val("--torcs-dir")))
+                o.torcsDir = v;
+            else if ((v = val("--max-depth")))
+                o.maxDepth = std::stod(v);
+            else if (a == "--lidar")
+                o.lidar = true;
             else if ((v = val("--threads")))
                 o.threads = std::max(1, std::stoi(v));
             else if ((v = val("--room")))
@@ -138,6 +162,16 @@ int main(int argc, char** argv)
             return 1;
         }
         return 0;
+    }
+    if (o.world != "indoor" && o.world != "street")
+    {
+        std::cerr << "tstdepth_synth: --world must be indoor or street (got " << o.world << ")\n";
+        return 2;
+    }
+    if (o.world == "street" && !sizeGiven)
+    {  // the paper's larger KITTI size
+        o.height = 384;
+        o.width = 1280;
     }
     if (o.output.empty())
     {

@@ -664,7 +664,27 @@ static Mat4 lightViewProj(const Vec3& pos, const Vec3& forward, double fovDeg, d
     return P * view;
 }
 
+// A sun's shadow "camera": orthographic over focus +- radius (metres), looking along -direction,
+// depth in [0, 1] over 300 m around the focus (keeps the shader's fixed depth bias at ~0.15 m).
+static Mat4 sunViewProj(const Vec3& direction, const Vec3& focus, double radius)
+{
+    const Vec3 toSun = direction / cv::norm(direction), z = -toSun;
+    const double back = 150, nearZ = 1, farZ = 300;
+    const Vec3 eye = focus + toSun * back;
+    Vec3 x = z.cross(std::abs(z[2]) > 0.9 ? Vec3(1, 0, 0) : Vec3(0, 0, 1));
+    x /= cv::norm(x);
+    const Vec3 y = z.cross(x);
+    const double s = 1.0 / radius, a = 1.0 / (farZ - nearZ), b = -nearZ / (farZ - nearZ);
+    return Mat4(s * x[0], s * x[1], s * x[2], -s * x.dot(eye), s * y[0], s * y[1], s * y[2], -s * y.dot(eye),
+                a * z[0], a * z[1], a * z[2], -a * z.dot(eye) + b, 0, 0, 0, 1);
+}
+
 void Renderer::setScene(const Scene& scene, Library* lib)
+{
+    setScene(scene, [lib](int i) { return lib ? lib->hdri(i) : cv::Mat(); });
+}
+
+void Renderer::setScene(const Scene& scene, const std::function<cv::Mat(int)>& hdriImage)
 {
     Impl& I = *impl_;
     I.makeCurrent();
@@ -696,9 +716,9 @@ void Renderer::setScene(const Scene& scene, Library* lib)
         I.keepAlive.swap(keep);
     }
     // HDRI for the window views.
-    if (lib && scene.hdri >= 0 && I.hdriLoaded != scene.hdri)
+    if (hdriImage && scene.hdri >= 0 && I.hdriLoaded != scene.hdri)
     {
-        cv::Mat h = lib->hdri(scene.hdri);
+        cv::Mat h = hdriImage(scene.hdri);
         if (!h.empty())
         {
             if (!I.hdriTex)
@@ -729,10 +749,15 @@ void Renderer::setScene(const Scene& scene, Library* lib)
         const Light& L = scene.lights[i];
         if (!L.shadow)
             continue;
-        Vec3 fwd = centre - L.position;
-        if (L.position[2] > scene.roomH - 0.6)
-            fwd = Vec3(0.001, 0.0007, -1);
-        I.lightVP[i] = lightViewProj(L.position, fwd, 125.0, 0.05, 20.0);
+        if (L.directional)
+            I.lightVP[i] = sunViewProj(L.position, scene.shadowFocus, scene.shadowRadius);
+        else
+        {
+            Vec3 fwd = centre - L.position;
+            if (L.position[2] > scene.roomH - 0.6)
+                fwd = Vec3(0.001, 0.0007, -1);
+            I.lightVP[i] = lightViewProj(L.position, fwd, 125.0, 0.05, 20.0);
+        }
         glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, I.shadowArr, 0, GLint(i));
         glDrawBuffer(GL_NONE);
         glClearDepth(1.0);

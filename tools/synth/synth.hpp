@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -235,6 +236,9 @@ struct Light
     cv::Vec3f color{1, 1, 1};
     float intensity = 10.f;  // W-ish; auto-exposure normalises
     bool shadow = true;
+    // A sun: far away (position = direction x distance), its shadow map orthographic over the
+    // scene's shadowFocus +- shadowRadius instead of a room-sized perspective one.
+    bool directional = false;
 };
 struct Scene
 {
@@ -257,6 +261,8 @@ struct Scene
     };
     std::vector<Space> spaces;
     std::vector<std::string> assetCredits;  // attribution lines of the photos / textures this scene uses
+    Vec3 shadowFocus{0, 0, 0};  // where a directional light's shadow map is centred (street views)
+    double shadowRadius = 60;  // and its half-width, metres
 };
 
 // Library: catalogs + lazily loaded meshes, textures and HDRIs (single-threaded use).
@@ -329,6 +335,8 @@ public:
     static bool available(std::string* why = nullptr);
     std::string glRenderer() const;
     void setScene(const Scene& scene, Library* lib);  // uploads meshes, builds shadow maps
+    // The same with the sky's HDRI (float RGB, equirectangular) from `hdriImage(scene.hdri)`.
+    void setScene(const Scene& scene, const std::function<cv::Mat(int)>& hdriImage);
     // Depth + instance pass only (cheap; used to accept/reject views).
     void renderGeometry(const Mat4& worldFromCamera, RenderOutput& out);
     // Full colour pass, after renderGeometry for the same pose.
@@ -362,6 +370,12 @@ struct GeneratorOptions
     bool resume = false;  // continue the run in `output` (same options) instead of refusing a used folder
     bool allowMissingAssets = false;  // render without the optional photo / texture / HDRI packages
     RenderSettings render;
+    // The street world (--world=street): TORCS tracks, KITTI's camera and depth encoding.
+    std::string world = "indoor";  // "indoor" or "street"
+    std::string torcsDir = "/usr/share/games/torcs";
+    std::string track;  // force one TORCS road track (its folder name); empty: all
+    double maxDepth = 80;  // street: depth beyond this is written as invalid (0), as KITTI's range
+    bool lidar = false;  // street: also a 64-beam LiDAR-like sparse depth per frame (list_lidar.txt)
 };
 struct GeneratorStats
 {
@@ -373,6 +387,8 @@ struct GeneratorStats
 // unwritable folder). Stops after the frame in progress once requestStop() is called (a signal
 // handler may call it); list.txt then lists every frame written, and `resume` continues.
 GeneratorStats runGenerator(const GeneratorOptions& opt);
+// The street world's loop (runGenerator calls it for world == "street").
+GeneratorStats runStreetGenerator(const GeneratorOptions& opt);
 void requestStop();
 
 // Contact sheet of the first frames of a generated folder: RGB | depth (turbo, 0-8 m) pairs.
