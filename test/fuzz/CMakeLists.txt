@@ -12,6 +12,17 @@ foreach(target fuzz_model_loading fuzz_layer_params fuzz_camera_file fuzz_npy_fi
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# tstdepth_synth's street-world readers (TORCS's AC3D models and SGI textures): only OpenCV's core.
+foreach(target fuzz_ac3d_model fuzz_sgi_image)
+  string(REPLACE "fuzz_" "" _reader ${target})
+  string(REPLACE "_model" "_reader" _reader ${_reader})
+  add_executable(${target} ${target}.cpp ${PROJECT_SOURCE_DIR}/tools/synth/${_reader}.cpp)
+  target_link_libraries(${target} PRIVATE opencv_core)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tools/synth ${OpenCV_INCLUDE_DIRS})
+  target_compile_features(${target} PRIVATE cxx_std_17)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
 # NYU's labeled .mat needs OpenCV's hdf module, as the reader does.
 if(OpenCV_hdf_FOUND)
   add_executable(fuzz_nyu_mat fuzz_nyu_mat.cpp)

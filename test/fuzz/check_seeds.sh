@@ -19,7 +19,7 @@ for seed in "$repo"/test/fuzz/corpus/layer_params/*; do
     echo "FAIL $(basename "$seed"): ${trace:-no trace}"; bad=1
   fi
 done
-for t in camera_file npy_file kitti_files dataset_list nyu_raw_pgm nyu_mat; do
+for t in camera_file npy_file kitti_files dataset_list nyu_raw_pgm nyu_mat ac3d_model sgi_image; do
   [ -x "$build/bin/fuzz_$t" ] || { echo "skip $t (not built: no OpenCV hdf module)"; continue; }
   for seed in "$repo"/test/fuzz/corpus/$t/*; do
     trace=$(TSTDEPTH_FUZZ_TRACE=1 ASAN_OPTIONS=detect_leaks=0 "$build/bin/fuzz_$t" "$seed" 2>&1 |

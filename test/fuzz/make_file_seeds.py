@@ -11,7 +11,7 @@ import os
 import numpy as np
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-CORPUS = os.path.join(REPO, "fuzz", "corpus")
+CORPUS = os.path.join(REPO, "test", "fuzz", "corpus")
 
 
 def read(rel):
@@ -60,10 +60,39 @@ def nyu_mat_seeds():   # fuzz_nyu_mat's encoding: flags, then per dataset rank-2
     write("nyu_mat", "split_second_frame", bytes([7]) + images + depths + bytes([2]) + b"2 ")
 
 
+def ac3d_seeds():    # tstdepth_synth's street world: a TORCS-like .acc (normals, strip, 2 textures) and a plain .ac
+    write("ac3d_model", "torcs_strip.acc",
+          b'AC3Db\nMATERIAL "" rgb 0.4 0.4 0.4 amb 0.8 0.8 0.8 emis 0 0 0 spec 0.5 0.5 0.5 shi 50 trans 0\n'
+          b'OBJECT world\nkids 2\nOBJECT group\nname "TKMN0_g"\nkids 1\nOBJECT poly\nname "TKMN0"\n'
+          b'texture "road.rgb" base\ntexture empty_texture_no_mapping skids\nnumvert 4\n'
+          b'0 1.6 0 0 1 0\n0 1.6 10 0 1 0\n5 1.6 0 0 1 0\n5 1.6 10 0 1 0\nnumsurf 1\nSURF 0x34\nmat 0\n'
+          b'refs 4\n0 0 1 0 1\n1 0 0 0 0\n2 1 1 1 1\n3 1 0 1 0\nkids 0\n')
+    write("ac3d_model", "loc_rot_polygon.ac",
+          b'AC3Db\nMATERIAL "red" rgb 1 0 0 amb 0.2 0.2 0.2 emis 0 0 0 spec 0 0 0 shi 10 trans 0\n'
+          b'OBJECT world\nkids 1\nOBJECT poly\nname "box"\ndata 3\nabc\ntexrep 2 2\ntexoff 0.5 0\n'
+          b'rot 0 -1 0 1 0 0 0 0 1\nloc 1 2 3\ncrease 30\nnumvert 3\n0 0 0\n1 0 0\n0 1 0\nnumsurf 2\n'
+          b'SURF 0x20\nmat 0\nrefs 3\n0 0 0\n1 1 0\n2 0 1\nSURF 0x02\nmat 0\nrefs 2\n0 0 0\n1 1 0\nkids 0\n')
+
+
+def sgi_seeds():     # 8-bit SGI images, verbatim RGB and run-length grey + alpha
+    def header(storage, xs, ys, zs):
+        h = bytearray(512)
+        h[0:4] = bytes([0x01, 0xda, storage, 1])
+        h[4:12] = (3).to_bytes(2, "big") + xs.to_bytes(2, "big") + ys.to_bytes(2, "big") + zs.to_bytes(2, "big")
+        return bytes(h)
+    write("sgi_image", "verbatim_rgb_3x2.rgb", header(0, 3, 2, 3) + bytes(range(18)))
+    rows = [bytes([0x03, 7, 0x00]), bytes([0x83, 0, 128, 255, 0x00])]   # grey run, alpha literal
+    offset = 512 + 16
+    table = offset.to_bytes(4, "big") + (offset + 3).to_bytes(4, "big") + (3).to_bytes(4, "big") + (5).to_bytes(4, "big")
+    write("sgi_image", "rle_grey_alpha_3x1.rgba", header(1, 3, 1, 2) + table + b"".join(rows))
+
+
 if __name__ == "__main__":
     npy_seeds()
     kitti_seeds()
     list_seeds()
     pgm_seeds()
     nyu_mat_seeds()
+    ac3d_seeds()
+    sgi_seeds()
     print("wrote the file-reader seeds under", CORPUS)

@@ -9,7 +9,8 @@
 set -euo pipefail
 build=$1; seconds=$2; shift 2
 targets=("$@"); [ ${#targets[@]} -gt 0 ] ||
-  targets=(model_loading layer_params camera_file npy_file kitti_files dataset_list nyu_raw_pgm nyu_mat)
+  targets=(model_loading layer_params camera_file npy_file kitti_files dataset_list nyu_raw_pgm nyu_mat ac3d_model
+           sgi_image)
 repo=$(cd "$(dirname "$0")/../.." && pwd)
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$repo/test/fuzz/lsan.supp}

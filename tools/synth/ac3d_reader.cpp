@@ -214,19 +214,16 @@ private:
                      k == "folded")
             {}
             else if (k == "numvert")
-            {
+            {  // grown as lines arrive: a count in a short file must not allocate what it claims
                 const long n = count(1, kMaxCount);
-                localVerts.resize(size_t(n));
+                localVerts.clear();
                 localNormals.clear();
                 for (long v = 0; v < n; ++v)
                 {
                     needLine("a vertex list");
-                    localVerts[size_t(v)] = vec3(0);
-                    if (tokens_.size() >= 6)
-                    {  // .acc: the vertex normal follows
-                        localNormals.resize(size_t(n));
-                        localNormals[size_t(v)] = vec3(3);
-                    }
+                    localVerts.push_back(vec3(0));
+                    if (tokens_.size() >= 6)  // .acc: the vertex normal follows
+                        localNormals.push_back(vec3(3));
                 }
                 if (!localNormals.empty() && localNormals.size() != localVerts.size())
                     fail("only some vertices carry normals");
@@ -234,7 +231,6 @@ private:
             else if (k == "numsurf")
             {
                 const long n = count(1, kMaxCount);
-                obj.surfaces.reserve(size_t(n));
                 for (long s = 0; s < n; ++s)
                     obj.surfaces.push_back(parseSurface(long(localVerts.size())));
             }
@@ -308,8 +304,6 @@ private:
             else if (tokens_[0] == "refs")
             {
                 const long n = count(1, kMaxCount);
-                s.refs.resize(size_t(n));
-                s.uv.resize(size_t(n));
                 for (long r = 0; r < n; ++r)
                 {
                     needLine("a reference list");
@@ -317,9 +311,9 @@ private:
                     if (idx >= vertexCount)
                         fail("reference to vertex " + std::to_string(idx) + " of " +
                              std::to_string(vertexCount));
-                    s.refs[size_t(r)] = int(idx);
-                    s.uv[size_t(r)] =
-                        tokens_.size() >= 3 ? cv::Vec2f(float(number(1)), float(number(2))) : cv::Vec2f(0, 0);
+                    s.refs.push_back(int(idx));
+                    s.uv.push_back(tokens_.size() >= 3 ? cv::Vec2f(float(number(1)), float(number(2)))
+                                                       : cv::Vec2f(0, 0));
                 }
                 return s;
             }

@@ -249,6 +249,16 @@ bool acceptView(const RenderOutput& o, const Scene& s, int objectsInScene)
 
 cv::Mat contactSheet(const std::string& dir, int maxFrames, int pairsPerRow)
 {
+    // Indoor frames: millimetres, coloured over 0-8 m, 320x240 tiles; street frames (info.json's
+    // depth_unit "1/256 m"): KITTI's code, 0-80 m, tiles 320 wide at the frames' aspect.
+    bool kitti = false;
+    {
+        cv::FileStorage info((fs::path(dir) / "info.json").string(),
+                             cv::FileStorage::READ | cv::FileStorage::FORMAT_JSON);
+        kitti =
+            info.isOpened() && info["depth_unit"].isString() && std::string(info["depth_unit"]) == "1/256 m";
+    }
+    const double codePerColour = kitti ? 80.0 * 256 / 255 : 8000.0 / 255;
     std::ifstream lf(fs::path(dir) / "list.txt");
     std::string a, b;
     std::vector<cv::Mat> tiles;
@@ -259,10 +269,10 @@ cv::Mat contactSheet(const std::string& dir, int maxFrames, int pairsPerRow)
         if (rgb.empty() || d.empty())
             continue;
         cv::Mat d8, dc;
-        d.convertTo(d8, CV_8U, 255.0 / 8000.0);  // 0-8 m
+        d.convertTo(d8, CV_8U, 1.0 / codePerColour);
         cv::applyColorMap(d8, dc, cv::COLORMAP_TURBO);
         dc.setTo(cv::Scalar(0, 0, 0), d == 0);
-        cv::Size ts(320, 240);
+        const cv::Size ts(320, kitti ? std::max(1, int(std::lround(320.0 * rgb.rows / rgb.cols))) : 240);
         cv::resize(rgb, rgb, ts, 0, 0, cv::INTER_AREA);
         cv::resize(dc, dc, ts, 0, 0, cv::INTER_NEAREST);
         cv::Mat pair;

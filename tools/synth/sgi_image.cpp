@@ -16,6 +16,7 @@ namespace {
 
 constexpr size_t kHeaderBytes = 512;
 constexpr int kMaxSide = 16384;
+constexpr size_t kMaxPixels = size_t(1) << 24;  // per channel: 4096 x 4096
 
 uint32_t be16(const uint8_t* p)
 {
@@ -91,17 +92,23 @@ cv::Mat decodeSgiImage(const std::vector<uint8_t>& bytes, const std::string& sou
     if (xsize < 1 || ysize < 1 || xsize > kMaxSide || ysize > kMaxSide)
         fail(source, "size " + std::to_string(xsize) + "x" + std::to_string(ysize) + " outside 1.." +
                          std::to_string(kMaxSide));
+    if (size_t(xsize) * size_t(ysize) > kMaxPixels)
+        fail(source,
+             "size " + std::to_string(xsize) + "x" + std::to_string(ysize) + " over the 16 M pixel limit");
     if (zsize < 1 || zsize > 4)
         fail(source, std::to_string(zsize) + " channels (expected 1-4)");
+    // The data must be there before anything the header claims is allocated.
+    const size_t rows = size_t(ysize) * zsize;
+    if (storage == 0 && bytes.size() < kHeaderBytes + size_t(xsize) * rows)
+        fail(source, "truncated: " + std::to_string(bytes.size()) + " bytes, the pixels need " +
+                         std::to_string(kHeaderBytes + size_t(xsize) * rows));
+    if (storage == 1 && bytes.size() < kHeaderBytes + 8 * rows)
+        fail(source, "truncated inside the run-length offset tables");
 
     // planes[z] holds channel z, bottom row first.
     std::vector<std::vector<uint8_t>> planes(size_t(zsize), std::vector<uint8_t>(size_t(xsize) * ysize));
     if (storage == 0)
     {
-        const size_t need = kHeaderBytes + size_t(xsize) * ysize * zsize;
-        if (bytes.size() < need)
-            fail(source, "truncated: " + std::to_string(bytes.size()) + " bytes, the pixels need " +
-                             std::to_string(need));
         for (int z = 0; z < zsize; ++z)
             std::copy(bytes.begin() + long(kHeaderBytes + size_t(z) * xsize * ysize),
                       bytes.begin() + long(kHeaderBytes + size_t(z + 1) * xsize * ysize),
@@ -109,9 +116,6 @@ cv::Mat decodeSgiImage(const std::vector<uint8_t>& bytes, const std::string& sou
     }
     else
     {
-        const size_t rows = size_t(ysize) * zsize;
-        if (bytes.size() < kHeaderBytes + 8 * rows)
-            fail(source, "truncated inside the run-length offset tables");
         const uint8_t* starts = bytes.data() + kHeaderBytes;
         const uint8_t* lengths = starts + 4 * rows;
         std::vector<uint8_t> row(static_cast<size_t>(xsize));

@@ -391,7 +391,8 @@ GeneratorStats runGenerator(const GeneratorOptions& opt);
 GeneratorStats runStreetGenerator(const GeneratorOptions& opt);
 void requestStop();
 
-// Contact sheet of the first frames of a generated folder: RGB | depth (turbo, 0-8 m) pairs.
+// Contact sheet of the first frames of a generated folder: RGB | depth (turbo, 0-8 m indoors, 0-80 m
+// for street frames) pairs, 320 pixels wide each.
 cv::Mat contactSheet(const std::string& dir, int maxFrames = 12, int pairsPerRow = 2);
 
 // Post-processing: linear HDR -> 8-bit sRGB BGR (auto-exposure, filmic curve, colour cast, noise).

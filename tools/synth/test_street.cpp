@@ -180,6 +180,7 @@ TEST(Ac3dReader, DamagedFilesNameTheLineAndTheProblem)
     expectThrowsWith(parse(head + "numvert -1\n"), "expected a whole number");
     expectThrowsWith(parse(head + "numvert 99999999999\n"), "expected a whole number");
     expectThrowsWith(parse(head + "numvert 1\n0 0 nan\n"), "is not a finite number");
+    expectThrowsWith(parse(head + "numvert 2\n0 0 0 0 1 0\n1 0 0\n"), "only some vertices carry normals");
     expectThrowsWith(parse(head + "numvert 1\n0 0 0\nnumsurf 1\nSURF 0x10\nmat 0\nrefs 1\n5 0 0\n"),
                      "reference to vertex 5 of 1");
     expectThrowsWith(parse(head + "numvert 1\n0 0 0\nnumsurf 1\nSURF 0x10\nmat 3\n"),
@@ -237,6 +238,7 @@ TEST(SgiImage, DamagedFilesAreRefusedWithTheReason)
     expectThrowsWith(decode(h), "only 8-bit");
     expectThrowsWith(decode(sgiHeader(0, 0, 2, 3)), "outside 1..16384");
     expectThrowsWith(decode(sgiHeader(0, 2, 2, 5)), "5 channels");
+    expectThrowsWith(decode(sgiHeader(1, 8192, 8192, 1)), "over the 16 M pixel limit");
     expectThrowsWith(decode(sgiHeader(2, 2, 2, 3)), "unknown storage 2");
     expectThrowsWith(decode(sgiHeader(0, 2, 2, 3)), "truncated");
     expectThrowsWith(decode(sgiHeader(1, 2, 2, 3)), "truncated inside the run-length offset tables");
@@ -485,6 +487,9 @@ TEST(StreetEndToEnd, KittiLikeFramesDeterministicWithRoadDepthAndLidar)
     for (std::string x, y; ll >> x >> y; ++lidarRows)
         EXPECT_NE(y.find("lidar_depth_"), std::string::npos);
     EXPECT_EQ(lidarRows, 3);
+    // The contact sheet keeps the frames' aspect: 2 pairs of 320x96 tiles per row, 2 rows for 3 frames.
+    const cv::Mat sheet = contactSheet(a.string(), 12, 2);
+    EXPECT_EQ(sheet.size(), cv::Size(4 * 320, 2 * 96));
     // The same seed writes the same bytes.
     for (auto& e : fs::recursive_directory_iterator(a))
         if (e.is_regular_file())
