@@ -9,25 +9,33 @@
 # (tstdepth_synth --resume); one SIGTERM to this script's process group stops it cleanly.
 #   bash scripts/render_synth_v2.sh [BUILD_DIR=build] [OUT=data/synth_v2]
 # Environment: SEEDS ("101 102 103 104"), COUNT (3000), VAL_COUNT (300), THREADS (2), BACKGROUND
-# (below).
+# (below), WORLD (indoor; street: the KITTI-like street world at 384x1280 with its LiDAR-like depth
+# too, into OUT=data/street_v1 by default, training seeds 201.., validation 910001, test 910002;
+# doc/synthetic_street.md).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 # BACKGROUND=1: yield the CPU to everything else. nice alone does not, against other sessions:
 # the kernel shares the CPU between session groups first (autogroup; doc/training.md §10).
 if [ -n "${BACKGROUND:-}" ] && [ -w /proc/self/autogroup ]; then echo 19 > /proc/self/autogroup; fi
 build=$(cd "${1:-$repo/build}" && pwd)
-out=${2:-$repo/data/synth_v2}
-seeds=${SEEDS:-101 102 103 104}
+world=${WORLD:-indoor}
+case $world in
+  indoor) out=${2:-$repo/data/synth_v2}; seeds=${SEEDS:-101 102 103 104}; val_seed=900001; test_seed=900002
+          world_args=() ;;
+  street) out=${2:-$repo/data/street_v1}; seeds=${SEEDS:-201 202 203 204}; val_seed=910001; test_seed=910002
+          world_args=(--world=street --size=384x1280 --lidar) ;;
+  *) echo "render_synth_v2: WORLD must be indoor or street, not '$world'" >&2; exit 2 ;;
+esac
 count=${COUNT:-3000}
 val_count=${VAL_COUNT:-300}
 threads=${THREADS:-2}
 synth=$build/bin/tstdepth_synth
 mkdir -p "$out"
 render() {  # render FOLDER SEED COUNT
-  "$synth" --output="$out/$1" --seed="$2" --count="$3" --jpeg --threads="$threads" --resume --quiet
+  "$synth" "${world_args[@]}" --output="$out/$1" --seed="$2" --count="$3" --jpeg --threads="$threads" --resume --quiet
 }
-render val 900001 "$val_count"
-render test 900002 "$val_count"
+render val "$val_seed" "$val_count"
+render test "$test_seed" "$val_count"
 for s in $seeds; do render "train$s" "$s" "$count"; done
 : > "$out/train.txt.tmp"
 for s in $seeds; do sed "s#^\([^ ]*\) \([^ ]*\)#train$s/\1 train$s/\2#" "$out/train$s/list.txt" >> "$out/train.txt.tmp"; done
