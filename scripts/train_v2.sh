@@ -9,7 +9,10 @@
 # (not to its process group: that also kills the data loader worker, and the run ends in an error).
 #   bash scripts/train_v2.sh VARIANT(TST|TST-S) TRAIN_LIST [OUT=runs/<variant>_v2]
 # Environment: EPOCHS (8), LR (1e-4), VAL (data/synth_v2/val/list.txt), INIT (models/<variant>.pt),
-# BACKGROUND (below).
+# BACKGROUND (below), WORLD (indoor; street: the KITTI-like street frames of
+# `WORLD=street scripts/render_synth_v2.sh`, read as KITTI (1/256 m, 80 m range): whole frames at
+# 192x640 and 352x704 crops of 384x1280 frames, half each, validation at both sizes with the Garg
+# crop; OUT=runs/<variant>_street, VAL=data/street_v1/val/list.txt by default).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 # BACKGROUND=1: yield the CPU to everything else. nice alone does not, against other sessions:
@@ -17,12 +20,18 @@ repo=$(cd "$(dirname "$0")/.." && pwd)
 if [ -n "${BACKGROUND:-}" ] && [ -w /proc/self/autogroup ]; then echo 19 > /proc/self/autogroup; fi
 variant=$1; list=$2
 name=$(echo "$variant" | tr 'A-Z' 'a-z')
-out=${3:-$repo/runs/${name}_v2}
-val=${VAL:-$repo/data/synth_v2/val/list.txt}
-exec /usr/bin/python3 "$repo/tools/train.py" --dataset synth --variant "$variant" \
+case ${WORLD:-indoor} in
+  indoor) out=${3:-$repo/runs/${name}_v2}; val=${VAL:-$repo/data/synth_v2/val/list.txt}
+          world_args=(--dataset synth --scales 240x320:224x288,480x640:384x512 --val-size 240x320,480x640
+                      --export-size 480x640) ;;
+  street) out=${3:-$repo/runs/${name}_street}; val=${VAL:-$repo/data/street_v1/val/list.txt}
+          world_args=(--dataset kitti --resize none --scales 192x640:192x640,384x1280:352x704
+                      --val-size 192x640,384x1280 --eval-protocol kitti_garg --export-size 384x1280) ;;
+  *) echo "train_v2: WORLD must be indoor or street, not '$WORLD'" >&2; exit 2 ;;
+esac
+exec /usr/bin/python3 "$repo/tools/train.py" "${world_args[@]}" --variant "$variant" \
   --train-list "$list" --data-root "$(dirname "$list")" --val-list "$val" --val-data-root "$(dirname "$val")" \
-  --scales 240x320:224x288,480x640:384x512 --scale-weights 0.5,0.5 --val-size 240x320,480x640 \
-  --sim2real-augment --batch-size 8 --workers 1 --threads 2 \
+  --scale-weights 0.5,0.5 --sim2real-augment --batch-size 8 --workers 1 --threads 2 \
   --epochs "${EPOCHS:-8}" --constant-epochs 0 --t0 "${EPOCHS:-8}" --lr "${LR:-1e-4}" --min-lr 1e-6 \
-  --channels-last --keep-every 1 --init-weights "${INIT:-$repo/models/$name.pt}" --export-size 480x640 \
+  --channels-last --keep-every 1 --init-weights "${INIT:-$repo/models/$name.pt}" \
   --resume auto --no-progress --output "$out"

@@ -22,11 +22,13 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import torch  # noqa: E402
 
-from tstdepth.export import NYU_FOCAL_PER_SIZE, build_model, export_model, op_histogram  # noqa: E402
+from tstdepth.export import KITTI_FOCAL_PER_SIZE, NYU_FOCAL_PER_SIZE, build_model, export_model, op_histogram  # noqa: E402
 from tstdepth.model import TRAIN_SIZE  # noqa: E402
 
 
 def parse_focal(s):
+    if s.lower() in ("nyu", "kitti"):
+        return NYU_FOCAL_PER_SIZE if s.lower() == "nyu" else KITTI_FOCAL_PER_SIZE
     try:
         fx, fy = (float(v) for v in s.split(","))
     except ValueError:
@@ -64,7 +66,8 @@ def main(argv=None):
     ap.add_argument("--opset", type=int, default=11, choices=[11, 13])
     ap.add_argument("--camera-focal", type=parse_focal, default=NYU_FOCAL_PER_SIZE, metavar="FXW,FYH",
                     help="the training camera's fx / width and fy / height, recorded for DepthEstimator's "
-                         "intrinsics mapping (default: NYU Depth V2's Kinect, %.4f,%.4f)" % NYU_FOCAL_PER_SIZE)
+                         "intrinsics mapping, or nyu / kitti (default: NYU Depth V2's Kinect, %.4f,%.4f; "
+                         "kitti: KITTI's P2, %.4f,%.4f, the street models')" % (NYU_FOCAL_PER_SIZE + KITTI_FOCAL_PER_SIZE))
     ap.add_argument("--fused-ops", dest="fused", action="store_true", default=True,
                     help="dnn form: fused InvertedResidual / SelectiveFeatureFusion / DepthHead ops (default)")
     ap.add_argument("--no-fused-ops", dest="fused", action="store_false",

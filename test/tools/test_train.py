@@ -517,7 +517,25 @@ class TestTraining(unittest.TestCase):
         meta = {p.key: p.value for p in onnx.load(os.path.join(out, "tst-s.onnx")).metadata_props}
         self.assertEqual((meta["tstdepth.variant"], meta["tstdepth.form"]), ("TST-S", "dnn"))
         self.assertEqual((meta["tstdepth.input_size"], meta["tstdepth.fused_ops"]), ("32x32", "1"))   # the val size
+        # synthetic indoor frames: NYU's Kinect (fx 518.8579 at 640 wide, fy 519.4696 at 480 high)
+        self.assertAlmostEqual(float(meta["tstdepth.focal_x_per_width"]), 518.8579 / 640, places=7)
+        self.assertAlmostEqual(float(meta["tstdepth.focal_y_per_height"]), 519.4696 / 480, places=7)
         self.assertEqual(cv2.imread(os.path.join(out, "curves.png")).shape[2], 3)
+
+    def test_kitti_runs_export_kittis_camera_and_range(self):
+        # --dataset kitti (KITTI, or the synthetic street frames, which use KITTI's camera): the model
+        # records P2's focal lengths (721.5377 px at 1242x375) and the 80 m range
+        import onnx
+        out = os.path.join(self.tmp, "kitti_export")
+        t = Trainer(tiny_args(self.tmp, self.train_list, None, ["--dataset", "kitti", "--resize", "none",
+                                                                "--variant", "TST-S", "--export-size", "64x64",
+                                                                "--output", out]), log=lambda *a: None)
+        t.export()
+        for f in ("tst-s.onnx", "tst-s_standard_64x64.onnx"):
+            meta = {p.key: p.value for p in onnx.load(os.path.join(out, f)).metadata_props}
+            self.assertAlmostEqual(float(meta["tstdepth.focal_x_per_width"]), 721.5377 / 1242, places=7, msg=f)
+            self.assertAlmostEqual(float(meta["tstdepth.focal_y_per_height"]), 721.5377 / 375, places=7, msg=f)
+            self.assertEqual(float(meta["tstdepth.max_depth"]), 80.0)
 
     def test_one_sigterm_stops_with_a_checkpoint(self):
         # A single SIGTERM to the main process (what a scheduler sends) must finish the step, write

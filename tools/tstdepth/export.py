@@ -88,6 +88,9 @@ def constants_to_initializers(m):
 # Depth V2's Kinect (fx 518.8579, fy 519.4696 at 640x480), the camera of the synthetic indoor data.
 # The C++ estimator reads them to map another camera's images to the model's field of view.
 NYU_FOCAL_PER_SIZE = (518.8579 / 640.0, 519.4696 / 480.0)
+# KITTI's left colour camera (P2 of the 2011-09-26 recordings: fx = fy = 721.5377 at 1242x375), the
+# camera of the synthetic street data (tstdepth_synth --world=street).
+KITTI_FOCAL_PER_SIZE = (721.5377 / 1242.0, 721.5377 / 375.0)
 
 
 def set_metadata(m, model, form, input_size=TRAIN_SIZE, fused=False, focal_per_size=NYU_FOCAL_PER_SIZE):

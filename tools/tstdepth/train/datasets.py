@@ -17,17 +17,19 @@ import torch
 # metres = stored value / DEPTH_SCALES[encoding]
 DEPTH_SCALES = {"mm": 1000.0, "kitti": 256.0}
 
-# Per-dataset defaults (see doc/training.md). crop/resize/train_size are HxW or None.
+# Per-dataset defaults (see doc/training.md). crop/resize/train_size are HxW or None; camera: whose
+# focal lengths the exported model records (tstdepth.focal_x_per_width / _y_per_height).
 PRESETS = {
     # tstdepth_synth output: 480x640 NYU-like frames, dense millimetre depth
     "synth": dict(depth_encoding="mm", max_depth=10.0, crop=(448, 576), resize=None, train_size=None,
-                  eval_protocol="range"),
+                  eval_protocol="range", camera="nyu"),
     # NYU Depth V2, BTS / GLPDepth sync layout (480x640, millimetres)
     "nyu": dict(depth_encoding="mm", max_depth=10.0, crop=(448, 576), resize=None, train_size=None,
-                eval_protocol="nyu"),
-    # KITTI Eigen split, BTS layout (depth PNG / 256): resized to 384x1280 as in the paper
+                eval_protocol="nyu", camera="nyu"),
+    # KITTI Eigen split, BTS layout (depth PNG / 256): resized to 384x1280 as in the paper; also the
+    # synthetic street frames (tstdepth_synth --world=street), which use KITTI's camera
     "kitti": dict(depth_encoding="kitti", max_depth=80.0, crop=None, resize=(384, 1280), train_size=None,
-                  eval_protocol="kitti_eigen"),
+                  eval_protocol="kitti_eigen", camera="kitti"),
 }
 
 

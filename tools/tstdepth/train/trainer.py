@@ -380,8 +380,10 @@ class Trainer:
         """model.pt (plain state_dict) + both ONNX forms; main rank only. Returns the paths."""
         if not self.dist.main:
             return []
-        from ..export import export_model
+        from ..export import KITTI_FOCAL_PER_SIZE, NYU_FOCAL_PER_SIZE, export_model
+        from .datasets import PRESETS
         c = self.cfg
+        focal = KITTI_FOCAL_PER_SIZE if PRESETS[c.dataset]["camera"] == "kitti" else NYU_FOCAL_PER_SIZE
         name = c.export_name or c.variant.lower()
         m = copy.deepcopy(self.model).cpu().eval().to(memory_format=torch.contiguous_format)
         paths = [os.path.join(self.out, name + ".pt")]
@@ -392,9 +394,9 @@ class Trainer:
         # model was validated at: the network ties depth to the apparent size of things
         default = parse_hw(c.val_size) or parse_hw(c.train_size) or size
         dnn_path = os.path.join(self.out, name + ".onnx")
-        export_model(m, dnn_path, "dnn", size=size, train_size=default, fused=True)
+        export_model(m, dnn_path, "dnn", size=size, train_size=default, fused=True, focal_per_size=focal)
         std_path = os.path.join(self.out, "%s_standard_%dx%d.onnx" % (name, size[0], size[1]))
-        export_model(m, std_path, "standard", size=size, train_size=size)
+        export_model(m, std_path, "standard", size=size, train_size=size, focal_per_size=focal)
         paths += [dnn_path, std_path]
         self.log("exported " + ", ".join(paths))
         return paths
