@@ -67,12 +67,57 @@ TEST(Kernels_Int8Quantize, packs_activations_four_rows_per_column)
     for (int k = 0; k < 5; k++)
         for (int n = 0; n < 3; n++)
             X[k * 3 + n] = (float)(10 * k + n);  // scale 1: the code is the value + 128
-    std::vector<uint8_t> packed(2 * 3 * 4, 0);
-    kn::packActivationsU8(X.data(), 3, 5, 3, 1.f, packed.data());
-    for (int k = 0; k < 8; k++)
-        for (int n = 0; n < 3; n++)
-            EXPECT_EQ(packed[((k / 4) * 3 + n) * 4 + k % 4], k < 5 ? 128 + 10 * k + n : 128)
-                << "k " << k << ", n " << n;
+    for (auto pack : {kn::packActivationsU8Reference, kn::packActivationsU8})  // the second: AVX-512 if VNNI
+    {
+        std::vector<uint8_t> packed(2 * 3 * 4, 0);
+        pack(X.data(), 3, 5, 3, 1.f, packed.data());
+        for (int k = 0; k < 8; k++)
+            for (int n = 0; n < 3; n++)
+                EXPECT_EQ(packed[((k / 4) * 3 + n) * 4 + k % 4], k < 5 ? 128 + 10 * k + n : 128)
+                    << "k " << k << ", n " << n;
+    }
+}
+
+// The AVX-512 packing reproduces the reference byte for byte: rounding ties to even, clamping,
+// NaN and infinities, column tails of 1-15, K not a multiple of 4, a row stride above the
+// columns; and writes nothing past the packed block.
+TEST(Kernels_Int8Quantize, vectorised_packing_equals_the_reference)
+{
+    if (!kn::useVnniKernels())
+        GTEST_SKIP() << "no AVX512-VNNI kernels here";
+    cv::RNG rng(7);
+    const float special[] = {0.5f,
+                             1.5f,
+                             2.5f,
+                             -0.5f,
+                             -1.5f,
+                             126.5f,
+                             127.5f,
+                             -127.5f,
+                             1e9f,
+                             -1e9f,
+                             std::numeric_limits<float>::infinity(),
+                             -std::numeric_limits<float>::infinity(),
+                             std::numeric_limits<float>::quiet_NaN(),
+                             0.f,
+                             -0.f};
+    for (int K : {1, 3, 4, 5, 17})
+        for (int columns : {1, 15, 16, 17, 40})
+        {
+            const size_t ldx = (size_t)columns + 3;
+            std::vector<float> X((size_t)K * ldx);
+            for (size_t i = 0; i < X.size(); i++)
+                X[i] = rng.uniform(0, 4) == 0
+                           ? special[rng.uniform(0, (int)(sizeof(special) / sizeof(float)))]
+                           : (float)rng.uniform(-200.0, 200.0);
+            const size_t bytes = (size_t)((K + 3) / 4) * columns * 4;
+            std::vector<uint8_t> ref(bytes + 64, 0xAB), vec(bytes + 64, 0xAB);
+            kn::packActivationsU8Reference(X.data(), ldx, K, columns, 1.f, ref.data());
+            kn::packActivationsU8Vnni(X.data(), ldx, K, columns, 1.f, vec.data());
+            ASSERT_EQ(ref, vec) << "K " << K << ", columns " << columns;
+            for (size_t i = bytes; i < vec.size(); i++)
+                ASSERT_EQ(vec[i], 0xAB) << "wrote past the block at byte " << i;
+        }
 }
 
 // rows, K, columns, activation

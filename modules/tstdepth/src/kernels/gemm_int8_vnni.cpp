@@ -95,6 +95,46 @@ const BlockFn kBlock[kRows + 1] = {nullptr, block<1>, block<2>, block<3>, block<
 
 }  // namespace
 
+namespace {
+
+// 16 codes of one row: clamp to +-127 in float (infinities and values past int32 would convert to
+// INT_MIN), round to nearest even (the default MXCSR mode, as std::nearbyint) and add 128. max_ps
+// returns its second operand for a NaN: -127, as in quantizeActivationU8.
+inline __m512i codes16(const float* x, __mmask16 lanes, __m512 invScale)
+{
+    const __m512 v = _mm512_mul_ps(_mm512_maskz_loadu_ps(lanes, x), invScale);
+    const __m512 c = _mm512_min_ps(_mm512_max_ps(v, _mm512_set1_ps(-127.f)), _mm512_set1_ps(127.f));
+    return _mm512_add_epi32(_mm512_cvtps_epi32(c), _mm512_set1_epi32(128));
+}
+
+}  // namespace
+
+void packActivationsU8Vnni(const float* X, size_t ldx, int K, int columns, float scale, uint8_t* packed)
+{
+    const __m512 invScale = _mm512_set1_ps(1.f / scale);
+    const __m512i zeroCode = _mm512_set1_epi32(128);
+    const int groups = (K + 3) / 4;
+    for (int g = 0; g < groups; g++)
+    {
+        // Four rows' codes of a column become one int32 lane: row t in byte t (little-endian).
+        const float* rows[4];
+        for (int t = 0; t < 4; t++)
+            rows[t] = 4 * g + t < K ? X + (size_t)(4 * g + t) * ldx : nullptr;
+        uint8_t* d = packed + (size_t)g * columns * 4;
+        for (int n = 0; n < columns; n += 16)
+        {
+            const __mmask16 lanes = firstLanes(columns - n);
+            __m512i word = _mm512_setzero_si512();
+            for (int t = 0; t < 4; t++)
+            {
+                const __m512i c = rows[t] ? codes16(rows[t] + n, lanes, invScale) : zeroCode;
+                word = _mm512_or_si512(word, _mm512_slli_epi32(c, 8 * t));
+            }
+            _mm512_mask_storeu_epi32(d + (size_t)n * 4, lanes, word);
+        }
+    }
+}
+
 void gemmInt8Vnni(const Int8Weights& W, const uint8_t* packedX, int columns, float xScale, const float* bias,
                   float* out, size_t ldo, Activation act)
 {
@@ -113,6 +153,11 @@ namespace cv { namespace tstdepth { namespace kernels {
 bool vnniKernelsBuilt()
 {
     return false;
+}
+
+void packActivationsU8Vnni(const float*, size_t, int, int, float, uint8_t*)
+{
+    CV_Error(Error::StsNotImplemented, "packActivationsU8Vnni: this build has no AVX512-VNNI kernels");
 }
 
 void gemmInt8Vnni(const Int8Weights&, const uint8_t*, int, float, const float*, float*, size_t, Activation)

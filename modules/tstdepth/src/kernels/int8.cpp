@@ -1,7 +1,8 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// The int8 quantisation gemmInt8Vnni reads (int8.hpp), in plain C++: it runs once per layer for
-// the weights and per call for the activations, and its rounding is the reference the tests use.
+// The int8 quantisation gemmInt8Vnni reads (int8.hpp), in plain C++: the weights' (once per
+// layer) and the activations' reference, whose rounding the AVX-512 packing
+// (packActivationsU8Vnni, gemm_int8_vnni.cpp) must reproduce bit for bit.
 #include "int8.hpp"
 #include "cpu_dispatch.hpp"
 
@@ -53,6 +54,14 @@ uint8_t quantizeActivationU8(float x, float invScale)
 }
 
 void packActivationsU8(const float* X, size_t ldx, int K, int columns, float scale, uint8_t* packed)
+{
+    CV_Assert(X && packed && K > 0 && columns > 0 && scale > 0.f);
+    if (useVnniKernels())
+        return packActivationsU8Vnni(X, ldx, K, columns, scale, packed);
+    packActivationsU8Reference(X, ldx, K, columns, scale, packed);
+}
+
+void packActivationsU8Reference(const float* X, size_t ldx, int K, int columns, float scale, uint8_t* packed)
 {
     CV_Assert(X && packed && K > 0 && columns > 0 && scale > 0.f);
     const float invScale = 1.f / scale;

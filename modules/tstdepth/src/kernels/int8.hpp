@@ -40,6 +40,12 @@ CV_EXPORTS uint8_t quantizeActivationU8(float x, float invScale);
  *  ((K + 3) / 4) * columns * 4 bytes. */
 CV_EXPORTS void packActivationsU8(const float* X, size_t ldx, int K, int columns, float scale,
                                   uint8_t* packed);
+//! packActivationsU8 in plain C++, one code at a time (quantizeActivationU8): the reference.
+CV_EXPORTS void packActivationsU8Reference(const float* X, size_t ldx, int K, int columns, float scale,
+                                           uint8_t* packed);
+//! packActivationsU8 in AVX-512 (16 columns x 4 rows per store); call only when useVnniKernels().
+CV_EXPORTS void packActivationsU8Vnni(const float* X, size_t ldx, int K, int columns, float scale,
+                                      uint8_t* packed);
 
 /** out[o][n] = act(W.scale[o] * xScale * sum_k W.q[o][k] (x[k][n] - 128) + bias[o]) for the
  *  activation codes x of packActivationsU8 (at scale xScale), row o of out at out + o * ldo;
