@@ -12,6 +12,9 @@ modules/tstdepth/samples/tstdepth_bench.cpp):
   tstdepth_bf16, tstdepth_fwd_bf16
                   the same two at PRECISION_BF16 (the convolutions' GEMMs in bfloat16; left out
                   where the CPU has no AVX512-BF16). Not FP32: not what the 0.8x goal is about
+  tstdepth_int8, tstdepth_fwd_int8
+                  the same two at PRECISION_INT8 (the 1x1 and im2col GEMMs in int8 on AVX512-VNNI;
+                  left out where the CPU has none)
   tstdepth_avx2, tstdepth_fwd_avx2
                   the same two with TSTDEPTH_DISABLE_AVX512=1 (the kernels' AVX2 / Eigen path, as on a
                   CPU without AVX-512; ONNX Runtime keeps what this CPU has)
@@ -54,10 +57,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "tools"))
 
-ENGINES = ("tstdepth", "tstdepth_fwd", "tstdepth_bf16", "tstdepth_fwd_bf16", "tstdepth_avx2", "tstdepth_fwd_avx2",
+ENGINES = ("tstdepth", "tstdepth_fwd", "tstdepth_bf16", "tstdepth_fwd_bf16", "tstdepth_int8", "tstdepth_fwd_int8",
+           "tstdepth_avx2", "tstdepth_fwd_avx2",
            "tstdepth_plain", "ort", "cvdnn_std", "torch", "torchscript")
 LABELS = {"tstdepth": "cv::tstdepth estimate()", "tstdepth_fwd": "cv::tstdepth forward",
           "tstdepth_bf16": "cv::tstdepth estimate(), BF16", "tstdepth_fwd_bf16": "cv::tstdepth forward, BF16",
+          "tstdepth_int8": "cv::tstdepth estimate(), INT8", "tstdepth_fwd_int8": "cv::tstdepth forward, INT8",
           "tstdepth_avx2": "cv::tstdepth estimate(), AVX-512 off",
           "tstdepth_fwd_avx2": "cv::tstdepth forward, AVX-512 off",
           "tstdepth_plain": "cv::tstdepth forward, --no-fused-ops",
@@ -160,6 +165,7 @@ def plot_png(path, results, variants, sizes, engines):
                 (L, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 0), 1, cv2.LINE_AA)
     colors = {"tstdepth": (0, 0, 220), "tstdepth_fwd": (0, 120, 255), "tstdepth_plain": (0, 200, 255), "ort": (200, 0, 0),
               "tstdepth_bf16": (0, 90, 140), "tstdepth_fwd_bf16": (60, 170, 230),
+              "tstdepth_int8": (0, 140, 60), "tstdepth_fwd_int8": (90, 220, 120),
               "tstdepth_avx2": (140, 0, 90), "tstdepth_fwd_avx2": (230, 60, 170),
               "cvdnn_std": (120, 120, 120), "torch": (0, 160, 0), "torchscript": (160, 0, 160)}
     ly = T + 10
@@ -243,7 +249,7 @@ def main(argv=None):
         servers.setdefault(e, torch_server if e in ("torch", "torchscript") else cv_server)
 
     samples = {}
-    dropped = set()  # BF16 engines where the CPU cannot run them
+    dropped = set()  # BF16 / INT8 engines where the CPU cannot run them
     load_before = os.getloadavg()[0]
     t_start = time.time()
     try:
@@ -256,10 +262,10 @@ def main(argv=None):
                         cmd = "load %s estimate %s %d %d" % (key, files[v]["dnn"], h, w)
                     elif e in ("tstdepth_fwd", "tstdepth_fwd_avx2"):
                         cmd = "load %s net %s %d %d" % (key, files[v]["dnn"], h, w)
-                    elif e == "tstdepth_bf16":
-                        cmd = "load %s estimate %s %d %d bf16" % (key, files[v]["dnn"], h, w)
-                    elif e == "tstdepth_fwd_bf16":
-                        cmd = "load %s net %s %d %d bf16" % (key, files[v]["dnn"], h, w)
+                    elif e in ("tstdepth_bf16", "tstdepth_int8"):
+                        cmd = "load %s estimate %s %d %d %s" % (key, files[v]["dnn"], h, w, e[-4:])
+                    elif e in ("tstdepth_fwd_bf16", "tstdepth_fwd_int8"):
+                        cmd = "load %s net %s %d %d %s" % (key, files[v]["dnn"], h, w, e[-4:])
                     elif e == "tstdepth_plain":
                         cmd = "load %s net %s %d %d" % (key, files[v]["plain"], h, w)
                     elif e == "cvdnn_std":
@@ -274,9 +280,10 @@ def main(argv=None):
                     try:
                         servers[e].ask(cmd)
                     except RuntimeError as err:
-                        if not e.endswith("_bf16") or "AVX512-BF16" not in str(err):
+                        needs = {"_bf16": "AVX512-BF16", "_int8": "AVX512-VNNI"}.get(e[-5:])
+                        if not needs or needs not in str(err):
                             raise
-                        log("%s left out: this CPU has no AVX512-BF16" % e)
+                        log("%s left out: this CPU has no %s" % (e, needs))
                         dropped.add(e)
                         continue
                     servers[e].ask("run %s 1" % key)   # one more warm-up

@@ -68,7 +68,7 @@ printf '%%YAML:1.0\n---\ncamera_matrix: [1, 2\n' > "$tmp/broken.yml"
 expect estimate_broken_camera 1 "camera file" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/x.png" --camera="$tmp/broken.yml"
 sed 's/image_width: 640/image_width: 1280/' "$tmp/camera.yml" > "$tmp/other_size.yml"
 expect estimate_camera_size_mismatch 1 "calibrated size" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/x.png" --camera="$tmp/other_size.yml"
-expect estimate_bad_precision 1 "expected fp32 or bf16" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/x.png" --precision=fp16
+expect estimate_bad_precision 1 "expected fp32, bf16 or int8" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" --output="$tmp/x.png" --precision=fp16
 if grep -q avx512_bf16 /proc/cpuinfo && [ "${TSTDEPTH_DISABLE_AVX512:-0}" = 0 ]; then
   expect estimate_bf16 0 "depth (16-bit PNG" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" \
     --output="$tmp/bf16.png" --size=240x320 --precision=bf16
@@ -78,6 +78,17 @@ else
 fi
 if grep -q avx512_bf16 /proc/cpuinfo && [ "${TSTDEPTH_DISABLE_AVX512:-0}" = 0 ]; then bf16_state=supported; else bf16_state=unsupported; fi
 expect info_bf16 0 "precision_bf16: $bf16_state" -- "$bin/tstdepth_info" --model="$model"
+# INT8 needs AVX512-VNNI (and the AVX-512 kernels): estimated where the CPU has it, refused clearly where not
+if grep -q avx512_vnni /proc/cpuinfo && [ "${TSTDEPTH_DISABLE_AVX512:-0}" = 0 ]; then
+  expect estimate_int8 0 "depth (16-bit PNG" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" \
+    --output="$tmp/int8.png" --size=240x320 --precision=int8
+  int8_state=supported
+else
+  expect estimate_int8_unsupported 1 "AVX512-VNNI" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" \
+    --output="$tmp/int8.png" --size=240x320 --precision=int8
+  int8_state=unsupported
+fi
+expect info_int8 0 "precision_int8: $int8_state" -- "$bin/tstdepth_info" --model="$model"
 expect info_counts 0 "params: 1795847" -- "$bin/tstdepth_info" --model="$model" --size=480x640
 expect info_missing_model 1 "error" -- "$bin/tstdepth_info" --model="$tmp/none.onnx"
 expect info_bad_size 1 "HxW" -- "$bin/tstdepth_info" --model="$model" --size=big

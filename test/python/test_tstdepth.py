@@ -366,6 +366,23 @@ def test_fp32_precision_is_always_supported():
     assert isinstance(tstdepth.is_precision_supported(tstdepth.PRECISION_BF16), bool)
 
 
+def test_int8_precision_follows_the_cpu(image):
+    # PRECISION_INT8 runs where AVX512-VNNI does (and the AVX-512 kernels are on); elsewhere the
+    # estimator refuses it with a Python exception naming what is missing
+    assert tstdepth.PRECISION_INT8 == 2
+    vnni = "avx512_vnni" in open("/proc/cpuinfo").read() and os.environ.get("TSTDEPTH_DISABLE_AVX512", "0") == "0"
+    assert tstdepth.is_precision_supported(tstdepth.PRECISION_INT8) == vnni
+    params = tstdepth.Params(input_size=SIZE, precision=tstdepth.PRECISION_INT8)
+    if vnni:
+        d = tstdepth.DepthEstimator(MODEL, params).estimate(image)
+        ref = tstdepth.DepthEstimator(MODEL, tstdepth.Params(input_size=SIZE)).estimate(image)
+        diff = np.abs(d - ref)
+        assert diff.max() > 0 and diff.mean() < 0.05, (diff.max(), diff.mean())
+    else:
+        with pytest.raises(tstdepth.Error, match="AVX512-VNNI"):
+            tstdepth.DepthEstimator(MODEL, params)
+
+
 # ---- threads -------------------------------------------------------------------------------------
 
 def test_estimate_releases_the_gil(image, depth):

@@ -89,4 +89,14 @@ PERF_TEST_P(TstModel_Size, network_forward_bf16,
     SANITY_CHECK_NOTHING();
 }
 
+// And at PRECISION_INT8 (the 1x1 and im2col GEMMs in int8 on AVX512-VNNI).
+PERF_TEST_P(TstModel_Size, network_forward_int8,
+            testing::Combine(testing::Values("TST", "TST-S"), testing::Values(0, 1, 2, 3)))
+{
+    if (!tstdepth::isPrecisionSupported(tstdepth::PRECISION_INT8))
+        GTEST_SKIP() << "no AVX512-VNNI here";
+    timeNetworkForward(tstdepth::PRECISION_INT8);
+    SANITY_CHECK_NOTHING();
+}
+
 }}  // namespace

@@ -90,8 +90,8 @@ struct TstKernel_GemmInt8 : perf::TestBaseWithParam<int>
         {
             if (withPacking)
                 kn::packActivationsU8(in.data(), g.positions, g.cin, g.positions, xScale, packed.data());
-            kn::gemmInt8Vnni(q, packed.data(), g.positions, xScale, bias.data(), out.data(), g.positions,
-                             kn::Activation::ReLU);
+            kn::gemmInt8Vnni(q, 0, g.cout, packed.data(), g.positions, xScale, bias.data(), nullptr, 0,
+                             out.data(), g.positions, kn::Activation::ReLU);
         }
     }
 };

@@ -96,7 +96,7 @@ void bindParams(py::class_<Estimator>& estimator, py::module_& m)
                "the model's (or ImageNet's).\n"
                "min_depth, max_depth: if > 0, the output is clamped to [min_depth, max_depth] metres.\n"
                "interpolation: cv2.INTER_LINEAR or cv2.INTER_NEAREST, for resizing the depth to the image.\n"
-               "precision: PRECISION_FP32 or PRECISION_BF16 (see is_precision_supported).\n"
+               "precision: PRECISION_FP32, PRECISION_BF16 or PRECISION_INT8 (see is_precision_supported).\n"
                "fx, fy: focal lengths in pixels of the images given to estimate(); 0 = the model's training "
                "camera (fy <= 0: fy = fx). With fx > 0 each image is scaled to the model's focal length and, "
                "where that leaves it smaller than input_size, padded by reflection up to it "
@@ -140,7 +140,7 @@ void bindParams(py::class_<Estimator>& estimator, py::module_& m)
         .def_readwrite("min_depth", &Params::minDepth, "Lower clamp of the output in metres (if > 0).")
         .def_readwrite("max_depth", &Params::maxDepth, "Upper clamp of the output in metres (if > 0).")
         .def_readwrite("interpolation", &Params::interpolation, "cv2.INTER_LINEAR or cv2.INTER_NEAREST.")
-        .def_readwrite("precision", &Params::precision, "PRECISION_FP32 or PRECISION_BF16.")
+        .def_readwrite("precision", &Params::precision, "PRECISION_FP32, PRECISION_BF16 or PRECISION_INT8.")
         .def_readwrite("fx", &Params::fx,
                        "Focal length x in pixels of the input images (0: the model's camera).")
         .def_readwrite("fy", &Params::fy, "Focal length y in pixels (<= 0: = fx).")
@@ -268,8 +268,10 @@ void bindEstimator(py::module_& m)
 
     m.attr("PRECISION_FP32") = (int)cv::tstdepth::PRECISION_FP32;
     m.attr("PRECISION_BF16") = (int)cv::tstdepth::PRECISION_BF16;
+    m.attr("PRECISION_INT8") = (int)cv::tstdepth::PRECISION_INT8;
     m.def("is_precision_supported", &cv::tstdepth::isPrecisionSupported, py::arg("precision"),
-          "Whether a precision (PRECISION_FP32, PRECISION_BF16) can run on this CPU and build.");
+          "Whether a precision (PRECISION_FP32, PRECISION_BF16, PRECISION_INT8) can run on this CPU and "
+          "build.");
 
     bindComplexity(m);
 }

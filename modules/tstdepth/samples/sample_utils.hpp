@@ -26,14 +26,16 @@ inline cv::Size parseSizeHxW(const std::string& text, const char* option = "--si
     return cv::Size(w, h);
 }
 
-//! --precision: "fp32" or "bf16" -> cv::tstdepth::Precision (a clear error otherwise).
+//! --precision: "fp32", "bf16" or "int8" -> cv::tstdepth::Precision (a clear error otherwise).
 inline int parsePrecision(const std::string& text, const char* option = "--precision")
 {
     if (text == "fp32")
         return cv::tstdepth::PRECISION_FP32;
     if (text == "bf16")
         return cv::tstdepth::PRECISION_BF16;
-    CV_Error(cv::Error::StsBadArg, std::string(option) + ": expected fp32 or bf16, got '" + text + "'");
+    if (text == "int8")
+        return cv::tstdepth::PRECISION_INT8;
+    CV_Error(cv::Error::StsBadArg, std::string(option) + ": expected fp32, bf16 or int8, got '" + text + "'");
 }
 
 }  // namespace tstdepth_samples

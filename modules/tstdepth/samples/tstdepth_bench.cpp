@@ -3,7 +3,7 @@
 // tstdepth_bench: the cv::tstdepth / cv::dnn side of perf/compare_peers.sh. A small timing server
 // that loads models once and then times them on request, so that a driver can interleave it with
 // other engines (ONNX Runtime, PyTorch) run by their own processes. Protocol, one line each way:
-//   load KEY estimate|net MODEL H W [fp32|bf16]  ->  ok   (the precision of the module's layers)
+//   load KEY estimate|net MODEL H W [fp32|bf16|int8]  ->  ok   (the precision of the module's layers)
 //   run KEY ITERS                     ->  ms T1 T2 ...   (one wall-clock time per iteration)
 //   quit
 // "estimate" times DepthEstimator::estimate on an 8-bit W x H BGR image (pre/postprocessing
@@ -75,7 +75,7 @@ int main(int argc, char** argv)
                 std::string precisionText = "fp32";
                 in >> kind >> model >> h >> w;
                 if (!in || h <= 0 || w <= 0 || (kind != "estimate" && kind != "net"))
-                    CV_Error(cv::Error::StsBadArg, "usage: load KEY estimate|net MODEL H W [fp32|bf16]");
+                    CV_Error(cv::Error::StsBadArg, "usage: load KEY estimate|net MODEL H W [fp32|bf16|int8]");
                 in >> precisionText;
                 const int precision = tstdepth_samples::parsePrecision(precisionText, "load");
                 Engine e;

@@ -40,7 +40,8 @@ static const char* const kKeys =
     "{cy             | -1      | principal point y, for --ply (default: image centre) }"
     "{size s         |         | network input size HxW (default: the model's, e.g. 480x640) }"
     "{frames         | 0       | stop after this many video/camera frames (0 = all) }"
-    "{precision      | fp32    | fp32, or bf16 (faster GEMMs on AVX512-BF16 CPUs; see doc/custom_ops.md) }";
+    "{precision      | fp32    | fp32, bf16 (faster GEMMs on AVX512-BF16 CPUs) or int8 (AVX512-VNNI CPUs); "
+    "see doc/custom_ops.md }";
 
 static void writeOrThrow(const std::string& path, const Mat& image)
 {

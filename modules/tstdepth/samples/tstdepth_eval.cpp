@@ -48,7 +48,8 @@ static const char* const kKeys =
     "{save-ground-truth |       | write each decoded ground truth as <DIR>/<name>.npy (float32 m, 0 = "
     "invalid; for figures) }"
     "{progress         | true   | show a progress bar on stderr }"
-    "{precision        | fp32   | with --model: fp32, or bf16 (the GEMMs in bfloat16, AVX512-BF16 CPUs) }";
+    "{precision        | fp32   | with --model: fp32, bf16 (the GEMMs in bfloat16, AVX512-BF16 CPUs) or int8 "
+    "(AVX512-VNNI CPUs) }";
 
 static td::EvalProtocol parseProtocol(const std::string& s)
 {

@@ -61,9 +61,13 @@ int main(int argc, char** argv)
         cv::dnn::Net net = cv::tstdepth::readModel(modelPath);  // validated before cv::dnn parses it
         std::cout << "model: " << modelPath << "\n";
         std::cout << "layers: " << net.getLayerNames().size() << "\n";
-        // what --precision=bf16 / Params::precision can use on this machine
+        // what --precision=bf16 / int8 / Params::precision can use on this machine
         std::cout << "precision_bf16: "
                   << (cv::tstdepth::isPrecisionSupported(cv::tstdepth::PRECISION_BF16) ? "supported"
+                                                                                       : "unsupported")
+                  << "\n";
+        std::cout << "precision_int8: "
+                  << (cv::tstdepth::isPrecisionSupported(cv::tstdepth::PRECISION_INT8) ? "supported"
                                                                                        : "unsupported")
                   << "\n";
         bool first = true;

@@ -154,6 +154,29 @@ static void expectBf16KeepsDelta1(const BundledModel& model)
     EXPECT_LE(bf16 - fp32, 0.02);
 }
 
+// PRECISION_INT8's bar (the speed issue's): a d1 loss <= 0.01 against float32, here on the 10
+// bundled held-out frames (scripts/evaluate_models.sh: the 200-frame split).
+static void expectInt8KeepsDelta1(const BundledModel& model)
+{
+    if (!tstdepth::isPrecisionSupported(tstdepth::PRECISION_INT8))
+        GTEST_SKIP() << "this CPU has no AVX512-VNNI";
+    const double fp32 = heldoutMeanDelta1(model, tstdepth::PRECISION_FP32);
+    const double int8 = heldoutMeanDelta1(model, tstdepth::PRECISION_INT8);
+    std::cout << model.file << ": mean d1 FP32 " << fp32 << ", INT8 " << int8 << "\n";
+    EXPECT_LE(fp32 - int8, 0.01);
+    EXPECT_LE(int8 - fp32, 0.02);
+    EXPECT_NE(int8, fp32) << "INT8 gave float32's d1 to the last digit: did it run?";
+}
+
+TEST(Tstdepth_BundledModels, tst_int8_keeps_heldout_delta1)
+{
+    expectInt8KeepsDelta1(kTst);
+}
+TEST(Tstdepth_BundledModels, tst_s_int8_keeps_heldout_delta1)
+{
+    expectInt8KeepsDelta1(kTstS);
+}
+
 TEST(Tstdepth_BundledModels, tst_bf16_keeps_heldout_delta1)
 {
     expectBf16KeepsDelta1(kTst);

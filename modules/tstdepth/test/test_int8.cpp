@@ -138,27 +138,36 @@ TEST_P(Kernels_GemmInt8, matches_double_evaluation_of_the_integers)
     const kn::Int8Weights q = kn::quantizeWeightsInt8(W.data(), rows, K);
     std::vector<uint8_t> packed((size_t)q.K4 * columns);
     kn::packActivationsU8(X.data(), columns, K, columns, xScale, packed.data());
-    // output rows 3 floats apart from each other's ends, pre-filled: a write past a row shows up
-    const size_t ldo = columns + 3;
-    std::vector<float> out((size_t)rows * ldo, 1e30f);
-    kn::gemmInt8Vnni(q, packed.data(), columns, xScale, bias.data(), out.data(), ldo, act);
+    // rows row0.. of the weights (as a thread's block of output channels takes them), with a
+    // residual on every other shape; output rows 3 floats apart from each other's ends,
+    // pre-filled: a write past a row shows up
+    const int row0 = rows > 2 ? 1 : 0, n = rows - row0;
+    const size_t ldo = columns + 3, ldr = columns + 1;
+    const std::vector<float> residual = randomVector(rng, (size_t)n * ldr);
+    const bool withResidual = (rows + K) % 2 == 0;
+    std::vector<float> out((size_t)n * ldo, 1e30f);
+    kn::gemmInt8Vnni(q, row0, n, packed.data(), columns, xScale, bias.data() + row0,
+                     withResidual ? residual.data() : nullptr, ldr, out.data(), ldo, act);
 
     std::vector<double> ref(out.size(), 1e30);
     std::vector<size_t> rowCells;
-    for (int o = 0; o < rows; o++)
-        for (int n = 0; n < columns; n++)
+    for (int i = 0; i < n; i++)
+        for (int c = 0; c < columns; c++)
         {
+            const int o = row0 + i;
             double s = 0;
             for (int k = 0; k < K; k++)
                 s += (double)q.q[(size_t)o * q.K4 + k] *
-                     ((int)packed[((k / 4) * columns + n) * 4 + k % 4] - 128);
-            ref[o * ldo + n] = activate((double)q.scale[o] * xScale * s + bias[o], act);
-            rowCells.push_back(o * ldo + n);
+                     ((int)packed[((k / 4) * columns + c) * 4 + k % 4] - 128);
+            ref[i * ldo + c] = activate((double)q.scale[o] * xScale * s + bias[o] +
+                                            (withResidual ? residual[i * ldr + c] : 0.0),
+                                        act);
+            rowCells.push_back(i * ldo + c);
         }
     EXPECT_LE(relativeError(out, ref, rowCells), 1e-6);
-    for (int o = 0; o < rows; o++)
-        for (size_t n = columns; n < ldo; n++)
-            ASSERT_EQ(out[o * ldo + n], 1e30f) << "written past row " << o;
+    for (int i = 0; i < n; i++)
+        for (size_t c = columns; c < ldo; c++)
+            ASSERT_EQ(out[i * ldo + c], 1e30f) << "written past row " << i;
 }
 
 INSTANTIATE_TEST_CASE_P(
@@ -187,7 +196,8 @@ TEST(Kernels_GemmInt8, stays_within_quantisation_error_of_float32)
     std::vector<uint8_t> packed((size_t)q.K4 * columns);
     kn::packActivationsU8(X.data(), columns, K, columns, xScale, packed.data());
     std::vector<float> out((size_t)rows * columns);
-    kn::gemmInt8Vnni(q, packed.data(), columns, xScale, nullptr, out.data(), columns, Activation::None);
+    kn::gemmInt8Vnni(q, 0, rows, packed.data(), columns, xScale, nullptr, nullptr, 0, out.data(), columns,
+                     Activation::None);
     std::vector<double> ref(out.size());
     for (int o = 0; o < rows; o++)
         for (int n = 0; n < columns; n++)
@@ -200,6 +210,52 @@ TEST(Kernels_GemmInt8, stays_within_quantisation_error_of_float32)
     const double err = relativeError(out, ref);
     EXPECT_LE(err, 0.02);
     EXPECT_GE(err, 1e-4) << "no quantisation error at all: the product did not run in int8";
+}
+
+// pointwiseConvBlock with int8 weights: the activations at the block's own scale (max |x| / 127)
+// through the packing and the VNNI kernel, i.e. exactly those two called by hand, and near the
+// float32 block; a block holding a NaN runs in float32, so the NaN reaches the output.
+TEST(Kernels_GemmInt8, pointwise_block_quantises_at_its_own_scale)
+{
+    if (!kn::useVnniKernels())
+        GTEST_SKIP() << "no AVX512-VNNI kernels here";
+    const int cout = 24, cin = 37, columns = 50;
+    const size_t inStride = columns + 5, outStride = columns + 2;
+    RNG rng(3);
+    const std::vector<float> W = randomVector(rng, (size_t)cout * cin), bias = randomVector(rng, cout);
+    std::vector<float> X = randomVector(rng, (size_t)cin * inStride, -5, 5);
+    const std::vector<float> residual = randomVector(rng, (size_t)cout * outStride);
+    const kn::Int8Weights q = kn::quantizeWeightsInt8(W.data(), cout, cin);
+    // rows 8.. of the weights, as pointwiseConv's channel split hands them to a thread
+    const int row0 = 8, rows = cout - row0;
+    const kn::GemmWeights w8 = kn::GemmWeights(W.data(), nullptr, &q).fromRow(row0, cin);
+    std::vector<float> out((size_t)rows * outStride), fp32(out.size()), byHand(out.size());
+    kn::pointwiseConvBlock(w8, bias.data() + row0, X.data(), inStride, residual.data(), outStride, out.data(),
+                           outStride, rows, cin, columns, Activation::ReLU);
+    kn::pointwiseConvBlock(W.data() + (size_t)row0 * cin, bias.data() + row0, X.data(), inStride,
+                           residual.data(), outStride, fp32.data(), outStride, rows, cin, columns,
+                           Activation::ReLU);
+    float maxAbs = 0;
+    for (int k = 0; k < cin; k++)
+        for (int n = 0; n < columns; n++)
+            maxAbs = std::max(maxAbs, std::fabs(X[k * inStride + n]));
+    EXPECT_EQ(kn::maxAbsVnni(X.data(), inStride, cin, columns), maxAbs);
+    std::vector<uint8_t> packed((size_t)q.K4 * columns);
+    kn::packActivationsU8Reference(X.data(), inStride, cin, columns, maxAbs / 127, packed.data());
+    kn::gemmInt8Vnni(q, row0, rows, packed.data(), columns, maxAbs / 127, bias.data() + row0, residual.data(),
+                     outStride, byHand.data(), outStride, Activation::ReLU);
+    for (int i = 0; i < rows; i++)
+        for (int n = 0; n < columns; n++)
+        {
+            ASSERT_EQ(out[i * outStride + n], byHand[i * outStride + n]) << i << ", " << n;
+            EXPECT_NEAR(out[i * outStride + n], fp32[i * outStride + n], 0.25) << i << ", " << n;
+        }
+    EXPECT_GT(cv::norm(Mat(out), Mat(fp32), NORM_INF), 1e-4) << "the block did not run in int8";
+    X[5 * inStride + 7] = std::numeric_limits<float>::quiet_NaN();
+    kn::pointwiseConvBlock(w8, nullptr, X.data(), inStride, nullptr, 0, out.data(), outStride, rows, cin,
+                           columns, Activation::None);
+    EXPECT_TRUE(std::isnan(out[7])) << "a NaN input must give NaN outputs, as in float32";
+    EXPECT_TRUE(std::isnan(kn::maxAbsVnni(X.data(), inStride, cin, columns)));
 }
 
 // Without AVX-512 (TSTDEPTH_DISABLE_AVX512=1 in ctest's second run) the VNNI kernel is never chosen.

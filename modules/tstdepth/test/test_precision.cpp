@@ -203,7 +203,7 @@ static dnn::Net bundledNet()
 TEST(Tstdepth_Precision, unknown_values_and_empty_networks_are_refused)
 {
     dnn::Net net = bundledNet();
-    EXPECT_THROW(tstdepth::setPrecision(net, 2), cv::Exception);
+    EXPECT_THROW(tstdepth::setPrecision(net, 3), cv::Exception);
     EXPECT_THROW(tstdepth::setPrecision(net, -1), cv::Exception);
     EXPECT_FALSE(tstdepth::isPrecisionSupported(7));
     EXPECT_TRUE(tstdepth::isPrecisionSupported(tstdepth::PRECISION_FP32));
@@ -235,13 +235,11 @@ TEST(Kernels_Bf16, refused_with_a_clear_error_where_the_cpu_cannot_run_it)
 }
 
 // The bundled models on random input at two sizes (the blocking differs with the maps: row
-// bands, whole-map expands, channel splits): BF16 moves the depth by millimetres (the head's
-// sigmoid * max_depth; measured here max 7-14 mm, mean 1.8-2.7 mm), switching back gives
-// float32's result bit for bit, and BF16 twice gives the same result (no state between runs).
-TEST(Tstdepth_Precision, bf16_network_is_close_to_fp32_and_switches_back_exactly)
+// bands, whole-map expands, channel splits): a reduced precision moves the depth by at most
+// maxTol / meanTol metres (the head's sigmoid * max_depth), switching back gives float32's result
+// bit for bit, and the precision twice gives the same result (no state between runs).
+static void expectCloseToFp32AndSwitchingBack(int precision, const char* name, double maxTol, double meanTol)
 {
-    if (!tstdepth::isPrecisionSupported(tstdepth::PRECISION_BF16))
-        GTEST_SKIP() << "this CPU has no AVX512-BF16";
     for (const char* model : {"tst.onnx", "tst-s.onnx"})
         for (const Size size : {Size(320, 240), Size(640, 192)})
         {
@@ -252,43 +250,91 @@ TEST(Tstdepth_Precision, bf16_network_is_close_to_fp32_and_switches_back_exactly
             rng.fill(blob, RNG::UNIFORM, -2, 2);
             net.setInput(blob);
             const Mat fp32 = net.forward().clone();
-            tstdepth::setPrecision(net, tstdepth::PRECISION_BF16);
-            const Mat bf16 = net.forward().clone();
-            const Mat bf16Again = net.forward().clone();
+            tstdepth::setPrecision(net, precision);
+            const Mat low = net.forward().clone();
+            const Mat lowAgain = net.forward().clone();
             tstdepth::setPrecision(net, tstdepth::PRECISION_FP32);
             const Mat fp32Again = net.forward().clone();
 
-            const double maxDiff = cv::norm(fp32, bf16, NORM_INF);
-            const double meanDiff = cv::norm(fp32, bf16, NORM_L1) / fp32.total();
-            std::cout << "    " << model << " " << size.height << "x" << size.width << " BF16 vs FP32: max "
-                      << maxDiff << " m, mean " << meanDiff << " m\n";
-            EXPECT_GT(maxDiff, 0.0) << "BF16 gave float32's result: the switch did nothing";
-            EXPECT_LE(maxDiff, 0.05);
-            EXPECT_LE(meanDiff, 0.005);
-            EXPECT_EQ(cv::norm(bf16, bf16Again, NORM_INF), 0.0);
+            const double maxDiff = cv::norm(fp32, low, NORM_INF);
+            const double meanDiff = cv::norm(fp32, low, NORM_L1) / fp32.total();
+            std::cout << "    " << model << " " << size.height << "x" << size.width << " " << name
+                      << " vs FP32: max " << maxDiff << " m, mean " << meanDiff << " m\n";
+            EXPECT_GT(maxDiff, 0.0) << name << " gave float32's result: the switch did nothing";
+            EXPECT_LE(maxDiff, maxTol);
+            EXPECT_LE(meanDiff, meanTol);
+            EXPECT_EQ(cv::norm(low, lowAgain, NORM_INF), 0.0);
             EXPECT_EQ(cv::norm(fp32, fp32Again, NORM_INF), 0.0);
         }
 }
 
-// DepthEstimator::Params::precision reaches the network's layers.
-TEST(Tstdepth_Precision, estimator_params_select_bf16)
+// BF16: measured here max 7-14 mm, mean 1.8-2.7 mm.
+TEST(Tstdepth_Precision, bf16_network_is_close_to_fp32_and_switches_back_exactly)
 {
     if (!tstdepth::isPrecisionSupported(tstdepth::PRECISION_BF16))
         GTEST_SKIP() << "this CPU has no AVX512-BF16";
+    expectCloseToFp32AndSwitchingBack(tstdepth::PRECISION_BF16, "BF16", 0.05, 0.005);
+}
+
+// INT8: measured here (2026-12-20) max 34-51 mm, mean 9-12 mm.
+TEST(Tstdepth_Precision, int8_network_is_close_to_fp32_and_switches_back_exactly)
+{
+    if (!tstdepth::isPrecisionSupported(tstdepth::PRECISION_INT8))
+        GTEST_SKIP() << "this CPU has no AVX512-VNNI";
+    expectCloseToFp32AndSwitchingBack(tstdepth::PRECISION_INT8, "INT8", 0.15, 0.03);
+}
+
+// Named Kernels_ so that the TSTDEPTH_DISABLE_AVX512=1 run of ctest (no VNNI kernels) runs it.
+TEST(Kernels_Int8, refused_with_a_clear_error_where_the_cpu_cannot_run_it)
+{
+    if (tstdepth::isPrecisionSupported(tstdepth::PRECISION_INT8))
+        GTEST_SKIP() << "this CPU runs INT8 (the refusal is tested under TSTDEPTH_DISABLE_AVX512=1)";
+    dnn::Net net = bundledNet();
+    try
+    {
+        tstdepth::setPrecision(net, tstdepth::PRECISION_INT8);
+        ADD_FAILURE() << "setPrecision(INT8) did not throw";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(e.msg.find("PRECISION_INT8 needs a CPU with AVX512-VNNI"), std::string::npos) << e.msg;
+    }
+    tstdepth::DepthEstimator::Params params;
+    params.precision = tstdepth::PRECISION_INT8;
+    EXPECT_THROW(tstdepth::DepthEstimator::create(bundledModelPath("tst.onnx"), params), cv::Exception);
+}
+
+// DepthEstimator::Params::precision reaches the network's layers.
+static void expectEstimatorSelects(int precision, double maxTol)
+{
     const std::string model = bundledModelPath("tst.onnx");
     Mat image(240, 320, CV_8UC3);
     RNG rng(9);
     rng.fill(image, RNG::UNIFORM, 0, 256);
     tstdepth::DepthEstimator::Params params;
-    Mat fp32, bf16;
+    Mat fp32, low;
     tstdepth::DepthEstimator::create(model, params)->estimate(image, fp32);
-    params.precision = tstdepth::PRECISION_BF16;
+    params.precision = precision;
     Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(model, params);
-    EXPECT_EQ(est->getParams().precision, tstdepth::PRECISION_BF16);
-    est->estimate(image, bf16);
-    const double maxDiff = cv::norm(fp32, bf16, NORM_INF);
+    EXPECT_EQ(est->getParams().precision, precision);
+    est->estimate(image, low);
+    const double maxDiff = cv::norm(fp32, low, NORM_INF);
     EXPECT_GT(maxDiff, 0.0);
-    EXPECT_LE(maxDiff, 0.05);
+    EXPECT_LE(maxDiff, maxTol);
+}
+
+TEST(Tstdepth_Precision, estimator_params_select_bf16)
+{
+    if (!tstdepth::isPrecisionSupported(tstdepth::PRECISION_BF16))
+        GTEST_SKIP() << "this CPU has no AVX512-BF16";
+    expectEstimatorSelects(tstdepth::PRECISION_BF16, 0.05);
+}
+
+TEST(Tstdepth_Precision, estimator_params_select_int8)
+{
+    if (!tstdepth::isPrecisionSupported(tstdepth::PRECISION_INT8))
+        GTEST_SKIP() << "this CPU has no AVX512-VNNI";
+    expectEstimatorSelects(tstdepth::PRECISION_INT8, 0.15);
 }
 
 }}  // namespace

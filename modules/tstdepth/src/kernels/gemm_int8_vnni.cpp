@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 
 #if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VNNI__)
 #include "avx512_util.hpp"
@@ -40,10 +41,12 @@ inline int32_t fourWeights(const int8_t* q)
     return v;
 }
 
-// Rows [o0, o0 + MR) x columns [n0, n0 + 16 kVectors) (cut at `columns`).
+// Rows [o0, o0 + MR) of W x columns [n0, n0 + 16 kVectors) (cut at `columns`); bias, residual and
+// out from row i0 = o0 - row0 on.
 template <int MR>
-void block(const Int8Weights& W, int o0, const uint8_t* X, int columns, int n0, float xScale,
-           const float* bias, float* out, size_t ldo, Activation act)
+void block(const Int8Weights& W, int o0, int i0, const uint8_t* X, int columns, int n0, float xScale,
+           const float* bias, const float* residual, size_t residualStride, float* out, size_t ldo,
+           Activation act)
 {
     __mmask16 lanes[kVectors];
     for (int j = 0; j < kVectors; j++)
@@ -77,20 +80,24 @@ void block(const Int8Weights& W, int o0, const uint8_t* X, int columns, int n0, 
     {
         const int o = o0 + i;
         const __m512i offset = _mm512_set1_epi32(128 * W.rowSum[o]);
-        const __m512 scale = _mm512_set1_ps(W.scale[o] * xScale), b = _mm512_set1_ps(bias ? bias[o] : 0.f);
+        const __m512 scale = _mm512_set1_ps(W.scale[o] * xScale),
+                     b = _mm512_set1_ps(bias ? bias[i0 + i] : 0.f);
+        const float* r = residual ? residual + (size_t)(i0 + i) * residualStride + n0 : nullptr;
 #pragma GCC unroll 4
         for (int j = 0; j < kVectors; j++)
         {
             // (the maskz form: the plain one reads an undefined register that GCC 12 warns of)
             const __m512 v = _mm512_maskz_cvtepi32_ps(0xffff, _mm512_sub_epi32(acc[i][j], offset));
-            _mm512_mask_storeu_ps(out + (size_t)o * ldo + n0 + 16 * j, lanes[j],
-                                  activate(_mm512_fmadd_ps(v, scale, b), act));
+            __m512 y = _mm512_fmadd_ps(v, scale, b);
+            if (r)
+                y = _mm512_add_ps(y, _mm512_maskz_loadu_ps(lanes[j], r + 16 * j));
+            _mm512_mask_storeu_ps(out + (size_t)(i0 + i) * ldo + n0 + 16 * j, lanes[j], activate(y, act));
         }
     }
 }
 
-using BlockFn = void (*)(const Int8Weights&, int, const uint8_t*, int, int, float, const float*, float*,
-                         size_t, Activation);
+using BlockFn = void (*)(const Int8Weights&, int, int, const uint8_t*, int, int, float, const float*,
+                         const float*, size_t, float*, size_t, Activation);
 const BlockFn kBlock[kRows + 1] = {nullptr, block<1>, block<2>, block<3>, block<4>};
 
 }  // namespace
@@ -135,13 +142,34 @@ void packActivationsU8Vnni(const float* X, size_t ldx, int K, int columns, float
     }
 }
 
-void gemmInt8Vnni(const Int8Weights& W, const uint8_t* packedX, int columns, float xScale, const float* bias,
-                  float* out, size_t ldo, Activation act)
+void gemmInt8Vnni(const Int8Weights& W, int row0, int rows, const uint8_t* packedX, int columns, float xScale,
+                  const float* bias, const float* residual, size_t residualStride, float* out, size_t ldo,
+                  Activation act)
 {
-    CV_Assert(W.rows > 0 && W.K4 % 4 == 0 && packedX && out && columns > 0 && xScale > 0.f);
+    CV_Assert(W.K4 % 4 == 0 && row0 >= 0 && rows > 0 && row0 + rows <= W.rows && packedX && out &&
+              columns > 0 && xScale > 0.f);
     for (int n0 = 0; n0 < columns; n0 += 16 * kVectors)
-        for (int o0 = 0; o0 < W.rows; o0 += kRows)
-            kBlock[std::min(kRows, W.rows - o0)](W, o0, packedX, columns, n0, xScale, bias, out, ldo, act);
+        for (int i0 = 0; i0 < rows; i0 += kRows)
+            kBlock[std::min(kRows, rows - i0)](W, row0 + i0, i0, packedX, columns, n0, xScale, bias, residual,
+                                               residualStride, out, ldo, act);
+}
+
+float maxAbsVnni(const float* X, size_t ldx, int K, int columns)
+{
+    const __m512 magnitude = _mm512_castsi512_ps(_mm512_set1_epi32(0x7fffffff));
+    __m512 m = _mm512_setzero_ps();
+    __mmask16 nan = 0;
+    for (int k = 0; k < K; k++)
+    {
+        const float* x = X + (size_t)k * ldx;
+        for (int n = 0; n < columns; n += 16)
+        {
+            const __m512 v = _mm512_and_ps(_mm512_maskz_loadu_ps(firstLanes(columns - n), x + n), magnitude);
+            nan |= _mm512_cmp_ps_mask(v, v, _CMP_UNORD_Q);
+            m = _mm512_max_ps(m, v);
+        }
+    }
+    return nan ? std::numeric_limits<float>::quiet_NaN() : _mm512_reduce_max_ps(m);
 }
 
 }}}  // namespace cv::tstdepth::kernels
@@ -160,7 +188,13 @@ void packActivationsU8Vnni(const float*, size_t, int, int, float, uint8_t*)
     CV_Error(Error::StsNotImplemented, "packActivationsU8Vnni: this build has no AVX512-VNNI kernels");
 }
 
-void gemmInt8Vnni(const Int8Weights&, const uint8_t*, int, float, const float*, float*, size_t, Activation)
+float maxAbsVnni(const float*, size_t, int, int)
+{
+    CV_Error(Error::StsNotImplemented, "maxAbsVnni: this build has no AVX512-VNNI kernels");
+}
+
+void gemmInt8Vnni(const Int8Weights&, int, int, const uint8_t*, int, float, const float*, const float*,
+                  size_t, float*, size_t, Activation)
 {
     CV_Error(Error::StsNotImplemented, "gemmInt8Vnni: this build has no AVX512-VNNI kernels (the compiler "
                                        "lacks -mavx512vnni, or TSTDEPTH_CPU_BASELINE=NONE)");

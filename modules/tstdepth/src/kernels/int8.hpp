@@ -47,12 +47,18 @@ CV_EXPORTS void packActivationsU8Reference(const float* X, size_t ldx, int K, in
 CV_EXPORTS void packActivationsU8Vnni(const float* X, size_t ldx, int K, int columns, float scale,
                                       uint8_t* packed);
 
-/** out[o][n] = act(W.scale[o] * xScale * sum_k W.q[o][k] (x[k][n] - 128) + bias[o]) for the
- *  activation codes x of packActivationsU8 (at scale xScale), row o of out at out + o * ldo;
- *  bias may be null. Integer sums are exact; the epilogue is float32. Single-threaded; call only
- *  when useVnniKernels(). */
-CV_EXPORTS void gemmInt8Vnni(const Int8Weights& W, const uint8_t* packedX, int columns, float xScale,
-                             const float* bias, float* out, size_t ldo, Activation act);
+/** For the rows o = row0 .. row0 + rows - 1 of W, i = o - row0:
+ *  out[i][n] = act(W.scale[o] * xScale * sum_k W.q[o][k] (x[k][n] - 128) + bias[i] + residual[i][n])
+ *  for the activation codes x of packActivationsU8 (at scale xScale); row i of out at out + i * ldo,
+ *  of residual at residual + i * residualStride. bias and residual may be null. Integer sums are
+ *  exact; the epilogue is float32. Single-threaded; call only when useVnniKernels(). */
+CV_EXPORTS void gemmInt8Vnni(const Int8Weights& W, int row0, int rows, const uint8_t* packedX, int columns,
+                             float xScale, const float* bias, const float* residual, size_t residualStride,
+                             float* out, size_t ldo, Activation act);
+
+//! max |X[k][n]| over K rows of `columns` (row k at X + k * ldx), in AVX-512: the dynamic scale
+//! of pointwiseConvBlock's int8 path. NaN when a value is NaN; call only when useVnniKernels().
+CV_EXPORTS float maxAbsVnni(const float* X, size_t ldx, int K, int columns);
 
 //! Whether gemmInt8Vnni is built (-mavx512vnni) and runs here: the AVX-512 kernels in use and
 //! the CPU has AVX512-VNNI (cv::checkHardwareSupport).

@@ -1,13 +1,16 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 #include "pointwise_conv.hpp"
 #include "cpu_dispatch.hpp"
+#include "int8.hpp"
 #include "../runtime/runtime.hpp"
 
 #include <opencv2/core/utility.hpp>
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <vector>
 
 namespace cv { namespace tstdepth { namespace kernels {
 
@@ -55,10 +58,35 @@ static void gemmEigen(const float* W, const float* in, size_t inStride, float* o
     }
 }
 
+// The int8 product at the block's own activation scale (max |x| / 127: nothing clips); false
+// (the caller runs float32) when the block holds a NaN or an infinity, so that they propagate as
+// in float32 instead of turning into codes.
+static bool gemmInt8(const GemmWeights& weights, const float* bias, const float* in, size_t inStride,
+                     const float* residual, size_t residualStride, float* out, size_t outStride, int cout,
+                     int cin, int columns, Activation act)
+{
+    CV_Assert(useVnniKernels() && weights.int8->K == cin);  // layers quantise only where VNNI runs
+    const float maxAbs = maxAbsVnni(in, inStride, cin, columns);
+    if (!std::isfinite(maxAbs))
+        return false;
+    const float scale = maxAbs > 0.f ? maxAbs / 127.f : 1.f;
+    thread_local std::vector<uint8_t> packed;  // the codes, per thread, kept between calls
+    const size_t bytes = (size_t)weights.int8->K4 * columns;
+    if (packed.size() < bytes)
+        packed.resize(bytes);
+    packActivationsU8Vnni(in, inStride, cin, columns, scale, packed.data());
+    gemmInt8Vnni(*weights.int8, weights.int8Row, cout, packed.data(), columns, scale, bias, residual,
+                 residualStride, out, outStride, act);
+    return true;
+}
+
 void pointwiseConvBlock(const GemmWeights& weights, const float* bias, const float* in, size_t inStride,
                         const float* residual, size_t residualStride, float* out, size_t outStride, int cout,
                         int cin, int columns, Activation act)
 {
+    if (weights.int8 && gemmInt8(weights, bias, in, inStride, residual, residualStride, out, outStride, cout,
+                                 cin, columns, act))
+        return;
     if (weights.bf16)
     {
         CV_Assert(useBf16Kernels());  // layers pack bf16 weights only where the CPU runs them

@@ -18,21 +18,31 @@ enum class Activation
     ReLU6
 };
 
+struct Int8Weights;  // int8.hpp
+
 /** The left-hand operand of the GEMMs (a convolution's weights, cout x K row-major) in the
  *  precision the layer computes in: float32, plus its bf16 pairs (bf16.hpp packBf16Pairs) when
- *  the layer runs at PRECISION_BF16 (layers.hpp). With bf16 set, the GEMM rounds its right-hand
- *  operand to bfloat16 too and multiplies on gemmBf16Avx512 (float32 sums). A plain pointer
- *  converts to float32 weights. */
+ *  the layer runs at PRECISION_BF16, or its int8 rows (int8.hpp quantizeWeightsInt8) at
+ *  PRECISION_INT8 (layers.hpp). With bf16 set, the GEMM rounds its right-hand operand to bfloat16
+ *  too and multiplies on gemmBf16Avx512 (float32 sums); with int8 set, it quantises the right-hand
+ *  operand at the block's own scale (max |x| / 127) and multiplies on gemmInt8Vnni (int32 sums).
+ *  A plain pointer converts to float32 weights. */
 struct GemmWeights
 {
-    GemmWeights(const float* w = nullptr, const uint32_t* pairs = nullptr) : f32(w), bf16(pairs) {}
+    GemmWeights(const float* w = nullptr, const uint32_t* pairs = nullptr, const Int8Weights* q = nullptr,
+                int qRow = 0)
+        : f32(w), bf16(pairs), int8(q), int8Row(qRow)
+    {}
     //! The weights from row `row` on, for rows of K values.
     GemmWeights fromRow(size_t row, int K) const
     {
-        return GemmWeights(f32 ? f32 + row * K : nullptr, bf16 ? bf16 + row * ((K + 1) / 2) : nullptr);
+        return GemmWeights(f32 ? f32 + row * K : nullptr, bf16 ? bf16 + row * ((K + 1) / 2) : nullptr, int8,
+                           int8Row + (int)row);
     }
     const float* f32;
-    const uint32_t* bf16;  //!< null: float32 GEMM
+    const uint32_t* bf16;  //!< null: not BF16
+    const Int8Weights* int8;  //!< null: not int8 (all of the weights' rows; int8Row is the first used)
+    int int8Row;
 };
 
 /** out = act(W * in + bias (+ residual)), the 1x1 convolution of one sample as a GEMM.

@@ -127,13 +127,27 @@ FoldedConv readConvBiasBN(const std::vector<Mat>& blobs, size_t first, float eps
     return conv;
 }
 
-void FoldedConv::setBf16(bool on)
+// GEMMs with a shorter inner dimension (the stem's 3 x 3 x 3 = 27) stay float32 at PRECISION_INT8:
+// int8 saves nothing there, and the fixed rounding of so few weights per output moved the
+// bundled TST's whole depth map by ~2.4 % on a NYU frame (the stem in float32: 0.3 %).
+static const int kMinInt8InnerSize = 32;
+
+void FoldedConv::setPrecision(int precision)
 {
     weightsBf16.clear();
-    if (!on)
-        return;
-    CV_Assert(kernels::useBf16Kernels() && weights.isContinuous());
-    weightsBf16 = kernels::packBf16Pairs(weights.ptr<float>(), weights.rows, weights.cols);
+    weightsInt8.reset();
+    CV_Assert(weights.isContinuous());
+    if (precision == PRECISION_BF16)
+    {
+        CV_Assert(kernels::useBf16Kernels());
+        weightsBf16 = kernels::packBf16Pairs(weights.ptr<float>(), weights.rows, weights.cols);
+    }
+    else if (precision == PRECISION_INT8 && weights.cols >= kMinInt8InnerSize)
+    {
+        CV_Assert(kernels::useVnniKernels());
+        weightsInt8 = std::make_shared<kernels::Int8Weights>(
+            kernels::quantizeWeightsInt8(weights.ptr<float>(), weights.rows, weights.cols));
+    }
 }
 
 void checkConvShape(const FoldedConv& conv, int outC, int inC, const std::string& what)

@@ -3,10 +3,12 @@
 #define OPENCV_TSTDEPTH_CONV_BN_HPP
 
 #include "../kernels/conv_gemm.hpp"
+#include "../kernels/int8.hpp"
 #include "../kernels/pointwise_conv.hpp"
 
 #include <opencv2/core.hpp>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -23,9 +25,13 @@ struct FoldedConv
     //! the Winograd domain (kernels/winograd_conv.hpp), for convKxK's `winograd` argument; empty
     //! otherwise.
     std::vector<float> winograd;
-    //! At PRECISION_BF16 (setBf16): the weights as bf16 pairs (kernels/bf16.hpp); empty in
-    //! float32. The Winograd filters stay float32 (kernels/conv_gemm.hpp says why).
+    //! At PRECISION_BF16 (setPrecision): the weights as bf16 pairs (kernels/bf16.hpp); empty
+    //! otherwise. The Winograd filters stay float32 (kernels/conv_gemm.hpp says why).
     std::vector<uint32_t> weightsBf16;
+    //! At PRECISION_INT8 (setPrecision): the weights quantised per output channel
+    //! (kernels/int8.hpp) where a row holds >= 32 of them; null otherwise. The Winograd filters
+    //! stay float32.
+    std::shared_ptr<kernels::Int8Weights> weightsInt8;
     int outChannels = 0;
     int inChannels = 0;  //!< per group
     int kernelArea = 1;
@@ -36,10 +42,11 @@ struct FoldedConv
     int64 learnableParams() const;
     //! What convKxK's `winograd` argument takes: null when there is no transformed copy.
     const float* winogradFilters() const { return winograd.empty() ? nullptr : winograd.data(); }
-    //! The weights (from output channel `row` on) in the precision set by setBf16.
+    //! The weights (from output channel `row` on) in the precision set by setPrecision.
     kernels::GemmWeights gemmWeights(int row = 0) const
     {
-        return kernels::GemmWeights(weights.ptr<float>(), weightsBf16.empty() ? nullptr : weightsBf16.data())
+        return kernels::GemmWeights(weights.ptr<float>(), weightsBf16.empty() ? nullptr : weightsBf16.data(),
+                                    weightsInt8.get())
             .fromRow(row, weights.cols);
     }
     /** convKxK's plan (kernels/conv_gemm.hpp) for a height x width input of this k x k conv:
@@ -52,8 +59,9 @@ struct FoldedConv
         return plan;
     }
     kernels::ConvPlan plan;  //!< the last planFor's
-    //! BF16 on: makes the bf16 pairs of the weights; off: frees them. Not while a forward runs.
-    void setBf16(bool on);
+    //! PRECISION_BF16: makes the bf16 pairs of the weights; PRECISION_INT8: their int8 rows;
+    //! PRECISION_FP32: frees both. Only for a precision this machine runs; not while a forward runs.
+    void setPrecision(int precision);
     //! thop-convention MACs for `positions` output pixels: conv + (BN: 2/elem, bias: 1/elem).
     double macs(double positions) const;
 };

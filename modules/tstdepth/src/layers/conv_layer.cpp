@@ -121,7 +121,7 @@ public:
         return c;
     }
 
-    void setBf16(bool on) CV_OVERRIDE { conv_.setBf16(on); }
+    void setPrecision(int precision) CV_OVERRIDE { conv_.setPrecision(precision); }
 
 private:
     dnn::MatShape outputShape(const std::vector<dnn::MatShape>& inputs) const

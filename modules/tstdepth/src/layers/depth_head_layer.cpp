@@ -121,11 +121,11 @@ public:
         return c;
     }
 
-    void setBf16(bool on) CV_OVERRIDE
+    void setPrecision(int precision) CV_OVERRIDE
     {
-        // conv2 (C -> 1) runs on the float32 direct kernel for few outputs wherever BF16 can run
-        // (AVX-512): bf16 weights for it would never be read
-        conv1_.setBf16(on);
+        // conv2 (C -> 1) runs on the float32 direct kernel for few outputs wherever BF16 or int8 can run
+        // (AVX-512): lower-precision weights for it would never be read
+        conv1_.setPrecision(precision);
     }
 
 private:

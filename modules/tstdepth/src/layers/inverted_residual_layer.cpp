@@ -140,12 +140,12 @@ public:
         return c;
     }
 
-    void setBf16(bool on) CV_OVERRIDE
+    void setPrecision(int precision) CV_OVERRIDE
     {
         // the two 1x1 GEMMs; the depthwise conv stays float32
         if (expand_)
-            expandConv_.setBf16(on);
-        projectConv_.setBf16(on);
+            expandConv_.setPrecision(precision);
+        projectConv_.setPrecision(precision);
     }
 
 private:

@@ -4,14 +4,14 @@
 
 namespace cv { namespace tstdepth {
 
-/** Implemented by the custom layers whose GEMMs have a BF16 form, so setPrecision (layers.hpp)
- *  can switch a loaded cv::dnn::Net without knowing each layer. setBf16(true) is only called
- *  where kernels::useBf16Kernels(); never while a forward runs. */
+/** Implemented by the custom layers whose GEMMs have BF16 and int8 forms, so setPrecision
+ *  (layers.hpp) can switch a loaded cv::dnn::Net without knowing each layer. Called only with a
+ *  Precision this machine runs (isPrecisionSupported); never while a forward runs. */
 class PrecisionSwitch
 {
 public:
     virtual ~PrecisionSwitch() {}
-    virtual void setBf16(bool on) = 0;
+    virtual void setPrecision(int precision) = 0;
 };
 
 /** Throws a cv::Exception naming `what` (e.g. "tstdepth::setPrecision") unless `precision` is a

@@ -170,12 +170,12 @@ public:
         return c;
     }
 
-    void setBf16(bool on) CV_OVERRIDE
+    void setPrecision(int precision) CV_OVERRIDE
     {
-        // conv3 (-> 2) runs on the float32 direct kernel for few outputs wherever BF16 can run
-        // (AVX-512): bf16 weights for it would never be read
-        conv1_.setBf16(on);
-        conv2_.setBf16(on);
+        // conv3 (-> 2) runs on the float32 direct kernel for few outputs wherever BF16 or int8 can run
+        // (AVX-512): lower-precision weights for it would never be read
+        conv1_.setPrecision(precision);
+        conv2_.setPrecision(precision);
     }
 
 private:

@@ -190,12 +190,12 @@ public:
         return c;
     }
 
-    void setBf16(bool on) CV_OVERRIDE
+    void setPrecision(int precision) CV_OVERRIDE
     {
-        q_.setBf16(on);
-        k_.setBf16(on);
-        v_.setBf16(on);
-        proj_.setBf16(on);
+        q_.setPrecision(precision);
+        k_.setPrecision(precision);
+        v_.setPrecision(precision);
+        proj_.setPrecision(precision);
     }
 
 private:

@@ -107,10 +107,10 @@ public:
         return c;
     }
 
-    void setBf16(bool on) CV_OVERRIDE
+    void setPrecision(int precision) CV_OVERRIDE
     {
-        fc1_.setBf16(on);
-        fc2_.setBf16(on);
+        fc1_.setPrecision(precision);
+        fc2_.setPrecision(precision);
     }
 
 private:

@@ -52,9 +52,10 @@ public:
         CV_PROP_RW double maxDepth = 0;
         //! Interpolation of the depth back to the image size: INTER_LINEAR or INTER_NEAREST.
         CV_PROP_RW int interpolation = INTER_LINEAR;
-        /** The arithmetic of the module's layers: PRECISION_FP32 (default) or PRECISION_BF16
-            (layers.hpp: the convolutions' GEMMs in bfloat16, 1.1-1.24x faster here on AVX512-BF16;
-            create() throws where isPrecisionSupported() is false). */
+        /** The arithmetic of the module's layers: PRECISION_FP32 (default), PRECISION_BF16
+            (layers.hpp: the convolutions' GEMMs in bfloat16, 1.1-1.24x faster here on AVX512-BF16)
+            or PRECISION_INT8 (the 1x1 and im2col GEMMs in int8 on AVX512-VNNI); create() throws
+            where isPrecisionSupported() is false. Measured: doc/custom_ops.md. */
         CV_PROP_RW int precision = PRECISION_FP32;
         /** The camera's focal lengths in pixels of the images given to estimate() (fy <= 0: fy = fx;
             from a camera matrix: fx = K(0,0), fy = K(1,1)). A monocular network judges distance by

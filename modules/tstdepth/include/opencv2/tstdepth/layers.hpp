@@ -29,10 +29,20 @@ enum Precision
         activations rounded to bfloat16 and float32 sums; depthwise convolutions, attention
         scores, softmax, BatchNorm-folded biases and activations stay float32. Needs a CPU with
         AVX512-BF16 (isPrecisionSupported). Accuracy and speed measured: doc/custom_ops.md. */
-    PRECISION_BF16 = 1
+    PRECISION_BF16 = 1,
+    /** The GEMMs of the 1x1 and im2col convolutions and projections in int8: weights quantised
+        symmetrically per output channel, activations per GEMM block at that block's own scale
+        (max |x| / 127, so nothing clips and no calibration is needed), int32 sums on AVX512-VNNI
+        (vpdpbusd), a float32 epilogue. Winograd 3x3 and depthwise convolutions, attention scores,
+        softmax and the head's last convolution stay float32; a block holding NaN or Inf runs in
+        float32. Results can differ in the last digits between thread counts (the blocks follow
+        the threads). Needs a CPU with AVX512-VNNI (isPrecisionSupported). Accuracy and speed
+        measured: doc/custom_ops.md. */
+    PRECISION_INT8 = 2
 };
 
-//! Whether setPrecision(net, precision) can run here (PRECISION_BF16: AVX512-BF16 CPU and build).
+//! Whether setPrecision(net, precision) can run here (PRECISION_BF16: an AVX512-BF16 CPU and
+//! build; PRECISION_INT8: AVX512-VNNI).
 CV_EXPORTS_W bool isPrecisionSupported(int precision);
 
 /** @brief Switches every custom layer of a loaded network to `precision` (a Precision value);
