@@ -21,6 +21,8 @@ modules/tstdepth/samples/tstdepth_bench.cpp):
   tstdepth_plain  the same for the dnn form without the fused ops (--no-fused-ops: the state
                   before the fused InvertedResidual / SFF / DepthHead layers)
   ort             ONNX Runtime (onnxruntime-node, CPU EP) on the standard-op export
+  ort_int8        the same on its int8 form (tools/tstdepth/onnx_int8.py: ConvInteger with
+                  dynamically quantised activations, the peer of PRECISION_INT8)
   cvdnn_std       plain OpenCV cv::dnn on the same standard-op export
   torch           PyTorch eager (tools/tstdepth/model.py, torch form)
   torchscript     torch.jit.trace + torch.jit.freeze of the same module
@@ -59,14 +61,15 @@ sys.path.insert(0, os.path.join(ROOT, "tools"))
 
 ENGINES = ("tstdepth", "tstdepth_fwd", "tstdepth_bf16", "tstdepth_fwd_bf16", "tstdepth_int8", "tstdepth_fwd_int8",
            "tstdepth_avx2", "tstdepth_fwd_avx2",
-           "tstdepth_plain", "ort", "cvdnn_std", "torch", "torchscript")
+           "tstdepth_plain", "ort", "ort_int8", "cvdnn_std", "torch", "torchscript")
 LABELS = {"tstdepth": "cv::tstdepth estimate()", "tstdepth_fwd": "cv::tstdepth forward",
           "tstdepth_bf16": "cv::tstdepth estimate(), BF16", "tstdepth_fwd_bf16": "cv::tstdepth forward, BF16",
           "tstdepth_int8": "cv::tstdepth estimate(), INT8", "tstdepth_fwd_int8": "cv::tstdepth forward, INT8",
           "tstdepth_avx2": "cv::tstdepth estimate(), AVX-512 off",
           "tstdepth_fwd_avx2": "cv::tstdepth forward, AVX-512 off",
           "tstdepth_plain": "cv::tstdepth forward, --no-fused-ops",
-          "ort": "ONNX Runtime 1.31", "cvdnn_std": "plain cv::dnn (std export)",
+          "ort": "ONNX Runtime 1.31", "ort_int8": "ONNX Runtime 1.31, INT8 (ConvInteger)",
+          "cvdnn_std": "plain cv::dnn (std export)",
           "torch": "PyTorch eager", "torchscript": "TorchScript (frozen)"}
 PREFIX = {"TST": "tst", "TST-S": "tst_s"}
 
@@ -103,7 +106,9 @@ def export_models(out, variants, sizes, log):
     warnings.filterwarnings("ignore")
     import torch
     torch.set_num_threads(2)
+    import onnx
     from tstdepth.export import build_model, export_model
+    from tstdepth.onnx_int8 import quantize_convs
     # An export older than the exporter's sources is stale (e.g. made before an op was added).
     src = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools", "tstdepth")
     newest_source = max(os.path.getmtime(os.path.join(src, f)) for f in os.listdir(src) if f.endswith(".py"))
@@ -129,6 +134,10 @@ def export_models(out, variants, sizes, log):
             if missing(std):
                 export_model(model, std, "standard", size=(h, w))
             files[v][(h, w)] = std
+            int8 = os.path.join(out, "%s_%dx%d.standard_int8.onnx" % (p, h, w))
+            if missing(int8) or os.path.getmtime(int8) < os.path.getmtime(std):
+                onnx.save(quantize_convs(onnx.load(std))[0], int8)
+            files[v][("int8", h, w)] = int8
         log("exported %s (dnn form + standard form at %d sizes) into %s" % (v, len(sizes), out))
     return files
 
@@ -164,6 +173,7 @@ def plot_png(path, results, variants, sizes, engines):
     cv2.putText(img, "FPS vs resolution, %s, %d threads" % (platform.processor() or platform.machine(), 2),
                 (L, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 0), 1, cv2.LINE_AA)
     colors = {"tstdepth": (0, 0, 220), "tstdepth_fwd": (0, 120, 255), "tstdepth_plain": (0, 200, 255), "ort": (200, 0, 0),
+              "ort_int8": (230, 120, 60),
               "tstdepth_bf16": (0, 90, 140), "tstdepth_fwd_bf16": (60, 170, 230),
               "tstdepth_int8": (0, 140, 60), "tstdepth_fwd_int8": (90, 220, 120),
               "tstdepth_avx2": (140, 0, 90), "tstdepth_fwd_avx2": (230, 60, 170),
@@ -216,10 +226,10 @@ def main(argv=None):
     info = os.path.join(args.build, "bin", "tstdepth_info")
     node = shutil.which("node")
     ort_dir = os.path.join(ROOT, "tools", "ort", "node_modules", "onnxruntime-node")
-    if "ort" in engines and (node is None or not os.path.isdir(ort_dir)):
+    if ("ort" in engines or "ort_int8" in engines) and (node is None or not os.path.isdir(ort_dir)):
         print("compare_peers: node / onnxruntime-node missing (scripts/install_deps.sh installs them): "
               "ONNX Runtime is left out", file=sys.stderr)
-        engines.remove("ort")
+        engines = [e for e in engines if e not in ("ort", "ort_int8")]
     if not os.access(bench, os.X_OK):
         sys.exit("compare_peers: %s not found: build first (README: bash scripts/demo.sh)" % bench)
     log = lambda s: print(s, flush=True)  # noqa: E731
@@ -235,8 +245,9 @@ def main(argv=None):
     th = str(args.threads)
     servers = {}
     cv_server = Server("tstdepth_bench", [bench, "--threads=" + th])
-    if "ort" in engines:
-        servers["ort"] = Server("ort", [node, os.path.join(ROOT, "tools", "ort", "bench_ort.js"), "--threads", th])
+    if "ort" in engines or "ort_int8" in engines:
+        servers["ort"] = servers["ort_int8"] = Server("ort", [node, os.path.join(ROOT, "tools", "ort", "bench_ort.js"),
+                                                             "--threads", th])
     torch_server = None
     if "torch" in engines or "torchscript" in engines:
         torch_server = Server("torch", [sys.executable, os.path.join(HERE, "bench_torch.py"), "--threads", th])
@@ -272,6 +283,8 @@ def main(argv=None):
                         cmd = "load %s net %s %d %d" % (key, files[v][(h, w)], h, w)
                     elif e == "ort":
                         cmd = "load %s %s %d %d" % (key, files[v][(h, w)], h, w)
+                    elif e == "ort_int8":
+                        cmd = "load %s %s %d %d" % (key, files[v][("int8", h, w)], h, w)
                     else:
                         cmd = "load %s %s %s %s %d %d" % (key, "eager" if e == "torch" else "script",
                                                           files[v]["pth"], v, h, w)

@@ -9,8 +9,11 @@
 # then tools/eval_report.py writes OUT/report.md (tables) and OUT/real_frames.png (input /
 # prediction / ground truth).
 #   bash scripts/evaluate_models.sh [BUILD_DIR=build] [OUT=BUILD_DIR/evaluation]
+#  3. the outdoor models (STREET_MODELS: the models/*_kitti.onnx there are): a held-out split of
+#     the street world (seed 910002) at 192x640 and 384x1280, and the real KITTI frames at both
+#     sizes, with and without median scaling (Garg crop, 80 m).
 # Environment: MODELS ("tst tst-s"), MODELS_DIR (models/: MODEL.onnx for each), REAL_DIR (../shared/data/real), SYNTH_DIR (OUT/synth),
-# TEST_SEED (900002), TEST_COUNT (200).
+# TEST_SEED (900002), TEST_COUNT (200), STREET_MODELS, STREET_SEED (910002).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 build=$(cd "${1:-$repo/build}" && pwd)
@@ -85,5 +88,25 @@ for line in "${real_sets[@]}"; do
   done
 done
 
-/usr/bin/python3 "$repo/tools/eval_report.py" "$out" --models $models
+# 3. Outdoor models: the street world's held-out split and the real KITTI frames, at both KITTI sizes.
+street_models=${STREET_MODELS-$(cd "$models_dir" && ls *_kitti.onnx 2>/dev/null | sed 's/\.onnx$//' | tr '\n' ' ')}
+street_seed=${STREET_SEED:-910002}
+for size in 192x640 384x1280; do
+  [ -n "$street_models" ] || break
+  split=$synth/street_test_${street_seed}_$size
+  if [ ! -f "$split/list.txt" ] || [ "$(wc -l < "$split/list.txt")" -ne "$count" ]; then
+    echo "rendering $count held-out street frames (seed $street_seed) at $size into $split"
+    "$build/bin/tstdepth_synth" --world=street --output="$split" --count="$count" --seed="$street_seed" \
+        --size="$size" --resume --quiet
+  fi
+  for m in $street_models; do
+    run_eval "$m/street_$size.json" "$m" "$split/list.txt" "$size" kitti_garg kitti
+    run_eval "$m/real_kitti_$size.json" "$m" "$lists/kitti/list.txt" "$size" kitti_garg velodyne \
+        --save-predictions="$out/$m/pred_kitti_$size"
+    run_eval "$m/real_kitti_${size}_median.json" "$m" "$lists/kitti/list.txt" "$size" kitti_garg velodyne \
+        --median-scaling
+  done
+done
+
+/usr/bin/python3 "$repo/tools/eval_report.py" "$out" --models $models ${street_models:+--street-models $street_models}
 echo "report: $out/report.md, figure: $out/real_frames.png"

@@ -16,7 +16,8 @@ import numpy as np
 NAMES = {"nyu_fastdepth": "NYU Depth V2 (FastDepth's val. frame)", "nyu_raw": "NYU raw (Open3D; unregistered)",
          "tum": "TUM RGB-D (Open3D)", "sun_open3d": "SUN RGB-D (Open3D)", "sun_esanet": "SUN RGB-D (ESANet)",
          "kitti": "KITTI object (Velodyne)"}
-MODEL_NAMES = {"tst": "TST", "tst-s": "TST-S"}
+MODEL_NAMES = {"tst": "TST", "tst-s": "TST-S", "tst_kitti": "TST (outdoor)", "tst-s_kitti": "TST-S (outdoor)"}
+STREET_SIZES = ("192x640", "384x1280")
 INDOOR = ("nyu_fastdepth", "nyu_raw", "tum", "sun_open3d", "sun_esanet")
 HI = "_2x"  # a real set run at twice the pixel scale (480x640 for the 640x480 frames)
 
@@ -80,6 +81,28 @@ def tables(out, models):
     return "\n".join(lines) + "\n"
 
 
+def street_tables(out, models):
+    """The outdoor models: the street world's held-out split and the real KITTI frames."""
+    lines = ["", "### Outdoor models: held-out street split (tstdepth_synth --world=street, seed 910002, 200 frames, "
+             "rendered at each size; Garg crop, 80 m)", "",
+             "| model | input | images | d1 | AbsRel | RMSE (m) |", "|---|---|---|---|---|---|"]
+    for m in models:
+        for size in STREET_SIZES:
+            j = load(os.path.join(out, m, "street_%s.json" % size))
+            lines.append("| %s | %s | %d | %s |" % (model_name(m), size, j["images"], row(j)))
+    lines += ["", "### Outdoor models on the real KITTI frames (`../shared/data/real/kitti_object`, Velodyne, "
+              "Garg crop, 80 m)", "",
+              "| model | net input | frames | d1 | AbsRel | RMSE (m) | median-scaled d1 | AbsRel | RMSE (m) | scale |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
+    for m in models:
+        for size in STREET_SIZES:
+            a = load(os.path.join(out, m, "real_kitti_%s.json" % size))
+            b = load(os.path.join(out, m, "real_kitti_%s_median.json" % size))
+            lines.append("| %s | %s | %d | %s | %s | %.2f |" % (model_name(m), size, a["images"], row(a), row(b),
+                                                               b["meanScale"]))
+    return "\n".join(lines) + "\n"
+
+
 def colorize(depth, lo, hi, valid=None):
     t = np.clip((depth - lo) / max(hi - lo, 1e-6), 0, 1)
     c = cv2.applyColorMap((255 * (1 - t)).astype(np.uint8), cv2.COLORMAP_TURBO)   # near = red
@@ -130,9 +153,10 @@ def main():
     ap.add_argument("out")
     ap.add_argument("--models", nargs="+", default=["tst", "tst-s"])
     ap.add_argument("--figure-model", default="tst")
+    ap.add_argument("--street-models", nargs="*", default=[], help="outdoor models (scripts/evaluate_models.sh part 3)")
     a = ap.parse_args()
     with open(os.path.join(a.out, "report.md"), "w") as f:
-        f.write(tables(a.out, a.models))
+        f.write(tables(a.out, a.models) + (street_tables(a.out, a.street_models) if a.street_models else ""))
     figure(a.out, a.figure_model, os.path.join(a.out, "real_frames.png"))
     print(open(os.path.join(a.out, "report.md")).read())
 

@@ -1,0 +1,80 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+"""The int8 form of a standard-op export for ONNX Runtime, the peer of cv::tstdepth's
+PRECISION_INT8 (doc/custom_ops.md "Precision"): every Conv with >= 32 inner terms per output
+(Cin / group x kh x kw, as PRECISION_INT8 quantises) becomes
+
+    DynamicQuantizeLinear(x) -> ConvInteger(x_u8, W_u8, x_zero, 128) -> Cast(float)
+        -> Mul(x_scale x W_scale[c]) -> Add(bias)
+
+with the weights quantised symmetrically per output channel (|q| <= 127, stored as q + 128 in
+uint8, the weight type ONNX Runtime's CPU ConvInteger takes) and the activations per tensor at
+their own range (DynamicQuantizeLinear: asymmetric uint8 from min/max, computed at run time), so
+no calibration is needed, as in cv::tstdepth. The depthwise convs are left in float32 as there.
+"""
+import numpy as np
+import onnx
+from onnx import helper, numpy_helper
+
+MIN_INNER = 32
+
+
+def _inits(graph):
+    return {i.name: i for i in graph.initializer}
+
+
+def quantize_weights(w):
+    """Per output channel: scale = max|w| / 127 (1 for a zero channel), q = round(w / scale)."""
+    flat = w.reshape(w.shape[0], -1).astype(np.float64)
+    scale = np.abs(flat).max(axis=1) / 127.0
+    scale[scale == 0] = 1.0
+    q = np.clip(np.rint(flat / scale[:, None]), -127, 127).astype(np.int16)
+    return (q + 128).astype(np.uint8).reshape(w.shape), scale.astype(np.float32)
+
+
+def quantize_convs(model, min_inner=MIN_INNER):
+    """Returns (a new ModelProto, the number of Conv nodes rewritten)."""
+    m = onnx.ModelProto()
+    m.CopyFrom(model)
+    g = m.graph
+    inits = _inits(g)
+    nodes, rewritten = [], 0
+    for n in g.node:
+        attrs = {a.name: helper.get_attribute_value(a) for a in n.attribute}
+        group = attrs.get("group", 1)
+        w = inits.get(n.input[1]) if n.op_type == "Conv" and len(n.input) > 1 else None
+        if w is None or group != 1 or int(np.prod(w.dims[1:])) < min_inner:
+            nodes.append(n)
+            continue
+        rewritten += 1
+        p = (n.name or n.output[0]).replace("/", "_") + "_int8"
+        wq, ws = quantize_weights(numpy_helper.to_array(w))
+        cout = wq.shape[0]
+        g.initializer.extend([numpy_helper.from_array(wq, p + "_w"),
+                              numpy_helper.from_array(np.array(128, np.uint8), p + "_w_zero"),
+                              numpy_helper.from_array(ws.reshape(1, cout, 1, 1), p + "_w_scale")])
+        conv_attrs = {k: v for k, v in attrs.items() if k in ("dilations", "kernel_shape", "pads", "strides",
+                                                             "group", "auto_pad")}
+        nodes += [helper.make_node("DynamicQuantizeLinear", [n.input[0]], [p + "_x", p + "_xs", p + "_xz"],
+                                   name=p + "_quantize"),
+                  helper.make_node("ConvInteger", [p + "_x", p + "_w", p + "_xz", p + "_w_zero"], [p + "_acc"],
+                                   name=p + "_conv", **conv_attrs),
+                  helper.make_node("Cast", [p + "_acc"], [p + "_accf"], to=onnx.TensorProto.FLOAT, name=p + "_cast"),
+                  helper.make_node("Mul", [p + "_w_scale", p + "_xs"], [p + "_scale"], name=p + "_scales"),
+                  helper.make_node("Mul", [p + "_accf", p + "_scale"],
+                                   [p + "_scaled" if len(n.input) > 2 else n.output[0]], name=p + "_rescale")]
+        if len(n.input) > 2:
+            b = numpy_helper.to_array(inits[n.input[2]]).reshape(1, cout, 1, 1)
+            g.initializer.append(numpy_helper.from_array(b.astype(np.float32), p + "_bias"))
+            nodes.append(helper.make_node("Add", [p + "_scaled", p + "_bias"], [n.output[0]], name=p + "_bias_add"))
+    del g.node[:]
+    g.node.extend(nodes)
+    # the float weights the rewritten convs used are no longer read
+    used = {i for n in g.node for i in n.input}
+    keep = [i for i in g.initializer if i.name in used]
+    del g.initializer[:]
+    g.initializer.extend(keep)
+    for o in m.opset_import:
+        if o.domain in ("", "ai.onnx") and o.version < 11:
+            o.version = 11   # DynamicQuantizeLinear is opset 11
+    onnx.checker.check_model(m)
+    return m, rewritten
