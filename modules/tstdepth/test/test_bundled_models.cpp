@@ -25,10 +25,12 @@ struct HeldoutFrame
     Mat depth;  // CV_32F metres, 0 = no ground truth
 };
 
-// world: "v1" or "v2", the folder test/data/heldout_synth_<world>/
+// world: "synth_v1", "synth_v2" (indoor, depth in millimetres) or "street_v1" (outdoor, KITTI's
+// 1/256 m), the folder test/data/heldout_<world>/
 static std::vector<HeldoutFrame> loadHeldoutFrames(const std::string& world)
 {
-    const std::string list = cvtest::findDataFile("heldout_synth_" + world + "/list.txt");
+    const double metresPerUnit = world.compare(0, 6, "street") == 0 ? 1.0 / 256 : 1.0 / 1000;
+    const std::string list = cvtest::findDataFile("heldout_" + world + "/list.txt");
     const std::string dir = list.substr(0, list.find_last_of('/') + 1);
     std::ifstream in(list);
     std::vector<HeldoutFrame> frames;
@@ -40,7 +42,7 @@ static std::vector<HeldoutFrame> loadHeldoutFrames(const std::string& world)
         f.bgr = imread(dir + rgb, IMREAD_COLOR);
         Mat mm = imread(dir + depth, IMREAD_UNCHANGED);
         CV_Assert(!f.bgr.empty() && mm.type() == CV_16UC1);
-        mm.convertTo(f.depth, CV_32F, 1.0 / 1000);
+        mm.convertTo(f.depth, CV_32F, metresPerUnit);
         frames.push_back(f);
     }
     return frames;
@@ -81,20 +83,22 @@ struct BundledModel
     const char* world;
     double minDelta1;  // a little below the mean d1 measured when shipped
     double minMarginOverOracle;
+    Size inputSize;  // the default network input it was shipped with
 };
 // TST: v2 sim-to-real weights (doc/training.md §10), measured 0.565 when shipped (2026-12-17; the
 // v1 TST scores 0.511 on these frames, the network at 120x160 0.419, without normalisation 0.240).
-const BundledModel kTst = {"tst.onnx", "TST", "v2", 0.53, 0.08};
+const BundledModel kTst = {"tst.onnx", "TST", "synth_v2", 0.53, 0.08, Size(320, 240)};
 // TST-S: v1 world, measured 0.683 when shipped.
-const BundledModel kTstS = {"tst-s.onnx", "TST-S", "v1", 0.62, 0.15};
+const BundledModel kTstS = {"tst-s.onnx", "TST-S", "synth_v1", 0.62, 0.15, Size(320, 240)};
 
 static void expectFollowsHeldoutScenes(const BundledModel& m)
 {
     Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(bundledModelPath(m.file));
     ASSERT_EQ(est->getMetadata("tstdepth.variant"), m.variant);
-    // The default input size is 240x320: the v1 models tie depth to the apparent size of things
-    // and score far lower at 480x640 (README); the v2 TST holds at both, and 240x320 is 4x cheaper.
-    EXPECT_EQ(est->getParams().inputSize, Size(320, 240));
+    // The indoor models' default input is 240x320: the v1 models tie depth to the apparent size of
+    // things and score far lower at 480x640 (README); the v2 TST holds at both, and 240x320 is 4x
+    // cheaper.
+    EXPECT_EQ(est->getParams().inputSize, m.inputSize);
     const std::vector<HeldoutFrame> frames = loadHeldoutFrames(m.world);
     ASSERT_EQ(frames.size(), 10u);
     double model1 = 0, oracle1 = 0;
