@@ -38,8 +38,8 @@ endif()
 add_library(tstdepth_synth_core STATIC
   catalog.cpp model_loader.cpp asset_library.cpp scene_geometry.cpp room_types.cpp room_builder.cpp room_shell.cpp
   room_recipes.cpp room_decoration.cpp room_lighting.cpp camera_sampling.cpp renderer.cpp generator.cpp
-  frame_output.cpp ac3d_reader.cpp sgi_image.cpp street_world.cpp street_generator.cpp
-  synth.hpp scene_geometry.hpp room_types.hpp room_builder.hpp frame_output.hpp ac3d_reader.hpp sgi_image.hpp
+  frame_output.cpp frame_loop.cpp ac3d_reader.cpp sgi_image.cpp street_world.cpp street_generator.cpp
+  synth.hpp scene_geometry.hpp room_types.hpp room_builder.hpp frame_output.hpp frame_loop.hpp ac3d_reader.hpp sgi_image.hpp
   street_world.hpp)
 # json_writer.hpp: the JSON writer the module's CLIs use too
 target_include_directories(tstdepth_synth_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/modules/tstdepth/samples

@@ -4,6 +4,7 @@
 #include "frame_output.hpp"
 
 #include <opencv2/core/persistence.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <atomic>
 #include <cmath>
@@ -137,6 +138,23 @@ void prepareOutputFolder(const fs::path& dir, bool resume)
     if (!resume && fs::exists(dir / "list.txt") && fs::file_size(dir / "list.txt", ec) > 0)
         throw std::runtime_error(dir.string() + " already holds frames (list.txt): pass --resume to continue "
                                                 "that run, or choose an empty --output");
+}
+
+void writeImage(const fs::path& dir, const std::string& rel, const cv::Mat& img, bool jpeg)
+{
+    const std::vector<int> params = jpeg ? std::vector<int>{cv::IMWRITE_JPEG_QUALITY, 95}
+                                         : std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, 1};
+    if (!cv::imwrite((dir / rel).string(), img, params))
+        throw std::runtime_error("cannot write " + rel);
+}
+
+void writeText(const fs::path& path, const std::string& text)
+{
+    std::ofstream f(path);
+    f << text;
+    f.close();
+    if (!f)
+        throw std::runtime_error("cannot write " + path.string());
 }
 
 }  // namespace output

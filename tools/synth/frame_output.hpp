@@ -161,6 +161,12 @@ cv::Vec3d poseAngles(const Mat4& T);
 // Creates `dir` and checks it is writable; without `resume`, refuses a folder that holds frames.
 void prepareOutputFolder(const fs::path& dir, bool resume);
 
+// Writes `img` as dir / rel: JPEG of quality 95 when `jpeg`, else PNG at compression 1 (fast);
+// throws naming the file when it cannot.
+void writeImage(const fs::path& dir, const std::string& rel, const cv::Mat& img, bool jpeg);
+// Writes `text` to `path`; throws naming the file when it cannot.
+void writeText(const fs::path& path, const std::string& text);
+
 // Set by requestStop() (a signal handler): the generators stop after the frame in progress.
 bool stopRequested();
 

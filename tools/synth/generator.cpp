@@ -1,7 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
 // Frame generation loop, post-processing and the BTS-style writer (list.txt + per-frame JSON).
-#include "frame_output.hpp"
+#include "frame_loop.hpp"
 #include "synth.hpp"
 #include "room_types.hpp"
 
@@ -475,22 +475,108 @@ std::string frameMetadata(const Scene& scene, Library& lib, const Intrinsics& K,
 
 }  // namespace
 
+namespace {
+
+// The indoor world: Sweet Home 3D rooms, NYU's camera and Kinect-like depth.
+class IndoorWorld : public output::World
+{
+public:
+    IndoorWorld(const GeneratorOptions& opt, Library& lib, const Intrinsics& K) : opt_(opt), lib_(lib), K_(K)
+    {}
+    std::string optionsKey() const override { return synth::optionsKey(opt_); }
+    void writeInfo(const fs::path& dir, int frames) const override
+    {
+        synth::writeInfo(dir, opt_, K_, frames);
+    }
+    std::string creditsHeader() const override
+    {
+        return "Attribution for the assets in this data set (tstdepth_synth):\n"
+               "  furniture: Sweet Home 3D catalogs (Debian package sweethome3d-furniture); CC0 models "
+               "(BlendSwap-CC-0) need no credit;\n"
+               "  window views and some prints: Blender studio-light HDRIs (blender-data; CC0, Greg Zaal, "
+               "HDRI Haven);\n"
+               "  floor/wall textures: Sweet Home 3D default textures (sweethome3d; eTeks, GPL / CC-BY 3.0) "
+               "where used.\n"
+               "Models, photos and textures used (attribution required):\n";
+    }
+    std::string banner(const Renderer& R) const override
+    {
+        return "tstdepth_synth: " + std::to_string(lib_.items.size()) + " furniture models, renderer " +
+               R.glRenderer();
+    }
+    std::string beginScene(int index, uint64_t seed, Renderer& R) override
+    {
+        SceneOptions so;
+        so.roomType = opt_.roomType;
+        scene_ = std::make_shared<Scene>(buildScene(lib_, seed, so));
+        char name[96];
+        std::snprintf(name, sizeof(name), "%s_%04d", scene_->roomType.c_str(), index);
+        R.setScene(*scene_, &lib_);
+        objectsInScene_ = 0;
+        for (const Instance& in : scene_->instances)
+            if (in.id >= 10 && in.label != "door" && in.label != "window")
+                ++objectsInScene_;
+        return name;
+    }
+    bool findView(int, Rng& rng, Renderer& R, Mat4& pose, RenderOutput& out, int& rejected) override
+    {
+        for (int attempt = 0; attempt < 20; ++attempt)
+        {
+            pose = sampleCameraPose(*scene_, rng);
+            R.renderGeometry(pose, out);
+            if (acceptView(out, *scene_, objectsInScene_))
+                return true;
+            ++rejected;
+        }
+        return false;
+    }
+    std::function<std::vector<std::string>()> writer(const output::Frame& f) override
+    {
+        const fs::path dir = opt_.output;
+        return [this, dir, f, scene = scene_]() {
+            const RenderOutput& out = f.render;
+            Rng fr(f.seed);
+            cv::Mat rgb = toneMap(out.color, fr, opt_.sensorNoise, opt_.blur);
+            cv::Mat depthM = opt_.kinectNoise ? kinectDepth(out.depth, out.instance, fr) : out.depth;
+            cv::Mat ids;
+            out.instance.convertTo(ids, CV_16U);
+            const std::string instName = f.sceneName + "/instance_" + f.stem + ".png";
+            output::writeImage(dir, f.rgbRel, rgb, opt_.jpeg);
+            output::writeImage(dir, f.depthRel, depthToMillimetres(depthM), false);
+            output::writeImage(dir, instName, ids, false);
+            std::vector<std::string> creditLines;
+            output::writeText(dir / (f.sceneName + "/meta_" + f.stem + ".json"),
+                              frameMetadata(*scene, lib_, K_, opt_, f.pose, out.instance, f.index,
+                                            f.sceneIndex, f.view, f.sceneName, f.rgbRel, f.depthRel, instName,
+                                            creditLines));
+            return creditLines;
+        };
+    }
+    std::string noViewsMessage() const override
+    {
+        return "no acceptable views found; the scene grammar or assets look broken";
+    }
+
+private:
+    const GeneratorOptions& opt_;
+    Library& lib_;
+    Intrinsics K_;
+    std::shared_ptr<Scene> scene_;
+    int objectsInScene_ = 0;
+};
+
+}  // namespace
+
 GeneratorStats runGenerator(const GeneratorOptions& opt)
 {
     if (opt.world == "street")
         return runStreetGenerator(opt);
     if (opt.world != "indoor")
         throw std::runtime_error("--world: unknown world '" + opt.world + "': choose indoor or street");
-    if (opt.output.empty())
-        throw std::runtime_error("--output=DIR is required");
-    if (opt.count < 1)
-        throw std::runtime_error("--count must be at least 1");
-    if (opt.width < 16 || opt.height < 16 || opt.width > 8192 || opt.height > 8192)
-        throw std::runtime_error("--size must be HxW with both sides in [16, 8192], e.g. 240x320");
+    output::checkCommonOptions(opt);
     if (!opt.roomType.empty() && !room::findRoomType(opt.roomType))
         throw std::runtime_error("--room: unknown room type '" + opt.roomType + "': choose one of " +
                                  room::roomTypeNames());
-    const auto t0 = std::chrono::steady_clock::now();
     AssetPaths paths = AssetPaths::discover(opt.furnitureDir);
     if (paths.furniture.empty())
         throw std::runtime_error("no Sweet Home 3D furniture catalogs (*.sh3f) in " + opt.furnitureDir +
@@ -513,153 +599,8 @@ GeneratorStats runGenerator(const GeneratorOptions& opt)
     if (lib.items.empty())
         throw std::runtime_error("furniture catalogs could not be parsed");
     const Intrinsics K = Intrinsics::nyu().scaled(opt.width, opt.height);
-
-    const fs::path dir = fs::path(opt.output);
-    output::prepareOutputFolder(dir, opt.resume);
-    std::mutex creditsMu;
-    std::map<std::string, std::string> credits;  // key -> line
-    output::ResumePoint rp;
-    if (opt.resume)
-        rp = output::findResumePoint(dir, optionsKey(opt), credits);
-    GeneratorStats st;
-    st.frames = rp.frames;
-    if (st.frames >= opt.count)
-    {
-        if (opt.progress)
-            std::cerr << "tstdepth_synth: " << dir.string() << " already has " << st.frames << " frames\n";
-        return st;
-    }
-    writeInfo(dir, opt, K, st.frames);
-    output::FrameList list(dir / "list.txt", rp.frames > 0, rp.frames);
-
-    Renderer R(K, opt.render);
-    if (opt.progress)
-        std::cerr << "tstdepth_synth: " << lib.items.size() << " furniture models, renderer "
-                  << R.glRenderer() << "\n";
-    output::WorkQueue pool(std::max(1, opt.threads));
-    const std::string ext = opt.jpeg ? ".jpg" : ".png";
-    int sceneIdx = rp.sceneIndex, emptyScenes = 0, firstView = rp.lastView + 1,
-        sceneFirstFrame = rp.frames > 0 ? rp.sceneFirstFrame : 0;
-    while (st.frames < opt.count && !output::stopRequested())
-    {
-        const uint64_t sceneSeed = hashCombine(opt.seed, uint64_t(sceneIdx));
-        SceneOptions so;
-        so.roomType = opt.roomType;
-        auto scene = std::make_shared<Scene>(buildScene(lib, sceneSeed, so));
-        char sname[96];
-        std::snprintf(sname, sizeof(sname), "%s_%04d", scene->roomType.c_str(), sceneIdx);
-        const std::string sceneName = sname;
-        const int thisScene = sceneIdx++;
-        R.setScene(*scene, &lib);
-        int objectsInScene = 0;
-        for (const Instance& in : scene->instances)
-            if (in.id >= 10 && in.label != "door" && in.label != "window")
-                ++objectsInScene;
-        int made = 0;
-        // The number of views a scene gets depends on the frames made before it, so that a resumed
-        // run walks the same views as an uninterrupted one.
-        const int views = std::min(opt.viewsPerScene, opt.count - sceneFirstFrame);
-        for (int v = firstView; v < views && st.frames < opt.count && !output::stopRequested(); ++v)
-        {
-            Rng vr(hashCombine(sceneSeed, 1000 + uint64_t(v)));
-            RenderOutput out;
-            Mat4 pose;
-            bool ok = false;
-            for (int attempt = 0; attempt < 20 && !ok; ++attempt)
-            {
-                pose = sampleCameraPose(*scene, vr);
-                R.renderGeometry(pose, out);
-                ok = acceptView(out, *scene, objectsInScene);
-                if (!ok)
-                    ++st.rejected;
-            }
-            if (!ok)
-                continue;
-            R.renderColor(pose, out);
-            const int frame = st.frames++;
-            ++made;
-            char fn[64];
-            std::snprintf(fn, sizeof(fn), "%05d", frame);
-            const std::string rgbRel = sceneName + "/rgb_" + fn + ext,
-                              depthRel = sceneName + "/sync_depth_" + fn + ".png";
-            fs::create_directories(dir / sceneName);
-            const uint64_t frameSeed = hashCombine(sceneSeed, 5000 + uint64_t(v));
-            auto job = [&, scene, out, pose, rgbRel, depthRel, frame, frameSeed, sceneName, thisScene, v,
-                        fnS = std::string(fn)]() {
-                Rng fr(frameSeed);
-                cv::Mat rgb = toneMap(out.color, fr, opt.sensorNoise, opt.blur);
-                cv::Mat depthM = opt.kinectNoise ? kinectDepth(out.depth, out.instance, fr) : out.depth;
-                cv::Mat mm = depthToMillimetres(depthM);
-                cv::Mat ids;
-                out.instance.convertTo(ids, CV_16U);
-                std::vector<int> params;
-                if (opt.jpeg)
-                    params = {cv::IMWRITE_JPEG_QUALITY, 95};
-                else
-                    params = {cv::IMWRITE_PNG_COMPRESSION, 1};
-                if (!cv::imwrite((dir / rgbRel).string(), rgb, params))
-                    throw std::runtime_error("cannot write " + rgbRel);
-                const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, 1};
-                if (!cv::imwrite((dir / depthRel).string(), mm, png))
-                    throw std::runtime_error("cannot write " + depthRel);
-                const std::string instName = sceneName + "/instance_" + fnS + ".png";
-                if (!cv::imwrite((dir / instName).string(), ids, png))
-                    throw std::runtime_error("cannot write " + instName);
-                std::vector<std::string> creditLines;
-                const std::string js =
-                    frameMetadata(*scene, lib, K, opt, pose, out.instance, frame, thisScene, v, sceneName,
-                                  rgbRel, depthRel, instName, creditLines);
-                const fs::path metaPath = dir / (sceneName + "/meta_" + fnS + ".json");
-                std::ofstream mf(metaPath);
-                mf << js;
-                mf.close();
-                if (!mf)
-                    throw std::runtime_error("cannot write " + metaPath.string());
-                {
-                    std::lock_guard<std::mutex> lk(creditsMu);
-                    for (const std::string& l : creditLines)
-                        credits[l] = l;
-                }
-                list.done(frame, rgbRel, depthRel);
-            };
-            pool.push(job);
-            if (opt.progress)
-            {
-                double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                int w = 30, fill = int(w * double(st.frames) / opt.count);
-                std::fprintf(stderr, "\r[%s%s] %d/%d frames, %d scenes, %.2f frames/s ",
-                             std::string(size_t(fill), '#').c_str(),
-                             std::string(size_t(w - fill), ' ').c_str(), st.frames, opt.count, sceneIdx,
-                             (st.frames - rp.frames) / std::max(sec, 1e-9));
-                std::fflush(stderr);
-            }
-        }
-        firstView = 0;
-        sceneFirstFrame = st.frames;
-        if (made == 0 && ++emptyScenes > 50 + opt.count)
-            throw std::runtime_error("no acceptable views found; the scene grammar or assets look broken");
-    }
-    pool.finish();
-    if (opt.progress)
-        std::fprintf(stderr, "\n");
-    st.scenes = sceneIdx - rp.sceneIndex;
-    st.interrupted = st.frames < opt.count;
-    {
-        std::ofstream cf(dir / "CREDITS.txt");
-        cf << "Attribution for the assets in this data set (tstdepth_synth):\n"
-              "  furniture: Sweet Home 3D catalogs (Debian package sweethome3d-furniture); CC0 models "
-              "(BlendSwap-CC-0) need no credit;\n"
-              "  window views and some prints: Blender studio-light HDRIs (blender-data; CC0, Greg Zaal, "
-              "HDRI Haven);\n"
-              "  floor/wall textures: Sweet Home 3D default textures (sweethome3d; eTeks, GPL / CC-BY 3.0) "
-              "where used.\n"
-              "Models, photos and textures used (attribution required):\n";
-        for (auto& kv : credits)
-            cf << "  " << kv.first << "\n";
-    }
-    writeInfo(dir, opt, K, st.frames);
-    st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return st;
+    IndoorWorld world(opt, lib, K);
+    return output::runFrameLoop(opt, K, world);
 }
 
 }  // namespace synth

@@ -2,7 +2,7 @@
 //
 // The street world's frame loop: a scene is a track with its sky and sun; each view a driving pose
 // with cars placed around it. Writes KITTI's layout of values: depth PNGs in 1/256 m.
-#include "frame_output.hpp"
+#include "frame_loop.hpp"
 #include "street_world.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -58,18 +58,10 @@ std::string vec3Json(const Vec3& v)
     return "[" + num(v[0], 4) + ", " + num(v[1], 4) + ", " + num(v[2], 4) + "]";
 }
 
-struct StreetFrame
-{
-    int frame = 0, sceneIndex = 0, view = 0;
-    std::string sceneName, rgbRel, depthRel, lidarRel, instRel;
-    Mat4 pose;
-    double roadHeight = 0;
-    std::vector<street::Vehicle> vehicles;
-};
-
 std::string streetMetadata(const Scene& scene, street::StreetLibrary& lib, const street::Track& track,
-                           const Intrinsics& K, const GeneratorOptions& opt, const StreetFrame& f,
-                           const cv::Mat& instance)
+                           const Intrinsics& K, const GeneratorOptions& opt, const output::Frame& f,
+                           const std::string& lidarRel, const std::string& instRel, double roadHeight,
+                           const std::vector<street::Vehicle>& vehicles, const cv::Mat& instance)
 {
     std::map<int, int> pix;
     for (int y = 0; y < instance.rows; ++y)
@@ -82,7 +74,7 @@ std::string streetMetadata(const Scene& scene, street::StreetLibrary& lib, const
     using J = tstdepth_samples::JsonWriter;
     J js;
     js.beginObject()
-        .value("frame", f.frame)
+        .value("frame", f.index)
         .value("scene", f.sceneName)
         .value("scene_index", f.sceneIndex)
         .value("view", f.view)
@@ -94,15 +86,15 @@ std::string streetMetadata(const Scene& scene, street::StreetLibrary& lib, const
                "1/256 m (KITTI), z along the optical axis, 0 = invalid (sky, beyond max_depth_m)")
         .value("max_depth_m", J::fixed(opt.maxDepth, 3));
     if (opt.lidar)
-        js.value("lidar_depth", f.lidarRel)
+        js.value("lidar_depth", lidarRel)
             .value(
                 "lidar",
                 "64 beams (HDL-64E elevations, +2 to -24.33 deg), 0.09 deg azimuth, from the camera centre");
-    js.value("instance", f.instRel).value("instance_encoding", "uint16 id, 0 = sky, 1 = track, >= 10 cars");
+    js.value("instance", instRel).value("instance_encoding", "uint16 id, 0 = sky, 1 = track, >= 10 cars");
     js.beginObject("intrinsics", true);
     output::writeIntrinsics(js, K);
     js.end();
-    js.value("camera_height_above_road_m", J::fixed(hpr[0] - f.roadHeight, 4))
+    js.value("camera_height_above_road_m", J::fixed(hpr[0] - roadHeight, 4))
         .value("camera_pitch_deg", J::fixed(hpr[1], 3))
         .value("camera_roll_deg", J::fixed(hpr[2], 3))
         .value("camera_frame", "OpenCV: x right, y down, z forward")
@@ -128,9 +120,9 @@ std::string streetMetadata(const Scene& scene, street::StreetLibrary& lib, const
     js.value("sky",
              scene.hdri >= 0 ? fs::path(lib.hdriPath(scene.hdri)).filename().string() : std::string("plain"));
     js.beginArray("vehicles");
-    for (size_t i = 0; i < f.vehicles.size(); ++i)
+    for (size_t i = 0; i < vehicles.size(); ++i)
     {
-        const street::Vehicle& v = f.vehicles[i];
+        const street::Vehicle& v = vehicles[i];
         const int id = int(10 + i);
         js.beginObject(std::string(), true)
             .value("id", id)
@@ -166,14 +158,125 @@ void writeLidarList(const fs::path& dir)
 
 }  // namespace
 
+namespace {
+
+// The street world: TORCS tracks, KITTI's camera, depth in 1/256 m.
+class StreetWorld : public output::World
+{
+public:
+    StreetWorld(const GeneratorOptions& opt, street::StreetLibrary& lib, const std::vector<int>& tracks,
+                const Intrinsics& K)
+        : opt_(opt), lib_(lib), tracks_(tracks), K_(K)
+    {}
+    std::string optionsKey() const override { return streetOptionsKey(opt_); }
+    void writeInfo(const fs::path& dir, int frames) const override
+    {
+        writeStreetInfo(dir, opt_, K_, frames);
+        if (opt_.lidar)
+            writeLidarList(dir);
+    }
+    std::string creditsHeader() const override
+    {
+        return "Attribution for the assets in this data set (tstdepth_synth --world=street):\n"
+               "  race tracks and cars: TORCS (Debian package torcs-data; GPL-2+, the tracks also Free Art "
+               "License), by the TORCS authors (torcs.sourceforge.net);\n"
+               "  skies: Blender studio-light HDRIs (blender-data; CC0, Greg Zaal, HDRI Haven).\n"
+               "Used in these frames:\n";
+    }
+    std::string banner(const Renderer& R) const override
+    {
+        return "tstdepth_synth: street world, " + std::to_string(tracks_.size()) + " track(s), " +
+               std::to_string(lib_.carCount()) + " cars, renderer " + R.glRenderer();
+    }
+    std::string beginScene(int index, uint64_t seed, Renderer&) override
+    {
+        Rng sr(seed);
+        const int ti = tracks_[size_t(sr.randint(int(tracks_.size())))];
+        try
+        {
+            track_ = &lib_.track(ti);
+        }
+        catch (const std::exception& e)
+        {  // the same track fails on every run, so resumed runs skip the same scenes
+            if (opt_.progress)
+                std::cerr << "\ntstdepth_synth: skipping track " << lib_.trackNames()[size_t(ti)] << ": "
+                          << e.what() << "\n";
+            return std::string();
+        }
+        base_ = street::streetScene(lib_, *track_, ti, sr);
+        char name[96];
+        std::snprintf(name, sizeof(name), "%s_%04d", track_->name.c_str(), index);
+        return name;
+    }
+    // The cars stand around the pose and the sun's shadow map follows the camera, so the renderer
+    // gets a scene per pose.
+    bool findView(int, Rng& rng, Renderer& R, Mat4& pose, RenderOutput& out, int& rejected) override
+    {
+        scene_ = std::make_shared<Scene>(base_);
+        for (int attempt = 0; attempt < 20; ++attempt)
+        {
+            int section = 0;
+            pose = street::sampleDrivingPose(*track_, rng, &section);
+            roadHeight_ = track_->road[size_t(section)].center[2];
+            *scene_ = base_;
+            vehicles_ = street::placeVehicles(*scene_, lib_, *track_, pose, rng);
+            const Vec3 cam(pose(0, 3), pose(1, 3), pose(2, 3)), fwd(pose(0, 2), pose(1, 2), 0);
+            scene_->shadowFocus = cam + fwd * 35.0;
+            scene_->shadowRadius = 60;
+            R.setScene(*scene_, [this](int i) { return lib_.hdri(i); });
+            R.renderGeometry(pose, out);
+            if (street::acceptStreetView(out.depth, opt_.maxDepth))
+                return true;
+            ++rejected;
+        }
+        return false;
+    }
+    std::function<std::vector<std::string>()> writer(const output::Frame& f) override
+    {
+        const fs::path dir = opt_.output;
+        return [this, dir, f, scene = scene_, track = track_, vehicles = vehicles_,
+                roadHeight = roadHeight_]() {
+            const RenderOutput& out = f.render;
+            Rng fr(f.seed);
+            const std::string lidarRel = f.sceneName + "/lidar_depth_" + f.stem + ".png",
+                              instRel = f.sceneName + "/instance_" + f.stem + ".png";
+            output::writeImage(dir, f.rgbRel, toneMap(out.color, fr, opt_.sensorNoise, opt_.blur), opt_.jpeg);
+            output::writeImage(dir, f.depthRel, street::depthToKitti(out.depth, opt_.maxDepth), false);
+            if (opt_.lidar)
+                output::writeImage(dir, lidarRel,
+                                   street::depthToKitti(street::lidarSample(out.depth, K_), opt_.maxDepth),
+                                   false);
+            cv::Mat ids;
+            out.instance.convertTo(ids, CV_16U);
+            output::writeImage(dir, instRel, ids, false);
+            output::writeText(dir / (f.sceneName + "/meta_" + f.stem + ".json"),
+                              streetMetadata(*scene, lib_, *track, K_, opt_, f, lidarRel, instRel, roadHeight,
+                                             vehicles, out.instance));
+            return scene->assetCredits;
+        };
+    }
+    std::string noViewsMessage() const override
+    {
+        return "no acceptable street views found; is torcs-data complete, or the view test broken?";
+    }
+
+private:
+    const GeneratorOptions& opt_;
+    street::StreetLibrary& lib_;
+    std::vector<int> tracks_;
+    Intrinsics K_;
+    const street::Track* track_ = nullptr;
+    Scene base_;
+    std::shared_ptr<Scene> scene_;
+    std::vector<street::Vehicle> vehicles_;
+    double roadHeight_ = 0;
+};
+
+}  // namespace
+
 GeneratorStats runStreetGenerator(const GeneratorOptions& opt)
 {
-    if (opt.output.empty())
-        throw std::runtime_error("--output=DIR is required");
-    if (opt.count < 1)
-        throw std::runtime_error("--count must be at least 1");
-    if (opt.width < 16 || opt.height < 16 || opt.width > 8192 || opt.height > 8192)
-        throw std::runtime_error("--size must be HxW with both sides in [16, 8192], e.g. 384x1280");
+    output::checkCommonOptions(opt);
     if (!(opt.maxDepth > 0 && opt.maxDepth <= 255))
         throw std::runtime_error(
             "--max-depth must be in (0, 255] metres (KITTI's 16-bit code ends at 256 m), got " +
@@ -181,7 +284,6 @@ GeneratorStats runStreetGenerator(const GeneratorOptions& opt)
     if (opt.kinectNoise)
         throw std::runtime_error(
             "--kinect-noise is for the indoor world; use --lidar for KITTI-like sparse depth");
-    const auto t0 = std::chrono::steady_clock::now();
     street::StreetLibrary lib(opt.torcsDir);
     if (lib.trackNames().empty())
         throw std::runtime_error("no TORCS road tracks in " + opt.torcsDir +
@@ -207,170 +309,8 @@ GeneratorStats runStreetGenerator(const GeneratorOptions& opt)
             std::cerr << "tstdepth_synth: rendering without HDRI skies (blender-data)\n";
     }
     const Intrinsics K = street::kittiCamera(opt.width, opt.height);
-    const fs::path dir = fs::path(opt.output);
-    output::prepareOutputFolder(dir, opt.resume);
-    std::mutex creditsMu;
-    std::map<std::string, std::string> credits;
-    output::ResumePoint rp;
-    if (opt.resume)
-        rp = output::findResumePoint(dir, streetOptionsKey(opt), credits);
-    GeneratorStats st;
-    st.frames = rp.frames;
-    if (st.frames >= opt.count)
-    {
-        if (opt.progress)
-            std::cerr << "tstdepth_synth: " << dir.string() << " already has " << st.frames << " frames\n";
-        return st;
-    }
-    writeStreetInfo(dir, opt, K, st.frames);
-    output::FrameList list(dir / "list.txt", rp.frames > 0, rp.frames);
-    Renderer R(K, opt.render);
-    if (opt.progress)
-        std::cerr << "tstdepth_synth: street world, " << tracks.size() << " track(s), " << lib.carCount()
-                  << " cars, renderer " << R.glRenderer() << "\n";
-    const auto hdri = [&lib](int i) { return lib.hdri(i); };
-    output::WorkQueue pool(std::max(1, opt.threads));
-    const std::string ext = opt.jpeg ? ".jpg" : ".png";
-    int sceneIdx = rp.sceneIndex, emptyScenes = 0, firstView = rp.lastView + 1,
-        sceneFirstFrame = rp.frames > 0 ? rp.sceneFirstFrame : 0;
-    while (st.frames < opt.count && !output::stopRequested())
-    {
-        const uint64_t sceneSeed = hashCombine(opt.seed, uint64_t(sceneIdx));
-        Rng sr(sceneSeed);
-        const int ti = tracks[size_t(sr.randint(int(tracks.size())))];
-        const int thisScene = sceneIdx++;
-        const street::Track* track = nullptr;
-        try
-        {
-            track = &lib.track(ti);
-        }
-        catch (const std::exception& e)
-        {  // the same track fails on every run, so resumed runs skip the same scenes
-            if (opt.progress)
-                std::cerr << "\ntstdepth_synth: skipping track " << lib.trackNames()[size_t(ti)] << ": "
-                          << e.what() << "\n";
-            if (++emptyScenes > 50 + opt.count)
-                throw std::runtime_error("no track could be loaded; is torcs-data complete?");
-            firstView = 0;
-            continue;
-        }
-        const Scene base = street::streetScene(lib, *track, ti, sr);
-        char sname[96];
-        std::snprintf(sname, sizeof(sname), "%s_%04d", track->name.c_str(), thisScene);
-        const std::string sceneName = sname;
-        int made = 0;
-        const int views = std::min(opt.viewsPerScene, opt.count - sceneFirstFrame);
-        for (int v = firstView; v < views && st.frames < opt.count && !output::stopRequested(); ++v)
-        {
-            Rng vr(hashCombine(sceneSeed, 1000 + uint64_t(v)));
-            RenderOutput out;
-            auto scene = std::make_shared<Scene>(base);
-            StreetFrame f;
-            bool ok = false;
-            for (int attempt = 0; attempt < 20 && !ok; ++attempt)
-            {
-                int section = 0;
-                f.pose = street::sampleDrivingPose(*track, vr, &section);
-                f.roadHeight = track->road[size_t(section)].center[2];
-                *scene = base;
-                f.vehicles = street::placeVehicles(*scene, lib, *track, f.pose, vr);
-                const Vec3 cam(f.pose(0, 3), f.pose(1, 3), f.pose(2, 3)), fwd(f.pose(0, 2), f.pose(1, 2), 0);
-                scene->shadowFocus = cam + fwd * 35.0;
-                scene->shadowRadius = 60;
-                R.setScene(*scene, hdri);
-                R.renderGeometry(f.pose, out);
-                ok = street::acceptStreetView(out.depth, opt.maxDepth);
-                if (!ok)
-                    ++st.rejected;
-            }
-            if (!ok)
-                continue;
-            R.renderColor(f.pose, out);
-            f.frame = st.frames++;
-            f.sceneIndex = thisScene;
-            f.view = v;
-            f.sceneName = sceneName;
-            ++made;
-            char fn[64];
-            std::snprintf(fn, sizeof(fn), "%05d", f.frame);
-            f.rgbRel = sceneName + "/rgb_" + fn + ext;
-            f.depthRel = sceneName + "/sync_depth_" + fn + ".png";
-            f.lidarRel = sceneName + "/lidar_depth_" + fn + ".png";
-            f.instRel = sceneName + "/instance_" + fn + ".png";
-            fs::create_directories(dir / sceneName);
-            const uint64_t frameSeed = hashCombine(sceneSeed, 5000 + uint64_t(v));
-            auto job = [&, scene, out, f, frameSeed, track, fnS = std::string(fn)]() {
-                Rng fr(frameSeed);
-                const cv::Mat rgb = toneMap(out.color, fr, opt.sensorNoise, opt.blur);
-                std::vector<int> params;
-                if (opt.jpeg)
-                    params = {cv::IMWRITE_JPEG_QUALITY, 95};
-                else
-                    params = {cv::IMWRITE_PNG_COMPRESSION, 1};
-                if (!cv::imwrite((dir / f.rgbRel).string(), rgb, params))
-                    throw std::runtime_error("cannot write " + f.rgbRel);
-                const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, 1};
-                if (!cv::imwrite((dir / f.depthRel).string(), street::depthToKitti(out.depth, opt.maxDepth),
-                                 png))
-                    throw std::runtime_error("cannot write " + f.depthRel);
-                if (opt.lidar &&
-                    !cv::imwrite((dir / f.lidarRel).string(),
-                                 street::depthToKitti(street::lidarSample(out.depth, K), opt.maxDepth), png))
-                    throw std::runtime_error("cannot write " + f.lidarRel);
-                cv::Mat ids;
-                out.instance.convertTo(ids, CV_16U);
-                if (!cv::imwrite((dir / f.instRel).string(), ids, png))
-                    throw std::runtime_error("cannot write " + f.instRel);
-                const std::string js = streetMetadata(*scene, lib, *track, K, opt, f, out.instance);
-                const fs::path metaPath = dir / (f.sceneName + "/meta_" + fnS + ".json");
-                std::ofstream mf(metaPath);
-                mf << js;
-                mf.close();
-                if (!mf)
-                    throw std::runtime_error("cannot write " + metaPath.string());
-                {
-                    std::lock_guard<std::mutex> lk(creditsMu);
-                    for (const std::string& l : scene->assetCredits)
-                        credits[l] = l;
-                }
-                list.done(f.frame, f.rgbRel, f.depthRel);
-            };
-            pool.push(job);
-            if (opt.progress)
-            {
-                const double sec =
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                std::fprintf(stderr, "\r%d/%d frames, %d scenes, %.2f frames/s ", st.frames, opt.count,
-                             sceneIdx, (st.frames - rp.frames) / std::max(sec, 1e-9));
-                std::fflush(stderr);
-            }
-        }
-        firstView = 0;
-        sceneFirstFrame = st.frames;
-        if (made == 0 && ++emptyScenes > 50 + opt.count)
-            throw std::runtime_error(
-                "no acceptable street views found; the tracks or the view test look broken");
-    }
-    pool.finish();
-    if (opt.progress)
-        std::fprintf(stderr, "\n");
-    st.scenes = sceneIdx - rp.sceneIndex;
-    st.interrupted = st.frames < opt.count;
-    {
-        std::ofstream cf(dir / "CREDITS.txt");
-        cf << "Attribution for the assets in this data set (tstdepth_synth --world=street):\n"
-              "  race tracks and cars: TORCS (Debian package torcs-data; GPL-2+, the tracks also Free Art "
-              "License), by the TORCS authors (torcs.sourceforge.net);\n"
-              "  skies: Blender studio-light HDRIs (blender-data; CC0, Greg Zaal, HDRI Haven).\n"
-              "Used in these frames:\n";
-        for (auto& kv : credits)
-            cf << "  " << kv.first << "\n";
-    }
-    if (opt.lidar)
-        writeLidarList(dir);
-    writeStreetInfo(dir, opt, K, st.frames);
-    st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return st;
+    StreetWorld world(opt, lib, tracks, K);
+    return output::runFrameLoop(opt, K, world);
 }
 
 }  // namespace synth

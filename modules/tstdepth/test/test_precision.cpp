@@ -214,24 +214,31 @@ TEST(Tstdepth_Precision, unknown_values_and_empty_networks_are_refused)
     EXPECT_THROW(tstdepth::DepthEstimator::create(bundledModelPath("tst.onnx"), params), cv::Exception);
 }
 
+// Where the CPU cannot run `precision`, setPrecision and DepthEstimator::create refuse it with a
+// message naming what is missing (`needs`).
+static void expectRefusedNaming(int precision, const std::string& needs)
+{
+    dnn::Net net = bundledNet();
+    try
+    {
+        tstdepth::setPrecision(net, precision);
+        ADD_FAILURE() << "setPrecision(" << precision << ") did not throw";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(e.msg.find(needs), std::string::npos) << e.msg;
+    }
+    tstdepth::DepthEstimator::Params params;
+    params.precision = precision;
+    EXPECT_THROW(tstdepth::DepthEstimator::create(bundledModelPath("tst.onnx"), params), cv::Exception);
+}
+
 // Named Kernels_ so that the TSTDEPTH_DISABLE_AVX512=1 run of ctest (no BF16 kernels) runs it.
 TEST(Kernels_Bf16, refused_with_a_clear_error_where_the_cpu_cannot_run_it)
 {
     if (tstdepth::isPrecisionSupported(tstdepth::PRECISION_BF16))
         GTEST_SKIP() << "this CPU runs BF16 (the refusal is tested under TSTDEPTH_DISABLE_AVX512=1)";
-    dnn::Net net = bundledNet();
-    try
-    {
-        tstdepth::setPrecision(net, tstdepth::PRECISION_BF16);
-        ADD_FAILURE() << "setPrecision(BF16) did not throw";
-    }
-    catch (const cv::Exception& e)
-    {
-        EXPECT_NE(e.msg.find("AVX512-BF16"), std::string::npos) << e.msg;
-    }
-    tstdepth::DepthEstimator::Params params;
-    params.precision = tstdepth::PRECISION_BF16;
-    EXPECT_THROW(tstdepth::DepthEstimator::create(bundledModelPath("tst.onnx"), params), cv::Exception);
+    expectRefusedNaming(tstdepth::PRECISION_BF16, "AVX512-BF16");
 }
 
 // The bundled models on random input at two sizes (the blocking differs with the maps: row
@@ -289,19 +296,7 @@ TEST(Kernels_Int8, refused_with_a_clear_error_where_the_cpu_cannot_run_it)
 {
     if (tstdepth::isPrecisionSupported(tstdepth::PRECISION_INT8))
         GTEST_SKIP() << "this CPU runs INT8 (the refusal is tested under TSTDEPTH_DISABLE_AVX512=1)";
-    dnn::Net net = bundledNet();
-    try
-    {
-        tstdepth::setPrecision(net, tstdepth::PRECISION_INT8);
-        ADD_FAILURE() << "setPrecision(INT8) did not throw";
-    }
-    catch (const cv::Exception& e)
-    {
-        EXPECT_NE(e.msg.find("PRECISION_INT8 needs a CPU with AVX512-VNNI"), std::string::npos) << e.msg;
-    }
-    tstdepth::DepthEstimator::Params params;
-    params.precision = tstdepth::PRECISION_INT8;
-    EXPECT_THROW(tstdepth::DepthEstimator::create(bundledModelPath("tst.onnx"), params), cv::Exception);
+    expectRefusedNaming(tstdepth::PRECISION_INT8, "PRECISION_INT8 needs a CPU with AVX512-VNNI");
 }
 
 // DepthEstimator::Params::precision reaches the network's layers.
