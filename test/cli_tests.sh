@@ -35,6 +35,17 @@ print("ok   outputs: 16-bit depth and colour at the input size")
 PY
 expect estimate_ply 0 "point cloud" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" \
   --output="$tmp/d2.png" --ply="$tmp/p.ply" --fx=518.86 --fy=519.47 --size=240x320
+# The outdoor model on a KITTI frame, one command to a depth PNG (KITTI's 1/256 m: its range passes
+# 65.535 m) and a point cloud with KITTI's intrinsics; the unit can be forced, and a wrong one is refused
+kitti_image=$repo/test/data/eval/kitti_object/image_2/000000.png
+expect estimate_kitti_frame 0 "depth (16-bit PNG, 1/256 m, as KITTI's)" -- "$bin/tstdepth_estimate" \
+  --model="$repo/models/tst_kitti.onnx" --input="$kitti_image" --output="$tmp/kitti.png" --ply="$tmp/kitti.ply" \
+  --fx=721.5377 --cx=609.5593 --cy=172.854
+expect estimate_kitti_point_cloud 0 "element vertex 452880" -- head -c 200 "$tmp/kitti.ply"
+expect estimate_depth_unit_mm 0 "depth (16-bit PNG, millimetres)" -- "$bin/tstdepth_estimate" \
+  --model="$repo/models/tst_kitti.onnx" --input="$kitti_image" --output="$tmp/kitti_mm.png" --depth-unit=mm
+expect estimate_bad_depth_unit 1 "expected auto, mm or kitti" -- "$bin/tstdepth_estimate" --model="$model" \
+  --input="$image" --output="$tmp/x.png" --depth-unit=cm
 expect estimate_folder 0 "wrote 1 depth maps" -- "$bin/tstdepth_estimate" --model="$model" \
   --input="$repo/samples/data" --output="$tmp/folder" --size=240x320
 expect estimate_no_args 2 "model" -- "$bin/tstdepth_estimate"

@@ -28,7 +28,9 @@ import torch  # noqa: E402
 from tstdepth.model import IMAGENET_MEAN, IMAGENET_STD, TST  # noqa: E402
 
 MODELS = os.path.join(ROOT, "models")
-VARIANTS = {"TST": "tst", "TST-S": "tst-s"}
+# stem: (variant, max depth, the dnn form's default input, the standard form's size)
+BUNDLED = {"tst": ("TST", 10.0, "240x320", (480, 640)), "tst-s": ("TST-S", 10.0, "240x320", (480, 640)),
+           "tst_kitti": ("TST", 80.0, "192x640", (384, 1280))}
 
 
 def photo(h, w):
@@ -40,18 +42,20 @@ def photo(h, w):
 
 
 class TestBundledModels(unittest.TestCase):
-    def load_pt(self, variant):
-        m = TST(variant)
-        m.load_state_dict(torch.load(os.path.join(MODELS, VARIANTS[variant] + ".pt"), map_location="cpu"))
+    def load_pt(self, stem):
+        variant, max_depth = BUNDLED[stem][:2]
+        m = TST(variant, max_depth=max_depth)
+        m.load_state_dict(torch.load(os.path.join(MODELS, stem + ".pt"), map_location="cpu"))
         return m.eval()
 
     def test_dnn_form_holds_the_state_dict(self):
-        for variant, stem in VARIANTS.items():
-            sd = self.load_pt(variant).state_dict()
+        for stem, (variant, max_depth, default_size, _) in BUNDLED.items():
+            sd = self.load_pt(stem).state_dict()
             m = onnx.load(os.path.join(MODELS, stem + ".onnx"))
             meta = {p.key: p.value for p in m.metadata_props}
             self.assertEqual((meta["tstdepth.variant"], meta["tstdepth.form"], meta["tstdepth.fused_ops"],
-                              meta["tstdepth.input_size"]), (variant, "dnn", "1", "240x320"))
+                              meta["tstdepth.input_size"], float(meta["tstdepth.max_depth"])),
+                             (variant, "dnn", "1", default_size, max_depth))
             inits = {i.name: onnx.numpy_helper.to_array(i) for i in m.graph.initializer}
             shared = [k for k in sd if k in inits]
             self.assertGreater(len(shared), 100, "initializers no longer carry the state_dict's names")
@@ -63,22 +67,22 @@ class TestBundledModels(unittest.TestCase):
         if node is None or not os.path.isdir(os.path.join(TOOLS, "ort", "node_modules", "onnxruntime-node")):
             self.skipTest("node / onnxruntime-node missing (cd tools/ort && ONNXRUNTIME_NODE_INSTALL=skip npm ci)")
         torch.set_num_threads(2)
-        x = photo(480, 640)
         with tempfile.TemporaryDirectory() as tmp:
-            np.save(os.path.join(tmp, "x.npy"), x)
-            for variant, stem in VARIANTS.items():
+            for stem, (_, _, _, (h, w)) in BUNDLED.items():
+                x = photo(h, w)
+                np.save(os.path.join(tmp, "x.npy"), x)
                 with torch.no_grad():
-                    ref = self.load_pt(variant)(torch.from_numpy(x)).numpy()
+                    ref = self.load_pt(stem)(torch.from_numpy(x)).numpy()
                 out = os.path.join(tmp, stem + "_ort.npy")
                 r = subprocess.run([node, os.path.join(TOOLS, "ort", "run_ort.js"),
-                                    os.path.join(MODELS, stem + "_standard_480x640.onnx"),
+                                    os.path.join(MODELS, "%s_standard_%dx%d.onnx" % (stem, h, w)),
                                     os.path.join(tmp, "x.npy"), out, "--threads", "2"], capture_output=True, text=True)
                 self.assertEqual(r.returncode, 0, r.stderr)
                 y = np.load(out)
                 self.assertEqual(y.shape, ref.shape)
-                self.assertLess(float(np.abs(y - ref).max()), 1e-3, stem)
+                self.assertLess(float(np.abs(y - ref).max()), 1e-4 * BUNDLED[stem][1], stem)   # 1e-4 of the range
                 # a trained model on a real room: depth varies across the picture (an untrained
-                # one is nearly flat), inside the 10 m range
+                # one is nearly flat)
                 self.assertGreater(float(ref.max() - ref.min()), 1.0, stem)
 
 

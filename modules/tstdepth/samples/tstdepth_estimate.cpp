@@ -4,7 +4,8 @@
 //   tstdepth_estimate --model=models/tst.onnx --input=room.jpg --output=depth.png --color=depth_color.png
 //   tstdepth_estimate --model=models/tst.onnx --input=frames/ --output=out/
 //   tstdepth_estimate --model=models/tst.onnx --input=0 --output=out/ --video=out/side_by_side.avi
-// Depth is written as 16-bit PNG in millimetres (0 = invalid) at the input's resolution.
+// Depth is written as 16-bit PNG at the input's resolution (0 = invalid): in millimetres, or for
+// models whose range passes 65.535 m (the outdoor ones) in KITTI's 1/256 m (--depth-unit).
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/core/utils/filesystem.hpp>
@@ -16,6 +17,7 @@
 #include "sample_utils.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 using namespace cv;
@@ -41,7 +43,9 @@ static const char* const kKeys =
     "{size s         |         | network input size HxW (default: the model's, e.g. 480x640) }"
     "{frames         | 0       | stop after this many video/camera frames (0 = all) }"
     "{precision      | fp32    | fp32, bf16 (faster GEMMs on AVX512-BF16 CPUs) or int8 (AVX512-VNNI CPUs); "
-    "see doc/custom_ops.md }";
+    "see doc/custom_ops.md }"
+    "{depth-unit     | auto    | the depth PNG's unit: mm, kitti (1/256 m, as KITTI's) or auto (kitti for "
+    "models whose range passes 65.535 m, mm otherwise) }";
 
 static void writeOrThrow(const std::string& path, const Mat& image)
 {
@@ -58,11 +62,13 @@ static void writeOrThrow(const std::string& path, const Mat& image)
         CV_Error(Error::StsError, "cannot write '" + path + "' (does the folder exist and is it writable?)");
 }
 
-static Mat toMillimetres(const Mat& depth)
+// Metres as the 16-bit code of `unitsPerMetre` (1000: millimetres, 256: KITTI's); saturates at
+// the code's end (65.535 m / 255.996 m); NaN -> 0.
+static Mat toDepthCode(const Mat& depth, double unitsPerMetre)
 {
-    Mat mm;
-    depth.convertTo(mm, CV_16U, 1000.0);  // saturates at 65.535 m; NaN -> 0
-    return mm;
+    Mat code;
+    depth.convertTo(code, CV_16U, unitsPerMetre);
+    return code;
 }
 
 static bool isImageFile(const std::string& path)
@@ -99,6 +105,7 @@ int main(int argc, char** argv)
     const std::string sizeText = parser.get<std::string>("size");
     const std::string precisionText = parser.get<std::string>("precision");
     const std::string cameraPath = parser.get<std::string>("camera");
+    const std::string depthUnit = parser.get<std::string>("depth-unit");
     double fx = parser.get<double>("fx"), fy = parser.get<double>("fy");
     double cxArg = parser.get<double>("cx"), cyArg = parser.get<double>("cy");
     const int maxFrames = parser.get<int>("frames");
@@ -134,7 +141,14 @@ int main(int argc, char** argv)
         if (!sizeText.empty())
             params.inputSize = tstdepth_samples::parseSizeHxW(sizeText);
         params.precision = tstdepth_samples::parsePrecision(precisionText);
+        if (depthUnit != "auto" && depthUnit != "mm" && depthUnit != "kitti")
+            CV_Error(Error::StsBadArg, "--depth-unit: expected auto, mm or kitti, got '" + depthUnit + "'");
         Ptr<tstdepth::DepthEstimator> estimator = tstdepth::DepthEstimator::create(modelPath, params);
+        const std::string rangeText = estimator->getMetadata("tstdepth.max_depth");
+        const bool kittiCode = depthUnit == "kitti" || (depthUnit == "auto" && !rangeText.empty() &&
+                                                        std::atof(rangeText.c_str()) > 65.535);
+        const double unitsPerMetre = kittiCode ? 256.0 : 1000.0;
+        const char* unitName = kittiCode ? "1/256 m, as KITTI's" : "millimetres";
         const Size netSize = estimator->getParams().inputSize;
         std::cout << "model: " << modelPath << " (" << estimator->getMetadata("tstdepth.variant")
                   << "), network input " << netSize.height << "x" << netSize.width;
@@ -160,7 +174,7 @@ int main(int argc, char** argv)
             double forwardMs, totalMs;
             estimator->getLastTimings(forwardMs, totalMs);
             if (!depthOut.empty())
-                writeOrThrow(depthOut, toMillimetres(depth));
+                writeOrThrow(depthOut, toDepthCode(depth, unitsPerMetre));
             tstdepth::colorizeDepth(depth, color);
             if (!colorOut.empty())
                 writeOrThrow(colorOut, color);
@@ -200,7 +214,7 @@ int main(int argc, char** argv)
             if (image.empty())
                 CV_Error(Error::StsError, "cannot read image '" + input + "' (missing or not an image)");
             process(image, output, colorPath, input);
-            std::cout << "depth (16-bit PNG, millimetres): " << output << "\n";
+            std::cout << "depth (16-bit PNG, " << unitName << "): " << output << "\n";
             if (!colorPath.empty())
                 std::cout << "colorized depth: " << colorPath << "\n";
             if (!plyPath.empty())

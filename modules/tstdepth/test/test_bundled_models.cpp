@@ -3,7 +3,8 @@
 // The shipped default models (models/, trained on synthetic scenes only; README
 // "Accuracy") keep what they were shipped for, each on frames of the synthetic world it was trained
 // in: 10 held-out frames per world, every 20th frame of tstdepth_synth --seed=900002
-// --size=240x320, a seed never trained or validated on. test/data/heldout_synth_v1/ comes from the
+// --size=240x320 (the street world: --world=street --seed=910002 --size=192x640), a seed never
+// trained or validated on. test/data/heldout_synth_v1/ comes from the
 // first indoor world (the generator as of commit becb72d; TST-S is still trained there),
 // test/data/heldout_synth_v2/ from today's (TST). A constant depth equal to each frame's ground-truth
 // median (an oracle no model has) gets d1 0.47 and 0.45 on them; the trained models must be well
@@ -90,6 +91,9 @@ struct BundledModel
 const BundledModel kTst = {"tst.onnx", "TST", "synth_v2", 0.53, 0.08, Size(320, 240)};
 // TST-S: v1 world, measured 0.683 when shipped.
 const BundledModel kTstS = {"tst-s.onnx", "TST-S", "synth_v1", 0.62, 0.15, Size(320, 240)};
+// The outdoor TST: the street world (doc/training.md §11), default input 192x640; measured 0.765
+// when shipped (2026-12-20; the ground-truth-median constant 0.179 on these frames).
+const BundledModel kTstKitti = {"tst_kitti.onnx", "TST", "street_v1", 0.72, 0.40, Size(640, 192)};
 
 static void expectFollowsHeldoutScenes(const BundledModel& m)
 {
@@ -125,6 +129,11 @@ TEST(Tstdepth_BundledModels, tst_follows_heldout_synthetic_scenes)
 TEST(Tstdepth_BundledModels, tst_s_follows_heldout_synthetic_scenes)
 {
     expectFollowsHeldoutScenes(kTstS);
+}
+
+TEST(Tstdepth_BundledModels, tst_kitti_follows_heldout_street_scenes)
+{
+    expectFollowsHeldoutScenes(kTstKitti);
 }
 
 static double heldoutMeanDelta1(const BundledModel& m, int precision)
@@ -179,6 +188,10 @@ TEST(Tstdepth_BundledModels, tst_int8_keeps_heldout_delta1)
 TEST(Tstdepth_BundledModels, tst_s_int8_keeps_heldout_delta1)
 {
     expectInt8KeepsDelta1(kTstS);
+}
+TEST(Tstdepth_BundledModels, tst_kitti_int8_keeps_heldout_delta1)
+{
+    expectInt8KeepsDelta1(kTstKitti);
 }
 
 TEST(Tstdepth_BundledModels, tst_bf16_keeps_heldout_delta1)
