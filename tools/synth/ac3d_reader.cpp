@@ -303,6 +303,8 @@ private:
             }
             else if (tokens_[0] == "refs")
             {
+                if (size_t(s.material) >= model_.materials.size())  // no "mat" line: material 0
+                    fail("a surface without a material, and the file defines none");
                 const long n = count(1, kMaxCount);
                 for (long r = 0; r < n; ++r)
                 {

@@ -203,7 +203,7 @@ public:
                           << e.what() << "\n";
             return std::string();
         }
-        base_ = street::streetScene(lib_, *track_, ti, sr);
+        base_ = street::streetScene(lib_, *track_, sr);
         char name[96];
         std::snprintf(name, sizeof(name), "%s_%04d", track_->name.c_str(), index);
         return name;

@@ -314,7 +314,7 @@ cv::Mat StreetLibrary::hdri(int i)
     return img;
 }
 
-Scene streetScene(StreetLibrary& lib, const Track& track, int trackIndex, Rng& rng)
+Scene streetScene(StreetLibrary& lib, const Track& track, Rng& rng)
 {
     Scene s;
     s.roomType = "street-" + track.name;
@@ -346,7 +346,6 @@ Scene streetScene(StreetLibrary& lib, const Track& track, int trackIndex, Rng& r
     if (s.hdri >= 0)
         s.assetCredits.push_back("sky " + fs::path(lib.hdriPath(s.hdri)).filename().string() +
                                  ": Blender studio light (blender-data; CC0, Greg Zaal / HDRI Haven)");
-    (void)trackIndex;
     return s;
 }
 

@@ -97,7 +97,7 @@ struct Vehicle
 
 // The sky (an HDRI, or a plain colour without blender-data), the sun (a directional light with a
 // shadow map around the camera) and the ambient light of one street scene.
-Scene streetScene(StreetLibrary& lib, const Track& track, int trackIndex, Rng& rng);
+Scene streetScene(StreetLibrary& lib, const Track& track, Rng& rng);
 // A KITTI-like pose on the road: 1.65 m above a random point of a random lane, looking along the
 // road (either way), pitched and rolled with the road's slope and camber plus the jitter of a car
 // on its suspension; `sectionOut` the cross-section it stands on.

@@ -189,6 +189,9 @@ TEST(Ac3dReader, DamagedFilesNameTheLineAndTheProblem)
     expectThrowsWith(parse(head + "numvert 1\n0 0 0\nnumsurf 1\nSURF zz\n"), "SURF flags \"zz\"");
     expectThrowsWith(parse(head + "numvert 1\n0 0 0\nnumsurf 1\nfoo\n"), "expected \"SURF flags\"");
     expectThrowsWith(parse(head + "wobble 1\n"), "unknown object field \"wobble\"");
+    expectThrowsWith(
+        parse("AC3Db\nOBJECT world\nkids 1\nOBJECT poly\nnumvert 1\n0 0 0\nnumsurf 1\nSURF 0\nrefs 1\n0\n"),
+        "a surface without a material, and the file defines none");
     expectThrowsWith(parse(head + "data 1000\nab\n"), "runs past the end of the file");
     expectThrowsWith(parse(head + "kids 1\nMATERIAL \"m\"\n"), "expected a child OBJECT");
     expectThrowsWith(parse(head + "kids 0\nOBJECT poly\nkids 0\n"), "a second top-level OBJECT");
