@@ -165,22 +165,28 @@ cv::Mat Library::texture(const TextureItem& t)
     return img;
 }
 
+cv::Mat loadHdriRgb(const std::string& path, int maxWidth)
+{
+    cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
+    if (img.empty())
+        return img;
+    if (img.channels() == 4)
+        cv::cvtColor(img, img, cv::COLOR_BGRA2RGB);
+    else if (img.channels() == 3)
+        cv::cvtColor(img, img, cv::COLOR_BGR2RGB);
+    img.convertTo(img, CV_32FC3);
+    if (maxWidth > 0 && img.cols > maxWidth)
+        cv::resize(img, img, cv::Size(maxWidth, maxWidth / 2), 0, 0, cv::INTER_AREA);
+    return img;
+}
+
+// Indoor rooms see the sky through windows only: 1024 px across the panorama is plenty.
 cv::Mat Library::hdri(int i)
 {
     auto it = hdris_.find(i);
     if (it != hdris_.end())
         return it->second;
-    cv::Mat img = cv::imread(paths_.hdris[size_t(i)], cv::IMREAD_UNCHANGED);
-    if (!img.empty())
-    {
-        if (img.channels() == 4)
-            cv::cvtColor(img, img, cv::COLOR_BGRA2RGB);
-        else if (img.channels() == 3)
-            cv::cvtColor(img, img, cv::COLOR_BGR2RGB);
-        img.convertTo(img, CV_32FC3);
-        if (img.cols > 1024)
-            cv::resize(img, img, cv::Size(1024, 512), 0, 0, cv::INTER_AREA);
-    }
+    cv::Mat img = loadHdriRgb(paths_.hdris[size_t(i)], 1024);
     hdris_[i] = img;
     return img;
 }

@@ -299,17 +299,13 @@ std::shared_ptr<Mesh> StreetLibrary::car(int i)
     return m;
 }
 
+// The street camera sees about a quarter of the panorama (81 degrees) across 1280 px: keep the file's resolution.
 cv::Mat StreetLibrary::hdri(int i)
 {
     auto it = hdriCache_.find(i);
     if (it != hdriCache_.end())
         return it->second;
-    cv::Mat img = cv::imread(hdris_[size_t(i)], cv::IMREAD_UNCHANGED);
-    if (!img.empty())
-    {
-        cv::cvtColor(img, img, cv::COLOR_BGR2RGB);
-        img.convertTo(img, CV_32FC3);
-    }
+    cv::Mat img = loadHdriRgb(hdris_[size_t(i)]);
     hdriCache_[i] = img;
     return img;
 }

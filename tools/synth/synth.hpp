@@ -265,6 +265,10 @@ struct Scene
     double shadowRadius = 60;  // and its half-width, metres
 };
 
+// An equirectangular HDRI as float RGB (EXR / HDR, 3 or 4 channels), shrunk to maxWidth x
+// maxWidth/2 when wider (0 keeps its size); empty when the file cannot be read.
+cv::Mat loadHdriRgb(const std::string& path, int maxWidth = 0);
+
 // Library: catalogs + lazily loaded meshes, textures and HDRIs (single-threaded use).
 class Library
 {
