@@ -23,6 +23,9 @@ modules/tstdepth/samples/tstdepth_bench.cpp):
   ort             ONNX Runtime (onnxruntime-node, CPU EP) on the standard-op export
   ort_int8        the same on its int8 form (tools/tstdepth/onnx_int8.py: ConvInteger with
                   dynamically quantised activations, the peer of PRECISION_INT8)
+  ort_qdq         the same on its static QDQ form (tools/tstdepth/onnx_qdq.py: activation ranges
+                  calibrated on 4 bundled synthetic frames, run as QLinearConv: ONNX Runtime's
+                  fastest int8)
   cvdnn_std       plain OpenCV cv::dnn on the same standard-op export
   torch           PyTorch eager (tools/tstdepth/model.py, torch form)
   torchscript     torch.jit.trace + torch.jit.freeze of the same module
@@ -61,7 +64,7 @@ sys.path.insert(0, os.path.join(ROOT, "tools"))
 
 ENGINES = ("tstdepth", "tstdepth_fwd", "tstdepth_bf16", "tstdepth_fwd_bf16", "tstdepth_int8", "tstdepth_fwd_int8",
            "tstdepth_avx2", "tstdepth_fwd_avx2",
-           "tstdepth_plain", "ort", "ort_int8", "cvdnn_std", "torch", "torchscript")
+           "tstdepth_plain", "ort", "ort_int8", "ort_qdq", "cvdnn_std", "torch", "torchscript")
 LABELS = {"tstdepth": "cv::tstdepth estimate()", "tstdepth_fwd": "cv::tstdepth forward",
           "tstdepth_bf16": "cv::tstdepth estimate(), BF16", "tstdepth_fwd_bf16": "cv::tstdepth forward, BF16",
           "tstdepth_int8": "cv::tstdepth estimate(), INT8", "tstdepth_fwd_int8": "cv::tstdepth forward, INT8",
@@ -69,6 +72,7 @@ LABELS = {"tstdepth": "cv::tstdepth estimate()", "tstdepth_fwd": "cv::tstdepth f
           "tstdepth_fwd_avx2": "cv::tstdepth forward, AVX-512 off",
           "tstdepth_plain": "cv::tstdepth forward, --no-fused-ops",
           "ort": "ONNX Runtime 1.31", "ort_int8": "ONNX Runtime 1.31, INT8 (ConvInteger)",
+          "ort_qdq": "ONNX Runtime 1.31, INT8 (static QDQ)",
           "cvdnn_std": "plain cv::dnn (std export)",
           "torch": "PyTorch eager", "torchscript": "TorchScript (frozen)"}
 PREFIX = {"TST": "tst", "TST-S": "tst_s"}
@@ -101,7 +105,18 @@ class Server:
             self.p.kill()
 
 
-def export_models(out, variants, sizes, log):
+def export_qdq(std, path):
+    """The static QDQ form of a standard export, calibrated on bundled synthetic frames (the
+    weights are random, so any frames do: the timing does not depend on the ranges)."""
+    if os.path.exists(path) and os.path.getmtime(path) >= os.path.getmtime(std):
+        return path
+    import quantize_onnx
+    calib = os.path.join(ROOT, "test", "data", "heldout_synth_v2")
+    quantize_onnx.main(["--model", std, "--calibration", calib, "--frames", "4", "--output", path])
+    return path
+
+
+def export_models(out, variants, sizes, log, qdq=False):
     import warnings
     warnings.filterwarnings("ignore")
     import torch
@@ -138,6 +153,8 @@ def export_models(out, variants, sizes, log):
             if missing(int8) or os.path.getmtime(int8) < os.path.getmtime(std):
                 onnx.save(quantize_convs(onnx.load(std))[0], int8)
             files[v][("int8", h, w)] = int8
+            if qdq:
+                files[v][("qdq", h, w)] = export_qdq(std, os.path.join(out, "%s_%dx%d.standard_qdq.onnx" % (p, h, w)))
         log("exported %s (dnn form + standard form at %d sizes) into %s" % (v, len(sizes), out))
     return files
 
@@ -173,7 +190,7 @@ def plot_png(path, results, variants, sizes, engines):
     cv2.putText(img, "FPS vs resolution, %s, %d threads" % (platform.processor() or platform.machine(), 2),
                 (L, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 0), 1, cv2.LINE_AA)
     colors = {"tstdepth": (0, 0, 220), "tstdepth_fwd": (0, 120, 255), "tstdepth_plain": (0, 200, 255), "ort": (200, 0, 0),
-              "ort_int8": (230, 120, 60),
+              "ort_int8": (230, 120, 60), "ort_qdq": (250, 170, 110),
               "tstdepth_bf16": (0, 90, 140), "tstdepth_fwd_bf16": (60, 170, 230),
               "tstdepth_int8": (0, 140, 60), "tstdepth_fwd_int8": (90, 220, 120),
               "tstdepth_avx2": (140, 0, 90), "tstdepth_fwd_avx2": (230, 60, 170),
@@ -226,15 +243,16 @@ def main(argv=None):
     info = os.path.join(args.build, "bin", "tstdepth_info")
     node = shutil.which("node")
     ort_dir = os.path.join(ROOT, "tools", "ort", "node_modules", "onnxruntime-node")
-    if ("ort" in engines or "ort_int8" in engines) and (node is None or not os.path.isdir(ort_dir)):
+    ort_engines = ("ort", "ort_int8", "ort_qdq")
+    if any(e in engines for e in ort_engines) and (node is None or not os.path.isdir(ort_dir)):
         print("compare_peers: node / onnxruntime-node missing (scripts/install_deps.sh installs them): "
               "ONNX Runtime is left out", file=sys.stderr)
-        engines = [e for e in engines if e not in ("ort", "ort_int8")]
+        engines = [e for e in engines if e not in ort_engines]
     if not os.access(bench, os.X_OK):
         sys.exit("compare_peers: %s not found: build first (README: bash scripts/demo.sh)" % bench)
     log = lambda s: print(s, flush=True)  # noqa: E731
 
-    files = export_models(out, variants, sizes, log)
+    files = export_models(out, variants, sizes, log, qdq="ort_qdq" in engines)
     with open(os.path.join(out, "complexity.txt"), "w") as f:
         for v in variants:
             r = subprocess.run([info, "--model=" + files[v]["dnn"], "--size=" + args.sizes],
@@ -245,9 +263,10 @@ def main(argv=None):
     th = str(args.threads)
     servers = {}
     cv_server = Server("tstdepth_bench", [bench, "--threads=" + th])
-    if "ort" in engines or "ort_int8" in engines:
-        servers["ort"] = servers["ort_int8"] = Server("ort", [node, os.path.join(ROOT, "tools", "ort", "bench_ort.js"),
-                                                             "--threads", th])
+    if any(e in engines for e in ort_engines):
+        ort_server = Server("ort", [node, os.path.join(ROOT, "tools", "ort", "bench_ort.js"), "--threads", th])
+        for e in ort_engines:
+            servers[e] = ort_server
     torch_server = None
     if "torch" in engines or "torchscript" in engines:
         torch_server = Server("torch", [sys.executable, os.path.join(HERE, "bench_torch.py"), "--threads", th])
@@ -283,8 +302,8 @@ def main(argv=None):
                         cmd = "load %s net %s %d %d" % (key, files[v][(h, w)], h, w)
                     elif e == "ort":
                         cmd = "load %s %s %d %d" % (key, files[v][(h, w)], h, w)
-                    elif e == "ort_int8":
-                        cmd = "load %s %s %d %d" % (key, files[v][("int8", h, w)], h, w)
+                    elif e in ("ort_int8", "ort_qdq"):
+                        cmd = "load %s %s %d %d" % (key, files[v][(e[4:], h, w)], h, w)
                     else:
                         cmd = "load %s %s %s %s %d %d" % (key, "eager" if e == "torch" else "script",
                                                           files[v]["pth"], v, h, w)
