@@ -1,9 +1,9 @@
 #!/usr/bin/env node
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
-// Runs an ONNX model with ONNX Runtime (onnxruntime-node) on one .npy input and writes the
-// first output as .npy.
-//   node tools/ort/run_ort.js MODEL INPUT.npy OUTPUT.npy [--threads N]
+// Runs an ONNX model with ONNX Runtime (onnxruntime-node) on .npy inputs and writes the first
+// output of each as .npy; several INPUT OUTPUT pairs share one session (loaded once).
+//   node tools/ort/run_ort.js MODEL INPUT.npy OUTPUT.npy [INPUT2.npy OUTPUT2.npy ...] [--threads N]
 // Only little-endian float32 C-order .npy (format v1.0/2.0) is read and v1.0 is written.
 'use strict';
 
@@ -56,11 +56,11 @@ async function main() {
     if (args[i] === '--threads') threads = parseInt(args[++i], 10);
     else pos.push(args[i]);
   }
-  if (pos.length !== 3) {
-    console.error('usage: run_ort.js MODEL INPUT.npy OUTPUT.npy [--threads N]');
+  if (pos.length < 3 || pos.length % 2 !== 1) {
+    console.error('usage: run_ort.js MODEL INPUT.npy OUTPUT.npy [INPUT2.npy OUTPUT2.npy ...] [--threads N]');
     process.exit(2);
   }
-  const [modelPath, inPath, outPath] = pos;
+  const modelPath = pos[0];
   let ort;
   try { ort = require('onnxruntime-node'); } catch (e) {
     console.error('onnxruntime-node not installed: cd ' + __dirname +
@@ -70,15 +70,17 @@ async function main() {
   const opts = { executionProviders: ['cpu'], graphOptimizationLevel: 'all' };
   if (threads > 0) { opts.intraOpNumThreads = threads; opts.interOpNumThreads = 1; }
   const session = await ort.InferenceSession.create(path.resolve(modelPath), opts);
-  const x = readNpy(inPath);
-  const feeds = {};
-  feeds[session.inputNames[0]] = new ort.Tensor('float32', x.data, x.shape);
-  const t0 = process.hrtime.bigint();
-  const res = await session.run(feeds);
-  const ms = Number(process.hrtime.bigint() - t0) / 1e6;
-  const y = res[session.outputNames[0]];
-  writeNpy(outPath, y.dims.map(Number), y.data);
-  console.log(session.outputNames[0] + ' ' + JSON.stringify(y.dims) + ' ' + ms.toFixed(1) + ' ms');
+  for (let i = 1; i < pos.length; i += 2) {
+    const x = readNpy(pos[i]);
+    const feeds = {};
+    feeds[session.inputNames[0]] = new ort.Tensor('float32', x.data, x.shape);
+    const t0 = process.hrtime.bigint();
+    const res = await session.run(feeds);
+    const ms = Number(process.hrtime.bigint() - t0) / 1e6;
+    const y = res[session.outputNames[0]];
+    writeNpy(pos[i + 1], y.dims.map(Number), y.data);
+    console.log(session.outputNames[0] + ' ' + JSON.stringify(y.dims) + ' ' + ms.toFixed(1) + ' ms');
+  }
 }
 
 main().catch(e => { console.error(String(e && e.stack || e)); process.exit(1); });

@@ -152,13 +152,15 @@ def calibrate(model, tensors, inputs, run_ort, node="node"):
     with tempfile.TemporaryDirectory() as tmp:
         probe = os.path.join(tmp, "probe.onnx")
         onnx.save(calibration_probe(model, tensors), probe)
-        for x in inputs:
-            xi, yo = os.path.join(tmp, "x.npy"), os.path.join(tmp, "y.npy")
-            np.save(xi, np.ascontiguousarray(x, np.float32))
-            r = subprocess.run([node, run_ort, probe, xi, yo], capture_output=True, text=True)
-            if r.returncode != 0:
-                raise RuntimeError("ONNX Runtime failed on the calibration probe: " + r.stderr.strip())
-            y = np.load(yo).reshape(-1, 2)
+        pairs = []
+        for k, x in enumerate(inputs):
+            pairs += [os.path.join(tmp, "x%d.npy" % k), os.path.join(tmp, "y%d.npy" % k)]
+            np.save(pairs[-2], np.ascontiguousarray(x, np.float32))
+        r = subprocess.run([node, run_ort, probe] + pairs, capture_output=True, text=True)
+        if r.returncode != 0:
+            raise RuntimeError("ONNX Runtime failed on the calibration probe: " + r.stderr.strip())
+        for k in range(len(inputs)):
+            y = np.load(pairs[2 * k + 1]).reshape(-1, 2)
             lo, hi = np.minimum(lo, y[:, 0]), np.maximum(hi, y[:, 1])
     return {t: (float(a), float(b)) for t, a, b in zip(tensors, lo, hi)}
 
