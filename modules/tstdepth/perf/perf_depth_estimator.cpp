@@ -25,26 +25,32 @@ static const Size kPaperSizes[] = {Size(320, 240), Size(640, 480), Size(640, 192
 
 struct TstModel_Size : perf::TestBaseWithParam<std::tuple<std::string, int>>
 {
+    void timeEstimate(const std::string& model);
     void timeNetworkForward(int precision);
 };
 
-PERF_TEST_P(TstModel_Size, estimate,
-            testing::Combine(testing::Values("TST", "TST-S"), testing::Values(0, 1, 2, 3)))
+// estimate() of `model` at the size of the test's parameter: 8-bit image in, depth at its size out.
+void TstModel_Size::timeEstimate(const std::string& model)
 {
     utils::logging::setLogLevel(utils::logging::LOG_LEVEL_ERROR);
     const Size size = kPaperSizes[std::get<1>(GetParam())];
     tstdepth::DepthEstimator::Params params;
     params.inputSize = size;
-    Ptr<tstdepth::DepthEstimator> est =
-        tstdepth::DepthEstimator::create(modelPath(std::get<0>(GetParam())), params);
+    Ptr<tstdepth::DepthEstimator> est = tstdepth::DepthEstimator::create(model, params);
     Mat image(size, CV_8UC3), depth;
     declare.in(image, WARMUP_RNG);
     est->estimate(image, depth);  // first forward allocates and fuses: not a steady-state sample
     TEST_CYCLE() est->estimate(image, depth);
+}
+
+PERF_TEST_P(TstModel_Size, estimate,
+            testing::Combine(testing::Values("TST", "TST-S"), testing::Values(0, 1, 2, 3)))
+{
+    timeEstimate(modelPath(std::get<0>(GetParam())));
     SANITY_CHECK_NOTHING();
 }
 
-// The bare forward at `precision` (PRECISION_FP32, or PRECISION_BF16 where the CPU has it).
+// The bare forward at `precision` (PRECISION_FP32, or BF16 / INT8 where the CPU has them).
 void TstModel_Size::timeNetworkForward(int precision)
 {
     const std::tuple<std::string, int> param = GetParam();
@@ -76,6 +82,15 @@ PERF_TEST_P(TstModel_Size, network_forward,
             testing::Combine(testing::Values("TST", "TST-S"), testing::Values(0, 1, 2, 3)))
 {
     timeNetworkForward(tstdepth::PRECISION_FP32);
+    SANITY_CHECK_NOTHING();
+}
+
+// The outdoor models users run on KITTI-like frames (the indoor architecture with other weights and
+// a max depth of 80 m), at the two KITTI sizes they are trained for.
+PERF_TEST_P(TstModel_Size, estimate_kitti_model, testing::Combine(testing::Values("TST"), testing::Values(2, 3)))
+{
+    const std::string file = std::get<0>(GetParam()) == "TST" ? "/tst_kitti.onnx" : "/tst-s_kitti.onnx";
+    timeEstimate(TSTDEPTH_MODELS_DIR + file);
     SANITY_CHECK_NOTHING();
 }
 
