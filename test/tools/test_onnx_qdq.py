@@ -21,8 +21,9 @@ import onnx  # noqa: E402
 from onnx import helper, numpy_helper  # noqa: E402
 
 import quantize_onnx  # noqa: E402
+from tstdepth.onnx_int8 import quantize_weights_s8  # noqa: E402
 from tstdepth.onnx_qdq import (activation_params, calibrate, fold_batchnorms, quantize_static,  # noqa: E402
-                               quantize_weights_s8, tensors_to_quantise)
+                               tensors_to_quantise)
 
 RUN_ORT = os.path.join(TOOLS, "ort", "run_ort.js")
 F = onnx.TensorProto.FLOAT
@@ -133,7 +134,8 @@ class TestQdqParameters(unittest.TestCase):
             calibrate(model, ["x"], [], RUN_ORT)
 
 
-@unittest.skipUnless(have_ort(), "node / onnxruntime-node missing (cd tools/ort && ONNXRUNTIME_NODE_INSTALL=skip npm ci)")
+@unittest.skipUnless(have_ort(), "node / onnxruntime-node missing "
+                                 "(cd tools/ort && ONNXRUNTIME_NODE_INSTALL=skip npm ci)")
 class TestQdqInOnnxRuntime(unittest.TestCase):
     def test_calibration_is_each_tensors_min_and_max_over_all_frames(self):
         model, w, b = conv_relu_model()

@@ -22,13 +22,20 @@ def _inits(graph):
     return {i.name: i for i in graph.initializer}
 
 
-def quantize_weights(w):
-    """Per output channel: scale = max|w| / 127 (1 for a zero channel), q = round(w / scale)."""
+def quantize_weights_s8(w):
+    """Per output channel: scale = max|w| / 127 (1 for a zero channel), q = round(w / scale) in int8."""
     flat = w.reshape(w.shape[0], -1).astype(np.float64)
     scale = np.abs(flat).max(axis=1) / 127.0
     scale[scale == 0] = 1.0
-    q = np.clip(np.rint(flat / scale[:, None]), -127, 127).astype(np.int16)
-    return (q + 128).astype(np.uint8).reshape(w.shape), scale.astype(np.float32)
+    q = np.clip(np.rint(flat / scale[:, None]), -127, 127).astype(np.int8)
+    return q.reshape(w.shape), scale.astype(np.float32)
+
+
+def quantize_weights(w):
+    """The same codes offset by 128 in uint8 (zero point 128), the weight type of ONNX Runtime's
+    CPU ConvInteger."""
+    q, scale = quantize_weights_s8(w)
+    return (q.astype(np.int16) + 128).astype(np.uint8), scale
 
 
 def quantize_convs(model, min_inner=MIN_INNER):

@@ -25,7 +25,7 @@ import numpy as np
 import onnx
 from onnx import helper, numpy_helper
 
-from .onnx_int8 import MIN_INNER
+from .onnx_int8 import MIN_INNER, quantize_weights_s8
 
 PROBE_OUTPUT = "calibration_ranges"
 
@@ -172,15 +172,6 @@ def activation_params(lo, hi):
         return 1.0, 0
     scale = (hi - lo) / 255.0
     return scale, int(np.clip(np.rint(-lo / scale), 0, 255))
-
-
-def quantize_weights_s8(w):
-    """Per output channel: scale = max|w| / 127 (1 for a zero channel), q = round(w / scale) in int8."""
-    flat = w.reshape(w.shape[0], -1).astype(np.float64)
-    scale = np.abs(flat).max(axis=1) / 127.0
-    scale[scale == 0] = 1.0
-    q = np.clip(np.rint(flat / scale[:, None]), -127, 127).astype(np.int8)
-    return q.reshape(w.shape), scale.astype(np.float32)
 
 
 def quantize_static(folded, ranges, min_inner=MIN_INNER):
