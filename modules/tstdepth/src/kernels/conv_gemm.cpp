@@ -80,7 +80,7 @@ ConvPlan planConvKxK(int cin, int height, int width, int k, int stride, int cout
     // Few output channels: the product is bound by reading its operand, so the direct kernel that
     // reads the input in place (perf/NOTES.md change 13; before, an implicit GEMM over a padded
     // copy, change 6). With a full 8-row block im2col's aligned, contiguous panel is faster.
-    else if (convFewOutputsApplies(k, stride, cout) && (useAvx512Kernels() || universalKernelsBuilt()))
+    else if (convFewOutputsApplies(k, stride, cout) && vectorConvKernelsRun())
         plan.algorithm = ConvAlgorithm::DirectFewOutputs;
     const int outH = convOutputExtent(height, k, stride), outW = convOutputExtent(width, k, stride);
     const int K = cin * k * k;

@@ -77,6 +77,13 @@ CV_EXPORTS void convWinograd3x3Universal(const float* const* planes, int cin, in
 //! *Universal kernels other than gemmUniversal (which has plain loops) say so with an error.
 CV_EXPORTS bool universalKernelsBuilt();
 
+//! Whether a vector kernel (AVX-512 here, or universal intrinsics with vectors) runs the kxk
+//! convolutions' special paths, Winograd and the direct few-output one; else they take im2col.
+inline bool vectorConvKernelsRun()
+{
+    return useAvx512Kernels() || universalKernelsBuilt();
+}
+
 //! Whether the AVX-512 files were compiled with AVX-512 enabled (says nothing of the CPU).
 bool avx512KernelsBuilt();
 

@@ -55,7 +55,7 @@ bool winogradPays(int cin, int cout, int height, int width)
 
 bool winogradAvailable()
 {
-    return useAvx512Kernels() || universalKernelsBuilt();
+    return vectorConvKernelsRun();
 }
 
 void convWinograd3x3(const float* const* planes, int cin, int height, int width, const float* U,
