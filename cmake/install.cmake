@@ -29,6 +29,7 @@ endforeach()
 install(FILES ${PROJECT_SOURCE_DIR}/models/tst.onnx ${PROJECT_SOURCE_DIR}/models/tst-s.onnx
               ${PROJECT_SOURCE_DIR}/models/tst_standard_480x640.onnx ${PROJECT_SOURCE_DIR}/models/tst-s_standard_480x640.onnx
               ${PROJECT_SOURCE_DIR}/models/tst_kitti.onnx ${PROJECT_SOURCE_DIR}/models/tst_kitti_standard_384x1280.onnx
+              ${PROJECT_SOURCE_DIR}/models/tst-s_kitti.onnx ${PROJECT_SOURCE_DIR}/models/tst-s_kitti_standard_192x640.onnx
         DESTINATION ${TSTDEPTH_INSTALL_MODELSDIR})
 if(TARGET tstdepth_python)
   # Debian's layout for a system Python: P/lib/python3/dist-packages.

@@ -42,6 +42,9 @@ expect estimate_kitti_frame 0 "depth (16-bit PNG, 1/256 m, as KITTI's)" -- "$bin
   --model="$repo/models/tst_kitti.onnx" --input="$kitti_image" --output="$tmp/kitti.png" --ply="$tmp/kitti.ply" \
   --fx=721.5377 --cx=609.5593 --cy=172.854
 expect estimate_kitti_point_cloud 0 "element vertex 452880" -- head -c 200 "$tmp/kitti.ply"
+expect estimate_kitti_frame_tst_s 0 "depth (16-bit PNG, 1/256 m, as KITTI's)" -- "$bin/tstdepth_estimate" \
+  --model="$repo/models/tst-s_kitti.onnx" --input="$kitti_image" --output="$tmp/kitti_s.png" \
+  --ply="$tmp/kitti_s.ply" --fx=721.5377 --cx=609.5593 --cy=172.854
 expect estimate_depth_unit_mm 0 "depth (16-bit PNG, millimetres)" -- "$bin/tstdepth_estimate" \
   --model="$repo/models/tst_kitti.onnx" --input="$kitti_image" --output="$tmp/kitti_mm.png" --depth-unit=mm
 expect estimate_bad_depth_unit 1 "expected auto, mm or kitti" -- "$bin/tstdepth_estimate" --model="$model" \

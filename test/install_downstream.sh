@@ -13,7 +13,8 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 prefix=$tmp/prefix
 cmake --install "$build" --prefix "$prefix" > "$tmp/install.log"
 for f in include/opencv4/opencv2/tstdepth.hpp include/opencv4/opencv2/tstdepth/depth_estimator.hpp \
-         share/tstdepth/models/tst.onnx share/tstdepth/models/tst_kitti.onnx bin/tstdepth_estimate; do
+         share/tstdepth/models/tst.onnx share/tstdepth/models/tst_kitti.onnx \
+         share/tstdepth/models/tst-s_kitti.onnx bin/tstdepth_estimate; do
   [ -e "$prefix/$f" ] || { echo "FAIL: $f not installed"; exit 1; }
 done
 # The installed tool runs from the prefix alone (its RPATH finds the installed library).

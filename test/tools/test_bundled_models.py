@@ -30,7 +30,7 @@ from tstdepth.model import IMAGENET_MEAN, IMAGENET_STD, TST  # noqa: E402
 MODELS = os.path.join(ROOT, "models")
 # stem: (variant, max depth, the dnn form's default input, the standard form's size)
 BUNDLED = {"tst": ("TST", 10.0, "240x320", (480, 640)), "tst-s": ("TST-S", 10.0, "240x320", (480, 640)),
-           "tst_kitti": ("TST", 80.0, "384x1280", (384, 1280))}
+           "tst_kitti": ("TST", 80.0, "384x1280", (384, 1280)), "tst-s_kitti": ("TST-S", 80.0, "192x640", (192, 640))}
 
 
 def photo(h, w):

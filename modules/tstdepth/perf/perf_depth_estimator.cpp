@@ -88,7 +88,7 @@ PERF_TEST_P(TstModel_Size, network_forward,
 // The outdoor models users run on KITTI-like frames (the indoor architecture with other weights and
 // a max depth of 80 m), at the two KITTI sizes they are trained for.
 PERF_TEST_P(TstModel_Size, estimate_kitti_model,
-            testing::Combine(testing::Values("TST"), testing::Values(2, 3)))
+            testing::Combine(testing::Values("TST", "TST-S"), testing::Values(2, 3)))
 {
     const std::string file = std::get<0>(GetParam()) == "TST" ? "/tst_kitti.onnx" : "/tst-s_kitti.onnx";
     timeEstimate(TSTDEPTH_MODELS_DIR + file);

@@ -95,6 +95,9 @@ const BundledModel kTstS = {"tst-s.onnx", "TST-S", "synth_v1", 0.62, 0.15, Size(
 // frames enlarged to it); measured 0.702 when shipped (2026-12-20; the ground-truth-median
 // constant 0.179 on these frames).
 const BundledModel kTstKitti = {"tst_kitti.onnx", "TST", "street_v1", 0.66, 0.40, Size(1280, 384)};
+// The outdoor TST-S: the same world and run length, default input 192x640 (validated best there);
+// measured 0.730 when shipped (2026-12-20; these frames are 192x640 already).
+const BundledModel kTstSKitti = {"tst-s_kitti.onnx", "TST-S", "street_v1", 0.69, 0.45, Size(640, 192)};
 
 static void expectFollowsHeldoutScenes(const BundledModel& m)
 {
@@ -135,6 +138,11 @@ TEST(Tstdepth_BundledModels, tst_s_follows_heldout_synthetic_scenes)
 TEST(Tstdepth_BundledModels, tst_kitti_follows_heldout_street_scenes)
 {
     expectFollowsHeldoutScenes(kTstKitti);
+}
+
+TEST(Tstdepth_BundledModels, tst_s_kitti_follows_heldout_street_scenes)
+{
+    expectFollowsHeldoutScenes(kTstSKitti);
 }
 
 static double heldoutMeanDelta1(const BundledModel& m, int precision)
@@ -193,6 +201,10 @@ TEST(Tstdepth_BundledModels, tst_s_int8_keeps_heldout_delta1)
 TEST(Tstdepth_BundledModels, tst_kitti_int8_keeps_heldout_delta1)
 {
     expectInt8KeepsDelta1(kTstKitti);
+}
+TEST(Tstdepth_BundledModels, tst_s_kitti_int8_keeps_heldout_delta1)
+{
+    expectInt8KeepsDelta1(kTstSKitti);
 }
 
 TEST(Tstdepth_BundledModels, tst_bf16_keeps_heldout_delta1)
