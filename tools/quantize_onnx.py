@@ -117,8 +117,11 @@ def main(argv=None):
         paths = calibration_images(args.calibration, args.frames)
         folded = fold_batchnorms(model)
         tensors = tensors_to_quantise(folded)
-        ranges = calibrate(folded, tensors, [load_frame(p, h, w, mean, std) for p in paths], RUN_ORT, node)
-        q, n = quantize_static(folded, ranges)
+        try:
+            ranges = calibrate(folded, tensors, [load_frame(p, h, w, mean, std) for p in paths], RUN_ORT, node)
+            q, n = quantize_static(folded, ranges)
+        except (ValueError, RuntimeError) as e:
+            fail(str(e))
         source = "static min/max over %d frames of %s" % (len(paths), args.calibration)
     meta = {p.key: p.value for p in q.metadata_props}
     meta["tstdepth.int8_calibration"] = source

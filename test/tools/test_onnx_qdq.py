@@ -126,6 +126,17 @@ class TestQdqParameters(unittest.TestCase):
         self.assertEqual(ops.count("DequantizeLinear"), 4 + 2)   # the activations and the two weights
         self.assertEqual(q.graph.output[0].name, "y")             # the graph still ends in y
 
+    def test_softmax_that_opset_13_computes_differently_is_refused(self):
+        # opset 11 Softmax over axis 1 of a 4-D tensor normalises over C x H x W, opset 13 over C
+        nodes = [helper.make_node("Conv", ["x", "w"], ["c"], kernel_shape=[1, 1]),
+                 helper.make_node("Softmax", ["c"], ["y"], axis=1)]
+        model = graph_model(nodes, {"w": np.ones((8, 32, 1, 1))}, 32, 8)
+        with self.assertRaisesRegex(ValueError, "opset 13 computes differently"):
+            quantize_static(model, {"x": (-1.0, 1.0), "c": (-1.0, 1.0)})
+        nodes[1] = helper.make_node("Softmax", ["c"], ["y"], axis=3)   # the last axis: the same in both
+        self.assertEqual(quantize_static(graph_model(nodes, {"w": np.ones((8, 32, 1, 1))}, 32, 8),
+                                         {"x": (-1.0, 1.0), "c": (-1.0, 1.0)})[1], 1)
+
     def test_errors_name_what_is_missing(self):
         model = conv_relu_model()[0]
         with self.assertRaisesRegex(ValueError, "no calibrated range for 1 tensors"):
@@ -149,6 +160,13 @@ class TestQdqInOnnxRuntime(unittest.TestCase):
         for t, (lo, hi) in expect.items():
             self.assertAlmostEqual(ranges[t][0], lo, places=4, msg=t)
             self.assertAlmostEqual(ranges[t][1], hi, places=4, msg=t)
+
+    def test_calibration_refuses_a_range_that_is_not_finite(self):
+        model = conv_relu_model()[0]
+        x = np.zeros((1, 32, 8, 8), np.float32)
+        x[0, 0, 0, 0] = np.inf
+        with self.assertRaisesRegex(ValueError, "not finite"):
+            calibrate(model, ["x", "y"], [x], RUN_ORT)
 
     def test_onnx_runtime_computes_the_quantised_arithmetic_as_qlinearconv(self):
         model, w, b = conv_relu_model(seed=5)

@@ -162,6 +162,10 @@ def calibrate(model, tensors, inputs, run_ort, node="node"):
         for k in range(len(inputs)):
             y = np.load(pairs[2 * k + 1]).reshape(-1, 2)
             lo, hi = np.minimum(lo, y[:, 0]), np.maximum(hi, y[:, 1])
+    bad = [t for t, a, b in zip(tensors, lo, hi) if not (np.isfinite(a) and np.isfinite(b))]
+    if bad:
+        raise ValueError("the calibration frames give %s a range that is not finite (NaN or Inf in "
+                         "the float model's tensors)" % bad[0])
     return {t: (float(a), float(b)) for t, a, b in zip(tensors, lo, hi)}
 
 
@@ -253,6 +257,28 @@ def quantize_static(folded, ranges, min_inner=MIN_INNER):
     _drop_unused_initializers(g)
     for o in m.opset_import:
         if o.domain in ("", "ai.onnx") and o.version < 13:
+            _check_same_meaning_at_opset13(folded)
             o.version = 13   # per-axis DequantizeLinear is opset 13
     onnx.checker.check_model(m)
     return m, len(convs)
+
+
+def _check_same_meaning_at_opset13(model):
+    """Raising a model's opset to 13 must not change what its nodes compute: Squeeze / Unsqueeze /
+    Split / ReduceSum took their axes as inputs from 13 on, and Softmax-like ops stopped flattening
+    to 2-D (the same only over the last axis)."""
+    ranks = {}
+    inferred = onnx.shape_inference.infer_shapes(model)
+    for v in list(inferred.graph.value_info) + list(inferred.graph.input) + list(inferred.graph.output):
+        if v.type.tensor_type.HasField("shape"):
+            ranks[v.name] = len(v.type.tensor_type.shape.dim)
+    for n in model.graph.node:
+        attrs = _attrs(n)
+        if n.op_type in ("Squeeze", "Unsqueeze", "Split", "ReduceSum") and ("axes" in attrs or "split" in attrs):
+            raise ValueError("%s %s takes its axes as an attribute (opset < 13); export the model at opset >= 13"
+                             % (n.op_type, n.name))
+        if n.op_type in ("Softmax", "LogSoftmax", "Hardmax"):
+            axis, rank = attrs.get("axis", 1), ranks.get(n.input[0])
+            if rank is None or axis not in (-1, rank - 1):
+                raise ValueError("%s %s works over axis %d of a rank-%s input, which opset 13 computes "
+                                 "differently; export the model at opset >= 13" % (n.op_type, n.name, axis, rank))
