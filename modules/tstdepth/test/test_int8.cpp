@@ -258,6 +258,33 @@ TEST(Kernels_GemmInt8, pointwise_block_quantises_at_its_own_scale)
     EXPECT_TRUE(std::isnan(kn::maxAbsVnni(X.data(), inStride, cin, columns)));
 }
 
+// The block scale's maximum: the largest |x| over K rows of `columns` (every tail length of the
+// 64-column unrolling), -0 and negatives by magnitude; +-Inf gives Inf and any NaN gives NaN, so
+// that the caller falls back to float32.
+TEST(Kernels_GemmInt8, max_abs_is_the_largest_magnitude_and_flags_nan_and_inf)
+{
+    if (!kn::useVnniKernels())
+        GTEST_SKIP() << "no AVX512-VNNI kernels here";
+    RNG rng(11);
+    for (int columns : {1, 15, 16, 17, 63, 64, 65, 100, 130})
+    {
+        const int K = 5;
+        const size_t ld = columns + 3;
+        std::vector<float> X = randomVector(rng, K * ld, -3, 3);
+        const int at = (columns * 7) / 10;
+        X[3 * ld + at] = -4.5f;  // the largest magnitude, negative
+        X[3 * ld + columns] = 100.f;  // past the row's end: not read
+        EXPECT_EQ(kn::maxAbsVnni(X.data(), ld, K, columns), 4.5f) << columns;
+        X[1 * ld + 0] = -std::numeric_limits<float>::infinity();
+        EXPECT_EQ(kn::maxAbsVnni(X.data(), ld, K, columns), std::numeric_limits<float>::infinity())
+            << columns;
+        X[4 * ld + columns - 1] = -std::numeric_limits<float>::quiet_NaN();
+        EXPECT_TRUE(std::isnan(kn::maxAbsVnni(X.data(), ld, K, columns))) << columns;
+    }
+    const std::vector<float> zeros = {0.f, -0.f, 0.f};
+    EXPECT_EQ(kn::maxAbsVnni(zeros.data(), 3, 1, 3), 0.f);
+}
+
 // Without AVX-512 (TSTDEPTH_DISABLE_AVX512=1 in ctest's second run) the VNNI kernel is never chosen.
 TEST(Kernels_GemmInt8, is_off_without_the_avx512_kernels)
 {

@@ -156,20 +156,43 @@ void gemmInt8Vnni(const Int8Weights& W, int row0, int rows, const uint8_t* packe
 
 float maxAbsVnni(const float* X, size_t ldx, int K, int columns)
 {
-    const __m512 magnitude = _mm512_castsi512_ps(_mm512_set1_epi32(0x7fffffff));
-    __m512 m = _mm512_setzero_ps();
-    __mmask16 nan = 0;
+    // With the sign bit cleared, the bit patterns of floats order as integers do, and every NaN
+    // (exponent all ones, mantissa non-zero) lies above +Inf: one integer max finds the largest
+    // magnitude and any NaN at once. Four accumulators: a single max chain runs at the
+    // instruction's latency, not at the loads' rate.
+    // (_mm512_mask_max_epi32 with all lanes set and a scalar reduction: GCC 12 warns of the
+    // undefined pass-through operand inside _mm512_max_epi32 and _mm512_reduce_max_epi32.)
+    const __m512i magnitude = _mm512_set1_epi32(0x7fffffff);
+    const __mmask16 all = 0xffff;
+    auto maxAbs = [&](__m512i m, __m512i v) {
+        return _mm512_mask_max_epi32(m, all, m, _mm512_and_si512(v, magnitude));
+    };
+    __m512i m0 = _mm512_setzero_si512(), m1 = m0, m2 = m0, m3 = m0;
     for (int k = 0; k < K; k++)
     {
-        const float* x = X + (size_t)k * ldx;
-        for (int n = 0; n < columns; n += 16)
+        const int32_t* x = reinterpret_cast<const int32_t*>(X + (size_t)k * ldx);
+        int n = 0;
+        for (; n + 64 <= columns; n += 64)
         {
-            const __m512 v = _mm512_and_ps(_mm512_maskz_loadu_ps(firstLanes(columns - n), x + n), magnitude);
-            nan |= _mm512_cmp_ps_mask(v, v, _CMP_UNORD_Q);
-            m = _mm512_max_ps(m, v);
+            m0 = maxAbs(m0, _mm512_loadu_si512(x + n));
+            m1 = maxAbs(m1, _mm512_loadu_si512(x + n + 16));
+            m2 = maxAbs(m2, _mm512_loadu_si512(x + n + 32));
+            m3 = maxAbs(m3, _mm512_loadu_si512(x + n + 48));
         }
+        for (; n < columns; n += 16)
+            m0 = maxAbs(m0, _mm512_maskz_loadu_epi32(firstLanes(columns - n), x + n));
     }
-    return nan ? std::numeric_limits<float>::quiet_NaN() : _mm512_reduce_max_ps(m);
+    int32_t lanes[64];
+    _mm512_storeu_si512(lanes, m0);
+    _mm512_storeu_si512(lanes + 16, m1);
+    _mm512_storeu_si512(lanes + 32, m2);
+    _mm512_storeu_si512(lanes + 48, m3);
+    const int32_t bits = *std::max_element(lanes, lanes + 64);
+    if (bits > 0x7f800000)
+        return std::numeric_limits<float>::quiet_NaN();
+    float v;
+    std::memcpy(&v, &bits, sizeof(v));
+    return v;
 }
 
 }}}  // namespace cv::tstdepth::kernels
