@@ -43,7 +43,10 @@ class TestOnnxInt8(unittest.TestCase):
         np.testing.assert_array_equal(q.reshape(3, 2), [[255, 64], [128, 128], [255, 160]])
 
     def test_rewrites_the_convs_with_enough_inner_terms(self):
-        for cin, k, group, expect in ((4, 3, 1, 1), (32, 1, 1, 1), (3, 3, 1, 0), (16, 1, 1, 0), (16, 3, 16, 0)):
+        # 1x1s from 16 input channels, kxk from 32 inner terms (4 x 3 x 3 = 36); not the stem's
+        # 3 x 3 x 3, a narrower 1x1 or a depthwise conv
+        for cin, k, group, expect in ((4, 3, 1, 1), (32, 1, 1, 1), (16, 1, 1, 1), (3, 3, 1, 0), (8, 1, 1, 0),
+                                      (16, 3, 16, 0)):
             q, n = quantize_convs(conv_model(cin, 16 if group == 1 else cin, k, group))
             self.assertEqual(n, expect, (cin, k, group))
             ops = [x.op_type for x in q.graph.node]

@@ -1,7 +1,7 @@
 # This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 """The int8 form of a standard-op export for ONNX Runtime, the peer of cv::tstdepth's
-PRECISION_INT8 (doc/custom_ops.md "Precision"): every Conv with >= 32 inner terms per output
-(Cin / group x kh x kw, as PRECISION_INT8 quantises) becomes
+PRECISION_INT8 (doc/custom_ops.md "Precision"): every Conv that PRECISION_INT8 runs in int8
+(`int8_applies`: group 1, a 1x1 from 16 input channels on or a kxk from 32 inner terms on) becomes
 
     DynamicQuantizeLinear(x) -> ConvInteger(x_u8, W_u8, x_zero, 128) -> Cast(float)
         -> Mul(x_scale x W_scale[c]) -> Add(bias)
@@ -15,7 +15,17 @@ import numpy as np
 import onnx
 from onnx import helper, numpy_helper
 
-MIN_INNER = 32
+MIN_INNER_1X1 = 16
+MIN_INNER_KXK = 32
+
+
+def int8_applies(weight_dims, group=1):
+    """Whether PRECISION_INT8 runs a Conv with these weights (Cout x Cin/group x kh x kw) in int8
+    (modules/tstdepth/src/layers/conv_bn.cpp): not depthwise / grouped, and enough inner terms per
+    output (the stem's 3 x 3 x 3 stays float32)."""
+    inner = int(np.prod(weight_dims[1:]))
+    one_by_one = all(d == 1 for d in weight_dims[2:])
+    return group == 1 and inner >= (MIN_INNER_1X1 if one_by_one else MIN_INNER_KXK)
 
 
 def _inits(graph):
@@ -38,7 +48,7 @@ def quantize_weights(w):
     return (q.astype(np.int16) + 128).astype(np.uint8), scale
 
 
-def quantize_convs(model, min_inner=MIN_INNER):
+def quantize_convs(model):
     """Returns (a new ModelProto, the number of Conv nodes rewritten)."""
     m = onnx.ModelProto()
     m.CopyFrom(model)
@@ -49,7 +59,7 @@ def quantize_convs(model, min_inner=MIN_INNER):
         attrs = {a.name: helper.get_attribute_value(a) for a in n.attribute}
         group = attrs.get("group", 1)
         w = inits.get(n.input[1]) if n.op_type == "Conv" and len(n.input) > 1 else None
-        if w is None or group != 1 or int(np.prod(w.dims[1:])) < min_inner:
+        if w is None or not int8_applies(list(w.dims), group):
             nodes.append(n)
             continue
         rewritten += 1

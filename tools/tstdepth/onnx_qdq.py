@@ -3,8 +3,8 @@
 activation ranges calibrated once on sample frames and frozen into QuantizeLinear /
 DequantizeLinear pairs, which ONNX Runtime's graph optimiser turns into QLinearConv.
 
-For every Conv with >= 32 inner terms per output (the convs cv::tstdepth's PRECISION_INT8
-quantises; depthwise and the stem stay float32 in both):
+For every Conv that cv::tstdepth's PRECISION_INT8 quantises (`onnx_int8.int8_applies`; depthwise
+and the stem stay float32 in both):
 
     DQ(Q(x)) -> Conv(DQ(W int8, per output channel), DQ(bias int32)) -> [Relu] -> Q -> DQ -> ...
 
@@ -25,7 +25,7 @@ import numpy as np
 import onnx
 from onnx import helper, numpy_helper
 
-from .onnx_int8 import MIN_INNER, quantize_weights_s8
+from .onnx_int8 import int8_applies, quantize_weights_s8
 
 PROBE_OUTPUT = "calibration_ranges"
 
@@ -93,27 +93,27 @@ def _drop_unused_initializers(g):
     g.initializer.extend(keep)
 
 
-def quantisable_convs(model, min_inner=MIN_INNER):
-    """Indices of the Conv nodes the int8 forms quantise: group 1 and >= min_inner inner terms."""
+def quantisable_convs(model):
+    """Indices of the Conv nodes the int8 forms quantise (`int8_applies`)."""
     inits = {i.name: i for i in model.graph.initializer}
     out = []
     for k, n in enumerate(model.graph.node):
         if n.op_type != "Conv" or len(n.input) < 2 or n.input[1] not in inits:
             continue
         w = inits[n.input[1]]
-        if _attrs(n).get("group", 1) == 1 and int(np.prod(w.dims[1:])) >= min_inner:
+        if int8_applies(list(w.dims), _attrs(n).get("group", 1)):
             out.append(k)
     return out
 
 
-def tensors_to_quantise(model, min_inner=MIN_INNER):
+def tensors_to_quantise(model):
     """Names of the tensors that get a Q/DQ pair, in graph order: each quantised Conv's input, and
     its output after the Relu that is its only consumer (ONNX Runtime drops a Relu before a
     zero-point-0 QuantizeLinear) or the output itself."""
     g = model.graph
     cons = _consumers(g)
     names = []
-    for k in quantisable_convs(model, min_inner):
+    for k in quantisable_convs(model):
         n = g.node[k]
         users = [g.node[u] for u in cons.get(n.output[0], [])]
         y = users[0].output[0] if len(users) == 1 and users[0].op_type == "Relu" else n.output[0]
@@ -178,15 +178,15 @@ def activation_params(lo, hi):
     return scale, int(np.clip(np.rint(-lo / scale), 0, 255))
 
 
-def quantize_static(folded, ranges, min_inner=MIN_INNER):
+def quantize_static(folded, ranges):
     """The QDQ form of a BN-folded model (`fold_batchnorms`) with `ranges` from `calibrate`.
     Returns (ModelProto, number of Conv nodes quantised)."""
     m = onnx.ModelProto()
     m.CopyFrom(folded)
     g = m.graph
     inits = {i.name: i for i in g.initializer}
-    convs = set(quantisable_convs(m, min_inner))
-    tensors = tensors_to_quantise(m, min_inner)
+    convs = set(quantisable_convs(m))
+    tensors = tensors_to_quantise(m)
     missing = [t for t in tensors if t not in ranges]
     if missing:
         raise ValueError("no calibrated range for %d tensors (first: %s)" % (len(missing), missing[0]))

@@ -484,6 +484,40 @@ INSTANTIATE_TEST_CASE_P(Tstdepth, Conv,
                                         std::make_tuple(16, 8, 1, 2, true, std::string("relu6"), 1, 9, 12),
                                         std::make_tuple(3, 4, 3, 1, false, std::string("relu"), 1, 1, 1)));
 
+// Which convolutions PRECISION_INT8 takes to int8: 1x1s from 16 input channels on (TST's early
+// expansions), kxk im2col ones from 32 inner terms on; the stem (3 x 3 x 3 = 27 terms) and
+// narrower 1x1s stay float32 bit for bit.
+TEST(Conv, int8_takes_1x1s_from_16_inputs_and_keeps_the_stem_float32)
+{
+    if (!cv::tstdepth::isPrecisionSupported(cv::tstdepth::PRECISION_INT8))
+        GTEST_SKIP() << "this CPU has no AVX512-VNNI";
+    struct Case
+    {
+        int cin, k;
+        bool int8;
+    };
+    for (const Case& c :
+         {Case{16, 1, true}, Case{24, 1, true}, Case{8, 1, false}, Case{3, 3, false}, Case{4, 3, true}})
+    {
+        RNG rng(c.cin * 3 + c.k);
+        dnn::LayerParams lp = convParams(randomConv(rng, c.cin, 32, c.k, true), 1, "relu");
+        dnn::Net net;
+        net.addLayerToPrev("conv", cv::tstdepth::ConvLayer::kType, lp);
+        net.setInput(randomTensor(rng, {1, c.cin, 12, 12}));
+        const Mat fp32 = net.forward().clone();
+        cv::tstdepth::setPrecision(net, cv::tstdepth::PRECISION_INT8);
+        const Mat int8 = net.forward().clone();
+        const double diff = cv::norm(fp32, int8, NORM_INF);
+        if (c.int8)
+        {
+            EXPECT_GT(diff, 1e-5) << c.cin << "x" << c.k << ": float32 results, int8 did not run";
+            EXPECT_LE(relativeError(int8, fp32), 0.03) << c.cin << "x" << c.k;
+        }
+        else
+            EXPECT_EQ(diff, 0.0) << c.cin << "x" << c.k << " must stay float32";
+    }
+}
+
 TEST(Conv, errors_are_exceptions)
 {
     RNG rng(9);

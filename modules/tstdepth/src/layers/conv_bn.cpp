@@ -127,10 +127,12 @@ FoldedConv readConvBiasBN(const std::vector<Mat>& blobs, size_t first, float eps
     return conv;
 }
 
-// GEMMs with a shorter inner dimension (the stem's 3 x 3 x 3 = 27) stay float32 at PRECISION_INT8:
-// int8 saves nothing there, and the fixed rounding of so few weights per output moved the
-// bundled TST's whole depth map by ~2.4 % on a NYU frame (the stem in float32: 0.3 %).
-static const int kMinInt8InnerSize = 32;
+// Which GEMMs run in int8 at PRECISION_INT8 (perf/NOTES.md changes 27 and 31): the 1x1 convs from
+// 16 input channels on (the early expansions, 16 and 24 channels, at the largest maps), kxk convs
+// from 32 inner terms on. The stem (3 x 3 x 3 = 27 terms on the normalised image) stays float32:
+// in int8 it moved the bundled TST's whole depth map by ~2.4 % on a NYU frame.
+static const int kMinInt8InnerSize1x1 = 16;
+static const int kMinInt8InnerSizeKxK = 32;
 
 void FoldedConv::setPrecision(int precision)
 {
@@ -142,7 +144,8 @@ void FoldedConv::setPrecision(int precision)
         CV_Assert(kernels::useBf16Kernels());
         weightsBf16 = kernels::packBf16Pairs(weights.ptr<float>(), weights.rows, weights.cols);
     }
-    else if (precision == PRECISION_INT8 && weights.cols >= kMinInt8InnerSize)
+    else if (precision == PRECISION_INT8 &&
+             weights.cols >= (kernelArea == 1 ? kMinInt8InnerSize1x1 : kMinInt8InnerSizeKxK))
     {
         CV_Assert(kernels::useVnniKernels());
         weightsInt8 = std::make_shared<kernels::Int8Weights>(

@@ -29,7 +29,7 @@ struct FoldedConv
     //! otherwise. The Winograd filters stay float32 (kernels/conv_gemm.hpp says why).
     std::vector<uint32_t> weightsBf16;
     //! At PRECISION_INT8 (setPrecision): the weights quantised per output channel
-    //! (kernels/int8.hpp) where a row holds >= 32 of them; null otherwise. The Winograd filters
+    //! (kernels/int8.hpp) where a row holds >= 16 of them (1x1) or >= 32 (kxk); null otherwise. The Winograd filters
     //! stay float32.
     std::shared_ptr<kernels::Int8Weights> weightsInt8;
     int outChannels = 0;
