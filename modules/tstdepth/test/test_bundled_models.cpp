@@ -92,9 +92,9 @@ const BundledModel kTst = {"tst.onnx", "TST", "synth_v2", 0.53, 0.08, Size(320, 
 // TST-S: v1 world, measured 0.683 when shipped.
 const BundledModel kTstS = {"tst-s.onnx", "TST-S", "synth_v1", 0.62, 0.15, Size(320, 240)};
 // The outdoor TST: the street world (doc/training.md §11), default input 384x1280 (these 192x640
-// frames enlarged to it); measured 0.702 when shipped (2026-12-20; the ground-truth-median
-// constant 0.179 on these frames).
-const BundledModel kTstKitti = {"tst_kitti.onnx", "TST", "street_v1", 0.66, 0.40, Size(1280, 384)};
+// frames enlarged to it); measured 0.667 when shipped (2026-12-20, epoch 3 of its run; the
+// ground-truth-median constant 0.179 on these frames).
+const BundledModel kTstKitti = {"tst_kitti.onnx", "TST", "street_v1", 0.64, 0.40, Size(1280, 384)};
 // The outdoor TST-S: the same world and run length, default input 192x640 (validated best there);
 // measured 0.730 when shipped (2026-12-20; these frames are 192x640 already).
 const BundledModel kTstSKitti = {"tst-s_kitti.onnx", "TST-S", "street_v1", 0.69, 0.45, Size(640, 192)};
