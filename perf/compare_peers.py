@@ -154,7 +154,8 @@ def export_models(out, variants, sizes, log, qdq=False):
                 onnx.save(quantize_convs(onnx.load(std))[0], int8)
             files[v][("int8", h, w)] = int8
             if qdq:
-                files[v][("qdq", h, w)] = export_qdq(std, os.path.join(out, "%s_%dx%d.standard_qdq.onnx" % (p, h, w)))
+                qdq_path = os.path.join(out, "%s_%dx%d.standard_qdq.onnx" % (p, h, w))
+                files[v][("qdq", h, w)] = export_qdq(std, qdq_path)
         log("exported %s (dnn form + standard form at %d sizes) into %s" % (v, len(sizes), out))
     return files
 

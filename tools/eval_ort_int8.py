@@ -66,6 +66,8 @@ def main(argv=None):
     base = os.path.dirname(os.path.abspath(args.test))
     with open(args.test) as f:
         pairs = [line.split()[:2] for line in f if line.strip()][:args.frames]
+    if not pairs or any(len(p) != 2 for p in pairs):
+        sys.exit("eval_ort_int8: %s needs 'rgb_path depth_path' on every line" % args.test)
     with tempfile.TemporaryDirectory() as tmp:
         forms = {"float32": args.model}
         for mode in ("static", "dynamic"):
@@ -79,7 +81,10 @@ def main(argv=None):
     for name, ps in preds.items():
         d1, rel, dev = [], [], []
         for (rgb, dep), p, p32 in zip(pairs, ps, preds["float32"]):
-            gt = cv2.imread(os.path.join(base, dep), cv2.IMREAD_UNCHANGED).astype(np.float64) / args.depth_scale
+            gt = cv2.imread(os.path.join(base, dep), cv2.IMREAD_UNCHANGED)
+            if gt is None or gt.ndim != 2:
+                sys.exit("eval_ort_int8: %s is not a one-channel depth PNG" % os.path.join(base, dep))
+            gt = gt.astype(np.float64) / args.depth_scale
             up = cv2.resize(p, (gt.shape[1], gt.shape[0]), interpolation=cv2.INTER_LINEAR)
             m = metrics(up, gt, (gt > 0) & (gt <= max_depth), 1e-3, max_depth)
             d1.append(m["delta1"])

@@ -3,7 +3,7 @@
 """The int8 forms of a standard-op export for ONNX Runtime (the peers of PRECISION_INT8).
 
   /usr/bin/python3 tools/quantize_onnx.py --model models/tst_standard_480x640.onnx \\
-      --calibration test/data/heldout_synth_v2 [--frames 8] --output tst_qdq_480x640.onnx
+      --calibration data/synth_v2/train101 [--frames 8] --output tst_qdq_480x640.onnx
   /usr/bin/python3 tools/quantize_onnx.py --model M.onnx --mode dynamic --output M_int8.onnx
 
 --mode static (default): QuantizeLinear/DequantizeLinear pairs with activation ranges calibrated
