@@ -17,7 +17,6 @@ NYU or KITTI test set.
 import argparse
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 
@@ -29,23 +28,9 @@ import onnx  # noqa: E402
 
 import quantize_onnx  # noqa: E402
 from eval_reference import metrics  # noqa: E402
+from tstdepth.ort_runner import run_in_onnx_runtime  # noqa: E402
 
 RUN_ORT = os.path.join(HERE, "ort", "run_ort.js")
-
-
-def predict(model_path, inputs, tmp, chunk=40):
-    """ONNX Runtime's outputs for `inputs` (arrays), one session per chunk of frames."""
-    out = []
-    for c in range(0, len(inputs), chunk):
-        pairs = []
-        for k, x in enumerate(inputs[c:c + chunk]):
-            pairs += [os.path.join(tmp, "in%d.npy" % k), os.path.join(tmp, "out%d.npy" % k)]
-            np.save(pairs[-2], x)
-        r = subprocess.run(["node", RUN_ORT, model_path] + pairs, capture_output=True, text=True)
-        if r.returncode != 0:
-            sys.exit("eval_ort_int8: ONNX Runtime failed on %s: %s" % (model_path, r.stderr.strip()))
-        out += [np.load(pairs[2 * k + 1])[0, 0] for k in range(len(pairs) // 2)]
-    return out
 
 
 def main(argv=None):
@@ -76,7 +61,11 @@ def main(argv=None):
                 if mode == "static" else []
             quantize_onnx.main(["--model", args.model, "--mode", mode, "--output", forms[mode]] + extra)
         inputs = [quantize_onnx.load_frame(os.path.join(base, rgb), h, w, mean, std) for rgb, _ in pairs]
-        preds = {name: predict(path, inputs, tmp) for name, path in forms.items()}
+        try:
+            preds = {name: [y[0, 0] for y in run_in_onnx_runtime(path, inputs, RUN_ORT)]
+                     for name, path in forms.items()}
+        except RuntimeError as e:
+            sys.exit("eval_ort_int8: %s" % e)
     print("%s on %d frames of %s (network %dx%d):" % (os.path.basename(args.model), len(pairs), args.test, h, w))
     for name, ps in preds.items():
         d1, rel, dev = [], [], []

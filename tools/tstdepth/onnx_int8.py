@@ -28,8 +28,32 @@ def int8_applies(weight_dims, group=1):
     return group == 1 and inner >= (MIN_INNER_1X1 if one_by_one else MIN_INNER_KXK)
 
 
-def _inits(graph):
+def initializers(graph):
     return {i.name: i for i in graph.initializer}
+
+
+def node_attributes(node):
+    return {a.name: helper.get_attribute_value(a) for a in node.attribute}
+
+
+def quantisable_convs(model):
+    """Indices of the Conv nodes the int8 forms quantise: constant weights and `int8_applies`."""
+    inits = initializers(model.graph)
+    out = []
+    for k, n in enumerate(model.graph.node):
+        if n.op_type != "Conv" or len(n.input) < 2 or n.input[1] not in inits:
+            continue
+        if int8_applies(list(inits[n.input[1]].dims), node_attributes(n).get("group", 1)):
+            out.append(k)
+    return out
+
+
+def drop_unused_initializers(graph):
+    """Removes the initializers no node reads any more (the float weights of rewritten convs)."""
+    used = {i for n in graph.node for i in n.input}
+    keep = [i for i in graph.initializer if i.name in used]
+    del graph.initializer[:]
+    graph.initializer.extend(keep)
 
 
 def quantize_weights_s8(w):
@@ -53,16 +77,15 @@ def quantize_convs(model):
     m = onnx.ModelProto()
     m.CopyFrom(model)
     g = m.graph
-    inits = _inits(g)
-    nodes, rewritten = [], 0
-    for n in g.node:
-        attrs = {a.name: helper.get_attribute_value(a) for a in n.attribute}
-        group = attrs.get("group", 1)
-        w = inits.get(n.input[1]) if n.op_type == "Conv" and len(n.input) > 1 else None
-        if w is None or not int8_applies(list(w.dims), group):
+    inits = initializers(g)
+    selected = set(quantisable_convs(m))
+    nodes = []
+    for k, n in enumerate(g.node):
+        if k not in selected:
             nodes.append(n)
             continue
-        rewritten += 1
+        attrs = node_attributes(n)
+        w = inits[n.input[1]]
         p = (n.name or n.output[0]).replace("/", "_") + "_int8"
         wq, ws = quantize_weights(numpy_helper.to_array(w))
         cout = wq.shape[0]
@@ -85,13 +108,9 @@ def quantize_convs(model):
             nodes.append(helper.make_node("Add", [p + "_scaled", p + "_bias"], [n.output[0]], name=p + "_bias_add"))
     del g.node[:]
     g.node.extend(nodes)
-    # the float weights the rewritten convs used are no longer read
-    used = {i for n in g.node for i in n.input}
-    keep = [i for i in g.initializer if i.name in used]
-    del g.initializer[:]
-    g.initializer.extend(keep)
+    drop_unused_initializers(g)
     for o in m.opset_import:
         if o.domain in ("", "ai.onnx") and o.version < 11:
             o.version = 11   # DynamicQuantizeLinear is opset 11
     onnx.checker.check_model(m)
-    return m, rewritten
+    return m, len(selected)

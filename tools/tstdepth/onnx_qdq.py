@@ -18,20 +18,17 @@ Calibration (`calibration_probe`, then `calibrate` through tools/ort/run_ort.js)
 float model in ONNX Runtime with one extra output holding [min, max] of every tensor to quantise.
 """
 import os
-import subprocess
 import tempfile
 
 import numpy as np
 import onnx
 from onnx import helper, numpy_helper
 
-from .onnx_int8 import int8_applies, quantize_weights_s8
+from .onnx_int8 import (drop_unused_initializers, initializers, node_attributes, quantisable_convs,
+                        quantize_weights_s8)
+from .ort_runner import run_in_onnx_runtime
 
 PROBE_OUTPUT = "calibration_ranges"
-
-
-def _attrs(n):
-    return {a.name: helper.get_attribute_value(a) for a in n.attribute}
 
 
 def _consumers(graph):
@@ -54,7 +51,7 @@ def fold_batchnorms(model):
     m = onnx.ModelProto()
     m.CopyFrom(model)
     g = m.graph
-    inits = {i.name: i for i in g.initializer}
+    inits = initializers(g)
     cons = _consumers(g)
     outs = _graph_outputs(g)
     drop = set()
@@ -68,7 +65,7 @@ def fold_batchnorms(model):
         if not all(i in inits for i in bn.input[1:5]):
             continue
         gamma, beta, mean, var = (numpy_helper.to_array(inits[i]).astype(np.float64) for i in bn.input[1:5])
-        eps = _attrs(bn).get("epsilon", 1e-5)
+        eps = node_attributes(bn).get("epsilon", 1e-5)
         k = gamma / np.sqrt(var + eps)
         w = numpy_helper.to_array(inits[n.input[1]]).astype(np.float64)
         b = numpy_helper.to_array(inits[n.input[2]]).astype(np.float64) if len(n.input) > 2 else np.zeros(w.shape[0])
@@ -82,28 +79,8 @@ def fold_batchnorms(model):
     nodes = [n for k, n in enumerate(g.node) if k not in drop]
     del g.node[:]
     g.node.extend(nodes)
-    _drop_unused_initializers(g)
+    drop_unused_initializers(g)
     return m
-
-
-def _drop_unused_initializers(g):
-    used = {i for n in g.node for i in n.input}
-    keep = [i for i in g.initializer if i.name in used]
-    del g.initializer[:]
-    g.initializer.extend(keep)
-
-
-def quantisable_convs(model):
-    """Indices of the Conv nodes the int8 forms quantise (`int8_applies`)."""
-    inits = {i.name: i for i in model.graph.initializer}
-    out = []
-    for k, n in enumerate(model.graph.node):
-        if n.op_type != "Conv" or len(n.input) < 2 or n.input[1] not in inits:
-            continue
-        w = inits[n.input[1]]
-        if int8_applies(list(w.dims), _attrs(n).get("group", 1)):
-            out.append(k)
-    return out
 
 
 def tensors_to_quantise(model):
@@ -152,15 +129,8 @@ def calibrate(model, tensors, inputs, run_ort, node="node"):
     with tempfile.TemporaryDirectory() as tmp:
         probe = os.path.join(tmp, "probe.onnx")
         onnx.save(calibration_probe(model, tensors), probe)
-        pairs = []
-        for k, x in enumerate(inputs):
-            pairs += [os.path.join(tmp, "x%d.npy" % k), os.path.join(tmp, "y%d.npy" % k)]
-            np.save(pairs[-2], np.ascontiguousarray(x, np.float32))
-        r = subprocess.run([node, run_ort, probe] + pairs, capture_output=True, text=True)
-        if r.returncode != 0:
-            raise RuntimeError("ONNX Runtime failed on the calibration probe: " + r.stderr.strip())
-        for k in range(len(inputs)):
-            y = np.load(pairs[2 * k + 1]).reshape(-1, 2)
+        for y in run_in_onnx_runtime(probe, inputs, run_ort, node):
+            y = y.reshape(-1, 2)
             lo, hi = np.minimum(lo, y[:, 0]), np.maximum(hi, y[:, 1])
     bad = [t for t, a, b in zip(tensors, lo, hi) if not (np.isfinite(a) and np.isfinite(b))]
     if bad:
@@ -184,7 +154,7 @@ def quantize_static(folded, ranges):
     m = onnx.ModelProto()
     m.CopyFrom(folded)
     g = m.graph
-    inits = {i.name: i for i in g.initializer}
+    inits = initializers(g)
     convs = set(quantisable_convs(m))
     tensors = tensors_to_quantise(m)
     missing = [t for t in tensors if t not in ranges]
@@ -254,7 +224,7 @@ def quantize_static(folded, ranges):
         nodes.extend(after.get(k, []))
     del g.node[:]
     g.node.extend(nodes)
-    _drop_unused_initializers(g)
+    drop_unused_initializers(g)
     for o in m.opset_import:
         if o.domain in ("", "ai.onnx") and o.version < 13:
             _check_same_meaning_at_opset13(folded)
@@ -273,7 +243,7 @@ def _check_same_meaning_at_opset13(model):
         if v.type.tensor_type.HasField("shape"):
             ranks[v.name] = len(v.type.tensor_type.shape.dim)
     for n in model.graph.node:
-        attrs = _attrs(n)
+        attrs = node_attributes(n)
         if n.op_type in ("Squeeze", "Unsqueeze", "Split", "ReduceSum") and ("axes" in attrs or "split" in attrs):
             raise ValueError("%s %s takes its axes as an attribute (opset < 13); export the model at opset >= 13"
                              % (n.op_type, n.name))
