@@ -20,7 +20,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/modules/tstdepth/include/opencv2
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/opencv4)
 install(EXPORT tstdepthTargets NAMESPACE tstdepth:: DESTINATION ${TSTDEPTH_INSTALL_CMAKEDIR})
 
-foreach(tool tstdepth_estimate tstdepth_eval tstdepth_info tstdepth_soak)
+foreach(tool tstdepth_estimate tstdepth_eval tstdepth_info tstdepth_profile tstdepth_soak)
   if(TARGET ${tool})
     set_target_properties(${tool} PROPERTIES INSTALL_RPATH "${TSTDEPTH_TOOLS_RPATH}")
     install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -96,16 +96,25 @@ expect info_bf16 0 "precision_bf16: $bf16_state" -- "$bin/tstdepth_info" --model
 if grep -q avx512_vnni /proc/cpuinfo && [ "${TSTDEPTH_DISABLE_AVX512:-0}" = 0 ]; then
   expect estimate_int8 0 "depth (16-bit PNG" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" \
     --output="$tmp/int8.png" --size=240x320 --precision=int8
-  int8_state=supported
+  int8_state=supported; int8_rc=0; int8_fragment="precision: int8"
 else
   expect estimate_int8_unsupported 1 "AVX512-VNNI" -- "$bin/tstdepth_estimate" --model="$model" --input="$image" \
     --output="$tmp/int8.png" --size=240x320 --precision=int8
-  int8_state=unsupported
+  int8_state=unsupported; int8_rc=1; int8_fragment="AVX512-VNNI"
 fi
 expect info_int8 0 "precision_int8: $int8_state" -- "$bin/tstdepth_info" --model="$model"
 expect info_counts 0 "params: 1795847" -- "$bin/tstdepth_info" --model="$model" --size=480x640
 expect info_missing_model 1 "error" -- "$bin/tstdepth_info" --model="$tmp/none.onnx"
 expect info_bad_size 1 "HxW" -- "$bin/tstdepth_info" --model="$model" --size=big
+expect profile_help 0 "Usage" -- "$bin/tstdepth_profile" --help
+expect profile_table 0 "| onnx_node!/DepthHead | tstdepth.DepthHead |" -- "$bin/tstdepth_profile" --model="$model" \
+  --size=64x96 --runs=2 --warmup=0
+expect profile_int8 "$int8_rc" "$int8_fragment" -- "$bin/tstdepth_profile" --model="$model" \
+  --size=64x96 --runs=1 --precision=int8
+expect profile_bad_precision 1 "expected fp32, bf16 or int8" -- "$bin/tstdepth_profile" --model="$model" --precision=fp16
+expect profile_bad_size 1 "HxW" -- "$bin/tstdepth_profile" --model="$model" --size=64
+expect profile_zero_runs 1 "must be >= 1" -- "$bin/tstdepth_profile" --model="$model" --runs=0
+expect profile_missing_model 1 "does not exist" -- "$bin/tstdepth_profile" --model="$tmp/none.onnx"
 expect soak_no_model 1 "--model is required" -- "$bin/tstdepth_soak" --frames=10
 expect soak_missing_model 1 "does not exist" -- "$bin/tstdepth_soak" --model="$tmp/none.onnx" --frames=10
 expect soak_zero_frames 1 "must be >= 1" -- "$bin/tstdepth_soak" --model="$model" --frames=0

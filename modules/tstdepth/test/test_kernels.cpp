@@ -17,6 +17,7 @@
 #include "../src/kernels/softmax.hpp"
 #include "../src/runtime/runtime.hpp"
 #include "../src/kernels/winograd_conv.hpp"
+#include "../src/kernels/winograd_tiles.hpp"
 #include "../src/kernels/cpu_dispatch.hpp"
 #include "test_kernel_helpers.hpp"
 
@@ -376,14 +377,40 @@ INSTANTIATE_TEST_CASE_P(
         // the head's 64 -> 64 and the fusions' 128 -> 64, 64 -> 32 at TST's small maps; sizes that
         // are not multiples of the 4x4 tile (edge masks), blocks of 32 tiles that span tile rows,
         // more than 16 tiles per row (two vector groups), a single pixel, one row, one column,
-        // channels that are not multiples of the 8-row GEMM block; maps of <= 96 tiles as one block
-        // split by channel and point (30x40, 15x20, and 7x130: 33-tile rows), larger ones in blocks
-        // of 32 tiles over the threads (60x80)
+        // channels that are not multiples of the 8-row GEMM block; maps of <= 96 tiles cut into a
+        // block per thread (30x40: 2 x 40 tiles, 15x20: 2 x 10, 7x130: 66 tiles in 33-tile rows),
+        // larger ones in blocks of 32 tiles over the threads (60x80)
         std::make_tuple(64, 64, 30, 40, 1), std::make_tuple(128, 64, 15, 20, 1),
         std::make_tuple(72, 40, 7, 130, 2), std::make_tuple(32, 16, 60, 80, 1),
         std::make_tuple(64, 32, 8, 10, 1), std::make_tuple(9, 12, 13, 17, 2),
         std::make_tuple(16, 8, 9, 70, 0), std::make_tuple(8, 8, 1, 1, 1), std::make_tuple(8, 16, 1, 37, 0),
         std::make_tuple(8, 9, 23, 1, 2), std::make_tuple(24, 16, 63, 5, 1)));
+
+// The Winograd block size: 32 tiles on large maps or one thread; small maps split evenly into a
+// block per thread (at most 48 tiles each, else two per thread, ...), hand-computed.
+TEST(Kernels_WinogradBlocks, small_maps_give_every_thread_a_block_of_its_own)
+{
+    namespace wg = cv::tstdepth::kernels::winograd;
+    EXPECT_EQ(wg::blockTiles(20, 1), 32) << "one thread: large-map blocks";
+    EXPECT_EQ(wg::blockTiles(300, 2), 32) << "a 60x80 map: blocks of 32 over the threads";
+    EXPECT_EQ(wg::blockTiles(97, 2), 32) << "more than three large blocks";
+    EXPECT_EQ(wg::blockTiles(20, 2), 10) << "15x20 on two threads";
+    EXPECT_EQ(wg::blockTiles(80, 2), 40) << "30x40 on two threads";
+    EXPECT_EQ(wg::blockTiles(96, 2), 48);
+    EXPECT_EQ(wg::blockTiles(96, 1), 32);
+    EXPECT_EQ(wg::blockTiles(80, 4), 20);
+    EXPECT_EQ(wg::blockTiles(7, 2), 4) << "an odd count: the last block is shorter";
+    EXPECT_EQ(wg::blockTiles(1, 2), 1);
+    for (int threads = 1; threads <= 8; threads++)
+        for (int tiles = 1; tiles <= 200; tiles++)
+        {
+            const int b = wg::blockTiles(tiles, threads);
+            ASSERT_TRUE(b >= 1 && b <= wg::kMaxBlockTiles) << tiles << " tiles, " << threads << " threads";
+        }
+    EXPECT_TRUE(wg::worthThreads(64, 32, 20, 2)) << "the smallest decoder map, 64 -> 32 at 15x20";
+    EXPECT_FALSE(wg::worthThreads(64, 32, 20, 1));
+    EXPECT_FALSE(wg::worthThreads(8, 8, 16, 2)) << "a tiny convolution stays on one thread";
+}
 
 // convKxK takes the Winograd path where it pays when given the transformed filters, and the
 // result stays that of the convolution (on any CPU: elsewhere it ignores them).

@@ -5,9 +5,10 @@
 // Compiled with AVX-512 like gemm_avx512.cpp, chosen at run time (winograd_conv.cpp); the
 // universal-intrinsics version for other CPUs is winograd_conv_universal.simd.hpp.
 //
-// Layout. Tiles (4x4 outputs) are numbered in raster order and processed in blocks of kBlock
-// consecutive tiles; a block may span several tile rows, so it is walked as segments (runs of
-// tiles in one tile row) and each segment in groups of 16 tiles, one tile per vector lane.
+// Layout. Tiles (4x4 outputs) are numbered in raster order and processed in blocks of
+// consecutive tiles (winograd::blockTiles); a block may span several tile rows, so it is walked
+// as segments (runs of tiles in one tile row) and each segment in groups of 16 tiles, one tile
+// per vector lane.
 // For channel c and a segment, the 6 input rows it reads are first combined vertically (B^T
 // along y, on contiguous columns), then each row of that result is split by column phase
 // (x mod 4) with permutes so that lane j holds tile j's six columns, and B^T is applied along
@@ -33,9 +34,7 @@ namespace cv { namespace tstdepth { namespace kernels {
 
 namespace {
 
-constexpr int kBlock = 32;  // tiles per block: V and M of 64 + 64 channels = 590 KB (L2 is 1 MB)
-
-// Floats added to each point's slice of V and M. Unpadded, a slice is cin x kBlock floats, 8 KB for
+// Floats added to each point's slice of V and M. Unpadded, a slice is cin x block floats, 8 KB for
 // 64 channels: the 36 stores of one tile's points (and the inverse transform's 36 loads) then fall
 // in one L1 set and evict each other.
 constexpr size_t kPointPad = 16;
@@ -220,54 +219,6 @@ void transformOutputSegment(const float* M, size_t pointStride, const Geometry& 
     }
 }
 
-// Maps of at most kWholeMapTiles tiles (the 1/32 and 1/16 fusions: 20 and 80 tiles at 480x640)
-// make one or three blocks: one or two threads' work. There all tiles form one block and its
-// three steps are each split: the input transform by input channels, the 36 GEMMs by point,
-// the inverse transform by output channels.
-constexpr int kWholeMapTiles = 96;
-
-void convWinogradWholeMap(const float* const* planes, int cin, int height, int width, const float* U,
-                          const float* bias, int cout, float* out, Activation act)
-{
-    const int tilesX = (width + 3) / 4, tiles = tilesX * ((height + 3) / 4);
-    const Geometry g{height, width, tilesX, 4 * std::min(tilesX, tiles) + 80};
-    const size_t outPlane = (size_t)height * width;
-    const size_t vPoint = (size_t)cin * tiles + kPointPad, mPoint = (size_t)cout * tiles + kPointPad;
-    // The calling thread's slot: the steps below ask only for WinogradRows, so it stays valid.
-    float* V =
-        runtime::threadScratch(runtime::ScratchSlot::WinogradTiles, kWinogradPoints * (vPoint + mPoint));
-    float* M = V + kWinogradPoints * vPoint;
-    const int threads = getNumThreads();
-    runtime::parallelFor(
-        Range(0, cin),
-        [&](const Range& r) {
-            float* rows = runtime::threadScratch(runtime::ScratchSlot::WinogradRows, 6 * (size_t)g.rowStep);
-            for (int c = r.start; c < r.end; c++)
-                forEachSegment(0, tiles, tilesX, [&](const Segment& s) {
-                    transformInputSegment(planes[c], g, s, rows, V + (size_t)c * tiles, vPoint);
-                });
-        },
-        std::min(cin, 4 * threads));
-    runtime::parallelFor(
-        Range(0, kWinogradPoints),
-        [&](const Range& r) {
-            for (int p = r.start; p < r.end; p++)
-                gemmAvx512(U + (size_t)p * cout * cin, V + p * vPoint, tiles, M + p * mPoint, tiles, cout,
-                           cin, tiles, nullptr, nullptr, 0, Activation::None);
-        },
-        kWinogradPoints);
-    runtime::parallelFor(
-        Range(0, cout),
-        [&](const Range& r) {
-            for (int o = r.start; o < r.end; o++)
-                forEachSegment(0, tiles, tilesX, [&](const Segment& s) {
-                    transformOutputSegment(M + (size_t)o * tiles, mPoint, g, s, bias ? bias[o] : 0.f, act,
-                                           out + o * outPlane);
-                });
-        },
-        std::min(cout, 4 * threads));
-}
-
 }  // namespace
 
 void convWinograd3x3Avx512(const float* const* planes, int cin, int height, int width, const float* U,
@@ -275,14 +226,13 @@ void convWinograd3x3Avx512(const float* const* planes, int cin, int height, int 
 {
     CV_Assert(cin > 0 && cout > 0 && height > 0 && width > 0);
     const int tilesX = (width + 3) / 4, tilesY = (height + 3) / 4, tiles = tilesX * tilesY;
-    const int blocks = (tiles + kBlock - 1) / kBlock;
-    const bool worthThreads = (double)cout * cin * tiles * 36 >= 4e6 && getNumThreads() > 1;
-    if (worthThreads && tiles <= kWholeMapTiles)
-        return convWinogradWholeMap(planes, cin, height, width, U, bias, cout, out, act);
-    // room for the segment's 4 * kBlock + 2 columns plus the 64-float reads of the last group
-    const Geometry g{height, width, tilesX, 4 * kBlock + 80};
+    const bool worthThreads = winograd::worthThreads(cin, cout, tiles, getNumThreads());
+    const int block = winograd::blockTiles(tiles, worthThreads ? getNumThreads() : 1);
+    const int blocks = (tiles + block - 1) / block;
+    // room for the segment's 4 * block + 2 columns plus the 64-float reads of the last group
+    const Geometry g{height, width, tilesX, 4 * block + 80};
     const size_t outPlane = (size_t)height * width;
-    const size_t vPoint = (size_t)cin * kBlock + kPointPad, mPoint = (size_t)cout * kBlock + kPointPad;
+    const size_t vPoint = (size_t)cin * block + kPointPad, mPoint = (size_t)cout * block + kPointPad;
     const size_t vFloats = kWinogradPoints * vPoint, mFloats = kWinogradPoints * mPoint;
     auto run = [&](const Range& r) {
         float* V = runtime::threadScratch(runtime::ScratchSlot::WinogradTiles,
@@ -291,7 +241,7 @@ void convWinograd3x3Avx512(const float* const* planes, int cin, int height, int 
         float* rows = M + mFloats;
         for (int bIdx = r.start; bIdx < r.end; bIdx++)
         {
-            const int t0 = bIdx * kBlock, t1 = std::min(tiles, t0 + kBlock), n = t1 - t0;
+            const int t0 = bIdx * block, t1 = std::min(tiles, t0 + block), n = t1 - t0;
             forEachSegment(t0, t1, tilesX, [&](const Segment& s) {
                 // The planes are far apart and each segment reads only a few rows of each: the
                 // loads missed cache (perf: a third of the kernel's time was the input transform,
@@ -301,15 +251,15 @@ void convWinograd3x3Avx512(const float* const* planes, int cin, int height, int 
                 {
                     if (c + 2 < cin)
                         prefetchSegment(planes[c + 2], g, s);
-                    transformInputSegment(planes[c], g, s, rows, V + (size_t)c * kBlock, vPoint);
+                    transformInputSegment(planes[c], g, s, rows, V + (size_t)c * block, vPoint);
                 }
             });
             for (int p = 0; p < kWinogradPoints; p++)
-                gemmAvx512(U + (size_t)p * cout * cin, V + p * vPoint, kBlock, M + p * mPoint, kBlock, cout,
+                gemmAvx512(U + (size_t)p * cout * cin, V + p * vPoint, block, M + p * mPoint, block, cout,
                            cin, n, nullptr, nullptr, 0, Activation::None);
             forEachSegment(t0, t1, tilesX, [&](const Segment& s) {
                 for (int o = 0; o < cout; o++)
-                    transformOutputSegment(M + (size_t)o * kBlock, mPoint, g, s, bias ? bias[o] : 0.f, act,
+                    transformOutputSegment(M + (size_t)o * block, mPoint, g, s, bias ? bias[o] : 0.f, act,
                                            out + o * outPlane);
             });
         }

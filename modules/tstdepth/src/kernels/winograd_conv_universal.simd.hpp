@@ -38,9 +38,8 @@ void gemmUniversal(const float* W, const float* in, size_t inStride, float* out,
 namespace {
 
 constexpr int L = kUniversalLanes;
-constexpr int kBlock = 32;  // tiles per block, as in winograd_conv_avx512.cpp
 constexpr size_t kPointPad = 16;  // floats after each point's slice (L1 sets; >= one vector)
-constexpr int kRowStep = 4 * kBlock + 2 * L;  // floats per row of the vertical-pass buffer
+constexpr int kRowStep = 4 * winograd::kMaxBlockTiles + 2 * L;  // floats per row of the vertical-pass buffer
 
 // B^T of F(4x4, 3x3) applied to six values d[0..5] (rows or columns of a 6x6 patch).
 inline void transformIn(const v_float32 d[6], v_float32 t[6])
@@ -164,9 +163,11 @@ void convWinograd3x3Universal(const float* const* planes, int cin, int height, i
 {
     CV_Assert(cin > 0 && cout > 0 && height > 0 && width > 0);
     const int tilesX = (width + 3) / 4, tiles = tilesX * ((height + 3) / 4);
-    const int blocks = (tiles + kBlock - 1) / kBlock;
+    const bool worthThreads = winograd::worthThreads(cin, cout, tiles, getNumThreads());
+    const int block = winograd::blockTiles(tiles, worthThreads ? getNumThreads() : 1);
+    const int blocks = (tiles + block - 1) / block;
     const size_t outPlane = (size_t)height * width;
-    const size_t vPoint = (size_t)cin * kBlock + kPointPad, mPoint = (size_t)cout * kBlock + kPointPad;
+    const size_t vPoint = (size_t)cin * block + kPointPad, mPoint = (size_t)cout * block + kPointPad;
     const size_t vFloats = kWinogradPoints * vPoint, mFloats = kWinogradPoints * mPoint;
     auto run = [&](const Range& r) {
         float* V = runtime::threadScratch(runtime::ScratchSlot::WinogradTiles,
@@ -175,23 +176,22 @@ void convWinograd3x3Universal(const float* const* planes, int cin, int height, i
         float* rows = M + mFloats;
         for (int bIdx = r.start; bIdx < r.end; bIdx++)
         {
-            const int t0 = bIdx * kBlock, t1 = std::min(tiles, t0 + kBlock), n = t1 - t0;
+            const int t0 = bIdx * block, t1 = std::min(tiles, t0 + block), n = t1 - t0;
             forEachSegment(t0, t1, tilesX, [&](const Segment& s) {
                 for (int c = 0; c < cin; c++)
-                    transformInputSegment(planes[c], height, width, s, rows, V + (size_t)c * kBlock, vPoint);
+                    transformInputSegment(planes[c], height, width, s, rows, V + (size_t)c * block, vPoint);
             });
             for (int p = 0; p < kWinogradPoints; p++)
                 CV_CPU_OPTIMIZATION_NAMESPACE::gemmUniversal(U + (size_t)p * cout * cin, V + p * vPoint,
-                                                             kBlock, M + p * mPoint, kBlock, cout, cin, n,
+                                                             block, M + p * mPoint, block, cout, cin, n,
                                                              nullptr, nullptr, 0, Activation::None);
             forEachSegment(t0, t1, tilesX, [&](const Segment& s) {
                 for (int o = 0; o < cout; o++)
-                    transformOutputSegment(M + (size_t)o * kBlock, mPoint, height, width, s,
+                    transformOutputSegment(M + (size_t)o * block, mPoint, height, width, s,
                                            bias ? bias[o] : 0.f, act, out + o * outPlane);
             });
         }
     };
-    const bool worthThreads = (double)cout * cin * tiles * 36 >= 4e6 && getNumThreads() > 1;
     if (!worthThreads || blocks < 2)
         run(Range(0, blocks));
     else
