@@ -16,7 +16,6 @@ onnxruntime-node missing: message "SKIP"), 1: a comparison failed, 2: an error.
 import argparse
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 
@@ -25,7 +24,7 @@ sys.path.insert(0, HERE)
 
 import numpy as np  # noqa: E402
 
-RUN_ORT = os.path.join(HERE, "ort", "run_ort.js")
+from tstdepth.ort_runner import INSTALL_HINT, onnx_runtime_available, run_in_onnx_runtime  # noqa: E402
 
 
 def main(argv=None):
@@ -36,12 +35,8 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, default=2)
     args = ap.parse_args(argv)
 
-    node = shutil.which("node")
-    if node is None:
-        print("SKIP: node not found; install nodejs to run the ONNX Runtime check")
-        return 0
-    if not os.path.isdir(os.path.join(HERE, "ort", "node_modules", "onnxruntime-node")):
-        print("SKIP: onnxruntime-node missing; run: cd tools/ort && ONNXRUNTIME_NODE_INSTALL=skip npm ci")
+    if not onnx_runtime_available():
+        print("SKIP: node or onnxruntime-node missing; install nodejs, then: " + INSTALL_HINT)
         return 0
 
     tmp = None
@@ -60,14 +55,14 @@ def main(argv=None):
         with open(os.path.join(d, "manifest_standard.txt")) as f:
             cases = [ln.split() for ln in f if ln.strip()]
         for variant, size, model, inp, ref in cases:
-            out = os.path.join(d, "ort_" + os.path.basename(ref))
-            r = subprocess.run([node, RUN_ORT, os.path.join(d, model), os.path.join(d, inp), out,
-                                "--threads", str(args.threads)], capture_output=True, text=True)
-            if r.returncode != 0:
-                print("FAIL %s %s: run_ort.js exited %d: %s" % (variant, size, r.returncode, r.stderr.strip()))
+            try:
+                y = run_in_onnx_runtime(os.path.join(d, model), [np.load(os.path.join(d, inp))],
+                                        threads=args.threads)[0]
+            except RuntimeError as e:
+                print("FAIL %s %s: %s" % (variant, size, e))
                 failed += 1
                 continue
-            y, yref = np.load(out), np.load(os.path.join(d, ref))
+            yref = np.load(os.path.join(d, ref))
             if y.shape != yref.shape:
                 print("FAIL %s %s: shape %s, expected %s" % (variant, size, y.shape, yref.shape))
                 failed += 1
@@ -79,8 +74,8 @@ def main(argv=None):
             torch_err = np.abs(np.load(f32).astype(np.float64) - yref).max() if os.path.exists(f32) else 0.0
             ok = err.max() <= max(args.tol, 1.5 * torch_err) and err.mean() <= args.mean_tol
             failed += not ok
-            print("%s %-5s %-8s max abs err %.2e m (torch32 %.2e m), mean %.2e m   (%s)"
-                  % ("ok  " if ok else "FAIL", variant, size, err.max(), torch_err, err.mean(), r.stdout.strip()))
+            print("%s %-5s %-8s max abs err %.2e m (torch32 %.2e m), mean %.2e m"
+                  % ("ok  " if ok else "FAIL", variant, size, err.max(), torch_err, err.mean()))
     finally:
         if tmp:
             shutil.rmtree(tmp, ignore_errors=True)

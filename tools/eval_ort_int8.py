@@ -16,7 +16,6 @@ NYU or KITTI test set.
 
 import argparse
 import os
-import shutil
 import sys
 import tempfile
 
@@ -28,9 +27,7 @@ import onnx  # noqa: E402
 
 import quantize_onnx  # noqa: E402
 from eval_reference import metrics  # noqa: E402
-from tstdepth.ort_runner import run_in_onnx_runtime  # noqa: E402
-
-RUN_ORT = os.path.join(HERE, "ort", "run_ort.js")
+from tstdepth.ort_runner import INSTALL_HINT, onnx_runtime_available, run_in_onnx_runtime  # noqa: E402
 
 
 def main(argv=None):
@@ -43,8 +40,8 @@ def main(argv=None):
     ap.add_argument("--depth-scale", type=float, default=1000.0, help="depth PNG units per metre")
     args = ap.parse_args(argv)
     import cv2
-    if shutil.which("node") is None:
-        sys.exit("eval_ort_int8: needs node and tools/ort/node_modules")
+    if not onnx_runtime_available():
+        sys.exit("eval_ort_int8: needs node and onnxruntime-node (%s)" % INSTALL_HINT)
     model = onnx.load(args.model)
     h, w, mean, std = quantize_onnx.model_input(model)
     max_depth = float({p.key: p.value for p in model.metadata_props}["tstdepth.max_depth"])
@@ -62,7 +59,7 @@ def main(argv=None):
             quantize_onnx.main(["--model", args.model, "--mode", mode, "--output", forms[mode]] + extra)
         inputs = [quantize_onnx.load_frame(os.path.join(base, rgb), h, w, mean, std) for rgb, _ in pairs]
         try:
-            preds = {name: [y[0, 0] for y in run_in_onnx_runtime(path, inputs, RUN_ORT)]
+            preds = {name: [y[0, 0] for y in run_in_onnx_runtime(path, inputs)]
                      for name, path in forms.items()}
         except RuntimeError as e:
             sys.exit("eval_ort_int8: %s" % e)

@@ -22,7 +22,6 @@ Needs node and tools/ort/node_modules (cd tools/ort && ONNXRUNTIME_NODE_INSTALL=
 import argparse
 import glob
 import os
-import shutil
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -31,7 +30,6 @@ sys.path.insert(0, HERE)
 import numpy as np  # noqa: E402
 import onnx  # noqa: E402
 
-RUN_ORT = os.path.join(HERE, "ort", "run_ort.js")
 
 
 def fail(msg):
@@ -109,16 +107,15 @@ def main(argv=None):
             fail("--mode static needs --calibration FOLDER|LIST (synthetic frames)")
         if args.frames < 1:
             fail("--frames must be >= 1")
-        node = shutil.which("node")
-        if node is None or not os.path.isdir(os.path.join(HERE, "ort", "node_modules", "onnxruntime-node")):
-            fail("--mode static calibrates in ONNX Runtime: install node and "
-                 "(cd tools/ort && ONNXRUNTIME_NODE_INSTALL=skip npm ci)")
+        from tstdepth.ort_runner import INSTALL_HINT, onnx_runtime_available
+        if not onnx_runtime_available():
+            fail("--mode static calibrates in ONNX Runtime: install node and (%s)" % INSTALL_HINT)
         from tstdepth.onnx_qdq import calibrate, fold_batchnorms, quantize_static, tensors_to_quantise
         paths = calibration_images(args.calibration, args.frames)
         folded = fold_batchnorms(model)
         tensors = tensors_to_quantise(folded)
         try:
-            ranges = calibrate(folded, tensors, [load_frame(p, h, w, mean, std) for p in paths], RUN_ORT, node)
+            ranges = calibrate(folded, tensors, [load_frame(p, h, w, mean, std) for p in paths])
             q, n = quantize_static(folded, ranges)
         except (ValueError, RuntimeError) as e:
             fail(str(e))

@@ -7,10 +7,7 @@ behaviour is pinned by the C++ Tstdepth_BundledModels tests.)
   /usr/bin/python3 -m unittest discover -s test/tools -p 'test_bundled_models.py'
 """
 import os
-import shutil
-import subprocess
 import sys
-import tempfile
 import unittest
 import warnings
 
@@ -26,6 +23,7 @@ import onnx.numpy_helper  # noqa: E402
 import torch  # noqa: E402
 
 from tstdepth.model import IMAGENET_MEAN, IMAGENET_STD, TST  # noqa: E402
+from tstdepth.ort_runner import INSTALL_HINT, onnx_runtime_available, run_in_onnx_runtime  # noqa: E402
 
 MODELS = os.path.join(ROOT, "models")
 # stem: (variant, max depth, the dnn form's default input, the standard form's size)
@@ -62,28 +60,19 @@ class TestBundledModels(unittest.TestCase):
             for k in shared:
                 np.testing.assert_array_equal(inits[k], sd[k].numpy(), err_msg="%s %s" % (stem, k))
 
+    @unittest.skipUnless(onnx_runtime_available(), "node / onnxruntime-node missing (%s)" % INSTALL_HINT)
     def test_standard_form_in_onnx_runtime_matches_pytorch(self):
-        node = shutil.which("node")
-        if node is None or not os.path.isdir(os.path.join(TOOLS, "ort", "node_modules", "onnxruntime-node")):
-            self.skipTest("node / onnxruntime-node missing (cd tools/ort && ONNXRUNTIME_NODE_INSTALL=skip npm ci)")
         torch.set_num_threads(2)
-        with tempfile.TemporaryDirectory() as tmp:
-            for stem, (_, _, _, (h, w)) in BUNDLED.items():
-                x = photo(h, w)
-                np.save(os.path.join(tmp, "x.npy"), x)
-                with torch.no_grad():
-                    ref = self.load_pt(stem)(torch.from_numpy(x)).numpy()
-                out = os.path.join(tmp, stem + "_ort.npy")
-                r = subprocess.run([node, os.path.join(TOOLS, "ort", "run_ort.js"),
-                                    os.path.join(MODELS, "%s_standard_%dx%d.onnx" % (stem, h, w)),
-                                    os.path.join(tmp, "x.npy"), out, "--threads", "2"], capture_output=True, text=True)
-                self.assertEqual(r.returncode, 0, r.stderr)
-                y = np.load(out)
-                self.assertEqual(y.shape, ref.shape)
-                self.assertLess(float(np.abs(y - ref).max()), 1e-4 * BUNDLED[stem][1], stem)   # 1e-4 of the range
-                # a trained model on a real room: depth varies across the picture (an untrained
-                # one is nearly flat)
-                self.assertGreater(float(ref.max() - ref.min()), 1.0, stem)
+        for stem, (_, _, _, (h, w)) in BUNDLED.items():
+            x = photo(h, w)
+            with torch.no_grad():
+                ref = self.load_pt(stem)(torch.from_numpy(x)).numpy()
+            y = run_in_onnx_runtime(os.path.join(MODELS, "%s_standard_%dx%d.onnx" % (stem, h, w)), [x], threads=2)[0]
+            self.assertEqual(y.shape, ref.shape)
+            self.assertLess(float(np.abs(y - ref).max()), 1e-4 * BUNDLED[stem][1], stem)   # 1e-4 of the range
+            # a trained model on a real room: depth varies across the picture (an untrained
+            # one is nearly flat)
+            self.assertGreater(float(ref.max() - ref.min()), 1.0, stem)
 
 
 if __name__ == "__main__":

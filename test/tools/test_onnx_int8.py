@@ -4,8 +4,6 @@
 PRECISION_INT8: the weight quantisation against hand values, which Conv nodes it rewrites, and the
 rewritten model in ONNX Runtime against the float32 one (where node and onnxruntime-node are)."""
 import os
-import shutil
-import subprocess
 import sys
 import tempfile
 import unittest
@@ -19,6 +17,7 @@ import onnx  # noqa: E402
 from onnx import helper, numpy_helper  # noqa: E402
 
 from tstdepth.onnx_int8 import quantize_convs, quantize_weights  # noqa: E402
+from tstdepth.ort_runner import INSTALL_HINT, onnx_runtime_available, run_in_onnx_runtime  # noqa: E402
 
 
 def conv_model(cin, cout, k, group=1, seed=0):
@@ -55,24 +54,17 @@ class TestOnnxInt8(unittest.TestCase):
             if expect:
                 self.assertNotIn("w", {i.name for i in q.graph.initializer})   # the float weights are gone
 
+    @unittest.skipUnless(onnx_runtime_available(), "node / onnxruntime-node missing (%s)" % INSTALL_HINT)
     def test_onnx_runtime_runs_the_int8_form_near_float32(self):
-        node = shutil.which("node")
-        if node is None or not os.path.isdir(os.path.join(TOOLS, "ort", "node_modules", "onnxruntime-node")):
-            self.skipTest("node / onnxruntime-node missing (cd tools/ort && ONNXRUNTIME_NODE_INSTALL=skip npm ci)")
         model = conv_model(48, 24, 3, seed=2)
         q, n = quantize_convs(model)
         self.assertEqual(n, 1)
         x = np.random.default_rng(4).uniform(-2, 2, (1, 48, 8, 8)).astype(np.float32)
         with tempfile.TemporaryDirectory() as tmp:
-            np.save(os.path.join(tmp, "x.npy"), x)
             out = {}
             for name, m in (("fp32", model), ("int8", q)):
                 onnx.save(m, os.path.join(tmp, name + ".onnx"))
-                r = subprocess.run([node, os.path.join(TOOLS, "ort", "run_ort.js"), os.path.join(tmp, name + ".onnx"),
-                                    os.path.join(tmp, "x.npy"), os.path.join(tmp, name + ".npy")],
-                                   capture_output=True, text=True)
-                self.assertEqual(r.returncode, 0, r.stderr)
-                out[name] = np.load(os.path.join(tmp, name + ".npy"))
+                out[name] = run_in_onnx_runtime(os.path.join(tmp, name + ".onnx"), [x])[0]
         err = np.abs(out["int8"] - out["fp32"]).max() / np.abs(out["fp32"]).max()
         self.assertLess(err, 0.02)       # the quantisation step of 8-bit operands
         self.assertGreater(err, 1e-5)    # and not float32 in disguise

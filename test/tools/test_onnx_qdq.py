@@ -6,7 +6,6 @@ parameters against hand values, which tensors get Q/DQ pairs, the calibration ag
 the quantised model in ONNX Runtime against a float64 simulation of its integer arithmetic (where
 node and onnxruntime-node are)."""
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -24,8 +23,8 @@ import quantize_onnx  # noqa: E402
 from tstdepth.onnx_int8 import quantize_weights_s8  # noqa: E402
 from tstdepth.onnx_qdq import (activation_params, calibrate, fold_batchnorms, quantize_static,  # noqa: E402
                                tensors_to_quantise)
+from tstdepth.ort_runner import INSTALL_HINT, ORT_DIR, onnx_runtime_available, run_in_onnx_runtime  # noqa: E402
 
-RUN_ORT = os.path.join(TOOLS, "ort", "run_ort.js")
 F = onnx.TensorProto.FLOAT
 
 
@@ -55,20 +54,11 @@ def fake_quant(v, lo, hi):
     return (np.clip(np.rint(v / s) + z, 0, 255) - z) * s, s
 
 
-def have_ort():
-    return shutil.which("node") is not None and os.path.isdir(os.path.join(TOOLS, "ort", "node_modules",
-                                                                           "onnxruntime-node"))
-
-
 def run_ort(model, x, tmp, name):
+    """`model` saved as tmp/NAME.onnx and run in ONNX Runtime on x."""
     path = os.path.join(tmp, name + ".onnx")
     onnx.save(model, path)
-    np.save(os.path.join(tmp, "x.npy"), x.astype(np.float32))
-    r = subprocess.run(["node", RUN_ORT, path, os.path.join(tmp, "x.npy"), os.path.join(tmp, name + ".npy")],
-                       capture_output=True, text=True)
-    if r.returncode != 0:
-        raise AssertionError(r.stderr)
-    return np.load(os.path.join(tmp, name + ".npy")).astype(np.float64)
+    return run_in_onnx_runtime(path, [x])[0].astype(np.float64)
 
 
 class TestQdqParameters(unittest.TestCase):
@@ -142,17 +132,16 @@ class TestQdqParameters(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, "no calibrated range for 1 tensors"):
             quantize_static(model, {"x": (0.0, 1.0)})
         with self.assertRaisesRegex(ValueError, "at least one input frame"):
-            calibrate(model, ["x"], [], RUN_ORT)
+            calibrate(model, ["x"], [])
 
 
-@unittest.skipUnless(have_ort(), "node / onnxruntime-node missing "
-                                 "(cd tools/ort && ONNXRUNTIME_NODE_INSTALL=skip npm ci)")
+@unittest.skipUnless(onnx_runtime_available(), "node / onnxruntime-node missing (%s)" % INSTALL_HINT)
 class TestQdqInOnnxRuntime(unittest.TestCase):
     def test_calibration_is_each_tensors_min_and_max_over_all_frames(self):
         model, w, b = conv_relu_model()
         rng = np.random.default_rng(3)
         xs = [rng.uniform(-2, 2, (1, 32, 8, 8)), rng.uniform(-1, 3, (1, 32, 8, 8))]
-        ranges = calibrate(model, ["x", "c", "y"], [x.astype(np.float32) for x in xs], RUN_ORT)
+        ranges = calibrate(model, ["x", "c", "y"], [x.astype(np.float32) for x in xs])
         c = [conv1x1(x.astype(np.float32), w, b) for x in xs]
         expect = {"x": (min(x.min() for x in xs), max(x.max() for x in xs)),
                   "c": (min(v.min() for v in c), max(v.max() for v in c)),
@@ -166,7 +155,7 @@ class TestQdqInOnnxRuntime(unittest.TestCase):
         x = np.zeros((1, 32, 8, 8), np.float32)
         x[0, 0, 0, 0] = np.inf
         with self.assertRaisesRegex(ValueError, "not finite"):
-            calibrate(model, ["x", "y"], [x], RUN_ORT)
+            calibrate(model, ["x", "y"], [x])
 
     def test_onnx_runtime_computes_the_quantised_arithmetic_as_qlinearconv(self):
         model, w, b = conv_relu_model(seed=5)
@@ -188,7 +177,7 @@ class TestQdqInOnnxRuntime(unittest.TestCase):
             opt = os.path.join(tmp, "optimised.onnx")
             script = ("const ort = require(process.argv[1]); ort.InferenceSession.create(process.argv[2], "
                       "{graphOptimizationLevel: 'all', optimizedModelFilePath: process.argv[3]});")
-            r = subprocess.run(["node", "-e", script, os.path.join(TOOLS, "ort", "node_modules", "onnxruntime-node"),
+            r = subprocess.run(["node", "-e", script, os.path.join(ORT_DIR, "node_modules", "onnxruntime-node"),
                                 os.path.join(tmp, "qdq.onnx"), opt], capture_output=True, text=True)
             self.assertEqual(r.returncode, 0, r.stderr)
             ops = [nd.op_type for nd in onnx.load(opt).graph.node]

@@ -119,9 +119,9 @@ def calibration_probe(model, tensors):
     return m
 
 
-def calibrate(model, tensors, inputs, run_ort, node="node"):
+def calibrate(model, tensors, inputs):
     """{tensor: (min, max)} over `inputs` (float32 arrays for the model's one input), the float
-    model run in ONNX Runtime by `run_ort` (the path of tools/ort/run_ort.js)."""
+    model run in ONNX Runtime (ort_runner)."""
     if not inputs:
         raise ValueError("calibration needs at least one input frame")
     lo = np.full(len(tensors), np.inf)
@@ -129,7 +129,7 @@ def calibrate(model, tensors, inputs, run_ort, node="node"):
     with tempfile.TemporaryDirectory() as tmp:
         probe = os.path.join(tmp, "probe.onnx")
         onnx.save(calibration_probe(model, tensors), probe)
-        for y in run_in_onnx_runtime(probe, inputs, run_ort, node):
+        for y in run_in_onnx_runtime(probe, inputs):
             y = y.reshape(-1, 2)
             lo, hi = np.minimum(lo, y[:, 0]), np.maximum(hi, y[:, 1])
     bad = [t for t, a, b in zip(tensors, lo, hi) if not (np.isfinite(a) and np.isfinite(b))]
