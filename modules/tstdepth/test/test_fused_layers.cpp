@@ -189,6 +189,24 @@ INSTANTIATE_TEST_CASE_P(
         std::make_tuple(32, 3, 48, 5, 2, 1, 60, 80), std::make_tuple(160, 6, 160, 5, 1, 1, 15, 20),
         std::make_tuple(160, 6, 160, 3, 1, 2, 15, 20), std::make_tuple(29, 7, 40, 5, 1, 1, 10, 30)));
 
+// On a small map the hidden channels are cut into one part per thread, each projected on its own
+// and the parts' projections added: every thread count gives the reference (1 thread: one part).
+TEST(InvertedResidual, split_by_hidden_channels_matches_the_reference_at_every_thread_count)
+{
+    RNG rng(31);
+    const IRWeights w = randomIR(rng, 160, 960, 160, 5, true);
+    const Mat x = randomTensor(rng, {1, 160, 8, 10}, -2, 2);
+    const Mat ref = referenceIR(x, w, 1, true);
+    const int threads = getNumThreads();
+    for (int t : {1, 2, 3, 5})
+    {
+        setNumThreads(t);
+        const Mat out = runLayer(cv::tstdepth::InvertedResidualLayer::kType, irParams(w, 1, true), {x});
+        EXPECT_LE(relativeError(out, ref), 1e-5) << t << " threads";
+    }
+    setNumThreads(threads);
+}
+
 TEST(InvertedResidual, errors_are_exceptions)
 {
     RNG rng(5);

@@ -2,8 +2,8 @@
 //
 // The InvertedResidual layer's execution plan (layers/inverted_residual_plan.hpp) for TST-like
 // shapes, each decision computed by hand from the limits there (tiles of <= 512 KB of expanded
-// rows, <= 4 bands per thread, >= 1e6 MACs per band, by channels up to 300 output positions,
-// expand-once when the halo passes 1/5 of the rows). The layer's results for every plan are
+// rows, <= 4 bands per thread, >= 1e6 MACs per band, by channels up to 300 output positions in a
+// part per thread, expand-once when the halo passes 1/5 of the rows). The layer's results for every plan are
 // checked against the double reference in test_fused_layers.cpp.
 #include "test_precomp.hpp"
 
@@ -21,8 +21,10 @@ TEST(InvertedResidualPlan, a_small_map_is_split_by_hidden_channels)
     const InvertedResidualShape s = {16, 96, 24, 3, 1, true, 8, 10};
     const InvertedResidualPlan two = planInvertedResidual(s, 2);
     EXPECT_TRUE(two.byChannels);
-    EXPECT_EQ(two.groups, 8);  // min(12 blocks, 4 x 2 threads)
-    EXPECT_EQ(planInvertedResidual(s, 1).groups, 4);
+    EXPECT_EQ(two.groups, 2);  // a part per thread (12 blocks to share)
+    EXPECT_EQ(planInvertedResidual(s, 1).groups, 1);
+    EXPECT_EQ(planInvertedResidual(s, 16).groups, 12) << "no more parts than 8-channel blocks";
+    EXPECT_EQ(planInvertedResidual({16, 8, 24, 3, 1, true, 8, 10}, 2).groups, 1) << "one block: one part";
     EXPECT_EQ(two.outHeight, 8);
     EXPECT_EQ(two.outWidth, 10);
 }

@@ -142,10 +142,13 @@ public:
 
     void setPrecision(int precision) CV_OVERRIDE
     {
-        // the two 1x1 GEMMs; the depthwise conv stays float32
+        // the two 1x1 GEMMs (and the projection's parts); the depthwise conv stays float32
         if (expand_)
             expandConv_.setPrecision(precision);
         projectConv_.setPrecision(precision);
+        for (FoldedConv& part : projectParts_)
+            part.setPrecision(precision);
+        precision_ = precision;
     }
 
 private:
@@ -162,6 +165,8 @@ private:
                                              h,           w};
         plannedThreads_ = getNumThreads();
         plan_ = planInvertedResidual(shape, std::max(1, plannedThreads_));
+        if (plan_.byChannels)
+            splitProjection(plan_.groups);
         plannedHeight_ = h;
         plannedWidth_ = w;
     }
@@ -169,38 +174,74 @@ private:
     // Small maps (TST's 1/32 rows: 80 output positions at 240x320, 300 at 480x640) have too few
     // rows for bands that keep both threads busy (at 240x320 the 1/32 rows ran on one core: 8
     // rows, bands of >= 64 positions), but hundreds of hidden channels. There the hidden
-    // channels are split: each thread expands and depthwise-convolves its groups of channels over
-    // the whole map (no dependency between channels), then the projection splits its outputs.
+    // channels are split into one part per thread: each thread expands and depthwise-convolves
+    // its part over the whole map and projects it (the projection's sum over its own hidden
+    // channels), and the parts' projections are added at the end. Nothing but the small partial
+    // outputs crosses cores: when the projection split its outputs instead, every thread read all
+    // the depthwise map, half of it from the other core's cache (perf/NOTES.md, the split
+    // projection change).
     void forwardByChannels(const float* x, float* y, int h, int w) const
     {
         const int outH = plan_.outHeight, outW = plan_.outWidth;
         const size_t inPlane = (size_t)h * w, outPlane = (size_t)outH * outW;
-        // The calling thread's slots: the groups below never ask for them, so they stay valid.
+        const size_t outFloats = (size_t)outChannels_ * outPlane;
+        const int parts = (int)projectParts_.size();
+        // The calling thread's slots: the parts below never ask for them, so they stay valid.
         float* expanded =
             runtime::threadScratch(runtime::ScratchSlot::IRExpandedMap, (size_t)hidden_ * inPlane);
         float* dw = runtime::threadScratch(runtime::ScratchSlot::IRDepthwiseMap, (size_t)hidden_ * outPlane);
-        const int groups = plan_.groups;
+        float* partials = runtime::threadScratch(runtime::ScratchSlot::IRPartialProjection, (parts - 1) * outFloats);
         runtime::parallelFor(
-            Range(0, groups),
+            Range(0, parts),
             [&](const Range& r) {
                 float* scratch =
                     runtime::threadScratch(runtime::ScratchSlot::DepthwisePadding,
                                            kernels::depthwiseScratchSize(w, kernel_, stride_, 0, outH));
-                const int c0 = runtime::blockBoundary(hidden_, 8, r.start, groups);
-                const int c1 = runtime::blockBoundary(hidden_, 8, r.end, groups);
-                if (c1 <= c0)
-                    return;
-                kernels::pointwiseConvBlock(expandConv_.gemmWeights(c0), expandConv_.bias.ptr<float>() + c0,
-                                            x, inPlane, nullptr, 0, expanded + c0 * inPlane, inPlane, c1 - c0,
-                                            inChannels_, (int)inPlane, Activation::ReLU);
-                kernels::depthwiseConvRows(expanded + c0 * inPlane, inPlane, 0, h, w,
-                                           dwConv_.weights.ptr<float>(c0), dwConv_.bias.ptr<float>() + c0,
-                                           kernel_, stride_, c1 - c0, 0, outH, dw + c0 * outPlane, outPlane,
-                                           Activation::ReLU, scratch);
+                for (int part = r.start; part < r.end; part++)
+                {
+                    const int c0 = partStart_[part], c1 = partStart_[part + 1];
+                    kernels::pointwiseConvBlock(expandConv_.gemmWeights(c0), expandConv_.bias.ptr<float>() + c0,
+                                                x, inPlane, nullptr, 0, expanded + c0 * inPlane, inPlane, c1 - c0,
+                                                inChannels_, (int)inPlane, Activation::ReLU);
+                    kernels::depthwiseConvRows(expanded + c0 * inPlane, inPlane, 0, h, w,
+                                               dwConv_.weights.ptr<float>(c0), dwConv_.bias.ptr<float>() + c0,
+                                               kernel_, stride_, c1 - c0, 0, outH, dw + c0 * outPlane, outPlane,
+                                               Activation::ReLU, scratch);
+                    // part 0 writes the output with the bias and the residual, the others a partial sum
+                    const bool first = part == 0;
+                    kernels::pointwiseConvBlock(projectParts_[part].gemmWeights(),
+                                                first ? projectConv_.bias.ptr<float>() : nullptr,
+                                                dw + c0 * outPlane, outPlane, first && residual_ ? x : nullptr,
+                                                inPlane, first ? y : partials + (part - 1) * outFloats, outPlane,
+                                                outChannels_, c1 - c0, (int)outPlane);
+                }
             },
-            groups);
-        kernels::pointwiseConv(projectConv_.gemmWeights(), projectConv_.bias.ptr<float>(), dw,
-                               residual_ ? x : nullptr, y, outChannels_, hidden_, (int)outPlane);
+            parts);
+        for (int part = 1; part < parts; part++)
+        {
+            const float* src = partials + (part - 1) * outFloats;
+            for (size_t i = 0; i < outFloats; i++)
+                y[i] += src[i];
+        }
+    }
+
+    // The projection's weights cut by columns into the parts of forwardByChannels (whole 8-row
+    // blocks of hidden channels, one part per thread), at the layer's precision.
+    void splitProjection(int parts)
+    {
+        projectParts_.clear();
+        partStart_.assign(1, 0);
+        for (int part = 0; part < parts; part++)
+        {
+            const int c0 = partStart_.back(), c1 = runtime::blockBoundary(hidden_, 8, part + 1, parts);
+            FoldedConv slice;
+            slice.weights = projectConv_.weights.colRange(c0, c1).clone();
+            slice.outChannels = outChannels_;
+            slice.inChannels = c1 - c0;
+            slice.setPrecision(precision_);
+            projectParts_.push_back(slice);
+            partStart_.push_back(c1);
+        }
     }
 
     void forwardSample(const float* x, float* y, int h, int w) const
@@ -293,6 +334,9 @@ private:
     int stride_ = 1, kernel_ = 3, inChannels_ = 0, hidden_ = 0, outChannels_ = 0;
     FoldedConv expandConv_, dwConv_, projectConv_;
     InvertedResidualPlan plan_;
+    std::vector<FoldedConv> projectParts_;  // forwardByChannels' columns of the projection
+    std::vector<int> partStart_;  // their first hidden channels, and hidden_ last
+    int precision_ = PRECISION_FP32;
     int plannedHeight_ = -1, plannedWidth_ = -1, plannedThreads_ = -1;
 };
 

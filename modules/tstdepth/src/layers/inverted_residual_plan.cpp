@@ -21,7 +21,8 @@ InvertedResidualPlan planInvertedResidual(const InvertedResidualShape& s, int th
     if (s.expand && outPlane <= kChannelSplitPositions)
     {
         plan.byChannels = true;
-        plan.groups = std::min((s.hidden + 7) / 8, maxBands);  // whole 8-row blocks (the GEMM's)
+        // one part of whole 8-row blocks (the GEMM's) per thread
+        plan.groups = std::max(1, std::min((s.hidden + 7) / 8, threads));
         return plan;
     }
     const size_t budget = kTileBytes / sizeof(float);

@@ -60,6 +60,7 @@ enum class ScratchSlot
     IRExpandedMap,
     IRDepthwise,
     IRDepthwiseMap,
+    IRPartialProjection,
     DepthwisePadding,
     ConvTile,
     WinogradTiles,
