@@ -190,7 +190,8 @@ private:
         float* expanded =
             runtime::threadScratch(runtime::ScratchSlot::IRExpandedMap, (size_t)hidden_ * inPlane);
         float* dw = runtime::threadScratch(runtime::ScratchSlot::IRDepthwiseMap, (size_t)hidden_ * outPlane);
-        float* partials = runtime::threadScratch(runtime::ScratchSlot::IRPartialProjection, (parts - 1) * outFloats);
+        float* partials =
+            runtime::threadScratch(runtime::ScratchSlot::IRPartialProjection, (parts - 1) * outFloats);
         runtime::parallelFor(
             Range(0, parts),
             [&](const Range& r) {
@@ -200,19 +201,21 @@ private:
                 for (int part = r.start; part < r.end; part++)
                 {
                     const int c0 = partStart_[part], c1 = partStart_[part + 1];
-                    kernels::pointwiseConvBlock(expandConv_.gemmWeights(c0), expandConv_.bias.ptr<float>() + c0,
-                                                x, inPlane, nullptr, 0, expanded + c0 * inPlane, inPlane, c1 - c0,
-                                                inChannels_, (int)inPlane, Activation::ReLU);
+                    kernels::pointwiseConvBlock(expandConv_.gemmWeights(c0),
+                                                expandConv_.bias.ptr<float>() + c0, x, inPlane, nullptr, 0,
+                                                expanded + c0 * inPlane, inPlane, c1 - c0, inChannels_,
+                                                (int)inPlane, Activation::ReLU);
                     kernels::depthwiseConvRows(expanded + c0 * inPlane, inPlane, 0, h, w,
                                                dwConv_.weights.ptr<float>(c0), dwConv_.bias.ptr<float>() + c0,
-                                               kernel_, stride_, c1 - c0, 0, outH, dw + c0 * outPlane, outPlane,
-                                               Activation::ReLU, scratch);
+                                               kernel_, stride_, c1 - c0, 0, outH, dw + c0 * outPlane,
+                                               outPlane, Activation::ReLU, scratch);
                     // part 0 writes the output with the bias and the residual, the others a partial sum
                     const bool first = part == 0;
                     kernels::pointwiseConvBlock(projectParts_[part].gemmWeights(),
                                                 first ? projectConv_.bias.ptr<float>() : nullptr,
-                                                dw + c0 * outPlane, outPlane, first && residual_ ? x : nullptr,
-                                                inPlane, first ? y : partials + (part - 1) * outFloats, outPlane,
+                                                dw + c0 * outPlane, outPlane,
+                                                first && residual_ ? x : nullptr, inPlane,
+                                                first ? y : partials + (part - 1) * outFloats, outPlane,
                                                 outChannels_, c1 - c0, (int)outPlane);
                 }
             },
