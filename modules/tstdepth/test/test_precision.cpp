@@ -275,15 +275,17 @@ static void expectCloseToFp32AndSwitchingBack(int precision, const char* name, d
         }
 }
 
-// BF16: measured here max 7-14 mm, mean 1.8-2.7 mm.
+// BF16: measured here max 10-24 mm, mean 1.8-6.5 mm (2026-12-22; the v2 TST-S at 192x640 the
+// largest, 2.7 mm mean with the v1 weights). What d1 may lose is tested on held-out frames
+// (test_bundled_models.cpp).
 TEST(Tstdepth_Precision, bf16_network_is_close_to_fp32_and_switches_back_exactly)
 {
     if (!tstdepth::isPrecisionSupported(tstdepth::PRECISION_BF16))
         GTEST_SKIP() << "this CPU has no AVX512-BF16";
-    expectCloseToFp32AndSwitchingBack(tstdepth::PRECISION_BF16, "BF16", 0.05, 0.005);
+    expectCloseToFp32AndSwitchingBack(tstdepth::PRECISION_BF16, "BF16", 0.05, 0.01);
 }
 
-// INT8: measured here (2026-12-20) max 34-51 mm, mean 9-12 mm.
+// INT8: measured here (2026-12-20) max 34-51 mm, mean 9-12 mm; with the v2 TST-S (2026-12-22) max 55-77 mm, mean 10-19 mm.
 TEST(Tstdepth_Precision, int8_network_is_close_to_fp32_and_switches_back_exactly)
 {
     if (!tstdepth::isPrecisionSupported(tstdepth::PRECISION_INT8))
