@@ -9,8 +9,9 @@
 // more), test/data/heldout_synth_v2/ from today's (TST, TST-S). A constant depth equal to each
 // frame's ground-truth median (an oracle no model has) gets d1 0.47 and 0.45 on them; each model's
 // d1 must stay near what it was shipped with, and its median-scaled d1 (the scene's structure,
-// which a flat or untrained prediction does not have) well above the oracle's. This catches untrained or swapped weights, broken normalisation and a wrong default
-// size, none of which the random-weight round-trip tests can see. (Not a swap of the colour
+// which a flat or untrained prediction does not have) well above the oracle's. This catches
+// untrained or swapped weights, broken normalisation and a wrong default size, none of which the
+// random-weight round-trip tests can see. (Not a swap of the colour
 // channels: on the v2 frames the TST scores the same either way; the unit tests of the
 // preprocessing pin the channel order.)
 #include "test_precomp.hpp"
