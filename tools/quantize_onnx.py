@@ -31,7 +31,6 @@ import numpy as np  # noqa: E402
 import onnx  # noqa: E402
 
 
-
 def fail(msg):
     print("quantize_onnx: " + msg, file=sys.stderr)
     sys.exit(2)

@@ -20,7 +20,7 @@ def onnx_runtime_available():
                                                                            "onnxruntime-node"))
 
 
-def run_in_onnx_runtime(model_path, inputs, run_ort=RUN_ORT, node="node", chunk=40, threads=None):
+def run_in_onnx_runtime(model_path, inputs, chunk=40, threads=None):
     """The model's first output for each array of `inputs` (float32, the model's one input), in
     order; `threads`: ONNX Runtime's intra-op threads (its default when None). Raises
     RuntimeError with ONNX Runtime's message when it fails."""
@@ -32,7 +32,7 @@ def run_in_onnx_runtime(model_path, inputs, run_ort=RUN_ORT, node="node", chunk=
             for k, x in enumerate(inputs[c:c + chunk]):
                 pairs += [os.path.join(tmp, "in%d.npy" % k), os.path.join(tmp, "out%d.npy" % k)]
                 np.save(pairs[-2], np.ascontiguousarray(x, np.float32))
-            r = subprocess.run([node, run_ort, model_path] + pairs + extra, capture_output=True, text=True)
+            r = subprocess.run(["node", RUN_ORT, model_path] + pairs + extra, capture_output=True, text=True)
             if r.returncode != 0:
                 raise RuntimeError("ONNX Runtime failed on %s: %s" % (model_path, r.stderr.strip()))
             outputs += [np.load(pairs[k]) for k in range(1, len(pairs), 2)]

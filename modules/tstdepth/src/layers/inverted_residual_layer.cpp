@@ -200,7 +200,7 @@ private:
                                            kernels::depthwiseScratchSize(w, kernel_, stride_, 0, outH));
                 for (int part = r.start; part < r.end; part++)
                 {
-                    const int c0 = partStart_[part], c1 = partStart_[part + 1];
+                    const int c0 = partBoundary(part, parts), c1 = partBoundary(part + 1, parts);
                     kernels::pointwiseConvBlock(expandConv_.gemmWeights(c0),
                                                 expandConv_.bias.ptr<float>() + c0, x, inPlane, nullptr, 0,
                                                 expanded + c0 * inPlane, inPlane, c1 - c0, inChannels_,
@@ -228,22 +228,24 @@ private:
         }
     }
 
-    // The projection's weights cut by columns into the parts of forwardByChannels (whole 8-row
-    // blocks of hidden channels, one part per thread), at the layer's precision.
+    // Where part `part` of forwardByChannels' hidden channels starts (whole 8-row blocks, the
+    // GEMM's); part = parts gives hidden_.
+    int partBoundary(int part, int parts) const { return runtime::blockBoundary(hidden_, 8, part, parts); }
+
+    // The projection's weights cut by columns into the parts of forwardByChannels (one part per
+    // thread), at the layer's precision.
     void splitProjection(int parts)
     {
         projectParts_.clear();
-        partStart_.assign(1, 0);
         for (int part = 0; part < parts; part++)
         {
-            const int c0 = partStart_.back(), c1 = runtime::blockBoundary(hidden_, 8, part + 1, parts);
+            const int c0 = partBoundary(part, parts), c1 = partBoundary(part + 1, parts);
             FoldedConv slice;
             slice.weights = projectConv_.weights.colRange(c0, c1).clone();
             slice.outChannels = outChannels_;
             slice.inChannels = c1 - c0;
             slice.setPrecision(precision_);
             projectParts_.push_back(slice);
-            partStart_.push_back(c1);
         }
     }
 
@@ -338,7 +340,6 @@ private:
     FoldedConv expandConv_, dwConv_, projectConv_;
     InvertedResidualPlan plan_;
     std::vector<FoldedConv> projectParts_;  // forwardByChannels' columns of the projection
-    std::vector<int> partStart_;  // their first hidden channels, and hidden_ last
     int precision_ = PRECISION_FP32;
     int plannedHeight_ = -1, plannedWidth_ = -1, plannedThreads_ = -1;
 };

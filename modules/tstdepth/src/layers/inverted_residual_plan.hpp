@@ -19,8 +19,8 @@ struct InvertedResidualShape
 
 /** How one sample is computed (inverted_residual_layer.cpp walks it). Either by channels: `groups`
  *  parts of the hidden channels (one per thread), each expanded, depthwise-convolved and projected
- *  over the whole map, the parts' projections then added. Or by bands: `bands` bands of output rows in parallel, each in tiles of `tileRows`
- *  output rows, the expanded rows a tile needs made by one GEMM per tile (`expandedRows` rows
+ *  over the whole map, the parts' projections then added. Or by bands: `bands` bands of output
+ *  rows in parallel, each in tiles of `tileRows` output rows, the expanded rows a tile needs made by one GEMM per tile (`expandedRows` rows
  *  buffered, the rows shared with the previous tile kept), or read from a map expanded once
  *  (`expandOnce`). */
 struct InvertedResidualPlan
