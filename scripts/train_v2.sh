@@ -9,7 +9,8 @@
 # (not to its process group: that also kills the data loader worker, and the run ends in an error).
 #   bash scripts/train_v2.sh VARIANT(TST|TST-S) TRAIN_LIST [OUT=runs/<variant>_v2]
 # Environment: EPOCHS (8), LR (1e-4), VAL (data/synth_v2/val/list.txt), INIT (models/<variant>.pt),
-# BACKGROUND (below), WORLD (indoor; street: the KITTI-like street frames of
+# BACKGROUND (below), PRECISION (bf16 where the CPU has AVX512-BF16, else fp32: the forward in
+# bfloat16 autocast, 1.5x the images per second here, doc/training.md §7), WORLD (indoor; street: the KITTI-like street frames of
 # `WORLD=street scripts/render_synth_v2.sh`, read as KITTI (1/256 m, 80 m range): whole frames at
 # 192x640 and 352x704 crops of 384x1280 frames, half each, validation at both sizes with the Garg
 # crop; OUT=runs/<variant>_street, VAL=data/street_v1/val/list.txt by default).
@@ -29,9 +30,15 @@ case ${WORLD:-indoor} in
                       --val-size 192x640,384x1280 --eval-protocol kitti_garg --export-size 384x1280) ;;
   *) echo "train_v2: WORLD must be indoor or street, not '$WORLD'" >&2; exit 2 ;;
 esac
+precision=${PRECISION:-$(grep -qw avx512_bf16 /proc/cpuinfo 2>/dev/null && echo bf16 || echo fp32)}
+case $precision in
+  bf16) precision_args=(--bf16) ;;
+  fp32) precision_args=() ;;
+  *) echo "train_v2: PRECISION must be bf16 or fp32, not '$precision'" >&2; exit 2 ;;
+esac
 exec /usr/bin/python3 "$repo/tools/train.py" "${world_args[@]}" --variant "$variant" \
   --train-list "$list" --data-root "$(dirname "$list")" --val-list "$val" --val-data-root "$(dirname "$val")" \
   --scale-weights 0.5,0.5 --sim2real-augment --batch-size 8 --workers 1 --threads 2 \
   --epochs "${EPOCHS:-8}" --constant-epochs 0 --t0 "${EPOCHS:-8}" --lr "${LR:-1e-4}" --min-lr 1e-6 \
   --channels-last --keep-every 1 --init-weights "${INIT:-$repo/models/$name.pt}" \
-  --resume auto --no-progress --output "$out"
+  --resume auto --no-progress --output "$out" "${precision_args[@]}"

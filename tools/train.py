@@ -32,12 +32,16 @@ def benchmark(args, info):
     model = TST(args.variant, max_depth=args.max_depth).to(info.device).train()
     opt = torch.optim.Adam(model.parameters(), lr=args.lr, betas=(args.beta1, args.beta2))
     crit = make_loss(args.loss)
-    x = torch.randn(args.batch_size, 3, h, w, device=info.device)
+    fmt = torch.channels_last if args.channels_last else torch.contiguous_format
+    model.to(memory_format=fmt)
+    x = torch.randn(args.batch_size, 3, h, w, device=info.device).contiguous(memory_format=fmt)
     d = torch.rand(args.batch_size, 1, h, w, device=info.device) * (args.max_depth - 0.5) + 0.5
     times, cpu = [], []
     for i in range(args.benchmark + 2):         # 2 warm-up steps
         t, c = time.time(), time.process_time()
-        loss = crit(model(x), d)
+        with torch.autocast(info.device.type, dtype=torch.bfloat16, enabled=args.bf16):
+            pred = model(x)
+        loss = crit(pred.float(), d)
         opt.zero_grad()
         loss.backward()
         opt.step()
@@ -50,9 +54,9 @@ def benchmark(args, info):
     nt = torch.get_num_threads()
     # CPU seconds per step (all threads) next to the wall time: on a shared machine the wall time
     # also counts the other processes' turns
-    print("benchmark %s %dx%d batch %d threads %d: median step %.3f s wall -> %.2f images/s; best %.3f s -> "
+    print("benchmark %s %dx%d batch %d threads %d%s: median step %.3f s wall -> %.2f images/s; best %.3f s -> "
           "%.2f images/s; median CPU %.3f s/step (%d steps)"
-          % (args.variant, h, w, args.batch_size, nt, med, args.batch_size / med, times[0],
+          % (args.variant, h, w, args.batch_size, nt, " bf16" if args.bf16 else "", med, args.batch_size / med, times[0],
              args.batch_size / times[0], cmed, len(times)))
     return 0
 
@@ -70,9 +74,10 @@ def main(argv=None):
             raise SystemExit("--train-list is required")
         t = Trainer(args, info)
         if info.main:
-            print("training %s on %d frames (%d process(es) x batch %d, %d batches/epoch, %d threads each), "
+            print("training %s on %d frames (%d process(es) x batch %d, %d batches/epoch, %d threads each, %s), "
                   "output %s" % (args.variant, len(t.train_set), info.world, args.batch_size,
-                                 t.sampler.batches_per_epoch(), threads, args.output), flush=True)
+                                 t.sampler.batches_per_epoch(), threads, "bfloat16 forward" if args.bf16 else "float32",
+                                 args.output), flush=True)
         if args.resume:
             t.resume(args.resume)
         budget = args.time_budget_minutes * 60.0 if args.time_budget_minutes else None

@@ -446,6 +446,41 @@ class TestTraining(unittest.TestCase):
         losses = [t.train_step(x, d, 1e-3) for _ in range(16)]
         self.assertLess(np.mean(losses[-3:]), 0.8 * losses[0], losses)
 
+    def _gradients(self, bf16):
+        # from the bundled weights: --bf16 is for fine-tuning them (at random initialisation the
+        # encoder's gradients are small enough for bfloat16's rounding to dominate them)
+        extra = ["--no-augment", "--output", os.path.join(self.tmp, "grad"),
+                 "--init-weights", os.path.join(os.path.dirname(TOOLS), "models", "tst.pt")] + (["--bf16"] if bf16 else [])
+        t = Trainer(tiny_args(self.tmp, self.train_list, extra=extra), log=lambda *a: None)
+        x, d, _ = next(iter(t.train_loader))
+        t.model.train()
+        with t.autocast():
+            pred = t.model(x)
+        t.criterion(pred.float(), d).backward()
+        return pred, torch.cat([p.grad.flatten() for p in t.model.parameters() if p.grad is not None])
+
+    def test_bf16_forward_and_gradients_follow_float32(self):
+        # same seed, same weights and batch: bfloat16 keeps ~3 significant digits, so the
+        # prediction agrees to ~1 % and the gradient points the same way (float32 is the reference)
+        pred32, g32 = self._gradients(False)
+        pred16, g16 = self._gradients(True)
+        self.assertEqual(pred32.dtype, torch.float32)
+        self.assertEqual(pred16.dtype, torch.bfloat16)
+        rel = ((pred16.float() - pred32).abs() / pred32.abs()).median()
+        self.assertLess(float(rel), 0.02)
+        self.assertGreater(float(rel), 0.0)     # it did run in bfloat16
+        cos = float(torch.nn.functional.cosine_similarity(g16, g32, dim=0))
+        self.assertGreater(cos, 0.9)     # measured 0.965 here
+
+    def test_bf16_steps_lower_the_loss(self):
+        args = tiny_args(self.tmp, self.train_list, extra=["--no-augment", "--lr", "1e-3", "--bf16", "--output",
+                                                           os.path.join(self.tmp, "fit16")])
+        t = Trainer(args, log=lambda *a: None)
+        x, d, _ = next(iter(t.train_loader))
+        losses = [t.train_step(x, d, 1e-3) for _ in range(16)]
+        self.assertLess(np.mean(losses[-3:]), 0.8 * losses[0], losses)
+        self.assertTrue(all(p.dtype == torch.float32 for p in t.model.parameters()))
+
     def test_multi_scale_run_validates_at_each_size(self):
         out = os.path.join(self.tmp, "ms")
         args = tiny_args(self.tmp, self.train_list, self.val_list,

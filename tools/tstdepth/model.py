@@ -70,7 +70,9 @@ class _FormMixin:
 
 def relu6(x, form):
     if form == "torch":
-        return F.relu6(x)
+        # hardtanh (F.relu6) has no bfloat16 backward on the CPU in torch 1.13; clamp is the same
+        # function with the same gradient (bar the two break points) and has one
+        return torch.clamp(x, 0.0, 6.0) if x.dtype == torch.bfloat16 else F.relu6(x)
     # relu(x) - relu(x - 6): ReLU6 without Clip (OpenCV 4.6 cannot import the 3-input Clip).
     return F.relu(x) - F.relu(x - 6.0)
 
@@ -255,7 +257,6 @@ class TokenFFN(_FormMixin, nn.Module):
         super().__init__()
         self.fc1 = ConvBN(dim, hidden)
         self.dwconv = nn.Conv2d(hidden, hidden, 3, 1, 1, groups=hidden, bias=True)
-        self.act = nn.ReLU6()
         self.fc2 = ConvBN(hidden, dim)
 
     def unfolded_blobs(self):
@@ -265,7 +266,7 @@ class TokenFFN(_FormMixin, nn.Module):
         if self.form == "dnn":
             return onnx_ops.TokenFFNFn.apply(t, BN_EPS, *self.unfolded_blobs())
         a = self.dwconv(self.fc1(t))
-        a = self.act(a) if self.form == "torch" else relu6(a, self.form)
+        a = relu6(a, self.form)
         return t + self.fc2(a)
 
 

@@ -125,6 +125,9 @@ def build_parser():
     g.add_argument("--channels-last", action="store_true",
                    help="NHWC tensors for oneDNN's convolutions (same numbers; on this loaded 2-core machine "
                         "A/B runs were within noise, so it is off by default)")
+    g.add_argument("--bf16", action="store_true",
+                   help="run the training forward (and so the backward) in bfloat16 autocast; weights, loss and "
+                        "Adam stay float32, validation runs in float32 (doc/training.md §7: 3x faster on AVX512-BF16 CPUs)")
     g.add_argument("--device", choices=["auto", "cpu", "cuda"], default="auto")
     g.add_argument("--time-budget-minutes", type=float, help="stop cleanly (checkpoint) after this much time")
     g.add_argument("--max-steps", type=int, help="stop (checkpoint) after this many steps in this invocation")

@@ -236,12 +236,17 @@ class Trainer:
                                                                 self.state["global_step"]))
 
     # ------------------------------------------------------------------ steps
+    def autocast(self):
+        """bfloat16 autocast of the training forward with --bf16 (no-op context otherwise)."""
+        return torch.autocast(self.dist.device.type, dtype=torch.bfloat16, enabled=bool(getattr(self.cfg, "bf16", False)))
+
     def train_step(self, x, d, lr):
         x = x.to(self.dist.device, non_blocking=True).contiguous(memory_format=self.memory_format)
         d = d.to(self.dist.device, non_blocking=True)
         self.net.train()
-        pred = self.net(x)
-        loss = self.criterion(pred, d)
+        with self.autocast():
+            pred = self.net(x)
+        loss = self.criterion(pred.float(), d)
         self.optimizer.zero_grad(set_to_none=True)
         loss.backward()
         if self.cfg.clip_grad > 0:
