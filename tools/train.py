@@ -56,8 +56,8 @@ def benchmark(args, info):
     # also counts the other processes' turns
     print("benchmark %s %dx%d batch %d threads %d%s: median step %.3f s wall -> %.2f images/s; best %.3f s -> "
           "%.2f images/s; median CPU %.3f s/step (%d steps)"
-          % (args.variant, h, w, args.batch_size, nt, " bf16" if args.bf16 else "", med, args.batch_size / med, times[0],
-             args.batch_size / times[0], cmed, len(times)))
+          % (args.variant, h, w, args.batch_size, nt, " bf16" if args.bf16 else "", med, args.batch_size / med,
+             times[0], args.batch_size / times[0], cmed, len(times)))
     return 0
 
 

@@ -126,8 +126,9 @@ def build_parser():
                    help="NHWC tensors for oneDNN's convolutions (same numbers; on this loaded 2-core machine "
                         "A/B runs were within noise, so it is off by default)")
     g.add_argument("--bf16", action="store_true",
-                   help="run the training forward (and so the backward) in bfloat16 autocast; weights, loss and "
-                        "Adam stay float32, validation runs in float32 (doc/training.md §7: 3x faster on AVX512-BF16 CPUs)")
+                   help="run the training forward (and so the backward) in bfloat16 autocast; weights, loss "
+                        "and Adam stay float32, validation runs in float32 (doc/training.md §7.1: 1.6x the "
+                        "images/s of the v2 loop on an AVX512-BF16 CPU; for fine-tuning trained weights)")
     g.add_argument("--device", choices=["auto", "cpu", "cuda"], default="auto")
     g.add_argument("--time-budget-minutes", type=float, help="stop cleanly (checkpoint) after this much time")
     g.add_argument("--max-steps", type=int, help="stop (checkpoint) after this many steps in this invocation")

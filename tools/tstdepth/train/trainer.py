@@ -238,7 +238,8 @@ class Trainer:
     # ------------------------------------------------------------------ steps
     def autocast(self):
         """bfloat16 autocast of the training forward with --bf16 (no-op context otherwise)."""
-        return torch.autocast(self.dist.device.type, dtype=torch.bfloat16, enabled=bool(getattr(self.cfg, "bf16", False)))
+        enabled = bool(getattr(self.cfg, "bf16", False))
+        return torch.autocast(self.dist.device.type, dtype=torch.bfloat16, enabled=enabled)
 
     def train_step(self, x, d, lr):
         x = x.to(self.dist.device, non_blocking=True).contiguous(memory_format=self.memory_format)
