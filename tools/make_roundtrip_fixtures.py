@@ -17,6 +17,9 @@ For TST and TST-S (random weights + random BN statistics, fixed seeds) writes in
   manifest.txt                         one line per case: variant size onnx input output   (dnn form)
   manifest_standard.txt                same for the standard-form files
   manifest_plain.txt                   TST / TST-S plain dnn form at 240x320 and 192x640
+  manifest_calibrated.txt              TST-S with a pixel-scale calibration (gain 1.15, width
+                                       exponent 0.3: the depth head's scale read off the width) at
+                                       240x320, 480x640 and 384x1280
 with <v> = tst / tst_s and sizes 240x320, 480x640, 192x640, 384x1280. Paths are relative to DIR.
 """
 
@@ -38,6 +41,10 @@ VARIANTS = (("TST", "tst", 1), ("TST-S", "tst_s", 2))      # (variant, file pref
 # The paper's ablations (Table III): "TST w/ self-attn." and "TST w/o Trans.", exported the same way.
 ABLATIONS = (("TST", "tst_self", 3, "self"), ("TST", "tst_none", 4, "none"), ("TST-S", "tst_s_self", 5, "self"))
 ABLATION_SIZES = ((240, 320), (192, 640))
+# A calibrated model (TST output_gain / width_exponent buffers): the scale differs at each width.
+CALIBRATED = (("TST-S", "tst_s_calibrated", 6),)
+CALIBRATION = {"output_gain": 1.15, "width_exponent": 0.3}
+CALIBRATED_SIZES = ((240, 320), (480, 640), (384, 1280))
 SIZES = ((240, 320), (480, 640), (192, 640), (384, 1280))
 
 
@@ -45,13 +52,15 @@ PLAIN_SIZES = ((240, 320), (192, 640))
 
 
 def make(out, standard=True, sizes=SIZES, variants=VARIANTS, log=print, manifest="manifest.txt",
-         fused=True, plain_sizes=()):
+         fused=True, plain_sizes=(), calibration=None):
     os.makedirs(out, exist_ok=True)
     man, man_std, man_plain = [], [], []
     for variant, prefix, seed, *attention in variants:
         t0 = time.time()
         attention = attention[0] if attention else "cross"
         model = build_model(variant, attention=attention, seed=seed, random_bn_stats=True)
+        for name, value in (calibration or {}).items():
+            getattr(model, name).fill_(value)
         model64 = copy.deepcopy(model).double()
         dnn_name = "%s_dnn.onnx" % prefix
         export_model(model, os.path.join(out, dnn_name), "dnn", size=(480, 640), fused=fused)
@@ -102,6 +111,8 @@ def main(argv=None):
     warnings.filterwarnings("ignore")
     make(args.out, standard=not args.no_standard, plain_sizes=PLAIN_SIZES)
     make(args.out, standard=False, sizes=ABLATION_SIZES, variants=ABLATIONS, manifest="manifest_ablation.txt")
+    make(args.out, standard=False, sizes=CALIBRATED_SIZES, variants=CALIBRATED,
+         manifest="manifest_calibrated.txt", calibration=CALIBRATION)
     return 0
 
 

@@ -201,6 +201,75 @@ class TestNumerics(unittest.TestCase):
                 x, size=(h, w), mode="bilinear", align_corners=False)).abs().max()), 1e-12)
 
 
+class TestPixelScaleCalibration(unittest.TestCase):
+    """TST's output_gain / width_exponent buffers: depth x gain x (W / 320) ^ exponent."""
+
+    @classmethod
+    def setUpClass(cls):
+        from tstdepth.random_init import image_like, randomize
+        cls.image_like = staticmethod(image_like)
+        cls.plain = randomize(TST("TST-S"), seed=8).eval()
+        cls.calibrated = copy.deepcopy(cls.plain)
+        cls.calibrated.output_gain.fill_(1.25)
+        cls.calibrated.width_exponent.fill_(-0.5)
+
+    def test_identity_by_default_and_for_checkpoints_without_it(self):
+        m = TST("TST-S")
+        self.assertEqual((float(m.output_gain), float(m.width_exponent), float(m.scale_reference_width)),
+                         (1.0, 0.0, 320.0))
+        sd = {k: v for k, v in self.calibrated.state_dict().items()
+              if k not in ("output_gain", "width_exponent", "scale_reference_width")}
+        m.load_state_dict(sd)  # strict: the missing buffers take the identity values
+        self.assertEqual((float(m.output_gain), float(m.width_exponent)), (1.0, 0.0))
+        m.load_state_dict(self.calibrated.state_dict())
+        self.assertEqual((float(m.output_gain), float(m.width_exponent)), (1.25, -0.5))
+
+    def test_scale_is_the_gain_times_the_width_ratio_power(self):
+        for (h, w), factor in (((240, 320), 1.25), ((480, 640), 1.25 * 2 ** -0.5), ((96, 160), 1.25 * 2 ** 0.5)):
+            x = torch.from_numpy(self.image_like((1, 3, h, w), 3))
+            with torch.no_grad():
+                ratio = self.calibrated(x) / self.plain(x)
+            self.assertLess(float((ratio - factor).abs().max()), 1e-5, (h, w))
+
+    def test_fused_dnn_and_standard_forms_agree(self):
+        m = self.calibrated
+        for size in ((240, 320), (480, 640)):
+            x = torch.from_numpy(self.image_like((1, 3) + size, 4))
+            with torch.no_grad():
+                ref = m(x)
+                for form, fused in (("dnn", True), ("standard", False)):
+                    m.set_form(form, fused)
+                    y = m(x)
+                    m.set_form("torch")
+                    # float32 sums in other orders: 2.4e-4 m measured at 480x640
+                    self.assertLess(float((y - ref).abs().max()), 4e-4, (form, size))
+
+    def test_unfused_dnn_form_refuses_a_width_exponent(self):
+        m = self.calibrated
+        m.set_form("dnn", False)
+        try:
+            with self.assertRaisesRegex(ValueError, "fused"):
+                m(torch.zeros(1, 3, 64, 64))
+        finally:
+            m.set_form("torch")
+
+    def test_export_records_it(self):
+        from tstdepth.export import export_model
+        tmp = tempfile.mkdtemp(prefix="tstdepth_test_")
+        m = export_model(self.calibrated, os.path.join(tmp, "c.onnx"), "dnn", size=(240, 320), fused=True)
+        head = next(n for n in m.graph.node if n.op_type == "DepthHead")
+        attrs = {a.name: a.f for a in head.attribute}
+        self.assertAlmostEqual(attrs["max_depth"], 12.5, places=5)
+        self.assertAlmostEqual(attrs["width_exponent"], -0.5, places=6)
+        self.assertAlmostEqual(attrs["reference_width"], 80.0, places=6)
+        meta = {p.key: p.value for p in m.metadata_props}
+        self.assertEqual((float(meta["tstdepth.output_gain"]), float(meta["tstdepth.width_exponent"])),
+                         (1.25, -0.5))
+        plain = export_model(self.plain, os.path.join(tmp, "p.onnx"), "dnn", size=(240, 320), fused=True)
+        head = next(n for n in plain.graph.node if n.op_type == "DepthHead")
+        self.assertEqual(sorted(a.name for a in head.attribute), ["max_depth"])
+
+
 class TestExport(unittest.TestCase):
     @classmethod
     def setUpClass(cls):

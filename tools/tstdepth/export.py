@@ -101,6 +101,10 @@ def set_metadata(m, model, form, input_size=TRAIN_SIZE, fused=False, focal_per_s
         "tstdepth.form": form,
         "tstdepth.fused_ops": "1" if form == "dnn" and fused else "0",
         "tstdepth.max_depth": repr(model.max_depth),
+        # the pixel-scale calibration (TST docstring), already inside the graph; recorded for readers
+        "tstdepth.output_gain": "%.8g" % float(model.output_gain),
+        "tstdepth.width_exponent": "%.8g" % float(model.width_exponent),
+        "tstdepth.scale_reference_width": "%.8g" % float(model.scale_reference_width),
         "tstdepth.mean": ",".join(str(v) for v in IMAGENET_MEAN),
         "tstdepth.std": ",".join(str(v) for v in IMAGENET_STD),
         "tstdepth.input_size": "%dx%d" % tuple(input_size),

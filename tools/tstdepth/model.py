@@ -57,6 +57,10 @@ FORMS = ("torch", "dnn", "standard")
 ATTENTIONS = ("cross", "self", "none")
 
 
+# Pixel-scale calibration buffers of TST and their identity values (TST docstring).
+CALIBRATION_DEFAULTS = {"output_gain": 1.0, "width_exponent": 0.0, "scale_reference_width": 320.0}
+
+
 class _FormMixin:
     """Modules whose traced graph depends on the export form."""
 
@@ -352,7 +356,14 @@ class TST(nn.Module):
     attention: "cross" (paper), "self" (ablation "TST w/ self-attn.": q, k, v from t_n) or
                "none" (ablation "TST w/o Trans.": F_n' = F_n).
     attn_scale: multiplier of q^T k; None -> 1.0 (TopFormer, no scaling); e.g. 16 ** -0.5.
-    Input: N x 3 x H x W ImageNet-normalised RGB. Output: N x 1 x H x W depth in metres."""
+    Input: N x 3 x H x W ImageNet-normalised RGB. Output: N x 1 x H x W depth in metres.
+
+    Pixel-scale calibration (buffers, fitted after training by tools/calibrate_scale.py, not
+    learned): the head's depth is multiplied by output_gain * (w / w_ref) ** width_exponent, w the
+    head's input width (1/4 of the image) and w_ref = scale_reference_width / 4. A network that
+    judges distance by apparent size answers at another metric scale when the same field of view
+    comes at another pixel scale (doc/training.md §10); this one global factor per width corrects
+    that. Defaults (1, 0, 320) leave the output unchanged; checkpoints without them load so."""
 
     def __init__(self, variant="TST", max_depth=10.0, attention="cross", attn_scale=None):
         super().__init__()
@@ -378,6 +389,22 @@ class TST(nn.Module):
                                   nn.Conv2d(DECODER_WIDTH, 1, 3, 1, 1))
         self.head_act = nn.Sigmoid()
         self.final_up = ResizeBilinearLike(counted=False)
+        for name, value in CALIBRATION_DEFAULTS.items():
+            self.register_buffer(name, torch.tensor(value, dtype=torch.float32))
+
+    def _load_from_state_dict(self, state_dict, prefix, *args, **kwargs):
+        # checkpoints from before the pixel-scale calibration: the identity calibration
+        for name, value in CALIBRATION_DEFAULTS.items():
+            state_dict.setdefault(prefix + name, torch.tensor(value, dtype=torch.float32))
+        super()._load_from_state_dict(state_dict, prefix, *args, **kwargs)
+
+    def output_scale(self, head_width):
+        """The head's sigmoid multiplier at head-input width ``head_width`` (a Python float)."""
+        scale = self.max_depth * float(self.output_gain)
+        exponent = float(self.width_exponent)
+        if exponent == 0.0:  # the width is not read: traced graphs keep no size-dependent constant
+            return scale
+        return scale * (float(head_width) / (float(self.scale_reference_width) / 4.0)) ** exponent
 
     def set_form(self, form, fused=False):
         """fused: in the dnn form, also emit InvertedResidual / SelectiveFeatureFusion / DepthHead / Conv."""
@@ -398,10 +425,16 @@ class TST(nn.Module):
             feats = [blk(f, g) for blk, f in zip(self.connection, feats)]
         out = self.decoder(quarter, feats[0], feats[1], feats[2], g)
         if getattr(self, "head_fused", False):
-            d = onnx_ops.DepthHeadFn.apply(out, self.max_depth, self.head[0].weight, self.head[0].bias,
+            d = onnx_ops.DepthHeadFn.apply(out, self.max_depth * float(self.output_gain),
+                                           float(self.width_exponent),
+                                           float(self.scale_reference_width) / 4.0,
+                                           self.head[0].weight, self.head[0].bias,
                                            self.head[2].weight, self.head[2].bias)
         else:
-            d = self.head_act(self.head(out)) * self.max_depth
+            if (getattr(self.final_up, "form", "torch") == "dnn" and float(self.width_exponent) != 0.0):
+                raise ValueError("a width-dependent output scale (width_exponent != 0) in the dnn form "
+                                 "needs the fused DepthHead op: export with fused=True")
+            d = self.head_act(self.head(out)) * self.output_scale(out.shape[-1])
         return self.final_up(d, x)
 
 

@@ -153,10 +153,12 @@ def conv_ref(x, stride, activation, eps, *blobs):
     return ACTIVATIONS[activation](y)
 
 
-def depth_head_ref(x, max_depth, w1, b1, w2, b2):
-    """tstdepth.DepthHead: sigmoid(Conv3x3(ReLU(Conv3x3(x)))) * max_depth."""
+def depth_head_ref(x, max_depth, width_exponent, reference_width, w1, b1, w2, b2):
+    """tstdepth.DepthHead: sigmoid(Conv3x3(ReLU(Conv3x3(x)))) * max_depth * (W / reference_width)
+    ** width_exponent, W the width of x."""
     y = torch.relu(F.conv2d(x, w1, b1, padding=1))
-    return torch.sigmoid(F.conv2d(y, w2, b2, padding=1)) * max_depth
+    scale = max_depth * (float(x.shape[-1]) / reference_width) ** width_exponent
+    return torch.sigmoid(F.conv2d(y, w2, b2, padding=1)) * scale
 
 
 # --------------------------------------------------------------------------------------------
@@ -240,12 +242,16 @@ class SelectiveFeatureFusionFn(torch.autograd.Function):
 
 class DepthHeadFn(torch.autograd.Function):
     @staticmethod
-    def forward(ctx, x, max_depth, w1, b1, w2, b2):
-        return depth_head_ref(x, max_depth, w1, b1, w2, b2)
+    def forward(ctx, x, max_depth, width_exponent, reference_width, w1, b1, w2, b2):
+        return depth_head_ref(x, max_depth, width_exponent, reference_width, w1, b1, w2, b2)
 
     @staticmethod
-    def symbolic(gr, x, max_depth, w1, b1, w2, b2):
-        return gr.op(DOMAIN + "::DepthHead", x, w1, b1, w2, b2, max_depth_f=float(max_depth))
+    def symbolic(gr, x, max_depth, width_exponent, reference_width, w1, b1, w2, b2):
+        # the identity calibration keeps the op as before (the two attributes are optional)
+        extra = {}
+        if float(width_exponent) != 0.0:
+            extra = {"width_exponent_f": float(width_exponent), "reference_width_f": float(reference_width)}
+        return gr.op(DOMAIN + "::DepthHead", x, w1, b1, w2, b2, max_depth_f=float(max_depth), **extra)
 
 
 class ConvFn(torch.autograd.Function):

@@ -7,6 +7,7 @@
 #include "test_layer_helpers.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace opencv_test { namespace {
 using namespace tstdepth_helpers;
@@ -402,6 +403,27 @@ TEST_P(DepthHead, matches_double_precision_reference)
     EXPECT_LE(relativeError(out, ref), 1e-5);
 }
 
+// The pixel-scale calibration: the output is the uncalibrated head times (W / reference_width) ^
+// width_exponent, W read off each input (hand-computed factors: (40 / 20) ^ 0.5 = sqrt(2),
+// (10 / 20) ^ 0.5 = sqrt(0.5)).
+TEST(DepthHead, width_exponent_scales_by_the_input_width_over_the_reference)
+{
+    RNG rng(11);
+    const int C = 8;
+    const std::vector<Mat> w = {randomTensor(rng, {C, C, 3, 3}, -0.1, 0.1), randomTensor(rng, {C}, -0.2, 0.2),
+                                randomTensor(rng, {1, C, 3, 3}, -0.3, 0.3), randomTensor(rng, {1}, -0.5, 0.5)};
+    dnn::LayerParams lp = headParams(w, 10.0);
+    lp.set("width_exponent", 0.5);
+    lp.set("reference_width", 20.0);
+    for (const int W : {40, 10, 20})
+    {
+        const Mat x = randomTensor(rng, {1, C, 6, W}, -2, 2);
+        const Mat out = runLayer(cv::tstdepth::DepthHeadLayer::kType, lp, {x});
+        const Mat ref = referenceHead(x, w, 10.0 * std::sqrt(W / 20.0));
+        EXPECT_LE(relativeError(out, ref), 1e-5) << "W = " << W;
+    }
+}
+
 INSTANTIATE_TEST_CASE_P(Tstdepth, DepthHead,
                         testing::Values(std::make_tuple(1, 64, 30, 40), std::make_tuple(2, 64, 9, 13),
                                         std::make_tuple(1, 16, 1, 1), std::make_tuple(1, 8, 3, 333)));
@@ -426,6 +448,14 @@ TEST(DepthHead, errors_are_exceptions)
     lp = headParams(w, 10);
     lp.blobs[2] = randomTensor(rng, {2, 8, 3, 3});
     EXPECT_THROW(cv::tstdepth::DepthHeadLayer::create(lp), cv::Exception);  // conv2 not 1 output
+    lp = headParams(w, 10);
+    lp.set("width_exponent", 0.3);
+    EXPECT_THROW(cv::tstdepth::DepthHeadLayer::create(lp), cv::Exception);  // no reference_width
+    lp.set("reference_width", 0.0);
+    EXPECT_THROW(cv::tstdepth::DepthHeadLayer::create(lp), cv::Exception);  // reference_width <= 0
+    lp.set("reference_width", 80.0);
+    lp.set("width_exponent", std::numeric_limits<double>::quiet_NaN());
+    EXPECT_THROW(cv::tstdepth::DepthHeadLayer::create(lp), cv::Exception);  // exponent not finite
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -106,6 +106,15 @@ TEST(TstRoundtrip, ablations_match_pytorch)
     checkCases(cases);
 }
 
+TEST(TstRoundtrip, calibrated_model_matches_pytorch_at_each_width)
+{
+    // The pixel-scale calibration in the depth head: one file, a scale read off each input width
+    // (1.15 x (W / 320) ^ 0.3: 1.15, 1.42, 1.73 at the three widths).
+    const std::vector<RoundtripCase> cases = readManifest("manifest_calibrated.txt");
+    ASSERT_EQ(cases.size(), 3u);
+    checkCases(cases);
+}
+
 TEST(TstRoundtrip, plain_ops_export_matches_pytorch)
 {
     // The dnn form without the fused InvertedResidual / SFF / DepthHead ops (--no-fused-ops):

@@ -1,7 +1,9 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
 // The GLPDepth depth head of TST at 1/4 resolution in one layer:
-// d = sigmoid(Conv3x3(C -> 1)(ReLU(Conv3x3(C -> C)(x)))) * max_depth. Both convs run as blocked
+// d = sigmoid(Conv3x3(C -> 1)(ReLU(Conv3x3(C -> C)(x)))) * max_depth * (W / reference_width) ^
+// width_exponent, the last factor the model's pixel-scale calibration (1 without the optional
+// attributes), read off the input width so one file serves every size. Both convs run as blocked
 // GEMMs (kernels/conv_gemm.cpp); the second conv, the sigmoid and the scaling share one pass.
 // Contract: doc/custom_ops.md §7.
 #include "../precomp.hpp"
@@ -36,6 +38,21 @@ public:
             CV_Error(Error::StsBadArg, format("%s: attribute 'max_depth' must be finite and > 0, "
                                               "got %g",
                                               label.c_str(), maxDepth_));
+        widthExponent_ = params.get<float>("width_exponent", 0.f);
+        referenceWidth_ = params.get<float>("reference_width", 1.f);
+        if (!std::isfinite(widthExponent_) || std::abs(widthExponent_) > 4.f)
+            CV_Error(Error::StsBadArg, format("%s: attribute 'width_exponent' must be finite and within "
+                                              "[-4, 4], got %g",
+                                              label.c_str(), widthExponent_));
+        if (widthExponent_ != 0.f && !params.has("reference_width"))
+            CV_Error(Error::StsBadArg,
+                     format("%s: attribute 'width_exponent' needs 'reference_width' (the input width "
+                            "at which the scale is max_depth)",
+                            label.c_str()));
+        if (!(referenceWidth_ > 0.f) || !std::isfinite(referenceWidth_))
+            CV_Error(Error::StsBadArg, format("%s: attribute 'reference_width' must be finite and > 0, "
+                                              "got %g",
+                                              label.c_str(), referenceWidth_));
         if (blobs.size() != 4)
             CV_Error(Error::StsBadArg, format("%s: expects 4 weight blobs (conv1 weight, bias; conv2 "
                                               "weight, bias), got %d",
@@ -85,6 +102,8 @@ public:
         const size_t plane = (size_t)h * w;
         const int hidden = conv1_.outChannels;
         float* y1 = internals[0].ptr<float>();
+        const float scale =
+            (float)(maxDepth_ * std::pow((double)w / referenceWidth_, (double)widthExponent_));
         std::vector<const float*> planes(std::max(channels_, hidden));
         for (int b = 0; b < n; b++)
         {
@@ -100,7 +119,7 @@ public:
                              conv2_.gemmWeights(), conv2_.bias.ptr<float>(), 1, d, Activation::None,
                              conv2_.winogradFilters());
             for (size_t i = 0; i < plane; i++)
-                d[i] = maxDepth_ / (1.f + std::exp(-d[i]));
+                d[i] = scale / (1.f + std::exp(-d[i]));
         }
     }
 
@@ -130,6 +149,7 @@ public:
 
 private:
     float maxDepth_ = 10.f;
+    float widthExponent_ = 0.f, referenceWidth_ = 1.f;
     int channels_ = 0;
     FoldedConv conv1_, conv2_;
 };
