@@ -411,7 +411,8 @@ TEST(DepthHead, width_exponent_scales_by_the_input_width_over_the_reference)
     RNG rng(11);
     const int C = 8;
     const std::vector<Mat> w = {randomTensor(rng, {C, C, 3, 3}, -0.1, 0.1), randomTensor(rng, {C}, -0.2, 0.2),
-                                randomTensor(rng, {1, C, 3, 3}, -0.3, 0.3), randomTensor(rng, {1}, -0.5, 0.5)};
+                                randomTensor(rng, {1, C, 3, 3}, -0.3, 0.3),
+                                randomTensor(rng, {1}, -0.5, 0.5)};
     dnn::LayerParams lp = headParams(w, 10.0);
     lp.set("width_exponent", 0.5);
     lp.set("reference_width", 20.0);
