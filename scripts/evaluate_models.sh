@@ -13,7 +13,8 @@
 #     the street world (seed 910002) at 192x640 and 384x1280, and the real KITTI frames at both
 #     sizes, with and without median scaling (Garg crop, 80 m).
 # Environment: MODELS ("tst tst-s"), MODELS_DIR (models/: MODEL.onnx for each), REAL_DIR (../shared/data/real), SYNTH_DIR (OUT/synth),
-# TEST_SEED (900002), TEST_COUNT (200), STREET_MODELS, STREET_SEED (910002).
+# TEST_SEED (900002), TEST_COUNT (200), STREET_MODELS, STREET_SEED (910002), EVAL_ARGS (extra
+# tstdepth_eval options for every run, e.g. --flip=true for the mirror-averaged prediction).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 build=$(cd "${1:-$repo/build}" && pwd)
@@ -40,7 +41,7 @@ run_eval() {  # run_eval JSON_NAME MODEL LIST SIZE DATASET ENCODING [extra args.
   local json=$1 model=$2 list=$3 size=$4 dataset=$5 encoding=$6; shift 6
   mkdir -p "$(dirname "$out/$json")"
   "$eval_bin" --model="$models_dir/$model.onnx" --list="$list" --size="$size" --dataset="$dataset" \
-      --depth-encoding="$encoding" --json="$out/$json" --progress=false "$@" > "$out/${json%.json}.txt"
+      --depth-encoding="$encoding" --json="$out/$json" --progress=false ${EVAL_ARGS:-} "$@" > "$out/${json%.json}.txt"
   echo "$json: $(tail -n 1 "$out/${json%.json}.txt")"
 }
 

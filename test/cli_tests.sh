@@ -51,6 +51,13 @@ expect estimate_bad_depth_unit 1 "expected auto, mm or kitti" -- "$bin/tstdepth_
   --input="$image" --output="$tmp/x.png" --depth-unit=cm
 expect estimate_folder 0 "wrote 1 depth maps" -- "$bin/tstdepth_estimate" --model="$model" \
   --input="$repo/samples/data" --output="$tmp/folder" --size=240x320
+expect estimate_flip 0 "averaged with the mirrored image" -- "$bin/tstdepth_estimate" --model="$model" \
+  --input="$image" --output="$tmp/flip.png" --size=240x320 --flip
+/usr/bin/python3 - "$tmp/d.png" "$tmp/flip.png" <<'PY' && passed=$((passed+1)) || { echo "FAIL flip differs"; failures=$((failures+1)); }
+import sys, cv2, numpy as np
+a, b = (cv2.imread(p, cv2.IMREAD_UNCHANGED).astype(np.float64) for p in sys.argv[1:3])
+assert a.shape == b.shape and 0 < np.abs(a - b).mean() < 0.2 * a.mean(), "the flip average must differ a little"
+PY
 expect estimate_no_args 2 "model" -- "$bin/tstdepth_estimate"
 expect estimate_missing_model 1 "does not exist" -- "$bin/tstdepth_estimate" --model="$tmp/none.onnx" --input="$image" --output="$tmp/x.png"
 expect estimate_model_is_dir 1 "not a regular file" -- "$bin/tstdepth_estimate" --model="$tmp" --input="$image" --output="$tmp/x.png"

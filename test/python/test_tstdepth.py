@@ -72,6 +72,7 @@ def test_params_defaults_are_the_cpp_defaults():
     assert p.input_size == (0, 0)
     assert p.mean == (-1, -1, -1, -1) and p.std == (-1, -1, -1, -1)
     assert (p.min_depth, p.max_depth, p.fx, p.fy) == (0, 0, 0, 0)
+    assert p.flip_average is False
     assert p.interpolation == cv2.INTER_LINEAR
     assert p.precision == tstdepth.PRECISION_FP32
     assert p.backend == cv2.dnn.DNN_BACKEND_OPENCV and p.target == cv2.dnn.DNN_TARGET_CPU
@@ -90,6 +91,16 @@ def test_params_fields_round_trip_and_reject_bad_values():
         p.input_size = (-1, 240)
     with pytest.raises(TypeError, match="3 or 4 numbers"):
         p.mean = (0.5, 0.5)
+
+
+def test_flip_average_is_the_mean_with_the_mirrored_prediction(estimator, image, depth):
+    averaged = tstdepth.DepthEstimator(MODEL, tstdepth.Params(input_size=SIZE, flip_average=True))
+    assert averaged.get_params().flip_average is True
+    reference = 0.5 * (depth + estimator.estimate(np.ascontiguousarray(image[:, ::-1]))[:, ::-1])
+    result = averaged.estimate(image)
+    # the image is resized to the network size before the mirror, the reference after: rounding
+    assert np.abs(result - reference).max() <= 1e-3
+    assert np.abs(result - depth).max() > 1e-2  # the trained network is not mirror-symmetric
 
 
 def test_get_params_and_model_queries(estimator):

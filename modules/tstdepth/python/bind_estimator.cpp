@@ -79,9 +79,10 @@ py::list estimateBatch(Estimator& self, const py::object& images)
 std::string paramsRepr(const Params& p)
 {
     return py::str("Params(input_size={!r}, mean={!r}, std={!r}, min_depth={!r}, max_depth={!r}, "
-                   "interpolation={!r}, precision={!r}, fx={!r}, fy={!r}, backend={!r}, target={!r})")
+                   "interpolation={!r}, precision={!r}, fx={!r}, fy={!r}, flip_average={!r}, backend={!r}, "
+                   "target={!r})")
         .format(fromSize(p.inputSize), fromScalar(p.mean), fromScalar(p.std), p.minDepth, p.maxDepth,
-                p.interpolation, p.precision, p.fx, p.fy, p.backend, p.target);
+                p.interpolation, p.precision, p.fx, p.fy, p.flipAverage, p.backend, p.target);
 }
 
 void bindParams(py::class_<Estimator>& estimator, py::module_& m)
@@ -101,11 +102,13 @@ void bindParams(py::class_<Estimator>& estimator, py::module_& m)
                "camera (fy <= 0: fy = fx). With fx > 0 each image is scaled to the model's focal length and, "
                "where that leaves it smaller than input_size, padded by reflection up to it "
                "(get_network_input_size); the depth stays metric for that lens.\n"
+               "flip_average: also run the network on the mirrored image and average the two depths "
+               "(GLPDepth's test-time flip; twice the forward time).\n"
                "backend, target: cv2.dnn backend and target (DNN_BACKEND_OPENCV, DNN_TARGET_CPU).");
     params
         .def(py::init([](const py::object& inputSize, const py::object& mean, const py::object& std,
                          double minDepth, double maxDepth, int interpolation, int precision, double fx,
-                         double fy, int backend, int target) {
+                         double fy, bool flipAverage, int backend, int target) {
                  Params p;
                  p.inputSize = toSize(inputSize, "Params", "input_size");
                  p.mean = toScalar(mean, "Params", "mean");
@@ -116,6 +119,7 @@ void bindParams(py::class_<Estimator>& estimator, py::module_& m)
                  p.precision = precision;
                  p.fx = fx;
                  p.fy = fy;
+                 p.flipAverage = flipAverage;
                  p.backend = backend;
                  p.target = target;
                  return p;
@@ -124,7 +128,7 @@ void bindParams(py::class_<Estimator>& estimator, py::module_& m)
              py::arg("std") = fromScalar(d.std), py::arg("min_depth") = d.minDepth,
              py::arg("max_depth") = d.maxDepth, py::arg("interpolation") = d.interpolation,
              py::arg("precision") = d.precision, py::arg("fx") = d.fx, py::arg("fy") = d.fy,
-             py::arg("backend") = d.backend, py::arg("target") = d.target)
+             py::arg("flip_average") = d.flipAverage, py::arg("backend") = d.backend, py::arg("target") = d.target)
         .def_property(
             "input_size", [](const Params& p) { return fromSize(p.inputSize); },
             [](Params& p, const py::object& v) { p.inputSize = toSize(v, "Params", "input_size"); },
@@ -144,6 +148,8 @@ void bindParams(py::class_<Estimator>& estimator, py::module_& m)
         .def_readwrite("fx", &Params::fx,
                        "Focal length x in pixels of the input images (0: the model's camera).")
         .def_readwrite("fy", &Params::fy, "Focal length y in pixels (<= 0: = fx).")
+        .def_readwrite("flip_average", &Params::flipAverage,
+                       "Average with the prediction of the mirrored image (twice the forward time).")
         .def_readwrite("backend", &Params::backend, "cv2.dnn backend.")
         .def_readwrite("target", &Params::target, "cv2.dnn target.")
         .def("__repr__", &paramsRepr);

@@ -42,6 +42,8 @@ static const char* const kKeys =
     "{cy             | -1      | principal point y, for --ply (default: image centre) }"
     "{size s         |         | network input size HxW (default: the model's, e.g. 480x640) }"
     "{frames         | 0       | stop after this many video/camera frames (0 = all) }"
+    "{flip           | false   | average with the prediction of the mirrored image (GLPDepth's test-time "
+    "flip; twice the time) }"
     "{precision      | fp32    | fp32, bf16 (faster GEMMs on AVX512-BF16 CPUs) or int8 (AVX512-VNNI CPUs); "
     "see doc/custom_ops.md }"
     "{depth-unit     | auto    | the depth PNG's unit: mm, kitti (1/256 m, as KITTI's) or auto (kitti for "
@@ -109,6 +111,7 @@ int main(int argc, char** argv)
     double fx = parser.get<double>("fx"), fy = parser.get<double>("fy");
     double cxArg = parser.get<double>("cx"), cyArg = parser.get<double>("cy");
     const int maxFrames = parser.get<int>("frames");
+    const bool flip = parser.get<bool>("flip");
     if (!parser.check())
     {
         parser.printErrors();
@@ -141,6 +144,7 @@ int main(int argc, char** argv)
         if (!sizeText.empty())
             params.inputSize = tstdepth_samples::parseSizeHxW(sizeText);
         params.precision = tstdepth_samples::parsePrecision(precisionText);
+        params.flipAverage = flip;
         if (depthUnit != "auto" && depthUnit != "mm" && depthUnit != "kitti")
             CV_Error(Error::StsBadArg, "--depth-unit: expected auto, mm or kitti, got '" + depthUnit + "'");
         Ptr<tstdepth::DepthEstimator> estimator = tstdepth::DepthEstimator::create(modelPath, params);
@@ -158,6 +162,8 @@ int main(int argc, char** argv)
         else
             std::cout
                 << " (no --fx / --camera: the images are taken to come from the model's training camera)";
+        if (flip)
+            std::cout << ", averaged with the mirrored image's prediction";
         std::cout << "\n";
 
         Mat depth, color;  // of the last processed image

@@ -271,6 +271,7 @@ int main(int argc, char** argv)
             if (!sizeText.empty())
                 params.inputSize = tstdepth_samples::parseSizeHxW(sizeText);
             params.precision = tstdepth_samples::parsePrecision(precisionText);
+            params.flipAverage = flip;
             estimator = td::DepthEstimator::create(modelPath, params);
             if (!saveDir.empty())
                 checkResumeStamp(saveDir,
@@ -308,14 +309,6 @@ int main(int argc, char** argv)
                 else if (estimator)
                 {
                     estimator->estimate(s.image, pred);
-                    if (flip)
-                    {
-                        cv::Mat mirrored, predFlip;
-                        cv::flip(s.image, mirrored, 1);
-                        estimator->estimate(mirrored, predFlip);
-                        cv::flip(predFlip, predFlip, 1);
-                        pred = 0.5 * (pred + predFlip);
-                    }
                     if (!saveDir.empty())
                         saveFrameNpy(saveDir, s.name, pred);
                 }

@@ -369,7 +369,9 @@ private:
 
         net_.setInput(blob_);
         const int64 t1 = getTickCount();
-        const Mat out = net_.forward();  // a view that the next forward overwrites: copied below
+        Mat out = net_.forward();  // a view that the next forward overwrites: copied below
+        if (params_.flipAverage)
+            out = averageWithMirror(out);
         lastForwardMs_ = (getTickCount() - t1) * 1000.0 / getTickFrequency();
 
         if (out.dims != 4 || out.size[0] != (int)images.size() || out.size[1] != 1 || out.type() != CV_32F)
@@ -388,10 +390,41 @@ private:
         lastTotalMs_ = (getTickCount() - t0) * 1000.0 / getTickFrequency();
     }
 
+    /* Params::flipAverage: the network again on the mirrored input (blob_ flipped in place, plane
+       by plane), its depth mirrored back and averaged with `out`, the first forward's. Returns
+       flipSum_, which holds the average. */
+    Mat averageWithMirror(const Mat& out)
+    {
+        out.copyTo(flipSum_);
+        flipPlanes(blob_);
+        net_.setInput(blob_);
+        Mat mirrored = net_.forward();
+        flipPlanes(mirrored);
+        if (mirrored.size != flipSum_.size || mirrored.type() != flipSum_.type())
+            CV_Error(Error::StsInternal, "DepthEstimator: the network returned another shape for the "
+                                         "mirrored input");
+        addWeighted(flipSum_, 0.5, mirrored, 0.5, 0.0, flipSum_);
+        return flipSum_;
+    }
+
+    // Mirrors every H x W plane of an N x C x H x W float blob left to right, in place.
+    static void flipPlanes(Mat& blob)
+    {
+        CV_Assert(blob.dims == 4 && blob.type() == CV_32F && blob.isContinuous());
+        const Size plane(blob.size[3], blob.size[2]);
+        const int count = blob.size[0] * blob.size[1];
+        for (int i = 0; i < count; i++)
+        {
+            Mat p(plane, CV_32F, blob.ptr<float>() + (size_t)i * plane.area());
+            flip(p, p, 1);
+        }
+    }
+
     mutable std::mutex mutex_;  // estimate() / estimateBatch() may be called from several threads
     PreprocessingBuffers buffers_;  // run()'s preprocessing buffers, under mutex_
     Mat blob_;
     Mat padWork_;  // with Params::fx and a narrow field of view: the image's planes before padding
+    Mat flipSum_;  // with Params::flipAverage: the averaged depth of the image and its mirror
     dnn::Net net_;
     Params params_;
     Vec2d focalPerSize_;  // the training camera's fx / width, fy / height

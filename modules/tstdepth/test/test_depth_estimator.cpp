@@ -279,6 +279,76 @@ TEST(DepthEstimator, intrinsics_choose_the_network_size_that_matches_the_model_f
 // The padding of a narrow field of view repeats the image (a reflection), so that the network sees
 // no frame of constant colour around it: a 9x9 box filter of the red channel over a constant image
 // gives that constant right up to the image's edges (zero padding would halve it there).
+// A network that is not mirror-symmetric: depth(x) = red(x - 1), a 1x3 filter [1 0 0] (zero padded).
+static dnn::Net shiftRightNet()
+{
+    dnn::LayerParams conv;
+    conv.set("kernel_h", 1);
+    conv.set("kernel_w", 3);
+    conv.set("pad_h", 0);
+    conv.set("pad_w", 1);
+    conv.set("num_output", 1);
+    conv.set("bias_term", false);
+    Mat W(std::vector<int>{1, 3, 1, 3}, CV_32F, Scalar(0));
+    W.ptr<float>()[0] = 1.f;  // red, tap x - 1
+    conv.blobs.push_back(W);
+    dnn::Net net;
+    net.addLayerToPrev("shift", "Convolution", conv);
+    return net;
+}
+
+TEST(DepthEstimator, flip_average_is_the_mean_with_the_mirrored_prediction)
+{
+    // On the red ramp at the network size (no resize), r(x) its red value / 255: plain, r(x - 1);
+    // averaged with the mirror, (r(x - 1) + r(x + 1)) / 2, and 0 where the filter reads the padding.
+    const Mat image = redRamp(Size(64, 48));
+    auto r = [&](int x) { return image.at<Vec3b>(0, x)[2] / 255.0; };
+    tstdepth::DepthEstimator::Params p = identityParams();
+    Ptr<tstdepth::DepthEstimator> plain = tstdepth::DepthEstimator::create(shiftRightNet(), p);
+    p.flipAverage = true;
+    Ptr<tstdepth::DepthEstimator> averaged = tstdepth::DepthEstimator::create(shiftRightNet(), p);
+    Mat d0, d1;
+    plain->estimate(image, d0);
+    averaged->estimate(image, d1);
+    for (int y = 0; y < 48; y += 7)
+        for (int x = 1; x < 63; x++)
+        {
+            ASSERT_NEAR(d0.at<float>(y, x), r(x - 1), 1e-6) << x;
+            ASSERT_NEAR(d1.at<float>(y, x), 0.5 * (r(x - 1) + r(x + 1)), 1e-6) << x;
+        }
+    // the borders: the padding enters the plain filter at x = 0 and the mirrored one at x = 63
+    EXPECT_NEAR(d1.at<float>(0, 0), 0.5 * (0.0 + r(1)), 1e-6);
+    EXPECT_NEAR(d1.at<float>(0, 63), 0.5 * (r(62) + 0.0), 1e-6);
+}
+
+TEST(DepthEstimator, flip_average_batch_equals_single_images_and_an_explicit_mirror)
+{
+    // The independent reference: estimate(image) and estimate(mirrored image) mirrored back,
+    // averaged by hand; images of other sizes than the network's are resized both ways.
+    tstdepth::DepthEstimator::Params p = identityParams();
+    Ptr<tstdepth::DepthEstimator> plain = tstdepth::DepthEstimator::create(shiftRightNet(), p);
+    p.flipAverage = true;
+    Ptr<tstdepth::DepthEstimator> averaged = tstdepth::DepthEstimator::create(shiftRightNet(), p);
+    std::vector<Mat> images = {redRamp(Size(64, 48)), redRamp(Size(128, 96)), redRamp(Size(100, 70))};
+    std::vector<Mat> batch;
+    averaged->estimateBatch(images, batch);
+    ASSERT_EQ(batch.size(), images.size());
+    for (size_t i = 0; i < images.size(); i++)
+    {
+        Mat single, a, b, mirrored;
+        averaged->estimate(images[i], single);
+        plain->estimate(images[i], a);
+        flip(images[i], mirrored, 1);
+        plain->estimate(mirrored, b);
+        flip(b, b, 1);
+        const Mat reference = 0.5 * (a + b);
+        EXPECT_LE(cv::norm(single, batch[i], NORM_INF), 1e-6) << i;
+        // resizing commutes with the mirror up to rounding (half-pixel centres are symmetric)
+        EXPECT_LE(cv::norm(single, reference, NORM_INF), 1e-4) << i;
+        EXPECT_GT(cv::norm(single, a, NORM_INF), 1e-3) << i;  // and it is not the plain result
+    }
+}
+
 TEST(DepthEstimator, a_narrow_field_of_view_is_padded_with_the_image)
 {
     dnn::LayerParams box;

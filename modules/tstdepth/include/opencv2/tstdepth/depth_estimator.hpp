@@ -72,6 +72,10 @@ public:
             size: metric depth for any lens, and an image of another aspect ratio is not squashed. */
         CV_PROP_RW double fx = 0;
         CV_PROP_RW double fy = 0;
+        /** GLPDepth's test-time flip: the network also runs on the mirrored image, and the two
+            depths (the second mirrored back) are averaged. Twice the forward time; the accuracy
+            it buys is measured in doc/evaluation.md ("Mirror averaging"). */
+        CV_PROP_RW bool flipAverage = false;
         CV_PROP_RW int backend = dnn::DNN_BACKEND_OPENCV;
         CV_PROP_RW int target = dnn::DNN_TARGET_CPU;
     };
