@@ -128,7 +128,8 @@ void bindParams(py::class_<Estimator>& estimator, py::module_& m)
              py::arg("std") = fromScalar(d.std), py::arg("min_depth") = d.minDepth,
              py::arg("max_depth") = d.maxDepth, py::arg("interpolation") = d.interpolation,
              py::arg("precision") = d.precision, py::arg("fx") = d.fx, py::arg("fy") = d.fy,
-             py::arg("flip_average") = d.flipAverage, py::arg("backend") = d.backend, py::arg("target") = d.target)
+             py::arg("flip_average") = d.flipAverage, py::arg("backend") = d.backend,
+             py::arg("target") = d.target)
         .def_property(
             "input_size", [](const Params& p) { return fromSize(p.inputSize); },
             [](Params& p, const py::object& v) { p.inputSize = toSize(v, "Params", "input_size"); },
