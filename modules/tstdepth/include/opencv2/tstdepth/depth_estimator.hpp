@@ -108,7 +108,9 @@ public:
     padded up to Params::inputSize on an axis where it is smaller.
     Throws cv::Exception where that size is out of the range the network can run. */
     CV_WRAP virtual Size getNetworkInputSize(Size imageSize) const = 0;
-    //! The network's own depth range: depth = sigmoid(.) * maxDepth (tstdepth.max_depth metadata).
+    /** The network's own depth range: depth = sigmoid(.) * maxDepth (tstdepth.max_depth metadata);
+        a model with a pixel-scale calibration (tstdepth.output_gain, tstdepth.width_exponent
+        metadata; tools/calibrate_scale.py) multiplies that by gain * (width / 320) ^ exponent. */
     CV_WRAP virtual double getModelMaxDepth() const = 0;
     //! A metadata value stored in the model by tools/export_onnx.py ("" if absent), e.g. "tstdepth.variant".
     CV_WRAP virtual String getMetadata(const String& key) const = 0;
