@@ -106,10 +106,10 @@ struct BundledModel
 // v1 TST scores 0.511 on these frames, the network at 120x160 0.419, without normalisation 0.240).
 // Median-scaled 0.714 (2026-12-22).
 const BundledModel kTst = {"tst.onnx", "TST", "synth_v2", 0.53, 0.20, Size(320, 240)};
-// TST-S: v2 sim-to-real weights since 2026-12-22 (doc/training.md §10), measured 0.464 when
-// shipped, median-scaled 0.651: these ten frames are hard for it (on the 200 frames of the same
-// seed 0.558; the v1 TST-S: 0.471 here, 0.504 there).
-const BundledModel kTstS = {"tst-s.onnx", "TST-S", "synth_v2", 0.44, 0.15, Size(320, 240)};
+// TST-S: v2 sim-to-real weights, its second cycle since 2026-12-23 (doc/training.md §10),
+// measured 0.504 when shipped, median-scaled 0.633 (on the 200 frames of the same seed 0.596; the
+// first cycle's TST-S 0.464 / 0.651 here, the v1 TST-S 0.471).
+const BundledModel kTstS = {"tst-s.onnx", "TST-S", "synth_v2", 0.47, 0.15, Size(320, 240)};
 // The outdoor TST: the street world (doc/training.md §11), default input 384x1280 (these 192x640
 // frames enlarged to it); measured 0.667 when shipped (2026-12-20, epoch 3 of its run; the
 // ground-truth-median constant 0.179 on these frames; median-scaled 0.666, 2026-12-22).
@@ -190,7 +190,7 @@ static void expectBf16KeepsDelta1(const BundledModel& model)
     const double fp32 = heldoutMeanDelta1(model, tstdepth::PRECISION_FP32);
     const double bf16 = heldoutMeanDelta1(model, tstdepth::PRECISION_BF16);
     std::cout << model.file << ": mean d1 FP32 " << fp32 << ", BF16 " << bf16 << "\n";
-    // a loss of at most 0.005 (measured: TST +0.0002, TST-S +0.0045 on their 10 frames); a gain
+    // a loss of at most 0.005 (measured: TST +0.0002, TST-S +0.0008 on their 10 frames); a gain
     // that large would be as suspicious as a loss
     EXPECT_LE(fp32 - bf16, 0.005);
     EXPECT_LE(bf16 - fp32, 0.02);
