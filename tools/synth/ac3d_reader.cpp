@@ -215,6 +215,8 @@ private:
             {}
             else if (k == "numvert")
             {  // grown as lines arrive: a count in a short file must not allocate what it claims
+                if (!obj.surfaces.empty())  // they index the list this would replace
+                    fail("numvert after the object's surfaces");
                 const long n = count(1, kMaxCount);
                 localVerts.clear();
                 localNormals.clear();

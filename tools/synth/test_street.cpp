@@ -183,6 +183,11 @@ TEST(Ac3dReader, DamagedFilesNameTheLineAndTheProblem)
     expectThrowsWith(parse(head + "numvert 2\n0 0 0 0 1 0\n1 0 0\n"), "only some vertices carry normals");
     expectThrowsWith(parse(head + "numvert 1\n0 0 0\nnumsurf 1\nSURF 0x10\nmat 0\nrefs 1\n5 0 0\n"),
                      "reference to vertex 5 of 1");
+    // found by fuzz_ac3d_model (2026-12-23): a second vertex list would leave the surfaces'
+    // references pointing past it
+    expectThrowsWith(parse(head + "numvert 2\n0 0 0\n1 0 0\nnumsurf 1\nSURF 0x10\nmat 0\nrefs 1\n1 0 0\n"
+                                  "numvert 1\n0 0 0\n"),
+                     "bad.ac:14: numvert after the object's surfaces");
     expectThrowsWith(parse(head + "numvert 1\n0 0 0\nnumsurf 1\nSURF 0x10\nmat 3\n"),
                      "material 3 does not exist");
     expectThrowsWith(parse(head + "numvert 1\n0 0 0\nnumsurf 1\nSURF 0x07\n"), "unknown surface type 7");
