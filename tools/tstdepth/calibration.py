@@ -15,23 +15,24 @@ import math
 
 import numpy as np
 import torch
-import torch.nn.functional as F
 
 from .model import CALIBRATION_DEFAULTS
 from .train.augment import EvalTransform
 from .train.datasets import FrameDataset
+from .train.metrics import valid_pairs
 
 
 def frame_log_scale(pred, gt, min_depth=1e-3, max_depth=10.0):
-    """log(median(gt / pred)) over gt's valid pixels (pred upsampled to gt bilinearly), or None."""
-    pred = pred.double()
-    gt = gt.double()
-    if pred.shape != gt.shape:
-        pred = F.interpolate(pred[None, None], size=gt.shape, mode="bilinear", align_corners=False)[0, 0]
-    valid = (gt > min_depth) & (gt < max_depth) & torch.isfinite(gt) & (pred > 0)
-    if not bool(valid.any()):
+    """log(median(gt / pred)) over gt's valid pixels where pred > 0 (pred upsampled to gt
+    bilinearly, as the metrics do), or None."""
+    pairs = valid_pairs(pred, gt, "range", min_depth, max_depth)
+    if pairs is None:
         return None
-    return float(torch.log(gt[valid] / pred[valid]).median())
+    p, g = pairs
+    positive = p > 0
+    if not bool(positive.any()):
+        return None
+    return float(torch.log(g[positive] / p[positive]).median())
 
 
 def measure_log_scales(model, source, size, min_depth=1e-3, max_depth=10.0):

@@ -30,8 +30,9 @@ def crop_mask(h, w, protocol, device=None):
     return m
 
 
-def image_metrics(pred, gt, protocol="range", min_depth=1e-3, max_depth=10.0):
-    """pred: H' x W' (any size), gt: H x W metres (0 = invalid). Returns a dict or None (no valid)."""
+def valid_pairs(pred, gt, protocol="range", min_depth=1e-3, max_depth=10.0):
+    """(prediction, ground truth) in float64 at gt's valid pixels, the prediction upsampled to gt
+    (bilinear) first; None where no pixel is valid. pred: H' x W' (any size), gt: H x W metres."""
     pred = pred.double()
     gt = gt.double()
     if pred.shape != gt.shape:
@@ -39,8 +40,16 @@ def image_metrics(pred, gt, protocol="range", min_depth=1e-3, max_depth=10.0):
     valid = (gt > min_depth) & (gt < max_depth) & torch.isfinite(gt) & crop_mask(*gt.shape, protocol, gt.device)
     if not bool(valid.any()):
         return None
-    g = gt[valid]
-    d = torch.nan_to_num(pred[valid], nan=min_depth).clamp(min_depth, max_depth)
+    return pred[valid], gt[valid]
+
+
+def image_metrics(pred, gt, protocol="range", min_depth=1e-3, max_depth=10.0):
+    """pred: H' x W' (any size), gt: H x W metres (0 = invalid). Returns a dict or None (no valid)."""
+    pairs = valid_pairs(pred, gt, protocol, min_depth, max_depth)
+    if pairs is None:
+        return None
+    d, g = pairs
+    d = torch.nan_to_num(d, nan=min_depth).clamp(min_depth, max_depth)
     ratio = torch.maximum(d / g, g / d)
     e = torch.log(d) - torch.log(g)
     return {
