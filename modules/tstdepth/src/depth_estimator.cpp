@@ -407,17 +407,13 @@ private:
         return flipSum_;
     }
 
-    // Mirrors every H x W plane of an N x C x H x W float blob left to right, in place.
+    // Mirrors every H x W plane of an N x C x H x W float blob left to right, in place: the blob
+    // seen as N*C*H rows of W, each row mirrored.
     static void flipPlanes(Mat& blob)
     {
         CV_Assert(blob.dims == 4 && blob.type() == CV_32F && blob.isContinuous());
-        const Size plane(blob.size[3], blob.size[2]);
-        const int count = blob.size[0] * blob.size[1];
-        for (int i = 0; i < count; i++)
-        {
-            Mat p(plane, CV_32F, blob.ptr<float>() + (size_t)i * plane.area());
-            flip(p, p, 1);
-        }
+        Mat rows(blob.size[0] * blob.size[1] * blob.size[2], blob.size[3], CV_32F, blob.ptr<float>());
+        flip(rows, rows, 1);
     }
 
     mutable std::mutex mutex_;  // estimate() / estimateBatch() may be called from several threads
