@@ -9,7 +9,8 @@
 # (not to its process group: that also kills the data loader worker, and the run ends in an error).
 #   bash scripts/train_v2.sh VARIANT(TST|TST-S) TRAIN_LIST [OUT=runs/<variant>_v2]
 # Environment: EPOCHS (8), LR (1e-4), VAL (data/synth_v2/val/list.txt), INIT (models/<variant>.pt),
-# BACKGROUND (below), PRECISION (bf16 where the CPU has AVX512-BF16, else fp32: the forward in
+# BACKGROUND (below), FREEZE_BN (1: --freeze-bn, BatchNorm trained with its running statistics, as
+# deployed: each batch has one pixel scale, the running statistics are both scales' mixture), PRECISION (bf16 where the CPU has AVX512-BF16, else fp32: the forward in
 # bfloat16 autocast, 1.6x the images per second here, doc/training.md §7.1), WORLD (indoor;
 # street: the KITTI-like street frames of `WORLD=street scripts/render_synth_v2.sh`, read as
 # KITTI (1/256 m, 80 m range): whole frames at 192x640 and 352x704 crops of 384x1280 frames, half
@@ -37,9 +38,14 @@ case $precision in
   fp32) precision_args=() ;;
   *) echo "train_v2: PRECISION must be bf16 or fp32, not '$precision'" >&2; exit 2 ;;
 esac
+case ${FREEZE_BN:-0} in
+  1) freeze_args=(--freeze-bn) ;;
+  0) freeze_args=() ;;
+  *) echo "train_v2: FREEZE_BN must be 0 or 1, not '$FREEZE_BN'" >&2; exit 2 ;;
+esac
 exec /usr/bin/python3 "$repo/tools/train.py" "${world_args[@]}" --variant "$variant" \
   --train-list "$list" --data-root "$(dirname "$list")" --val-list "$val" --val-data-root "$(dirname "$val")" \
   --scale-weights 0.5,0.5 --sim2real-augment --batch-size 8 --workers 1 --threads 2 \
   --epochs "${EPOCHS:-8}" --constant-epochs 0 --t0 "${EPOCHS:-8}" --lr "${LR:-1e-4}" --min-lr 1e-6 \
   --channels-last --keep-every 1 --init-weights "${INIT:-$repo/models/$name.pt}" \
-  --resume auto --no-progress --output "$out" "${precision_args[@]}"
+  --resume auto --no-progress --output "$out" "${precision_args[@]}" "${freeze_args[@]}"

@@ -481,6 +481,34 @@ class TestTraining(unittest.TestCase):
         self.assertLess(np.mean(losses[-3:]), 0.8 * losses[0], losses)
         self.assertTrue(all(p.dtype == torch.float32 for p in t.model.parameters()))
 
+    def _bn_step(self, freeze):
+        extra = ["--no-augment", "--output", os.path.join(self.tmp, "bn")] + (["--freeze-bn"] if freeze else [])
+        t = Trainer(tiny_args(self.tmp, self.train_list, extra=extra), log=lambda *a: None)
+        x, d, _ = next(iter(t.train_loader))
+        bns = [m for m in t.model.modules() if isinstance(m, torch.nn.BatchNorm2d)]
+        before = [(m.running_mean.clone(), m.running_var.clone(), m.weight.detach().clone()) for m in bns]
+        t.model.eval()
+        with torch.no_grad():
+            eval_loss = float(t.criterion(t.model(x).float(), d))
+        loss = t.train_step(x, d, 1e-3)
+        stats_moved = any(not torch.equal(m.running_mean, b[0]) or not torch.equal(m.running_var, b[1])
+                          for m, b in zip(bns, before))
+        weights_moved = any(not torch.equal(m.weight.detach(), b[2]) for m, b in zip(bns, before))
+        return loss, eval_loss, stats_moved, weights_moved, t
+
+    def test_freeze_bn_trains_the_network_as_deployed(self):
+        # --freeze-bn: the training forward is the eval-mode forward (running statistics), the
+        # statistics stay, and BatchNorm's own scale and shift still learn
+        loss, eval_loss, stats_moved, weights_moved, t = self._bn_step(True)
+        self.assertAlmostEqual(loss, eval_loss, places=5)
+        self.assertFalse(stats_moved)
+        self.assertTrue(weights_moved)
+        self.assertTrue(t.model.training)       # the rest of the network is in training mode
+        # without it: batch statistics (another loss) and the running statistics move
+        loss, eval_loss, stats_moved, weights_moved, _ = self._bn_step(False)
+        self.assertGreater(abs(loss - eval_loss), 1e-4)
+        self.assertTrue(stats_moved and weights_moved)
+
     def test_multi_scale_run_validates_at_each_size(self):
         out = os.path.join(self.tmp, "ms")
         args = tiny_args(self.tmp, self.train_list, self.val_list,

@@ -109,6 +109,11 @@ def build_parser():
     g.add_argument("--loss-scale", type=float)
     g.add_argument("--loss-min-depth", type=float, default=0.0, help="valid training pixels: gt > this")
     g.add_argument("--clip-grad", type=float, default=0.0, help="gradient-norm clipping (0 = off)")
+    g.add_argument("--freeze-bn", action="store_true",
+                   help="BatchNorm normalises with its running statistics during training too and does not "
+                        "update them (its scale and shift still learn): the network is trained as it is "
+                        "deployed. For multi-scale fine-tuning, where each batch has one pixel scale and the "
+                        "running statistics are the mixture of all (doc/training.md §10)")
 
     g = ap.add_argument_group("validation")
     g.add_argument("--eval-protocol", choices=PROTOCOLS, help="crop: range (none), nyu (Eigen), kitti_garg, kitti_eigen")

@@ -241,10 +241,19 @@ class Trainer:
         enabled = bool(getattr(self.cfg, "bf16", False))
         return torch.autocast(self.dist.device.type, dtype=torch.bfloat16, enabled=enabled)
 
+    def set_train_mode(self):
+        """Training mode; with --freeze-bn the BatchNorm layers stay in eval mode (running statistics
+        used and left unchanged, their affine weights still trained)."""
+        self.net.train()
+        if getattr(self.cfg, "freeze_bn", False):
+            for m in self.net.modules():
+                if isinstance(m, torch.nn.modules.batchnorm._BatchNorm):
+                    m.eval()
+
     def train_step(self, x, d, lr):
         x = x.to(self.dist.device, non_blocking=True).contiguous(memory_format=self.memory_format)
         d = d.to(self.dist.device, non_blocking=True)
-        self.net.train()
+        self.set_train_mode()
         with self.autocast():
             pred = self.net(x)
         loss = self.criterion(pred.float(), d)
