@@ -5,8 +5,6 @@ tools/probe_bn_scale.py).
   /usr/bin/python3 -m unittest discover -s test/tools -p test_bn_statistics.py
 """
 
-import contextlib
-import io
 import json
 import math
 import os
@@ -20,13 +18,12 @@ TOOLS = os.path.join(os.path.dirname(os.path.dirname(HERE)), "tools")
 sys.path.insert(0, TOOLS)
 sys.path.insert(0, HERE)
 
-import cv2  # noqa: E402
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
 import torch.nn.functional as F  # noqa: E402
 
 import probe_bn_scale  # noqa: E402
-from test_calibration import Frames, random_rgbs  # noqa: E402
+from test_calibration import Frames, random_rgbs, run_main, write_cli_fixture  # noqa: E402
 from tstdepth.bn_statistics import batchnorm_layers, reestimate_bn_statistics  # noqa: E402
 from tstdepth.export import build_model  # noqa: E402
 from tstdepth.train.augment import EvalTransform  # noqa: E402
@@ -94,25 +91,10 @@ class TestCli(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="tstdepth_bnprobe_")
-        lines = []
-        for i, rgb in enumerate(random_rgbs(2, 64, 96, 5)):
-            cv2.imwrite(os.path.join(cls.tmp, "%d.png" % i), rgb)
-            cv2.imwrite(os.path.join(cls.tmp, "%d_depth.png" % i), np.full((64, 96), 2000 + 500 * i, np.uint16))
-            lines.append("%d.png %d_depth.png" % (i, i))
-        cls.list = os.path.join(cls.tmp, "list.txt")
-        with open(cls.list, "w") as f:
-            f.write("\n".join(lines) + "\n")
-        cls.checkpoint = os.path.join(cls.tmp, "in.pt")
-        torch.save(build_model("TST-S", seed=2).state_dict(), cls.checkpoint)
+        cls.list, cls.checkpoint = write_cli_fixture(cls.tmp)
 
     def run_cli(self, *args):
-        err = io.StringIO()
-        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
-            try:
-                rc = probe_bn_scale.main(list(args))
-            except SystemExit as e:
-                rc = e.code
-        return rc, err.getvalue()
+        return run_main(probe_bn_scale.main, args)
 
     def test_writes_the_numbers(self):
         out = os.path.join(self.tmp, "probe.json")

@@ -117,30 +117,41 @@ class TestCalibrate(unittest.TestCase):
             calibrate(model, frames, [(64, 64)])
 
 
+def write_cli_fixture(tmp):
+    """Two frames (2 m and 2.5 m, millimetre PNGs) with their list, and a TST-S checkpoint, in
+    ``tmp``; returns (list path, checkpoint path)."""
+    lines = []
+    for i, rgb in enumerate(random_rgbs(2, 64, 96, 5)):
+        cv2.imwrite(os.path.join(tmp, "%d.png" % i), rgb)
+        cv2.imwrite(os.path.join(tmp, "%d_depth.png" % i), np.full((64, 96), 2000 + 500 * i, np.uint16))
+        lines.append("%d.png %d_depth.png" % (i, i))
+    path = os.path.join(tmp, "list.txt")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    checkpoint = os.path.join(tmp, "in.pt")
+    torch.save(build_model("TST-S", seed=2).state_dict(), checkpoint)
+    return path, checkpoint
+
+
+def run_main(main, args):
+    """(exit code, stderr) of a tool's main(args), its stdout swallowed."""
+    err = io.StringIO()
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
+        try:
+            rc = main(list(args))
+        except SystemExit as e:
+            rc = e.code
+    return rc, err.getvalue()
+
+
 class TestCli(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="tstdepth_calib_")
-        lines = []
-        for i, rgb in enumerate(random_rgbs(2, 64, 96, 5)):
-            cv2.imwrite(os.path.join(cls.tmp, "%d.png" % i), rgb)
-            depth = np.full((64, 96), 2000 + 500 * i, np.uint16)  # 2 m, 2.5 m (millimetres)
-            cv2.imwrite(os.path.join(cls.tmp, "%d_depth.png" % i), depth)
-            lines.append("%d.png %d_depth.png" % (i, i))
-        cls.list = os.path.join(cls.tmp, "list.txt")
-        with open(cls.list, "w") as f:
-            f.write("\n".join(lines) + "\n")
-        cls.checkpoint = os.path.join(cls.tmp, "in.pt")
-        torch.save(build_model("TST-S", seed=2).state_dict(), cls.checkpoint)
+        cls.list, cls.checkpoint = write_cli_fixture(cls.tmp)
 
     def run_cli(self, *args):
-        err = io.StringIO()
-        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
-            try:
-                rc = calibrate_scale.main(list(args))
-            except SystemExit as e:
-                rc = e.code
-        return rc, err.getvalue()
+        return run_main(calibrate_scale.main, args)
 
     def test_writes_a_calibrated_checkpoint_and_report(self):
         out, report = os.path.join(self.tmp, "out.pt"), os.path.join(self.tmp, "r.json")
