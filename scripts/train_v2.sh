@@ -48,4 +48,4 @@ exec /usr/bin/python3 "$repo/tools/train.py" "${world_args[@]}" --variant "$vari
   --scale-weights 0.5,0.5 --sim2real-augment --batch-size 8 --workers 1 --threads 2 \
   --epochs "${EPOCHS:-8}" --constant-epochs 0 --t0 "${EPOCHS:-8}" --lr "${LR:-1e-4}" --min-lr 1e-6 \
   --channels-last --keep-every 1 --init-weights "${INIT:-$repo/models/$name.pt}" \
-  --resume auto --no-progress --output "$out" "${precision_args[@]}" "${freeze_args[@]}"
+  --resume auto --no-progress --log-every 250 --output "$out" "${precision_args[@]}" "${freeze_args[@]}"

@@ -523,6 +523,21 @@ class TestTraining(unittest.TestCase):
         self.assertEqual(sorted(by), ["32x32", "64x64"])
         self.assertAlmostEqual(row["d1"], (by["32x32"]["d1"] + by["64x64"]["d1"]) / 2, places=9)
 
+    def test_log_every_logs_the_running_loss_every_n_batches(self):
+        lines = []
+        args = tiny_args(self.tmp, self.train_list, extra=["--no-augment", "--epochs", "1", "--log-every", "2",
+                                                           "--output", os.path.join(self.tmp, "logn"), "--no-export"])
+        t = Trainer(args, log=lines.append)
+        self.assertEqual(t.train(), "done")
+        nb = t.sampler.batches_per_epoch()
+        batch_lines = [s for s in lines if " batch " in s]
+        self.assertGreaterEqual(len(batch_lines), 2)
+        self.assertEqual([s.split(" batch ")[1].split()[0] for s in batch_lines],
+                         ["%d/%d" % (b, nb) for b in range(2, nb + 1, 2)])
+        self.assertTrue(all(" loss " in s and "img/s" in s for s in batch_lines))
+        with self.assertRaises(SystemExit):
+            tiny_args(self.tmp, self.train_list, extra=["--log-every", "-1"])
+
     def test_resume_is_exact(self):
         out_a, out_b = os.path.join(self.tmp, "ra"), os.path.join(self.tmp, "rb")
         quiet = dict(log=lambda *a: None)

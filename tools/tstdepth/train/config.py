@@ -142,6 +142,9 @@ def build_parser():
     g.add_argument("--export-name", help="file stem of the exports (default: tst / tst-s)")
     g.add_argument("--export-size", type=_hw, help="HxW of the standard-form export (default: val/train size)")
     g.add_argument("--no-progress", dest="progress", action="store_false")
+    g.add_argument("--log-every", type=int, default=0, metavar="BATCHES",
+                   help="also log the running loss, lr and images/s every N batches (0 = off; for runs in "
+                        "the background, whose log otherwise has a line per epoch only)")
     g.add_argument("--benchmark", type=int, metavar="STEPS",
                    help="time STEPS training steps on random tensors of --train-size (no data) and exit")
     return ap
@@ -166,6 +169,8 @@ def finalize(args):
         raise SystemExit("--scale-weights needs --scales")
     if args.epochs < 0 or args.constant_epochs < 0:
         raise SystemExit("epochs must be >= 0")
+    if args.log_every < 0:
+        raise SystemExit("--log-every must be >= 0 (0 = off), not %d" % args.log_every)
     if args.resume == "auto":
         path = os.path.join(args.output, "last.pt")
         args.resume = path if os.path.exists(path) else None

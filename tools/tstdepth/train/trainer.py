@@ -337,6 +337,10 @@ class Trainer:
                 imgs += x.shape[0] * self.dist.world
                 rate = imgs / max(1e-9, time.time() - t_epoch)
                 prog.update(st["batch"], loss=st["loss_sum"] / st["loss_n"], lr="%.2e" % lr, img_s=rate)
+                every = getattr(c, "log_every", 0) or 0
+                if every > 0 and st["batch"] % every == 0 and self.dist.main:
+                    self.log("epoch %d/%d batch %d/%d loss %.4f lr %.3g %.1f img/s"
+                             % (epoch + 1, c.epochs, st["batch"], nb, st["loss_sum"] / st["loss_n"], lr, rate))
                 over_time = time_budget_s is not None and time.time() - t_start > time_budget_s
                 over_steps = max_steps is not None and steps_here >= max_steps or self._signalled
                 if ddp.any_flag(self.dist, over_time or over_steps) and st["batch"] < nb:
