@@ -525,15 +525,15 @@ class TestTraining(unittest.TestCase):
 
     def test_log_every_logs_the_running_loss_every_n_batches(self):
         lines = []
-        args = tiny_args(self.tmp, self.train_list, extra=["--no-augment", "--epochs", "1", "--log-every", "1",
+        args = tiny_args(self.tmp, self.train_list, extra=["--no-augment", "--epochs", "1", "--log-every", "2", "--batch-size", "1",
                                                            "--output", os.path.join(self.tmp, "logn"), "--no-export"])
         t = Trainer(args, log=lines.append)
         self.assertEqual(t.train(), "done")
         nb = t.sampler.batches_per_epoch()
         batch_lines = [s for s in lines if " batch " in s]
-        self.assertGreaterEqual(nb, 2)
+        self.assertGreaterEqual(nb, 4)
         self.assertEqual([s.split(" batch ")[1].split()[0] for s in batch_lines],
-                         ["%d/%d" % (b, nb) for b in range(1, nb + 1)])
+                         ["%d/%d" % (b, nb) for b in range(2, nb + 1, 2)])
         self.assertTrue(all(" loss " in s and "img/s" in s for s in batch_lines))
         with self.assertRaises(SystemExit):
             tiny_args(self.tmp, self.train_list, extra=["--log-every", "-1"])
