@@ -10,8 +10,9 @@
 #   bash scripts/train_v2.sh VARIANT(TST|TST-S) TRAIN_LIST [OUT=runs/<variant>_v2]
 # Environment: EPOCHS (8), LR (1e-4), VAL (data/synth_v2/val/list.txt), INIT (models/<variant>.pt),
 # BACKGROUND (below), FREEZE_BN (1: --freeze-bn, BatchNorm trained with its running statistics, as
-# deployed: each batch has one pixel scale, the running statistics are both scales' mixture), PRECISION (bf16 where the CPU has AVX512-BF16, else fp32: the forward in
-# bfloat16 autocast, 1.6x the images per second here, doc/training.md §7.1), WORLD (indoor;
+# deployed: each batch has one pixel scale, the running statistics are both scales' mixture),
+# PRECISION (bf16 where the CPU has AVX512-BF16, else fp32: the forward in bfloat16 autocast, 1.6x
+# the images per second here, doc/training.md §7.1), WORLD (indoor;
 # street: the KITTI-like street frames of `WORLD=street scripts/render_synth_v2.sh`, read as
 # KITTI (1/256 m, 80 m range): whole frames at 192x640 and 352x704 crops of 384x1280 frames, half
 # each, validation at both sizes with the Garg crop; OUT=runs/<variant>_street,

@@ -22,6 +22,7 @@ import numpy as np
 import torch
 
 from .. import model as tst_model
+from ..bn_statistics import batchnorm_layers
 from . import checkpoint as ckpt
 from . import distributed as ddp
 from .augment import AugmentConfig, EvalTransform, Sim2RealConfig, TrainTransform
@@ -246,9 +247,8 @@ class Trainer:
         used and left unchanged, their affine weights still trained)."""
         self.net.train()
         if getattr(self.cfg, "freeze_bn", False):
-            for m in self.net.modules():
-                if isinstance(m, torch.nn.modules.batchnorm._BatchNorm):
-                    m.eval()
+            for m in batchnorm_layers(self.net):
+                m.eval()
 
     def train_step(self, x, d, lr):
         x = x.to(self.dist.device, non_blocking=True).contiguous(memory_format=self.memory_format)
