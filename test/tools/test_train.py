@@ -23,6 +23,7 @@ import cv2  # noqa: E402
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
 
+from tstdepth.bn_statistics import batchnorm_layers  # noqa: E402
 from tstdepth.train import augment as A  # noqa: E402
 from tstdepth.train.config import parse  # noqa: E402
 from tstdepth.train.datasets import ListDataset, NyuMatDataset, read_depth  # noqa: E402
@@ -485,7 +486,7 @@ class TestTraining(unittest.TestCase):
         extra = ["--no-augment", "--output", os.path.join(self.tmp, "bn")] + (["--freeze-bn"] if freeze else [])
         t = Trainer(tiny_args(self.tmp, self.train_list, extra=extra), log=lambda *a: None)
         x, d, _ = next(iter(t.train_loader))
-        bns = [m for m in t.model.modules() if isinstance(m, torch.nn.BatchNorm2d)]
+        bns = batchnorm_layers(t.model)
         before = [(m.running_mean.clone(), m.running_var.clone(), m.weight.detach().clone()) for m in bns]
         t.model.eval()
         with torch.no_grad():
@@ -525,8 +526,9 @@ class TestTraining(unittest.TestCase):
 
     def test_log_every_logs_the_running_loss_every_n_batches(self):
         lines = []
-        args = tiny_args(self.tmp, self.train_list, extra=["--no-augment", "--epochs", "1", "--log-every", "2", "--batch-size", "1",
-                                                           "--output", os.path.join(self.tmp, "logn"), "--no-export"])
+        args = tiny_args(self.tmp, self.train_list,
+                         extra=["--no-augment", "--epochs", "1", "--log-every", "2", "--batch-size", "1",
+                                "--output", os.path.join(self.tmp, "logn"), "--no-export"])
         t = Trainer(args, log=lines.append)
         self.assertEqual(t.train(), "done")
         nb = t.sampler.batches_per_epoch()
