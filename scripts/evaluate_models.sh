@@ -13,8 +13,9 @@
 #     the street world (seed 910002) at 192x640 and 384x1280, and the real KITTI frames at both
 #     sizes, with and without median scaling (Garg crop, 80 m).
 # Environment: MODELS ("tst tst-s"), MODELS_DIR (models/: MODEL.onnx for each), REAL_DIR (../shared/data/real), SYNTH_DIR (OUT/synth),
-# TEST_SEED (900002), TEST_COUNT (200), STREET_MODELS, STREET_SEED (910002), EVAL_ARGS (extra
-# tstdepth_eval options for every run, e.g. --flip=true for the mirror-averaged prediction).
+# TEST_SEED (900002), TEST_COUNT (200), TEST_APPEARANCE (2; 3: the held-out scenes in the
+# generator's appearance 3, doc/synthetic_data.md), STREET_MODELS, STREET_SEED (910002), EVAL_ARGS
+# (extra tstdepth_eval options for every run, e.g. --flip=true for the mirror-averaged prediction).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 build=$(cd "${1:-$repo/build}" && pwd)
@@ -26,14 +27,20 @@ real=${REAL_DIR:-$repo/../shared/data/real}
 synth=${SYNTH_DIR:-$out/synth}
 seed=${TEST_SEED:-900002}
 count=${TEST_COUNT:-200}
+case ${TEST_APPEARANCE:-2} in
+  2) look=""; look_args=() ;;  # the split's folder name as before appearances existed
+  3) look=_a3; look_args=(--appearance=3) ;;
+  *) echo "evaluate_models: TEST_APPEARANCE must be 2 or 3, not '$TEST_APPEARANCE'" >&2; exit 2 ;;
+esac
 eval_bin=$build/bin/tstdepth_eval
 
 # 1. Held-out synthetic frames, rendered once (deterministic for the seed).
 for size in 240x320 480x640; do
-  split=$synth/test_${seed}_$size
+  split=$synth/test_${seed}${look}_$size
   if [ ! -f "$split/list.txt" ] || [ "$(wc -l < "$split/list.txt")" -ne "$count" ]; then
     echo "rendering $count held-out frames (seed $seed) at $size into $split"
-    "$build/bin/tstdepth_synth" --output="$split" --count="$count" --seed="$seed" --size="$size" --resume --quiet
+    "$build/bin/tstdepth_synth" "${look_args[@]}" --output="$split" --count="$count" --seed="$seed" \
+        --size="$size" --resume --quiet
   fi
 done
 
@@ -47,7 +54,7 @@ run_eval() {  # run_eval JSON_NAME MODEL LIST SIZE DATASET ENCODING [extra args.
 
 for m in $models; do
   for size in 240x320 480x640; do
-    run_eval "$m/synth_$size.json" "$m" "$synth/test_${seed}_$size/list.txt" "$size" none mm
+    run_eval "$m/synth_$size.json" "$m" "$synth/test_${seed}${look}_$size/list.txt" "$size" none mm
   done
 done
 

@@ -11,7 +11,9 @@
 # Environment: SEEDS ("101 102 103 104"), COUNT (3000), VAL_COUNT (300), THREADS (2), BACKGROUND
 # (below), WORLD (indoor; street: the KITTI-like street world at 384x1280 with its LiDAR-like depth
 # too, into OUT=data/street_v1 by default, training seeds 201.., validation 910001, test 910002;
-# doc/synthetic_street.md).
+# doc/synthetic_street.md), APPEARANCE (indoor: 2, the v2 look; 3: bounce light and plainer paint,
+# into OUT=data/synth_v3 by default, training seeds 301..; the same validation and test seeds, so
+# those splits hold the v2 rooms and views in the new look).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 # BACKGROUND=1: yield the CPU to everything else. nice alone does not, against other sessions:
@@ -20,8 +22,12 @@ if [ -n "${BACKGROUND:-}" ] && [ -w /proc/self/autogroup ]; then echo 19 > /proc
 build=$(cd "${1:-$repo/build}" && pwd)
 world=${WORLD:-indoor}
 case $world in
-  indoor) out=${2:-$repo/data/synth_v2}; seeds=${SEEDS:-101 102 103 104}; val_seed=900001; test_seed=900002
-          world_args=() ;;
+  indoor) appearance=${APPEARANCE:-2}; val_seed=900001; test_seed=900002
+          case $appearance in
+            2) out=${2:-$repo/data/synth_v2}; seeds=${SEEDS:-101 102 103 104}; world_args=() ;;
+            3) out=${2:-$repo/data/synth_v3}; seeds=${SEEDS:-301 302}; world_args=(--appearance=3) ;;
+            *) echo "render_synth_v2: APPEARANCE must be 2 or 3, not '$appearance'" >&2; exit 2 ;;
+          esac ;;
   street) out=${2:-$repo/data/street_v1}; seeds=${SEEDS:-201 202 203 204}; val_seed=910001; test_seed=910002
           world_args=(--world=street --size=384x1280 --lidar) ;;
   *) echo "render_synth_v2: WORLD must be indoor or street, not '$world'" >&2; exit 2 ;;

@@ -312,6 +312,8 @@ std::string optionsKey(const GeneratorOptions& o)
       << " room=" << (o.roomType.empty() ? "any" : o.roomType) << " msaa=" << o.render.msaa
       << " shadows=" << o.render.shadows << " shadow_size=" << o.render.shadowSize
       << " ssao=" << o.render.ssao << " assets=" << (o.allowMissingAssets ? "any" : "all");
+    if (o.appearance != 2)  // appearance 2's key is the one written before appearances existed
+        s << " appearance=" << o.appearance;
     return s.str();
 }
 
@@ -322,6 +324,7 @@ void writeInfo(const fs::path& dir, const GeneratorOptions& opt, const Intrinsic
     js.beginObject(std::string(), true)
         .value("generator", "tstdepth_synth")
         .value("world", "indoor-v2")
+        .value("appearance", opt.appearance)
         .value("seed", (unsigned long long)opt.seed)
         .value("count", opt.count)
         .value("frames", frames)
@@ -358,6 +361,7 @@ std::string frameMetadata(const Scene& scene, Library& lib, const Intrinsics& K,
         .value("scene_index", sceneIndex)
         .value("view", view)
         .value("world", "indoor-v2")
+        .value("appearance", opt.appearance)
         .value("room_type", scene.roomType);
     js.beginArray("room_size_m", true)
         .element(m4(scene.roomW))
@@ -508,6 +512,7 @@ public:
     {
         SceneOptions so;
         so.roomType = opt_.roomType;
+        so.appearance = opt_.appearance;
         scene_ = std::make_shared<Scene>(buildScene(lib_, seed, so));
         char name[96];
         std::snprintf(name, sizeof(name), "%s_%04d", scene_->roomType.c_str(), index);
@@ -574,6 +579,10 @@ GeneratorStats runGenerator(const GeneratorOptions& opt)
     if (opt.world != "indoor")
         throw std::runtime_error("--world: unknown world '" + opt.world + "': choose indoor or street");
     output::checkCommonOptions(opt);
+    if (opt.appearance != 2 && opt.appearance != 3)
+        throw std::runtime_error(
+            "--appearance: " + std::to_string(opt.appearance) +
+            " is not an appearance: choose 2 (the v2 look) or 3 (bounce light, plainer paint)");
     if (!opt.roomType.empty() && !room::findRoomType(opt.roomType))
         throw std::runtime_error("--room: unknown room type '" + opt.roomType + "': choose one of " +
                                  room::roomTypeNames());

@@ -16,10 +16,11 @@ static void usage()
 {
     std::cout
         << "Usage: tstdepth_synth --output=DIR [--count=N] [--seed=S] [--views-per-scene=K] [--size=HxW]\n"
-           "                      [--threads=T] [--room=TYPE] [--jpeg] [--kinect-noise] [--noise=SIGMA]\n"
-           "                      [--no-blur] [--no-ssao] [--no-shadows] [--msaa=N] [--shadow-size=N]\n"
-           "                      [--furniture-dir=DIR] [--resume] [--allow-missing-assets] [--hardware] "
-           "[--quiet]\n"
+           "                      [--threads=T] [--room=TYPE] [--appearance=2|3] [--jpeg] [--kinect-noise]\n"
+           "                      [--noise=SIGMA] [--no-blur] [--no-ssao] [--no-shadows] [--msaa=N]\n"
+           "                      [--shadow-size=N] [--furniture-dir=DIR] [--resume] "
+           "[--allow-missing-assets]\n"
+           "                      [--hardware] [--quiet]\n"
            "       tstdepth_synth --world=street --output=DIR [--count=N] [--seed=S] [--size=HxW] "
            "[--track=NAME]\n"
            "                      [--max-depth=M] [--lidar] [--torcs-dir=DIR] [--jpeg] [--noise=SIGMA] ...\n"
@@ -40,6 +41,8 @@ static void usage()
            "ufoai-textures (photo textures), libegl-mesa0 libgl1-mesa-dri (headless OpenGL); "
            "--allow-missing-assets\n"
            "renders without the optional ones.\n"
+           "--appearance=3: the rooms' inter-reflected light, plainer and whiter paint\n"
+           "(default 2: the v2 look as first rendered; the same rooms and views either way).\n"
            "--world=street: KITTI-like driving frames on the TORCS road tracks (package torcs-data) with "
            "TORCS "
            "cars and\n"
@@ -109,6 +112,13 @@ int main(int argc, char** argv)
                 o.threads = std::max(1, std::stoi(v));
             else if ((v = val("--room")))
                 o.roomType = v;
+            else if ((v = val("--appearance")))
+            {
+                size_t end = 0;
+                o.appearance = std::stoi(v, &end);
+                if (end != std::strlen(v))
+                    throw std::invalid_argument("appearance");
+            }
             else if ((v = val("--noise")))
                 o.sensorNoise = std::stod(v);
             else if ((v = val("--msaa")))

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace synth {
@@ -36,6 +37,9 @@ Scene Builder::build(const SceneOptions& opt)
             throw std::runtime_error("unknown room type '" + opt.roomType + "': choose one of " +
                                      roomTypeNames());
     }
+    if (opt.appearance != 2 && opt.appearance != 3)
+        throw std::runtime_error("unknown appearance " + std::to_string(opt.appearance) + ": choose 2 or 3");
+    appearance_ = opt.appearance;
     sc_ = Scene();
     sc_.roomType = type->name;
     // Plan sizes as in real homes and offices: 2 x 2.5 m bathrooms up to 8 x 12 m open-plan living
@@ -51,6 +55,7 @@ Scene Builder::build(const SceneOptions& opt)
     sc_.roomL = L_;
     sc_.roomH = H_;
     texSeed_ = rng_.next();
+    look_ = Rng(texSeed_ ^ 0x6c6f6f6b76330000ull);
     walls_ = wallDefs(W_, L_);
     addOpenings(1 + (rng_.chance(0.15) ? 1 : 0),
                 type->fewWindows ? rng_.randint(2) : 1 + rng_.randint(2) - (rng_.chance(0.15) ? 1 : 0));
@@ -62,6 +67,8 @@ Scene Builder::build(const SceneOptions& opt)
     decorate(*type);
     shell();
     lights();
+    if (appearance_ >= 3)
+        bounceAmbient();
     for (const Placed& p : placed_)
     {
         const FurnitureItem& f = lib_.items[size_t(p.item)];

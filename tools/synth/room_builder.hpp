@@ -32,6 +32,13 @@ struct Placed
     Role role;
 };
 
+// Adds the light that a closed room reflects onto itself (an integrating sphere) to the scene's
+// ambient, for the lights inside [0, roomW] x [0, roomL]: the area-weighted mean linear-RGB
+// reflectance of its shell, its floor's, and the share `kept` of the reflectance that openings and
+// furniture leave (room_lighting.cpp).
+void addBounceLight(Scene& s, const cv::Vec3d& shellReflectance, const cv::Vec3d& floorReflectance,
+                    double kept);
+
 class Builder
 {
 public:
@@ -58,6 +65,11 @@ private:
     std::array<WallDef, 4> walls_;
     uint32_t nextId_ = 10;
     uint64_t texSeed_ = 0;
+    int appearance_ = 2;  // SceneOptions::appearance
+    Rng look_{0};  // appearance 3's draws (seeded per scene), apart from the room's stream
+    // Area-weighted mean linear-RGB reflectance of floor, ceiling and walls, and the floor's alone
+    // (set by shell()).
+    cv::Vec3d shellReflectance_{0.5, 0.5, 0.5}, floorReflectance_{0.3, 0.3, 0.3};
     std::vector<Box2> onTopBoxes_;  // everything standing on furniture tops, so that nothing interpenetrates
     // A space behind one of the room's openings (Scene::Space), with its walls and the hole in the
     // wall that faces the room, in that wall's own coordinates.
@@ -333,6 +345,7 @@ private:
     void bookStack(int parent);
     Surface textureSurface(const TextureItem& t, double scale);
     RoomSurfaces pickSurfaces();
+    void plainerWalls(Surface& wall);
     void addShellInstance(std::shared_ptr<Mesh> m, const std::string& label, uint32_t id);
     // An object instance with the next id; `item` is its catalog entry (-1: procedural).
     Instance& addObject(std::shared_ptr<Mesh> m, const Mat4& model, const std::string& label,
@@ -363,6 +376,8 @@ private:
     }
     void shell();
     void lights();
+    // Appearance 3: the room's inter-reflected light as a uniform ambient (room_lighting.cpp).
+    void bounceAmbient();
 };
 
 }  // namespace room

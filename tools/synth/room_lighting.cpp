@@ -1,7 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
 // The room's lights: ceiling lamps, a light in each space beyond an opening, daylight at a window,
-// colour temperatures, ambient light.
+// colour temperatures, ambient light; with appearance 3, the light the room reflects onto itself.
 #include "room_builder.hpp"
 
 #include <algorithm>
@@ -89,6 +89,45 @@ void Builder::lights()
     double amb = rng_.uniform(0.12, 0.35);
     sc_.ambientSky = cv::Vec3f(float(amb * 1.0), float(amb * 1.0), float(amb * 1.05));
     sc_.ambientGround = cv::Vec3f(float(amb * 0.55), float(amb * 0.5), float(amb * 0.45));
+}
+
+// A closed room is an integrating sphere: the flux F that its lamps emit reaches every surface,
+// after the first bounce, as a nearly uniform irradiance E = F r / (A (1 - r)) (A: the room's
+// surface, r: its mean reflectance, per colour channel). In rooms with light walls this is about as
+// much as the lamps' direct light, which is why real ceilings, corners and far walls are not dark;
+// appearance 2's ambient (0.12-0.35) is a fraction of it (E is 0.7-1.4 in validation seed 900001's
+// room), so its images darken with the distance from the lamp. Openings let part of the light out and
+// furniture is darker than the shell: r is lowered by a random 55-90 %. Only the lights inside the
+// room count (the spaces beyond openings have their own). Upward-facing surfaces see the ceiling
+// and walls, downward-facing ones the floor: the shader's sky / ground split.
+// (addBounceLight: the sphere for given reflectances; bounceAmbient: the room's, with its draw.)
+void addBounceLight(Scene& s, const cv::Vec3d& shellReflectance, const cv::Vec3d& floorReflectance,
+                    double kept)
+{
+    cv::Vec3d flux(0, 0, 0);
+    for (const Light& L : s.lights)
+    {
+        const Vec3& p = L.position;
+        if (p[0] < -0.1 || p[1] < -0.1 || p[0] > s.roomW + 0.1 || p[1] > s.roomL + 0.1)
+            continue;
+        for (int c = 0; c < 3; ++c)
+            flux[c] += 4 * CV_PI * double(L.intensity) * double(L.color[c]);
+    }
+    const double area = 2 * s.roomW * s.roomL + 2 * (s.roomW + s.roomL) * s.roomH;
+    for (int c = 0; c < 3; ++c)
+    {
+        const double r = std::min(0.8, shellReflectance[c] * kept);
+        const double e = flux[c] * r / (area * (1 - r));
+        const double floorShare =
+            std::clamp(floorReflectance[c] / std::max(shellReflectance[c], 1e-3), 0.4, 1.0);
+        s.ambientSky[c] += float(e);
+        s.ambientGround[c] += float(e * floorShare);
+    }
+}
+
+void Builder::bounceAmbient()
+{
+    addBounceLight(sc_, shellReflectance_, floorReflectance_, look_.uniform(0.55, 0.9));
 }
 
 }  // namespace room

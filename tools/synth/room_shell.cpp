@@ -197,8 +197,12 @@ Surface Builder::textureSurface(const TextureItem& t, double scale)
     s.name = t.name;
     if (!s.texture.empty() && t.archive.find("ufoai") != std::string::npos)
     {
-        // A colour tint per use, so that one photo texture serves several rooms.
+        // A colour tint per use, so that one photo texture serves several rooms. Appearance 2
+        // tinted the library's cached image in place, so tints compounded over a run's scenes;
+        // appearance 3 tints a copy.
         const cv::Scalar tint(rng_.uniform(0.8, 1.1), rng_.uniform(0.8, 1.1), rng_.uniform(0.8, 1.1));
+        if (appearance_ >= 3)
+            s.texture = s.texture.clone();
         cv::multiply(s.texture, tint, s.texture);
         sc_.assetCredits.push_back("texture " + t.name +
                                    " (ufoai-textures, UFO: Alien Invasion team; GPL-2+ / CC-BY(-SA) 3.0)");
@@ -206,17 +210,22 @@ Surface Builder::textureSurface(const TextureItem& t, double scale)
     return s;
 }
 
+// A wall paint colour (BGR): off-whites, pale tints, greys.
+static cv::Vec3d paintColor(Rng& rng)
+{
+    static const cv::Vec3d palette[] = {{215, 228, 238}, {200, 222, 236}, {185, 205, 225}, {225, 232, 235},
+                                        {230, 230, 228}, {170, 200, 215}, {205, 210, 190}, {210, 205, 200},
+                                        {160, 190, 220}, {220, 225, 215}, {175, 190, 200}, {140, 175, 210},
+                                        {200, 190, 175}, {180, 215, 230}};
+    return palette[rng.randint(int(sizeof(palette) / sizeof(palette[0])))];
+}
+
 // Wall, floor and ceiling materials of one space: real-photo textures (ufoai-textures), Sweet Home
 // 3D's textures, or procedural paint and carpet.
 Builder::RoomSurfaces Builder::pickSurfaces()
 {
     auto paint = [&](double amp, double blur) {
-        static const cv::Vec3d palette[] = {{215, 228, 238}, {200, 222, 236}, {185, 205, 225},
-                                            {225, 232, 235}, {230, 230, 228}, {170, 200, 215},
-                                            {205, 210, 190}, {210, 205, 200}, {160, 190, 220},
-                                            {220, 225, 215}, {175, 190, 200}, {140, 175, 210},
-                                            {200, 190, 175}, {180, 215, 230}};
-        cv::Vec3d c = palette[rng_.randint(int(sizeof(palette) / sizeof(palette[0])))];
+        cv::Vec3d c = paintColor(rng_);
         double shade = rng_.uniform(0.85, 1.05);
         return paintTexture(c * shade, amp, blur, texSeed_++);
     };
@@ -232,6 +241,8 @@ Builder::RoomSurfaces Builder::pickSurfaces()
         r.wall.tw = r.wall.th = 1.3;
         r.wall.name = "paint";
     }
+    if (appearance_ >= 3)
+        plainerWalls(r.wall);
     u = rng_.uniform();
     if (!lib_.photoFloors.empty() && u < 0.35)
         r.floor = textureSurface(rng_.pick(lib_.photoFloors), rng_.uniform(0.6, 1.4));
@@ -257,6 +268,26 @@ Builder::RoomSurfaces Builder::pickSurfaces()
     return r;
 }
 
+// Appearance 3: most real rooms have plain white or off-white emulsion walls, which a camera sees
+// without grain at any distance; the v2 walls were tinted, grainy or photo-textured more often.
+// A third of the photo- or texture-walled rooms are painted instead, and paint is white in 60 % of
+// the rooms, with 10-100 % of v2's grain. The draws come from the look's own stream, so the v2
+// draws, and with them the rooms, lights, floors and views of a seed, stay as they are.
+void Builder::plainerWalls(Surface& wall)
+{
+    static const cv::Vec3d whites[] = {{242, 244, 245}, {236, 240, 243}, {232, 238, 242},
+                                       {238, 238, 236}, {225, 230, 232}, {244, 242, 238}};
+    const bool painted = wall.name == "paint";
+    if (!painted && !look_.chance(1.0 / 3.0))
+        return;
+    cv::Vec3d c = look_.chance(0.6) ? whites[look_.randint(int(sizeof(whites) / sizeof(whites[0])))]
+                                    : paintColor(look_);
+    wall.texture =
+        paintTexture(c * look_.uniform(0.9, 1.04), 0.025 * look_.uniform(0.1, 1.0), 6, look_.next());
+    wall.tw = wall.th = 1.3;
+    wall.name = "paint";
+}
+
 void Builder::addShellInstance(std::shared_ptr<Mesh> m, const std::string& label, uint32_t id)
 {
     Instance in;
@@ -271,6 +302,18 @@ void Builder::addShellInstance(std::shared_ptr<Mesh> m, const std::string& label
 void Builder::shell()
 {
     const RoomSurfaces room = pickSurfaces();
+    {  // the shell's mean reflectance, for the bounce light (textures are sRGB, BGR order)
+        auto linear = [](const Surface& sf) {
+            const cv::Scalar m = cv::mean(sf.texture);
+            auto lin = [](double v) { return std::pow(std::clamp(v / 255.0, 0.0, 1.0), 2.2); };
+            return cv::Vec3d(lin(m[2]), lin(m[1]), lin(m[0]));
+        };
+        const double flat = W_ * L_, walls = 2 * (W_ + L_) * H_;
+        floorReflectance_ = linear(room.floor);
+        shellReflectance_ =
+            (floorReflectance_ * flat + linear(room.ceiling) * flat + linear(room.wall) * walls) *
+            (1.0 / (2 * flat + walls));
+    }
     addShellInstance(planeMesh(room.floor, W_, L_, 0.0, true), "floor", 1);
     addShellInstance(planeMesh(room.ceiling, W_, L_, H_, false), "ceiling", 2);
     Surface board;

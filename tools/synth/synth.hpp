@@ -303,6 +303,10 @@ private:
 struct SceneOptions
 {
     std::string roomType;  // empty: random
+    // The rooms' look. 2: the v2 world as first rendered (direct lamp light, a weak ambient). 3: the
+    // light that the room's surfaces reflect onto each other, and plainer, whiter paint
+    // (doc/synthetic_data.md, "Appearance v3"). The geometry does not depend on it.
+    int appearance = 2;
 };
 Scene buildScene(Library& lib, uint64_t seed, const SceneOptions& opt = SceneOptions());
 // Empty box room (floor, ceiling, four walls; plain materials), no furniture.
@@ -369,6 +373,7 @@ struct GeneratorOptions
     bool blur = true;  // slight optical blur
     bool progress = true;
     std::string roomType;  // force a room type
+    int appearance = 2;  // indoor: SceneOptions::appearance (2 or 3)
     int maxScenesPerRoomType = 0;
     std::string furnitureDir = "/usr/share/sweethome3d/furniture";
     bool resume = false;  // continue the run in `output` (same options) instead of refusing a used folder

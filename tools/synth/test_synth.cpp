@@ -1,6 +1,7 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
 // Tests for tstdepth_synth: catalog parsing, exact metric depth, intrinsics, determinism, end to end.
+#include "room_builder.hpp"
 #include "room_types.hpp"
 #include "synth.hpp"
 
@@ -14,10 +15,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -621,6 +624,9 @@ TEST(SynthWorld, BadInputGivesAClearMessage)
         {"--output=" + d.string() + "/a --room=garage",
          "unknown room type 'garage': choose one of living_room bedroom"},
         {"--output=" + d.string() + "/a --furniture-dir=" + d.string() + "/none", "sweethome3d-furniture"},
+        {"--output=" + d.string() + "/a --appearance=4", "--appearance: 4 is not an appearance: choose 2"},
+        {"--output=" + d.string() + "/a --appearance=3x", "bad value in --appearance=3x"},
+        {"--output=" + d.string() + "/a --appearance=", "bad value in --appearance="},
     };
     for (const Case& c : cases)
     {
@@ -719,4 +725,115 @@ TEST(SynthDepth, ToneMapSurvivesANonFinitePixel)
     const cv::Scalar m = cv::mean(out);
     for (int c = 0; c < 3; ++c)
         EXPECT_GT(m[c], 40.0) << "channel " << c;
+}
+
+// Appearance 3 changes how a room looks, not what it is: a seed keeps its room, furniture, lights,
+// window view and so its views, so that the validation and test seeds hold the same scenes in
+// either look. Its bounce light raises the ambient by what an integrating sphere of the room's
+// size and mean reflectance gives for the lamps inside it, E = F r / (A (1 - r)) per channel
+// (F = 4 pi I: the lamps' flux), with r lowered by 55-90 % for openings and furniture.
+TEST(SynthWorld, AppearanceChangesTheLookNotTheRooms)
+{
+    if (!assetsComplete())
+        GTEST_SKIP() << "asset packages not installed";
+    Library lib(AssetPaths::discover(kFurnitureDir));
+    SceneOptions v3;
+    v3.appearance = 3;
+    for (uint64_t seed : {3ull, 11ull, 900001ull})
+    {
+        const Scene a = buildScene(lib, seed), b = buildScene(lib, seed, v3);
+        EXPECT_EQ(sceneSignature(a), sceneSignature(b)) << "seed " << seed;
+        EXPECT_EQ(a.hdri, b.hdri);
+        ASSERT_EQ(a.lights.size(), b.lights.size());
+        cv::Vec3d flux(0, 0, 0);
+        for (size_t i = 0; i < a.lights.size(); ++i)
+        {
+            const Light &la = a.lights[i], &lb = b.lights[i];
+            EXPECT_EQ(cv::norm(la.position - lb.position), 0.0);
+            EXPECT_EQ(la.intensity, lb.intensity);
+            const bool inside = la.position[0] > -0.1 && la.position[1] > -0.1 &&
+                                la.position[0] < a.roomW + 0.1 && la.position[1] < a.roomL + 0.1;
+            for (int c = 0; c < 3; ++c)
+                flux[c] += inside ? 4 * CV_PI * la.intensity * la.color[c] : 0.0;
+        }
+        // The shell's reflectance from the v3 scene's own floor (id 1), ceiling (2) and wall (3)
+        // textures: sRGB means, linearised, weighted by area. The room's shell comes before the
+        // shells of the spaces beyond its openings, which reuse the ids.
+        std::map<uint32_t, cv::Vec3d> refl;
+        for (const Instance& in : b.instances)
+            if (in.id >= 1 && in.id <= 3 && in.mesh && !in.mesh->textures.empty())
+            {
+                const cv::Scalar m = cv::mean(in.mesh->textures[0]);
+                refl.emplace(in.id, cv::Vec3d(std::pow(m[2] / 255, 2.2), std::pow(m[1] / 255, 2.2),
+                                              std::pow(m[0] / 255, 2.2)));
+            }
+        ASSERT_EQ(refl.size(), 3u) << "floor, ceiling and wall textures";
+        const double flat = a.roomW * a.roomL, walls = 2 * (a.roomW + a.roomL) * a.roomH,
+                     area = 2 * flat + walls;
+        const cv::Vec3d r = (refl[1] * flat + refl[2] * flat + refl[3] * walls) / area;
+        for (int c = 0; c < 3; ++c)
+        {
+            auto sphere = [&](double kept) {
+                const double rr = std::min(0.8, r[c] * kept);
+                return flux[c] * rr / (area * (1 - rr));
+            };
+            const double rise = double(b.ambientSky[c]) - double(a.ambientSky[c]);
+            EXPECT_GE(rise, sphere(0.55) * 0.999) << "seed " << seed << " channel " << c;
+            EXPECT_LE(rise, sphere(0.9) * 1.001) << "seed " << seed << " channel " << c;
+            const double riseBelow = double(b.ambientGround[c]) - double(a.ambientGround[c]);
+            EXPECT_GT(riseBelow, 0.0);
+            EXPECT_LE(riseBelow, rise * 1.0001) << "light from below comes off the floor, the darker surface";
+        }
+    }
+}
+
+// The bounce light as rendered: in an empty 4.3 x 5.1 x 2.7 m room, grey 200 everywhere (linear
+// reflectance 0.586), lit by one lamp (I = 10) under its ceiling, the integrating sphere with 75 %
+// of the reflectance kept (r = 0.44) adds E = 4 pi I r / (A (1 - r)) = 1.04 (A = 94.6 m2) to the
+// ambient from above and below alike. Every surface must then brighten by its reflectance times E
+// (linear colour), a little less where ambient occlusion darkens corners and edges.
+TEST(SynthRender, BounceLightAddsTheIntegratingSpheresIrradiance)
+{
+    REQUIRE_GL();
+    const double W = 4.3, L = 5.1, H = 2.7, albedo = std::pow(200.0 / 255, 2.2);
+    const Intrinsics K = Intrinsics::nyu().scaled(160, 120);
+    Renderer r(K);
+    const Mat4 T = cameraPose(Vec3(0.6, 0.6, 1.4), std::atan2(L, W), 20 * CV_PI / 180, 0.0);
+    double ceiling[2] = {0, 0}, walls[2] = {0, 0};
+    for (int bounce = 0; bounce < 2; ++bounce)
+    {
+        Scene s = emptyRoom(W, L, H);
+        if (bounce)
+            room::addBounceLight(s, cv::Vec3d::all(albedo), cv::Vec3d::all(albedo), 0.75);
+        r.setScene(s, nullptr);
+        RenderOutput out;
+        r.renderGeometry(T, out);
+        r.renderColor(T, out);
+        double sum[2] = {0, 0};
+        int n[2] = {0, 0};
+        for (int y = 0; y < out.instance.rows; ++y)
+            for (int x = 0; x < out.instance.cols; ++x)
+            {
+                const int id = out.instance.at<int>(y, x);
+                const int k = id == 2 ? 0 : (id >= 3 && id <= 6) ? 1 : -1;
+                if (k >= 0)
+                {
+                    sum[k] += out.color.at<cv::Vec3f>(y, x)[1];
+                    ++n[k];
+                }
+            }
+        ASSERT_GT(n[0], 1000) << "the pose must see the ceiling";
+        ASSERT_GT(n[1], 1000) << "the pose must see the walls";
+        ceiling[bounce] = sum[0] / n[0];
+        walls[bounce] = sum[1] / n[1];
+    }
+    const double r0 = 0.586 * 0.75, e = 4 * CV_PI * 10 * r0 / ((2 * W * L + 2 * (W + L) * H) * (1 - r0));
+    EXPECT_NEAR(e, 1.04, 0.01);
+    const double riseCeiling = ceiling[1] - ceiling[0], riseWalls = walls[1] - walls[0];
+    std::cout << "  brightening (linear green): ceiling " << riseCeiling << ", walls " << riseWalls
+              << "; reflectance x E = " << albedo * e << "\n";
+    EXPECT_GT(riseCeiling, 0.85 * albedo * e);
+    EXPECT_LT(riseCeiling, 1.0 * albedo * e);
+    EXPECT_GT(riseWalls, 0.85 * albedo * e);
+    EXPECT_LT(riseWalls, 1.0 * albedo * e);
 }

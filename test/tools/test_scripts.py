@@ -1,0 +1,61 @@
+# This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
+"""Bad input to the data, training and evaluation scripts in scripts/: a clear message and exit
+status 2 before any work starts.
+
+  /usr/bin/python3 -m unittest discover -s test/tools -p test_scripts.py
+"""
+
+import os
+import subprocess
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPTS = os.path.join(os.path.dirname(os.path.dirname(HERE)), "scripts")
+
+
+def run_script(name, args, env=None, cwd=None):
+    """Runs scripts/NAME with bash; returns (exit status, stderr + stdout)."""
+    p = subprocess.run(["bash", os.path.join(SCRIPTS, name)] + list(args), stdout=subprocess.PIPE,
+                       stderr=subprocess.STDOUT, universal_newlines=True, timeout=60,
+                       env=dict(os.environ, **(env or {})), cwd=cwd)
+    return p.returncode, p.stdout
+
+
+class TestBadInput(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.addCleanup(self.tmp.cleanup)
+        self.build = os.path.join(self.tmp.name, "build")  # an empty build folder: nothing may run
+        os.makedirs(self.build)
+
+    def assert_refused(self, name, args, says, env=None):
+        code, out = run_script(name, args, env)
+        self.assertEqual(code, 2, out)
+        self.assertIn(says, out)
+
+    def test_evaluate_checkpoint(self):
+        ckpt = os.path.join(self.tmp.name, "epoch_0001.pt")
+        with open(ckpt, "wb") as f:
+            f.write(b"not read: the arguments are refused first")
+        out = os.path.join(self.tmp.name, "out")
+        self.assert_refused("evaluate_checkpoint.sh", [], "usage: bash scripts/evaluate_checkpoint.sh")
+        self.assert_refused("evaluate_checkpoint.sh", ["TST"], "usage:")
+        self.assert_refused("evaluate_checkpoint.sh", ["TSTX", ckpt, out, self.build],
+                            "VARIANT must be TST or TST-S, not 'TSTX'")
+        self.assert_refused("evaluate_checkpoint.sh", ["TST", ckpt + ".missing", out, self.build],
+                            "no checkpoint file")
+        self.assertFalse(os.path.exists(out), "nothing is written for refused arguments")
+
+    def test_evaluate_models_appearance(self):
+        self.assert_refused("evaluate_models.sh", [self.build, os.path.join(self.tmp.name, "e")],
+                            "TEST_APPEARANCE must be 2 or 3, not '4'", env={"TEST_APPEARANCE": "4"})
+
+    def test_render_appearance(self):
+        self.assert_refused("render_synth_v2.sh", [self.build, os.path.join(self.tmp.name, "d")],
+                            "APPEARANCE must be 2 or 3, not 'v3'", env={"APPEARANCE": "v3"})
+        self.assertFalse(os.path.exists(os.path.join(self.tmp.name, "d")))
+
+
+if __name__ == "__main__":
+    unittest.main()
