@@ -102,10 +102,10 @@ struct BundledModel
     double minMarginOverOracle;
     Size inputSize;  // the default network input it was shipped with
 };
-// TST: v2 sim-to-real weights (doc/training.md §10), measured 0.565 when shipped (2026-12-17; the
-// v1 TST scores 0.511 on these frames, the network at 120x160 0.419, without normalisation 0.240).
-// Median-scaled 0.714 (2026-12-22).
-const BundledModel kTst = {"tst.onnx", "TST", "synth_v2", 0.53, 0.20, Size(320, 240)};
+// TST: sim-to-real weights trained on the appearance-3 frames since 2026-12-24 (doc/training.md
+// §10), measured 0.584 when shipped, median-scaled 0.724 (the TST bundled from 2026-12-17 scored
+// 0.565 / 0.714 here, the v1 TST 0.511, the network at 120x160 0.419, without normalisation 0.240).
+const BundledModel kTst = {"tst.onnx", "TST", "synth_v2", 0.55, 0.20, Size(320, 240)};
 // TST-S: v2 sim-to-real weights, its second cycle since 2026-12-23 (doc/training.md §10),
 // measured 0.504 when shipped, median-scaled 0.633 (on the 200 frames of the same seed 0.596; the
 // first cycle's TST-S 0.464 / 0.651 here, the v1 TST-S 0.471).
