@@ -574,6 +574,9 @@ private:
 
 GeneratorStats runGenerator(const GeneratorOptions& opt)
 {
+    if (opt.world == "street" && opt.appearance != 2)
+        throw std::runtime_error(
+            "--appearance: the street world has one look; --appearance=3 is for the indoor rooms");
     if (opt.world == "street")
         return runStreetGenerator(opt);
     if (opt.world != "indoor")

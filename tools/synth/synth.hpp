@@ -305,7 +305,7 @@ struct SceneOptions
     std::string roomType;  // empty: random
     // The rooms' look. 2: the v2 world as first rendered (direct lamp light, a weak ambient). 3: the
     // light that the room's surfaces reflect onto each other, and plainer, whiter paint
-    // (doc/synthetic_data.md, "Appearance v3"). The geometry does not depend on it.
+    // (doc/synthetic_data.md, "Appearance 3"). The geometry does not depend on it.
     int appearance = 2;
 };
 Scene buildScene(Library& lib, uint64_t seed, const SceneOptions& opt = SceneOptions());

@@ -627,6 +627,7 @@ TEST(SynthWorld, BadInputGivesAClearMessage)
         {"--output=" + d.string() + "/a --appearance=4", "--appearance: 4 is not an appearance: choose 2"},
         {"--output=" + d.string() + "/a --appearance=3x", "bad value in --appearance=3x"},
         {"--output=" + d.string() + "/a --appearance=", "bad value in --appearance="},
+        {"--output=" + d.string() + "/a --world=street --appearance=3", "the street world has one look"},
     };
     for (const Case& c : cases)
     {
