@@ -387,8 +387,11 @@ def test_int8_precision_follows_the_cpu(image):
     if vnni:
         d = tstdepth.DepthEstimator(MODEL, params).estimate(image)
         ref = tstdepth.DepthEstimator(MODEL, tstdepth.Params(input_size=SIZE)).estimate(image)
-        diff = np.abs(d - ref)
-        assert diff.max() > 0 and diff.mean() < 0.05, (diff.max(), diff.mean())
+        # close to float32, relative to the depth: INT8's bar is a d1 loss <= 0.01 (the bundled-model
+        # tests); on this frame the mean relative difference measured 1.0 % with the TST bundled
+        # until 2026-12-24 and 2.7 % with today's (d1 on the 200 held-out frames: -0.002 / -0.003)
+        rel = np.abs(d - ref) / ref
+        assert rel.max() > 0 and rel.mean() < 0.05, (rel.max(), rel.mean())
     else:
         with pytest.raises(tstdepth.Error, match="AVX512-VNNI"):
             tstdepth.DepthEstimator(MODEL, params)
