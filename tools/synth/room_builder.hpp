@@ -32,6 +32,12 @@ struct Placed
     Role role;
 };
 
+// An 8-bit sRGB value (0-255) as linear light (gamma 2.2, as the renderer decodes material colours).
+inline double linearFromSrgb8(double v)
+{
+    return std::pow(std::clamp(v / 255.0, 0.0, 1.0), 2.2);
+}
+
 // Adds the light that a closed room reflects onto itself (an integrating sphere) to the scene's
 // ambient, for the lights inside [0, roomW] x [0, roomL]: the area-weighted mean linear-RGB
 // reflectance of its shell, its floor's, and the share `kept` of the reflectance that openings and
@@ -68,7 +74,7 @@ private:
     int appearance_ = 2;  // SceneOptions::appearance
     Rng look_{0};  // appearance 3's draws (seeded per scene), apart from the room's stream
     // Area-weighted mean linear-RGB reflectance of floor, ceiling and walls, and the floor's alone
-    // (set by shell()).
+    // (set by shell() for appearance 3).
     cv::Vec3d shellReflectance_{0.5, 0.5, 0.5}, floorReflectance_{0.3, 0.3, 0.3};
     std::vector<Box2> onTopBoxes_;  // everything standing on furniture tops, so that nothing interpenetrates
     // A space behind one of the room's openings (Scene::Space), with its walls and the hole in the

@@ -21,8 +21,8 @@ cv::Vec3f kelvinColor(double kelvin)
     while (i < 4 && kelvin > K[i + 1])
         ++i;
     const double t = (kelvin - K[i]) / (K[i + 1] - K[i]);
-    auto lin = [](double v) { return std::pow(v / 255.0, 2.2); };
-    return cv::Vec3f(1.f, float(lin(G[i] + t * (G[i + 1] - G[i]))), float(lin(B[i] + t * (B[i + 1] - B[i]))));
+    return cv::Vec3f(1.f, float(linearFromSrgb8(G[i] + t * (G[i + 1] - G[i]))),
+                     float(linearFromSrgb8(B[i] + t * (B[i + 1] - B[i]))));
 }
 
 void Builder::lights()

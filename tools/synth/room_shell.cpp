@@ -302,11 +302,11 @@ void Builder::addShellInstance(std::shared_ptr<Mesh> m, const std::string& label
 void Builder::shell()
 {
     const RoomSurfaces room = pickSurfaces();
+    if (appearance_ >= 3)
     {  // the shell's mean reflectance, for the bounce light (textures are sRGB, BGR order)
         auto linear = [](const Surface& sf) {
             const cv::Scalar m = cv::mean(sf.texture);
-            auto lin = [](double v) { return std::pow(std::clamp(v / 255.0, 0.0, 1.0), 2.2); };
-            return cv::Vec3d(lin(m[2]), lin(m[1]), lin(m[0]));
+            return cv::Vec3d(linearFromSrgb8(m[2]), linearFromSrgb8(m[1]), linearFromSrgb8(m[0]));
         };
         const double flat = W_ * L_, walls = 2 * (W_ + L_) * H_;
         floorReflectance_ = linear(room.floor);
