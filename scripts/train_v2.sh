@@ -12,7 +12,8 @@
 # BACKGROUND (below), FREEZE_BN (1: --freeze-bn, BatchNorm trained with its running statistics, as
 # deployed: each batch has one pixel scale, the running statistics are both scales' mixture),
 # PRECISION (bf16 where the CPU has AVX512-BF16, else fp32: the forward in bfloat16 autocast, 1.6x
-# the images per second here, doc/training.md §7.1), WORLD (indoor;
+# the images per second here, doc/training.md §7.1), RAND_CONV (0: the probability of --rand-conv,
+# random convolutions of the frames' texture, doc/training.md §3), WORLD (indoor;
 # street: the KITTI-like street frames of `WORLD=street scripts/render_synth_v2.sh`, read as
 # KITTI (1/256 m, 80 m range): whole frames at 192x640 and 352x704 crops of 384x1280 frames, half
 # each, validation at both sizes with the Garg crop; OUT=runs/<variant>_street,
@@ -49,4 +50,5 @@ exec /usr/bin/python3 "$repo/tools/train.py" "${world_args[@]}" --variant "$vari
   --scale-weights 0.5,0.5 --sim2real-augment --batch-size 8 --workers 1 --threads 2 \
   --epochs "${EPOCHS:-8}" --constant-epochs 0 --t0 "${EPOCHS:-8}" --lr "${LR:-1e-4}" --min-lr 1e-6 \
   --channels-last --keep-every 1 --init-weights "${INIT:-$repo/models/$name.pt}" \
-  --resume auto --no-progress --log-every 250 --output "$out" "${precision_args[@]}" "${freeze_args[@]}"
+  --resume auto --no-progress --log-every 250 --output "$out" --rand-conv "${RAND_CONV:-0}" \
+  "${precision_args[@]}" "${freeze_args[@]}"

@@ -111,6 +111,11 @@ else
 fi
 expect info_int8 0 "precision_int8: $int8_state" -- "$bin/tstdepth_info" --model="$model"
 expect info_counts 0 "params: 1795847" -- "$bin/tstdepth_info" --model="$model" --size=480x640
+# cv::CommandLineParser takes values after '=' only: a space-separated value is refused with the fix
+expect eval_space_separated_value 2 "write --list=$tmp/l.txt, not --list $tmp/l.txt" -- "$bin/tstdepth_eval" \
+  --model="$model" --list "$tmp/l.txt"
+expect estimate_space_separated_value 2 "write -m=$model" -- "$bin/tstdepth_estimate" -m "$model" --input="$image"
+expect info_stray_word 2 "unexpected argument 'extra'" -- "$bin/tstdepth_info" --model="$model" extra
 expect info_missing_model 1 "error" -- "$bin/tstdepth_info" --model="$tmp/none.onnx"
 expect info_bad_size 1 "HxW" -- "$bin/tstdepth_info" --model="$model" --size=big
 expect profile_help 0 "Usage" -- "$bin/tstdepth_profile" --help

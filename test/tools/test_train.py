@@ -386,6 +386,65 @@ class TestSim2Real(unittest.TestCase):
         np.testing.assert_allclose(plain, rgb, atol=1e-7)  # without sim2real: untouched
 
 
+class TestRandConv(unittest.TestCase):
+    """Random convolutions of the frames' texture (RandConvConfig): against a double-precision
+    reference, the statistics they keep, and what the pipeline does with them."""
+
+    def img(self, seed=0, h=20, w=24):
+        return np.random.default_rng(seed).random((h, w, 3)).astype(np.float32)
+
+    def test_convolution_matches_a_direct_sum(self):
+        rgb = self.img(1)
+        kernel = np.random.default_rng(2).normal(0, 0.3, (3, 3, 3, 3))
+        padded = np.pad(rgb.astype(np.float64), ((1, 1), (1, 1), (0, 0)), mode="reflect")  # edge not repeated
+        want = np.zeros(rgb.shape)
+        for o in range(3):
+            for i in range(3):
+                for dy in range(3):
+                    for dx in range(3):
+                        want[..., o] += kernel[o, i, dy, dx] * padded[dy:dy + 20, dx:dx + 24, i]
+        np.testing.assert_allclose(A.random_convolution(rgb, kernel), want, atol=1e-5)
+
+    def test_one_pixel_kernel_is_a_colour_matrix(self):
+        rgb = np.zeros((3, 3, 3), np.float32)
+        rgb[1, 1] = [0.2, 0.4, 0.6]
+        m = np.array([[1, 0, 0], [0.5, 0.5, 0], [0, -1, 2]], np.float64)
+        out = A.random_convolution(rgb, m[:, :, None, None])
+        np.testing.assert_allclose(out[1, 1], [0.2, 0.3, 0.8], atol=1e-6)
+        np.testing.assert_allclose(out[0, 0], 0.0, atol=1e-7)
+
+    def test_mix_keeps_each_channels_mean_and_deviation(self):
+        rgb = self.img(3)
+        kernel = np.random.default_rng(4).normal(0, 0.2, (3, 3, 5, 5))
+        np.testing.assert_allclose(A.random_convolution_mix(rgb, kernel, 1.0), rgb, atol=1e-7)
+        out = A.random_convolution_mix(rgb, kernel, 0.0)
+        np.testing.assert_allclose(out.mean(axis=(0, 1)), rgb.mean(axis=(0, 1)), atol=1e-5)
+        np.testing.assert_allclose(out.std(axis=(0, 1)), rgb.std(axis=(0, 1)), rtol=1e-4)
+        self.assertGreater(float(np.abs(out - rgb).mean()), 0.05)  # but another image
+        grey = np.full((8, 8, 3), 0.3, np.float32)  # no texture to scale: stays itself, no NaN
+        np.testing.assert_allclose(A.random_convolution_mix(grey, kernel, 0.0), grey, atol=1e-6)
+
+    def test_pipeline_changes_the_image_only_and_repeats(self):
+        rgb = self.img(5, 48, 64)
+        depth = np.random.default_rng(6).random((48, 64)).astype(np.float32) * 9 + 0.5
+        cfg = A.AugmentConfig.none()
+        tf = A.TrainTransform(10.0, config=cfg, rand_conv=A.RandConvConfig(p=1.0, mix=(0.0, 0.0)))
+        r1, d1 = tf(rgb, depth, np.random.default_rng(7))
+        r2, _ = tf(rgb, depth, np.random.default_rng(7))
+        np.testing.assert_array_equal(d1, depth)
+        np.testing.assert_array_equal(r1, r2)
+        self.assertGreater(float(np.abs(r1 - rgb).mean()), 0.02)
+        never = A.TrainTransform(10.0, config=cfg, rand_conv=A.RandConvConfig(p=0.0))
+        np.testing.assert_allclose(never(rgb, depth, np.random.default_rng(7))[0], rgb, atol=1e-7)
+
+    def test_probability_is_checked(self):
+        self.assertEqual(parse(["--rand-conv", "0.5"]).rand_conv, 0.5)
+        self.assertEqual(parse([]).rand_conv, 0.0)
+        for bad in ("1.5", "-0.1", "half", "nan"):
+            with self.assertRaises(SystemExit, msg=bad):
+                parse(["--rand-conv", bad])
+
+
 class TestMultiScale(unittest.TestCase):
     def test_transform_uses_the_batch_scale(self):
         rgb = np.random.default_rng(0).random((96, 128, 3)).astype(np.float32)

@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/tstdepth/layers.hpp>
 #include <cstdio>
+#include <iostream>
 #include <string>
 
 namespace tstdepth_samples {
@@ -36,6 +37,27 @@ inline int parsePrecision(const std::string& text, const char* option = "--preci
     if (text == "int8")
         return cv::tstdepth::PRECISION_INT8;
     CV_Error(cv::Error::StsBadArg, std::string(option) + ": expected fp32, bf16 or int8, got '" + text + "'");
+}
+
+/** cv::CommandLineParser reads an option's value only after '=': "--list FILE" sets --list to
+ *  "true" and leaves FILE as an unnamed argument, so the tool would later fail on a file named
+ *  "true". None of these tools takes unnamed arguments: print what to write instead for the first
+ *  such word and return true (the caller exits with 2). */
+inline bool reportSpaceSeparatedValue(int argc, const char* const* argv, const char* tool)
+{
+    for (int i = 1; i < argc; ++i)
+    {
+        const std::string word = argv[i];
+        if (!word.empty() && word[0] == '-')
+            continue;
+        const std::string option = i > 1 ? argv[i - 1] : "";
+        std::cerr << tool << ": unexpected argument '" << word << "': options take their value after '='";
+        if (option.size() > 1 && option[0] == '-' && option.find('=') == std::string::npos)
+            std::cerr << " (write " << option << "=" << word << ", not " << option << " " << word << ")";
+        std::cerr << "; see --help\n";
+        return true;
+    }
+    return false;
 }
 
 }  // namespace tstdepth_samples

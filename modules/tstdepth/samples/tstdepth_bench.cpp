@@ -55,6 +55,8 @@ int main(int argc, char** argv)
         parser.printMessage();
         return 0;
     }
+    if (tstdepth_samples::reportSpaceSeparatedValue(argc, argv, "tstdepth_bench"))
+        return 2;
     cv::setNumThreads(parser.get<int>("threads"));
     cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
     std::map<std::string, Engine> engines;

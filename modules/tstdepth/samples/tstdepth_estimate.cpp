@@ -98,6 +98,8 @@ int main(int argc, char** argv)
         parser.printMessage();
         return 0;
     }
+    if (tstdepth_samples::reportSpaceSeparatedValue(argc, argv, "tstdepth_estimate"))
+        return 2;
     const std::string modelPath = parser.get<std::string>("model");
     const std::string input = parser.get<std::string>("input");
     const std::string output = parser.get<std::string>("output");

@@ -206,6 +206,8 @@ int main(int argc, char** argv)
         parser.printMessage();
         return 0;
     }
+    if (tstdepth_samples::reportSpaceSeparatedValue(argc, argv, "tstdepth_eval"))
+        return 2;
     const std::string modelPath = parser.get<std::string>("model");
     const std::string predDir = parser.get<std::string>("predictions");
     const std::string listPath = parser.get<std::string>("list");

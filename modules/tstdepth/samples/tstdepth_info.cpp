@@ -46,6 +46,8 @@ int main(int argc, char** argv)
         parser.printMessage();
         return 0;
     }
+    if (tstdepth_samples::reportSpaceSeparatedValue(argc, argv, "tstdepth_info"))
+        return 2;
     const std::string modelPath = parser.get<std::string>("model");
     const std::string sizeText = parser.get<std::string>("size");
     if (!parser.check())

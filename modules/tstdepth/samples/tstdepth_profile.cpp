@@ -42,6 +42,8 @@ int main(int argc, char** argv)
         parser.printMessage();
         return 0;
     }
+    if (tstdepth_samples::reportSpaceSeparatedValue(argc, argv, "tstdepth_profile"))
+        return 2;
     const std::string modelPath = parser.get<std::string>("model");
     const std::string sizeText = parser.get<std::string>("size");
     const std::string precisionText = parser.get<std::string>("precision");

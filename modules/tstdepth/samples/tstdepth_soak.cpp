@@ -144,6 +144,8 @@ int main(int argc, char** argv)
         parser.printMessage();
         return 0;
     }
+    if (tstdepth_samples::reportSpaceSeparatedValue(argc, argv, "tstdepth_soak"))
+        return 2;
     try
     {
         const std::string model = parser.get<std::string>("model");

@@ -2,7 +2,7 @@
 """Training augmentations (TST paper §IV-A: h-flip, brightness, contrast, gamma, hue, saturation,
 value, each with p 0.5; vertical CutDepth with p 0.25), random crops and resizing, per-batch
 scales, and optional camera effects for synthetic frames (white balance, noise, blur, vignetting,
-JPEG; Sim2RealConfig).
+JPEG; Sim2RealConfig) and random convolutions of their texture (RandConvConfig).
 
 Geometric operations act on the image and the depth identically; photometric ones act on the
 image only, pixel by pixel. Every random draw comes from the ``rng`` (numpy Generator) passed in.
@@ -141,6 +141,40 @@ def jpeg(rgb, quality):
     return cv2.cvtColor(cv2.imdecode(buf, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB).astype(np.float32) / 255.0
 
 
+def random_convolution(rgb, kernel):
+    """Each output channel o is sum over input channels i of rgb[..., i] correlated with kernel[o, i]
+    (kernel: 3 x 3 x k x k, k odd; borders reflected without repeating the edge pixel)."""
+    out = np.zeros_like(rgb, dtype=np.float32)
+    for o in range(3):
+        for i in range(3):
+            out[..., o] += cv2.filter2D(rgb[..., i], cv2.CV_32F, kernel[o, i].astype(np.float32),
+                                        borderType=cv2.BORDER_REFLECT_101)
+    return out
+
+
+def random_convolution_mix(rgb, kernel, alpha):
+    """RandConv (Xu et al., ICLR 2021): the image through a random convolution, each channel shifted
+    and scaled back to the input channel's mean and deviation (so the brightness and contrast stay
+    a photo's), blended with the input as alpha * rgb + (1 - alpha) * that. Shapes and edges stay
+    where they are; local texture and the colour mapping change."""
+    conv = random_convolution(rgb, kernel)
+    mean, std = rgb.mean(axis=(0, 1)), rgb.std(axis=(0, 1))
+    cmean, cstd = conv.mean(axis=(0, 1)), conv.std(axis=(0, 1))
+    gain = np.where(cstd > 1e-6, std / np.maximum(cstd, 1e-6), 0.0).astype(np.float32)
+    matched = (conv - cmean) * gain + mean
+    return alpha * rgb + (1.0 - alpha) * matched
+
+
+class RandConvConfig:
+    """Random convolutions of the frames' texture at training time (doc/training.md, sim-to-real):
+    with probability p, a kernel size drawn from kernel_sizes, weights N(0, 1 / (3 k^2)) (He's
+    initialisation for 3 input channels), the blend weight alpha ~ U(mix)."""
+
+    def __init__(self, p=0.5, kernel_sizes=(1, 3, 5, 7), mix=(0.0, 1.0)):
+        self.__dict__.update(locals())
+        del self.__dict__["self"]
+
+
 class Sim2RealConfig:
     """Camera effects added at training time to synthetic frames (doc/training.md, sim-to-real),
     each with its own probability: white balance (gains 1 +- wb), sensor noise (sigma in
@@ -174,10 +208,13 @@ class TrainTransform:
     brightness -> contrast -> gamma -> hue -> saturation -> value -> resize to train_size (optional).
     Returns float32 RGB in [0, 1] and float32 depth (metres)."""
 
-    def __init__(self, max_depth, crop=None, resize=None, train_size=None, config=None, scales=None, sim2real=None):
+    def __init__(self, max_depth, crop=None, resize=None, train_size=None, config=None, scales=None, sim2real=None,
+                 rand_conv=None):
         """scales: [(resize, crop), ...] for multi-scale training: the caller picks one per batch
         (``scale`` of __call__) and it replaces resize / crop; train_size must then be None.
-        sim2real: a Sim2RealConfig, or None for the paper's augmentations only."""
+        sim2real: a Sim2RealConfig, or None for the paper's augmentations only.
+        rand_conv: a RandConvConfig (applied after the colour operations, before the camera
+        effects: it changes the scene's look, the camera then sees it), or None."""
         self.max_depth = float(max_depth)
         self.crop, self.resize, self.train_size = crop, resize, train_size
         self.scales = list(scales) if scales else None
@@ -185,6 +222,7 @@ class TrainTransform:
             raise ValueError("multi-scale training resizes whole frames: give no train_size")
         self.cfg = config or AugmentConfig()
         self.sim2real = sim2real
+        self.rand_conv = rand_conv
 
     def __call__(self, rgb, depth, rng, scale=0):
         c = self.cfg
@@ -212,6 +250,8 @@ class TrainTransform:
             rgb = saturation(rgb, rng.uniform(-c.saturation, c.saturation))
         if u[7] < c.p_value:
             rgb = value(rgb, rng.uniform(-c.value, c.value))
+        if self.rand_conv is not None:
+            rgb = self._random_convolution(rgb, rng)
         if self.sim2real is not None:
             rgb = self._camera_effects(rgb, rng)
         rgb = np.clip(rgb, 0.0, 1.0)
@@ -219,6 +259,15 @@ class TrainTransform:
             rgb, depth = resize_image(rgb, self.train_size), resize_depth(depth, self.train_size)
         return np.ascontiguousarray(rgb, dtype=np.float32), np.ascontiguousarray(depth, dtype=np.float32)
 
+    def _random_convolution(self, rgb, rng):
+        r = self.rand_conv
+        u = rng.random()  # drawn whether or not it applies: the camera effects' stream stays put
+        k = int(rng.choice(r.kernel_sizes))
+        kernel = rng.normal(0.0, 1.0 / np.sqrt(3.0 * k * k), (3, 3, k, k))
+        alpha = rng.uniform(*r.mix)
+        if u >= r.p:
+            return rgb
+        return random_convolution_mix(np.clip(rgb, 0.0, 1.0), kernel, alpha)
 
     def _camera_effects(self, rgb, rng):
         s = self.sim2real

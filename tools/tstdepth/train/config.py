@@ -40,6 +40,16 @@ def _scales(s):
     return ",".join(out)
 
 
+def _probability(s):
+    try:
+        p = float(s)
+    except ValueError:
+        p = float("nan")
+    if not 0.0 <= p <= 1.0:
+        raise argparse.ArgumentTypeError("expected a probability in [0, 1], e.g. 0.5, not '%s'" % s)
+    return p
+
+
 def _floats(s):
     try:
         v = [float(x) for x in str(s).split(",")]
@@ -77,6 +87,10 @@ def build_parser():
     g.add_argument("--scale-weights", type=_floats, help="how often each of --scales is drawn, e.g. 0.7,0.3 (default: equal)")
     g.add_argument("--sim2real-augment", action="store_true",
                    help="also add camera effects to the frames (white balance, noise, blur, vignetting, JPEG)")
+    g.add_argument("--rand-conv", type=_probability, default=0.0, metavar="P",
+                   help="with probability P per frame, blend it with a random convolution of itself "
+                        "(RandConv: kernel 1-7 px, the result matched to the frame's channel means and "
+                        "deviations; texture and colour mapping change, shapes stay); default 0 (off)")
     g.add_argument("--no-augment", action="store_true", help="no flip / colour / CutDepth (crops stay)")
     g.add_argument("--cutdepth-p", type=float, default=0.25)
     g.add_argument("--workers", type=int, default=2, help="DataLoader worker processes per training process")
