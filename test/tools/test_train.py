@@ -371,6 +371,23 @@ class TestSim2Real(unittest.TestCase):
         self.assertLess(e90, 0.02)
         self.assertLess(e90, e30)
 
+    def test_exposure_scales_the_light_not_the_pixel_values(self):
+        # sRGB 0.5 is linear ((0.5 + 0.055) / 1.055)^2.4 = 0.21404; one stop down 0.10702, encoded
+        # 1.055 x 0.10702^(1 / 2.4) - 0.055 = 0.36066 (brightness - 0.25 would give 0.25)
+        grey = np.full((2, 2, 3), 0.5, np.float32)
+        np.testing.assert_allclose(A.exposure(grey, -1.0), 0.36066, atol=2e-4)
+        np.testing.assert_allclose(A.exposure(grey, 0.0), 0.5, atol=1e-5)
+        dark = np.full((2, 2, 3), 0.02, np.float32)  # the linear toe: 0.02 / 12.92 x 2 x 12.92
+        np.testing.assert_allclose(A.exposure(dark, 1.0), 0.04, atol=1e-6)
+        np.testing.assert_allclose(A.exposure(np.ones((2, 2, 3), np.float32), 1.0), 1.0)  # clipped stays
+
+    def test_exposure_needs_the_camera_effects_and_a_range(self):
+        self.assertEqual(parse(["--sim2real-augment", "--exposure-stops=-1.5,0.5"]).exposure_stops, (-1.5, 0.5))
+        for argv in (["--exposure-stops=-1,0"], ["--sim2real-augment", "--exposure-stops=1,-1"],
+                     ["--sim2real-augment", "--exposure-stops=-9,0"], ["--sim2real-augment", "--exposure-stops=x"]):
+            with self.assertRaises(SystemExit, msg=argv):
+                parse(argv)
+
     def test_pipeline_leaves_depth_alone_and_repeats(self):
         rgb = self.img(3)
         depth = np.random.default_rng(4).random((48, 64)).astype(np.float32) * 9 + 0.5

@@ -108,6 +108,23 @@ def value(rgb, delta):
     return _hsv_shift(rgb, dv=delta)
 
 
+def srgb_to_linear(rgb):
+    x = np.clip(rgb, 0.0, 1.0)
+    return np.where(x <= 0.04045, x / 12.92, np.power((x + 0.055) / 1.055, 2.4)).astype(np.float32)
+
+
+def linear_to_srgb(lin):
+    x = np.clip(lin, 0.0, 1.0)
+    return np.where(x <= 0.0031308, x * 12.92, 1.055 * np.power(x, 1.0 / 2.4) - 0.055).astype(np.float32)
+
+
+def exposure(rgb, stops):
+    """Another exposure of the same scene: the light scaled by 2^stops before the sRGB encoding
+    (not after it, as the brightness operation does: shadows fall faster than highlights). What was
+    clipped white stays clipped when darkening; that is the frame's own overexposure."""
+    return linear_to_srgb(srgb_to_linear(rgb) * np.float32(2.0 ** stops))
+
+
 def white_balance(rgb, gains):
     """Per-channel gains (a camera's white balance under another light), mean gain 1."""
     g = np.asarray(gains, dtype=np.float32)
@@ -181,7 +198,9 @@ class Sim2RealConfig:
     noise), blur (sigma in blur), vignetting (strength in vignette), JPEG (quality in jpeg)."""
 
     def __init__(self, p_wb=0.5, p_noise=0.4, p_blur=0.3, p_vignette=0.3, p_jpeg=0.4, wb=0.15,
-                 noise=(0.005, 0.03), blur=(0.3, 1.2), vignette=(0.1, 0.4), jpeg=(35, 90)):
+                 noise=(0.005, 0.03), blur=(0.3, 1.2), vignette=(0.1, 0.4), jpeg=(35, 90), exposure=None):
+        """exposure: (lo, hi) stops, drawn uniformly for every frame and applied first (the
+        exposure is the camera's, before its white balance and noise), or None (no draw)."""
         self.__dict__.update(locals())
         del self.__dict__["self"]
 
@@ -272,6 +291,8 @@ class TrainTransform:
     def _camera_effects(self, rgb, rng):
         s = self.sim2real
         v = rng.random(5)
+        if s.exposure is not None:
+            rgb = exposure(rgb, rng.uniform(*s.exposure))
         if v[0] < s.p_wb:
             rgb = white_balance(rgb, 1.0 + rng.uniform(-s.wb, s.wb, 3))
         if v[1] < s.p_vignette:

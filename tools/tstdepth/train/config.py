@@ -40,6 +40,16 @@ def _scales(s):
     return ",".join(out)
 
 
+def _stop_range(s):
+    try:
+        lo, hi = (float(x) for x in str(s).split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError("expected LO,HI in stops, e.g. -1.5,0.5, not '%s'" % s)
+    if not (-4.0 <= lo <= hi <= 4.0):
+        raise argparse.ArgumentTypeError("expected -4 <= LO <= HI <= 4 stops, not '%s'" % s)
+    return (lo, hi)
+
+
 def _probability(s):
     try:
         p = float(s)
@@ -87,6 +97,10 @@ def build_parser():
     g.add_argument("--scale-weights", type=_floats, help="how often each of --scales is drawn, e.g. 0.7,0.3 (default: equal)")
     g.add_argument("--sim2real-augment", action="store_true",
                    help="also add camera effects to the frames (white balance, noise, blur, vignetting, JPEG)")
+    g.add_argument("--exposure-stops", type=_stop_range, metavar="LO,HI",
+                   help="with --sim2real-augment: every frame re-exposed by U(LO, HI) stops in linear light, "
+                        "e.g. --exposure-stops=-1.5,0.5 (with '=', as the value starts with '-'; the renderer "
+                        "meters about a stop brighter than a camera's 18 %% grey)")
     g.add_argument("--rand-conv", type=_probability, default=0.0, metavar="P",
                    help="with probability P per frame, blend it with a random convolution of itself "
                         "(RandConv: kernel 1-7 px, the result matched to the frame's channel means and "
@@ -181,6 +195,8 @@ def finalize(args):
         args.resize = args.crop = args.train_size = None
     elif args.scale_weights is not None:
         raise SystemExit("--scale-weights needs --scales")
+    if getattr(args, "exposure_stops", None) is not None and not args.sim2real_augment:
+        raise SystemExit("--exposure-stops is one of the camera effects: give --sim2real-augment too")
     if args.epochs < 0 or args.constant_epochs < 0:
         raise SystemExit("epochs must be >= 0")
     if args.log_every < 0:

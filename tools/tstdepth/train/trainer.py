@@ -156,7 +156,8 @@ class Trainer:
             scales = parse_scales(getattr(c, "scales", None))
             tf = TrainTransform(c.max_depth, crop=parse_hw(c.crop), resize=parse_hw(c.resize),
                                 train_size=parse_hw(c.train_size), config=aug, scales=scales or None,
-                                sim2real=Sim2RealConfig() if getattr(c, "sim2real_augment", False) else None,
+                                sim2real=Sim2RealConfig(exposure=getattr(c, "exposure_stops", None))
+                                if getattr(c, "sim2real_augment", False) else None,
                                 rand_conv=RandConvConfig(p=c.rand_conv) if getattr(c, "rand_conv", 0) > 0 else None)
             self.train_set = FrameDataset(src, tf, c.seed)
             weights = None
