@@ -184,8 +184,8 @@ def random_convolution_mix(rgb, kernel, alpha):
 
 class RandConvConfig:
     """Random convolutions of the frames' texture at training time (doc/training.md, sim-to-real):
-    with probability p, a kernel size drawn from kernel_sizes, weights N(0, 1 / (3 k^2)) (He's
-    initialisation for 3 input channels), the blend weight alpha ~ U(mix)."""
+    with probability p, a kernel size drawn from kernel_sizes, weights N(0, 1 / (3 k^2)) (variance
+    1 / fan-in: the output varies about as much as the input), the blend weight alpha ~ U(mix)."""
 
     def __init__(self, p=0.5, kernel_sizes=(1, 3, 5, 7), mix=(0.0, 1.0)):
         self.__dict__.update(locals())
