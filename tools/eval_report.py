@@ -152,9 +152,14 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("out")
     ap.add_argument("--models", nargs="+", default=["tst", "tst-s"])
-    ap.add_argument("--figure-model", default="tst")
+    ap.add_argument("--figure-model", help="the model of the real-frame figure (default: tst if measured, "
+                                           "else the first of --models)")
     ap.add_argument("--street-models", nargs="*", default=[], help="outdoor models (scripts/evaluate_models.sh part 3)")
     a = ap.parse_args()
+    if a.figure_model is None:
+        a.figure_model = "tst" if "tst" in a.models else a.models[0]
+    elif a.figure_model not in a.models:
+        ap.error("--figure-model %s is not one of --models (%s)" % (a.figure_model, " ".join(a.models)))
     with open(os.path.join(a.out, "report.md"), "w") as f:
         f.write(tables(a.out, a.models) + (street_tables(a.out, a.street_models) if a.street_models else ""))
     figure(a.out, a.figure_model, os.path.join(a.out, "real_frames.png"))
