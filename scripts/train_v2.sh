@@ -12,12 +12,12 @@
 # BACKGROUND (below), FREEZE_BN (1: --freeze-bn, BatchNorm trained with its running statistics, as
 # deployed: each batch has one pixel scale, the running statistics are both scales' mixture),
 # PRECISION (bf16 where the CPU has AVX512-BF16, else fp32: the forward in bfloat16 autocast, 1.6x
-# the images per second here, doc/training.md §7.1), RAND_CONV (0: the probability of --rand-conv,
-# random convolutions of the frames' texture, doc/training.md §3), EXPOSURE (LO,HI stops:
-# --exposure-stops, every frame re-exposed in linear light; unset: off), WORLD (indoor;
-# street: the KITTI-like street frames of `WORLD=street scripts/render_synth_v2.sh`, read as
-# KITTI (1/256 m, 80 m range): whole frames at 192x640 and 352x704 crops of 384x1280 frames, half
-# each, validation at both sizes with the Garg crop; OUT=runs/<variant>_street,
+# the images per second here, doc/training.md §7.1), RAND_CONV (default 0, off: the probability of
+# --rand-conv, random convolutions of the frames' texture, doc/training.md §3), EXPOSURE (LO,HI
+# stops: --exposure-stops, every frame re-exposed in linear light; unset: off), WORLD (indoor;
+# street: the KITTI-like street frames of `WORLD=street scripts/render_synth_v2.sh`, read as KITTI
+# (1/256 m, 80 m range): whole frames at 192x640 and 352x704 crops of 384x1280 frames, half each,
+# validation at both sizes with the Garg crop; OUT=runs/<variant>_street,
 # VAL=data/street_v1/val/list.txt by default).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
@@ -42,7 +42,7 @@ case $precision in
   *) echo "train_v2: PRECISION must be bf16 or fp32, not '$precision'" >&2; exit 2 ;;
 esac
 exposure_args=()
-[ -z "${EXPOSURE:-}" ] || exposure_args=("--exposure-stops=$EXPOSURE")  # '=': a value may start with '-' 
+[ -z "${EXPOSURE:-}" ] || exposure_args=("--exposure-stops=$EXPOSURE")  # '=': a value may start with '-'
 case ${FREEZE_BN:-0} in
   1) freeze_args=(--freeze-bn) ;;
   0) freeze_args=() ;;

@@ -56,6 +56,16 @@ class TestBadInput(unittest.TestCase):
                             "APPEARANCE must be 2 or 3, not 'v3'", env={"APPEARANCE": "v3"})
         self.assertFalse(os.path.exists(os.path.join(self.tmp.name, "d")))
 
+    def test_train_augmentation_options(self):
+        listed = os.path.join(self.tmp.name, "list.txt")
+        open(listed, "w").close()
+        out = os.path.join(self.tmp.name, "run")
+        self.assert_refused("train_v2.sh", ["TST", listed, out], "expected a probability in [0, 1]",
+                            env={"RAND_CONV": "1.5"})
+        self.assert_refused("train_v2.sh", ["TST", listed, out], "expected LO,HI in stops",
+                            env={"EXPOSURE": "dark"})
+        self.assertFalse(os.path.exists(out), "nothing is written for refused arguments")
+
 
 if __name__ == "__main__":
     unittest.main()
