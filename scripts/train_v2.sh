@@ -53,5 +53,5 @@ exec /usr/bin/python3 "$repo/tools/train.py" "${world_args[@]}" --variant "$vari
   --scale-weights 0.5,0.5 --sim2real-augment --batch-size 8 --workers 1 --threads 2 \
   --epochs "${EPOCHS:-8}" --constant-epochs 0 --t0 "${EPOCHS:-8}" --lr "${LR:-1e-4}" --min-lr 1e-6 \
   --channels-last --keep-every 1 --init-weights "${INIT:-$repo/models/$name.pt}" \
-  --resume auto --no-progress --log-every 250 --output "$out" --rand-conv "${RAND_CONV:-0}" \
+  --resume auto --no-progress --log-every 250 --output "$out" "--rand-conv=${RAND_CONV:-0}" \
   "${precision_args[@]}" "${freeze_args[@]}" "${exposure_args[@]}"
