@@ -64,6 +64,8 @@ class TestBadInput(unittest.TestCase):
                             env={"RAND_CONV": "1.5"})
         self.assert_refused("train_v2.sh", ["TST", listed, out], "expected LO,HI in stops",
                             env={"EXPOSURE": "dark"})
+        self.assert_refused("train_v2.sh", ["TST", listed, out], "expected a whole number >= 0, not '-1'",
+                            env={"SEED": "-1"})
         self.assertFalse(os.path.exists(out), "nothing is written for refused arguments")
 
 

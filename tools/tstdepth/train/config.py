@@ -60,6 +60,17 @@ def _probability(s):
     return p
 
 
+def _seed(s):
+    # numpy's generators take no negative seed: refused here, before any work, not mid-run
+    try:
+        v = int(s)
+    except ValueError:
+        v = -1
+    if v < 0:
+        raise argparse.ArgumentTypeError("expected a whole number >= 0, not '%s'" % s)
+    return v
+
+
 def _floats(s):
     try:
         v = [float(x) for x in str(s).split(",")]
@@ -153,7 +164,8 @@ def build_parser():
     g = ap.add_argument_group("run")
     g.add_argument("--output", default="runs/train", help="checkpoints, history.json, curves.png, exports")
     g.add_argument("--resume", help="checkpoint to continue from; 'auto' = OUTPUT/last.pt if it exists")
-    g.add_argument("--seed", type=int, default=0)
+    g.add_argument("--seed", type=_seed, default=0,
+                   help="the crops, augmentations and batch order (>= 0; the weights' init too when not --init-weights)")
     g.add_argument("--threads", type=int, help="torch threads per process (default: cores / processes)")
     g.add_argument("--channels-last", action="store_true",
                    help="NHWC tensors for oneDNN's convolutions (same numbers; on this loaded 2-core machine "
