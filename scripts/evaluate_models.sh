@@ -13,8 +13,8 @@
 #     the street world (seed 910002) at 192x640 and 384x1280, and the real KITTI frames at both
 #     sizes, with and without median scaling (Garg crop, 80 m).
 # Environment: MODELS ("tst tst-s"), MODELS_DIR (models/: MODEL.onnx for each), REAL_DIR (../shared/data/real), SYNTH_DIR (OUT/synth),
-# TEST_SEED (900002), TEST_COUNT (200), TEST_APPEARANCE (2; 3: the held-out scenes in the
-# generator's appearance 3, doc/synthetic_data.md), STREET_MODELS, STREET_SEED (910002), EVAL_ARGS
+# TEST_SEED (900002), TEST_COUNT (200), TEST_APPEARANCE (2; 3 or 4: the held-out scenes in the
+# generator's appearance 3 or 4, doc/synthetic_data.md), STREET_MODELS, STREET_SEED (910002), EVAL_ARGS
 # (extra tstdepth_eval options for every run, e.g. --flip=true for the mirror-averaged prediction).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
@@ -29,8 +29,8 @@ seed=${TEST_SEED:-900002}
 count=${TEST_COUNT:-200}
 case ${TEST_APPEARANCE:-2} in
   2) look=""; look_args=() ;;  # the split's folder name as before appearances existed
-  3) look=_a3; look_args=(--appearance=3) ;;
-  *) echo "evaluate_models: TEST_APPEARANCE must be 2 or 3, not '$TEST_APPEARANCE'" >&2; exit 2 ;;
+  3|4) look=_a$TEST_APPEARANCE; look_args=(--appearance=$TEST_APPEARANCE) ;;
+  *) echo "evaluate_models: TEST_APPEARANCE must be 2, 3 or 4, not '$TEST_APPEARANCE'" >&2; exit 2 ;;
 esac
 eval_bin=$build/bin/tstdepth_eval
 

@@ -12,8 +12,9 @@
 # (below), WORLD (indoor; street: the KITTI-like street world at 384x1280 with its LiDAR-like depth
 # too, into OUT=data/street_v1 by default, training seeds 201.., validation 910001, test 910002;
 # doc/synthetic_street.md), APPEARANCE (indoor: 2, the v2 look; 3: bounce light and plainer paint,
-# into OUT=data/synth_v3 by default, training seeds 301..; the same validation and test seeds, so
-# those splits hold the v2 rooms and views in the new look).
+# into OUT=data/synth_v3 by default, training seeds 301..; 4: appearance 3 with uneven lamps and a
+# camera metering to mid-grey, into OUT=data/synth_v4, training seeds 401..; the same validation
+# and test seeds, so those splits hold the v2 rooms and views in the new look).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 # BACKGROUND=1: yield the CPU to everything else. nice alone does not, against other sessions:
@@ -26,7 +27,8 @@ case $world in
           case $appearance in
             2) out=${2:-$repo/data/synth_v2}; seeds=${SEEDS:-101 102 103 104}; world_args=() ;;
             3) out=${2:-$repo/data/synth_v3}; seeds=${SEEDS:-301 302}; world_args=(--appearance=3) ;;
-            *) echo "render_synth_v2: APPEARANCE must be 2 or 3, not '$appearance'" >&2; exit 2 ;;
+            4) out=${2:-$repo/data/synth_v4}; seeds=${SEEDS:-401 402}; world_args=(--appearance=4) ;;
+            *) echo "render_synth_v2: APPEARANCE must be 2, 3 or 4, not '$appearance'" >&2; exit 2 ;;
           esac ;;
   street) out=${2:-$repo/data/street_v1}; seeds=${SEEDS:-201 202 203 204}; val_seed=910001; test_seed=910002
           world_args=(--world=street --size=384x1280 --lidar) ;;

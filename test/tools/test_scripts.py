@@ -49,11 +49,11 @@ class TestBadInput(unittest.TestCase):
 
     def test_evaluate_models_appearance(self):
         self.assert_refused("evaluate_models.sh", [self.build, os.path.join(self.tmp.name, "e")],
-                            "TEST_APPEARANCE must be 2 or 3, not '4'", env={"TEST_APPEARANCE": "4"})
+                            "TEST_APPEARANCE must be 2, 3 or 4, not '5'", env={"TEST_APPEARANCE": "5"})
 
     def test_render_appearance(self):
         self.assert_refused("render_synth_v2.sh", [self.build, os.path.join(self.tmp.name, "d")],
-                            "APPEARANCE must be 2 or 3, not 'v3'", env={"APPEARANCE": "v3"})
+                            "APPEARANCE must be 2, 3 or 4, not 'v3'", env={"APPEARANCE": "v3"})
         self.assertFalse(os.path.exists(os.path.join(self.tmp.name, "d")))
 
     def test_train_augmentation_options(self):

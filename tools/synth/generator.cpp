@@ -52,7 +52,18 @@ static inline double srgbEncode(double v)
     return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
 }
 
-cv::Mat toneMap(const cv::Mat& lin, Rng& rng, double sensorNoise, bool blur)
+Metering meteringFor(int appearance)
+{
+    Metering m;
+    if (appearance >= 4)
+    {
+        m.key = 0.15;
+        m.spread = 0.35;
+    }
+    return m;
+}
+
+cv::Mat toneMap(const cv::Mat& lin, Rng& rng, double sensorNoise, bool blur, const Metering& metering)
 {
     CV_Assert(lin.type() == CV_32FC3);
     // Auto-exposure on the log-average luminance (camera-like, with a little random bias), and the
@@ -78,7 +89,7 @@ cv::Mat toneMap(const cv::Mat& lin, Rng& rng, double sensorNoise, bool blur)
         }
     }
     double logAvg = std::exp(sumLog / std::max<size_t>(n, 1));
-    double key = 0.30 * std::exp(rng.normal() * 0.25);
+    double key = metering.key * std::exp(rng.normal() * metering.spread);
     double exposure = key / std::max(logAvg, 1e-4);
     // Auto white balance: a camera corrects the lamps' colour temperature towards grey, but only in
     // part (strength 0.4-0.9 of a grey-world correction), then leaves a small random cast.
@@ -541,7 +552,7 @@ public:
         return [this, dir, f, scene = scene_]() {
             const RenderOutput& out = f.render;
             Rng fr(f.seed);
-            cv::Mat rgb = toneMap(out.color, fr, opt_.sensorNoise, opt_.blur);
+            cv::Mat rgb = toneMap(out.color, fr, opt_.sensorNoise, opt_.blur, meteringFor(opt_.appearance));
             cv::Mat depthM = opt_.kinectNoise ? kinectDepth(out.depth, out.instance, fr) : out.depth;
             cv::Mat ids;
             out.instance.convertTo(ids, CV_16U);
@@ -576,16 +587,16 @@ GeneratorStats runGenerator(const GeneratorOptions& opt)
 {
     if (opt.world == "street" && opt.appearance != 2)
         throw std::runtime_error(
-            "--appearance: the street world has one look; --appearance=3 is for the indoor rooms");
+            "--appearance: the street world has one look; --appearance=3 and 4 are for the indoor rooms");
     if (opt.world == "street")
         return runStreetGenerator(opt);
     if (opt.world != "indoor")
         throw std::runtime_error("--world: unknown world '" + opt.world + "': choose indoor or street");
     output::checkCommonOptions(opt);
-    if (opt.appearance != 2 && opt.appearance != 3)
-        throw std::runtime_error(
-            "--appearance: " + std::to_string(opt.appearance) +
-            " is not an appearance: choose 2 (the v2 look) or 3 (bounce light, plainer paint)");
+    if (opt.appearance < 2 || opt.appearance > 4)
+        throw std::runtime_error("--appearance: " + std::to_string(opt.appearance) +
+                                 " is not an appearance: choose 2 (the v2 look), 3 (bounce light, plainer "
+                                 "paint) or 4 (3 with uneven lamps and a camera metering to mid-grey)");
     if (!opt.roomType.empty() && !room::findRoomType(opt.roomType))
         throw std::runtime_error("--room: unknown room type '" + opt.roomType + "': choose one of " +
                                  room::roomTypeNames());

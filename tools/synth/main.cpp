@@ -16,7 +16,8 @@ static void usage()
 {
     std::cout
         << "Usage: tstdepth_synth --output=DIR [--count=N] [--seed=S] [--views-per-scene=K] [--size=HxW]\n"
-           "                      [--threads=T] [--room=TYPE] [--appearance=2|3] [--jpeg] [--kinect-noise]\n"
+           "                      [--threads=T] [--room=TYPE] [--appearance=2|3|4] [--jpeg] "
+           "[--kinect-noise]\n"
            "                      [--noise=SIGMA] [--no-blur] [--no-ssao] [--no-shadows] [--msaa=N]\n"
            "                      [--shadow-size=N] [--furniture-dir=DIR] [--resume] "
            "[--allow-missing-assets]\n"
@@ -41,8 +42,9 @@ static void usage()
            "ufoai-textures (photo textures), libegl-mesa0 libgl1-mesa-dri (headless OpenGL); "
            "--allow-missing-assets\n"
            "renders without the optional ones.\n"
-           "--appearance=3: the rooms' inter-reflected light, plainer and whiter paint\n"
-           "(default 2: the v2 look as first rendered; the same rooms and views either way).\n"
+           "--appearance=3: the rooms' inter-reflected light, plainer and whiter paint; 4: 3 with unevenly\n"
+           "bright lamps and a camera that meters to mid-grey (default 2: the v2 look as first rendered;\n"
+           "the same rooms and views in every look).\n"
            "--world=street: KITTI-like driving frames on the TORCS road tracks (package torcs-data) with "
            "TORCS "
            "cars and\n"

@@ -37,8 +37,9 @@ Scene Builder::build(const SceneOptions& opt)
             throw std::runtime_error("unknown room type '" + opt.roomType + "': choose one of " +
                                      roomTypeNames());
     }
-    if (opt.appearance != 2 && opt.appearance != 3)
-        throw std::runtime_error("unknown appearance " + std::to_string(opt.appearance) + ": choose 2 or 3");
+    if (opt.appearance < 2 || opt.appearance > 4)
+        throw std::runtime_error("unknown appearance " + std::to_string(opt.appearance) +
+                                 ": choose 2, 3 or 4");
     appearance_ = opt.appearance;
     sc_ = Scene();
     sc_.roomType = type->name;
@@ -67,6 +68,8 @@ Scene Builder::build(const SceneOptions& opt)
     decorate(*type);
     shell();
     lights();
+    if (appearance_ >= 4)
+        unevenLamps();
     if (appearance_ >= 3)
         bounceAmbient();
     for (const Placed& p : placed_)

@@ -384,6 +384,8 @@ private:
     void lights();
     // Appearance 3: the room's inter-reflected light as a uniform ambient (room_lighting.cpp).
     void bounceAmbient();
+    // Appearance 4: every light's intensity scaled by its own log-normal factor (room_lighting.cpp).
+    void unevenLamps();
 };
 
 }  // namespace room

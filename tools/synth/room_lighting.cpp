@@ -1,7 +1,8 @@
 // This file is part of the cv::tstdepth module. License: see LICENSE in the top-level directory.
 //
 // The room's lights: ceiling lamps, a light in each space beyond an opening, daylight at a window,
-// colour temperatures, ambient light; with appearance 3, the light the room reflects onto itself.
+// colour temperatures, ambient light; with appearance 3, the light the room reflects onto itself;
+// with appearance 4, lamps of uneven brightness.
 #include "room_builder.hpp"
 
 #include <algorithm>
@@ -125,9 +126,22 @@ void addBounceLight(Scene& s, const cv::Vec3d& shellReflectance, const cv::Vec3d
     }
 }
 
+// Appearance 4 widens the share of the reflectance kept to 30-90 %: rooms with dark furniture and
+// wide openings, whose far corners stay darker.
 void Builder::bounceAmbient()
 {
-    addBounceLight(sc_, shellReflectance_, floorReflectance_, look_.uniform(0.55, 0.9));
+    addBounceLight(sc_, shellReflectance_, floorReflectance_,
+                   look_.uniform(appearance_ >= 4 ? 0.3 : 0.55, 0.9));
+}
+
+// Real rooms are rarely lit evenly: one lamp is brighter than another, the daylight at a window
+// ranges from dusk to sun, a space beyond a door is darker or brighter than the room. Appearance 4
+// scales every light by exp(0.5 N(0, 1)) (0.37-2.7x within two deviations), drawn from the look's
+// stream, before the bounce light sums them.
+void Builder::unevenLamps()
+{
+    for (Light& L : sc_.lights)
+        L.intensity = float(double(L.intensity) * std::exp(0.5 * look_.normal()));
 }
 
 }  // namespace room

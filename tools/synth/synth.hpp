@@ -305,7 +305,9 @@ struct SceneOptions
     std::string roomType;  // empty: random
     // The rooms' look. 2: the v2 world as first rendered (direct lamp light, a weak ambient). 3: the
     // light that the room's surfaces reflect onto each other, and plainer, whiter paint
-    // (doc/synthetic_data.md, "Appearance 3"). The geometry does not depend on it.
+    // (doc/synthetic_data.md, "Appearance 3"). 4: appearance 3 with unevenly bright lamps, a wider
+    // range of bounce light, and a camera that meters to mid-grey (meteringFor()). The geometry
+    // does not depend on it.
     int appearance = 2;
 };
 Scene buildScene(Library& lib, uint64_t seed, const SceneOptions& opt = SceneOptions());
@@ -373,7 +375,7 @@ struct GeneratorOptions
     bool blur = true;  // slight optical blur
     bool progress = true;
     std::string roomType;  // force a room type
-    int appearance = 2;  // indoor: SceneOptions::appearance (2 or 3)
+    int appearance = 2;  // indoor: SceneOptions::appearance (2, 3 or 4)
     int maxScenesPerRoomType = 0;
     std::string furnitureDir = "/usr/share/sweethome3d/furniture";
     bool resume = false;  // continue the run in `output` (same options) instead of refusing a used folder
@@ -404,8 +406,20 @@ void requestStop();
 // for street frames) pairs, 320 pixels wide each.
 cv::Mat contactSheet(const std::string& dir, int maxFrames = 12, int pairsPerRow = 2);
 
+// The camera's auto-exposure: it maps the frame's log-average luminance to key x exp(spread x
+// N(0, 1)) before the filmic curve.
+struct Metering
+{
+    double key = 0.30;
+    double spread = 0.25;
+};
+// Appearances 2 and 3 (and the street world): key 0.30, about 1.3 stops brighter than a camera's
+// mid-grey (the filmic curve maps 0.30 to sRGB 0.69). Appearance 4: key 0.15, one stop darker,
+// and a wider spread (0.35), so that its frames span both (doc/synthetic_data.md, "Appearance 4").
+Metering meteringFor(int appearance);
 // Post-processing: linear HDR -> 8-bit sRGB BGR (auto-exposure, filmic curve, colour cast, noise).
-cv::Mat toneMap(const cv::Mat& linearRgb, Rng& rng, double sensorNoise, bool blur);
+cv::Mat toneMap(const cv::Mat& linearRgb, Rng& rng, double sensorNoise, bool blur,
+                const Metering& metering = Metering());
 // Kinect-like depth degradation (disparity quantisation, edge holes, far dropout).
 cv::Mat kinectDepth(const cv::Mat& depthM, const cv::Mat& instance, Rng& rng);
 // Depth in metres -> 16-bit millimetres (0 invalid, > 65.535 m invalid).

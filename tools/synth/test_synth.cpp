@@ -624,7 +624,8 @@ TEST(SynthWorld, BadInputGivesAClearMessage)
         {"--output=" + d.string() + "/a --room=garage",
          "unknown room type 'garage': choose one of living_room bedroom"},
         {"--output=" + d.string() + "/a --furniture-dir=" + d.string() + "/none", "sweethome3d-furniture"},
-        {"--output=" + d.string() + "/a --appearance=4", "--appearance: 4 is not an appearance: choose 2"},
+        {"--output=" + d.string() + "/a --appearance=5", "--appearance: 5 is not an appearance: choose 2"},
+        {"--output=" + d.string() + "/a --appearance=1", "--appearance: 1 is not an appearance: choose 2"},
         {"--output=" + d.string() + "/a --appearance=3x", "bad value in --appearance=3x"},
         {"--output=" + d.string() + "/a --appearance=", "bad value in --appearance="},
         {"--output=" + d.string() + "/a --world=street --appearance=3", "the street world has one look"},
@@ -728,64 +729,123 @@ TEST(SynthDepth, ToneMapSurvivesANonFinitePixel)
         EXPECT_GT(m[c], 40.0) << "channel " << c;
 }
 
-// Appearance 3 changes how a room looks, not what it is: a seed keeps its room, furniture, lights,
-// window view and so its views, so that the validation and test seeds hold the same scenes in
-// either look. Its bounce light raises the ambient by what an integrating sphere of the room's
+// The camera's metering, by hand: a uniform grey frame (linear 0.5) with no spread, noise or blur
+// is exposed to the key itself, so its centre pixel (no vignetting) is the filmic curve
+// x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14) of the key, sRGB-encoded, times the camera's
+// small random green cast (1 + 0.02 N: within 8 % here). Key 0.30 (appearances 2 and 3) gives
+// sRGB 0.69, key 0.15 (appearance 4) 0.50.
+TEST(SynthDepth, ToneMapExposesTheFramesLogAverageToTheMeteringKey)
+{
+    const cv::Mat lin(49, 65, CV_32FC3, cv::Scalar(0.5, 0.5, 0.5));
+    auto srgb8 = [](double key) {
+        const double f = key * (2.51 * key + 0.03) / (key * (2.43 * key + 0.59) + 0.14);
+        return 255 * (1.055 * std::pow(f, 1 / 2.4) - 0.055);
+    };
+    EXPECT_NEAR(srgb8(0.30), 0.69 * 255, 1.0);
+    EXPECT_NEAR(srgb8(0.15), 0.50 * 255, 1.0);
+    for (double key : {0.30, 0.15})
+    {
+        Metering m;
+        m.key = key;
+        m.spread = 0;
+        Rng rng(5);
+        const cv::Mat out = toneMap(lin, rng, 0.0, false, m);
+        const double green = out.at<cv::Vec3b>(24, 32)[1];
+        EXPECT_GE(green, srgb8(key * 0.92) - 0.5) << "key " << key;
+        EXPECT_LE(green, srgb8(key * 1.08) + 0.5) << "key " << key;
+    }
+    EXPECT_EQ(meteringFor(2).key, 0.30);
+    EXPECT_EQ(meteringFor(3).key, 0.30);
+    EXPECT_EQ(meteringFor(4).key, 0.15);
+    EXPECT_EQ(meteringFor(4).spread, 0.35);
+}
+
+// Appearances 3 and 4 change how a room looks, not what it is: a seed keeps its room, furniture,
+// lights, window view and so its views, so that the validation and test seeds hold the same scenes
+// in every look. Their bounce light raises the ambient by what an integrating sphere of the room's
 // size and mean reflectance gives for the lamps inside it, E = F r / (A (1 - r)) per channel
-// (F = 4 pi I: the lamps' flux), with r lowered by 55-90 % for openings and furniture.
+// (F = 4 pi I: the lamps' flux), with r lowered by 55-90 % (appearance 4: 30-90 %) for openings and
+// furniture. Appearance 3 keeps the lamps' intensities; appearance 4 scales each by its own factor,
+// and has appearance 3's walls.
 TEST(SynthWorld, AppearanceChangesTheLookNotTheRooms)
 {
     if (!assetsComplete())
         GTEST_SKIP() << "asset packages not installed";
     Library lib(AssetPaths::discover(kFurnitureDir));
-    SceneOptions v3;
-    v3.appearance = 3;
-    for (uint64_t seed : {3ull, 11ull, 900001ull})
-    {
-        const Scene a = buildScene(lib, seed), b = buildScene(lib, seed, v3);
-        EXPECT_EQ(sceneSignature(a), sceneSignature(b)) << "seed " << seed;
-        EXPECT_EQ(a.hdri, b.hdri);
-        ASSERT_EQ(a.lights.size(), b.lights.size());
-        cv::Vec3d flux(0, 0, 0);
-        for (size_t i = 0; i < a.lights.size(); ++i)
+    for (int look : {3, 4})
+        for (uint64_t seed : {3ull, 11ull, 900001ull})
         {
-            const Light &la = a.lights[i], &lb = b.lights[i];
-            EXPECT_EQ(cv::norm(la.position - lb.position), 0.0);
-            EXPECT_EQ(la.intensity, lb.intensity);
-            const bool inside = la.position[0] > -0.1 && la.position[1] > -0.1 &&
-                                la.position[0] < a.roomW + 0.1 && la.position[1] < a.roomL + 0.1;
-            for (int c = 0; c < 3; ++c)
-                flux[c] += inside ? 4 * CV_PI * la.intensity * la.color[c] : 0.0;
-        }
-        // The shell's reflectance from the v3 scene's own floor (id 1), ceiling (2) and wall (3)
-        // textures: sRGB means, linearised, weighted by area. The room's shell comes before the
-        // shells of the spaces beyond its openings, which reuse the ids.
-        std::map<uint32_t, cv::Vec3d> refl;
-        for (const Instance& in : b.instances)
-            if (in.id >= 1 && in.id <= 3 && in.mesh && !in.mesh->textures.empty())
+            SCOPED_TRACE("appearance " + std::to_string(look) + ", seed " + std::to_string(seed));
+            SceneOptions so;
+            so.appearance = look;
+            const Scene a = buildScene(lib, seed), b = buildScene(lib, seed, so);
+            EXPECT_EQ(sceneSignature(a), sceneSignature(b));
+            EXPECT_EQ(a.hdri, b.hdri);
+            ASSERT_EQ(a.lights.size(), b.lights.size());
+            cv::Vec3d flux(0, 0, 0);
+            int scaled = 0;
+            for (size_t i = 0; i < a.lights.size(); ++i)
             {
-                const cv::Scalar m = cv::mean(in.mesh->textures[0]);
-                refl.emplace(in.id, cv::Vec3d(std::pow(m[2] / 255, 2.2), std::pow(m[1] / 255, 2.2),
-                                              std::pow(m[0] / 255, 2.2)));
+                const Light &la = a.lights[i], &lb = b.lights[i];
+                EXPECT_EQ(cv::norm(la.position - lb.position), 0.0);
+                EXPECT_EQ(cv::norm(la.color - lb.color), 0.0);
+                if (look == 3)
+                    EXPECT_EQ(la.intensity, lb.intensity);
+                else
+                {  // exp(0.5 N): beyond 5 deviations (0.08-12x) is not a draw of it
+                    EXPECT_GT(lb.intensity, la.intensity * 0.08f);
+                    EXPECT_LT(lb.intensity, la.intensity * 12.f);
+                    scaled += lb.intensity != la.intensity;
+                }
+                const bool inside = lb.position[0] > -0.1 && lb.position[1] > -0.1 &&
+                                    lb.position[0] < b.roomW + 0.1 && lb.position[1] < b.roomL + 0.1;
+                for (int c = 0; c < 3; ++c)
+                    flux[c] += inside ? 4 * CV_PI * lb.intensity * lb.color[c] : 0.0;
             }
-        ASSERT_EQ(refl.size(), 3u) << "floor, ceiling and wall textures";
-        const double flat = a.roomW * a.roomL, walls = 2 * (a.roomW + a.roomL) * a.roomH,
-                     area = 2 * flat + walls;
-        const cv::Vec3d r = (refl[1] * flat + refl[2] * flat + refl[3] * walls) / area;
-        for (int c = 0; c < 3; ++c)
-        {
-            auto sphere = [&](double kept) {
-                const double rr = std::min(0.8, r[c] * kept);
-                return flux[c] * rr / (area * (1 - rr));
-            };
-            const double rise = double(b.ambientSky[c]) - double(a.ambientSky[c]);
-            EXPECT_GE(rise, sphere(0.55) * 0.999) << "seed " << seed << " channel " << c;
-            EXPECT_LE(rise, sphere(0.9) * 1.001) << "seed " << seed << " channel " << c;
-            const double riseBelow = double(b.ambientGround[c]) - double(a.ambientGround[c]);
-            EXPECT_GT(riseBelow, 0.0);
-            EXPECT_LE(riseBelow, rise * 1.0001) << "light from below comes off the floor, the darker surface";
+            if (look == 4)
+                EXPECT_EQ(scaled, int(a.lights.size())) << "every light gets its own factor";
+            if (look == 4)
+            {  // the walls, floor and ceiling of appearance 3
+                SceneOptions a3;
+                a3.appearance = 3;
+                const Scene c = buildScene(lib, seed, a3);
+                for (size_t i = 0; i < c.instances.size() && i < b.instances.size(); ++i)
+                    if (c.instances[i].id >= 1 && c.instances[i].id <= 3 && c.instances[i].mesh &&
+                        !c.instances[i].mesh->textures.empty())
+                        EXPECT_EQ(cv::norm(c.instances[i].mesh->textures[0], b.instances[i].mesh->textures[0],
+                                           cv::NORM_INF),
+                                  0.0);
+            }
+            // The shell's reflectance from the v3 scene's own floor (id 1), ceiling (2) and wall (3)
+            // textures: sRGB means, linearised, weighted by area. The room's shell comes before the
+            // shells of the spaces beyond its openings, which reuse the ids.
+            std::map<uint32_t, cv::Vec3d> refl;
+            for (const Instance& in : b.instances)
+                if (in.id >= 1 && in.id <= 3 && in.mesh && !in.mesh->textures.empty())
+                {
+                    const cv::Scalar m = cv::mean(in.mesh->textures[0]);
+                    refl.emplace(in.id, cv::Vec3d(std::pow(m[2] / 255, 2.2), std::pow(m[1] / 255, 2.2),
+                                                  std::pow(m[0] / 255, 2.2)));
+                }
+            ASSERT_EQ(refl.size(), 3u) << "floor, ceiling and wall textures";
+            const double flat = a.roomW * a.roomL, walls = 2 * (a.roomW + a.roomL) * a.roomH,
+                         area = 2 * flat + walls;
+            const cv::Vec3d r = (refl[1] * flat + refl[2] * flat + refl[3] * walls) / area;
+            for (int c = 0; c < 3; ++c)
+            {
+                auto sphere = [&](double kept) {
+                    const double rr = std::min(0.8, r[c] * kept);
+                    return flux[c] * rr / (area * (1 - rr));
+                };
+                const double rise = double(b.ambientSky[c]) - double(a.ambientSky[c]);
+                EXPECT_GE(rise, sphere(look == 4 ? 0.3 : 0.55) * 0.999) << "channel " << c;
+                EXPECT_LE(rise, sphere(0.9) * 1.001) << "channel " << c;
+                const double riseBelow = double(b.ambientGround[c]) - double(a.ambientGround[c]);
+                EXPECT_GT(riseBelow, 0.0);
+                EXPECT_LE(riseBelow, rise * 1.0001)
+                    << "light from below comes off the floor, the darker surface";
+            }
         }
-    }
 }
 
 // The bounce light as rendered: in an empty 4.3 x 5.1 x 2.7 m room, grey 200 everywhere (linear
