@@ -803,9 +803,9 @@ TEST(SynthWorld, AppearanceChangesTheLookNotTheRooms)
                     flux[c] += inside ? 4 * CV_PI * lb.intensity * lb.color[c] : 0.0;
             }
             if (look == 4)
+            {
                 EXPECT_EQ(scaled, int(a.lights.size())) << "every light gets its own factor";
-            if (look == 4)
-            {  // the walls, floor and ceiling of appearance 3
+                // the walls, floor and ceiling of appearance 3
                 SceneOptions a3;
                 a3.appearance = 3;
                 const Scene c = buildScene(lib, seed, a3);
