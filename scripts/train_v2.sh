@@ -13,7 +13,9 @@
 # deployed: each batch has one pixel scale, the running statistics are both scales' mixture),
 # PRECISION (bf16 where the CPU has AVX512-BF16, else fp32: the forward in bfloat16 autocast, 1.6x
 # the images per second here, doc/training.md §7.1), RAND_CONV (default 0, off: the probability of
-# --rand-conv, random convolutions of the frames' texture, doc/training.md §3), EXPOSURE (LO,HI
+# --rand-conv, random convolutions of the frames' texture, doc/training.md §3), REGISTRATION (default
+# 0, off: the probability of --registration, the black pixels of a colour image registered to a
+# depth camera, doc/training.md §3), EXPOSURE (LO,HI
 # stops: --exposure-stops, every frame re-exposed in linear light; unset: off), SEED (0: --seed,
 # the crops, augmentations and batch order; another value for a second cycle that sees the frames
 # anew), WORLD (indoor; street: the KITTI-like street frames of
@@ -55,5 +57,6 @@ exec /usr/bin/python3 "$repo/tools/train.py" "${world_args[@]}" --variant "$vari
   --epochs "${EPOCHS:-8}" --constant-epochs 0 --t0 "${EPOCHS:-8}" --lr "${LR:-1e-4}" --min-lr 1e-6 \
   --channels-last --keep-every 1 --init-weights "${INIT:-$repo/models/$name.pt}" \
   --resume auto --no-progress --log-every 250 --output "$out" "--rand-conv=${RAND_CONV:-0}" \
+  "--registration=${REGISTRATION:-0}" \
   "--seed=${SEED:-0}" \
   "${precision_args[@]}" "${freeze_args[@]}" "${exposure_args[@]}"

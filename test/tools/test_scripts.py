@@ -62,6 +62,8 @@ class TestBadInput(unittest.TestCase):
         out = os.path.join(self.tmp.name, "run")
         self.assert_refused("train_v2.sh", ["TST", listed, out], "expected a probability in [0, 1]",
                             env={"RAND_CONV": "1.5"})
+        self.assert_refused("train_v2.sh", ["TST", listed, out], "expected a probability in [0, 1]",
+                            env={"REGISTRATION": "2"})
         self.assert_refused("train_v2.sh", ["TST", listed, out], "expected LO,HI in stops",
                             env={"EXPOSURE": "dark"})
         self.assert_refused("train_v2.sh", ["TST", listed, out], "expected a whole number >= 0, not '-1'",

@@ -2,7 +2,8 @@
 """Training augmentations (TST paper §IV-A: h-flip, brightness, contrast, gamma, hue, saturation,
 value, each with p 0.5; vertical CutDepth with p 0.25), random crops and resizing, per-batch
 scales, and optional camera effects for synthetic frames (white balance, noise, blur, vignetting,
-JPEG; Sim2RealConfig) and random convolutions of their texture (RandConvConfig).
+JPEG; Sim2RealConfig), random convolutions of their texture (RandConvConfig) and the black pixels
+of a colour image registered to a depth camera (registration.RegistrationConfig).
 
 Geometric operations act on the image and the depth identically; photometric ones act on the
 image only, pixel by pixel. Every random draw comes from the ``rng`` (numpy Generator) passed in.
@@ -12,6 +13,8 @@ See doc/training.md for the ranges and why they were chosen.
 
 import cv2
 import numpy as np
+
+from .registration import register
 
 
 def to_float(rgb):
@@ -228,12 +231,14 @@ class TrainTransform:
     Returns float32 RGB in [0, 1] and float32 depth (metres)."""
 
     def __init__(self, max_depth, crop=None, resize=None, train_size=None, config=None, scales=None, sim2real=None,
-                 rand_conv=None):
+                 rand_conv=None, registration=None):
         """scales: [(resize, crop), ...] for multi-scale training: the caller picks one per batch
         (``scale`` of __call__) and it replaces resize / crop; train_size must then be None.
         sim2real: a Sim2RealConfig, or None for the paper's augmentations only.
         rand_conv: a RandConvConfig (applied after the colour operations, before the camera
-        effects: it changes the scene's look, the camera then sees it), or None."""
+        effects: it changes the scene's look, the camera then sees it), or None.
+        registration: a registration.RegistrationConfig (applied last, to the clipped image: the
+        black pixels of a registered colour image are exactly 0, whatever the camera did), or None."""
         self.max_depth = float(max_depth)
         self.crop, self.resize, self.train_size = crop, resize, train_size
         self.scales = list(scales) if scales else None
@@ -242,6 +247,7 @@ class TrainTransform:
         self.cfg = config or AugmentConfig()
         self.sim2real = sim2real
         self.rand_conv = rand_conv
+        self.registration = registration
 
     def __call__(self, rgb, depth, rng, scale=0):
         c = self.cfg
@@ -274,6 +280,8 @@ class TrainTransform:
         if self.sim2real is not None:
             rgb = self._camera_effects(rgb, rng)
         rgb = np.clip(rgb, 0.0, 1.0)
+        if self.registration is not None:
+            rgb, depth = register(rgb, depth, self.registration, rng)
         if self.train_size:
             rgb, depth = resize_image(rgb, self.train_size), resize_depth(depth, self.train_size)
         return np.ascontiguousarray(rgb, dtype=np.float32), np.ascontiguousarray(depth, dtype=np.float32)

@@ -116,6 +116,10 @@ def build_parser():
                    help="with probability P per frame, blend it with a random convolution of itself "
                         "(RandConv: kernel 1-7 px, the result matched to the frame's channel means and "
                         "deviations; texture and colour mapping change, shapes stay); default 0 (off)")
+    g.add_argument("--registration", type=_probability, default=0.0, metavar="P",
+                   help="with probability P per frame, black it out where a colour camera registered to a "
+                        "depth camera sees nothing (Kinect v2 style: top, bottom and side bands, occlusion "
+                        "shadows beside depth edges; dark holes with invalid depth); default 0 (off)")
     g.add_argument("--no-augment", action="store_true", help="no flip / colour / CutDepth (crops stay)")
     g.add_argument("--cutdepth-p", type=float, default=0.25)
     g.add_argument("--workers", type=int, default=2, help="DataLoader worker processes per training process")

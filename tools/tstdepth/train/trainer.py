@@ -26,6 +26,7 @@ from ..bn_statistics import batchnorm_layers
 from . import checkpoint as ckpt
 from . import distributed as ddp
 from .augment import AugmentConfig, EvalTransform, RandConvConfig, Sim2RealConfig, TrainTransform
+from .registration import RegistrationConfig
 from .curves import plot_curves
 from .datasets import FrameDataset, open_dataset
 from .loss import make_loss
@@ -158,7 +159,9 @@ class Trainer:
                                 train_size=parse_hw(c.train_size), config=aug, scales=scales or None,
                                 sim2real=Sim2RealConfig(exposure=getattr(c, "exposure_stops", None))
                                 if getattr(c, "sim2real_augment", False) else None,
-                                rand_conv=RandConvConfig(p=c.rand_conv) if getattr(c, "rand_conv", 0) > 0 else None)
+                                rand_conv=RandConvConfig(p=c.rand_conv) if getattr(c, "rand_conv", 0) > 0 else None,
+                                registration=RegistrationConfig(p=c.registration)
+                                if getattr(c, "registration", 0) > 0 else None)
             self.train_set = FrameDataset(src, tf, c.seed)
             weights = None
             if scales:
