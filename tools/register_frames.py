@@ -22,6 +22,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import cv2  # noqa: E402
 import numpy as np  # noqa: E402
 
+from tstdepth.train.augment import to_float  # noqa: E402
 from tstdepth.train.datasets import DEPTH_SCALES, ListDataset  # noqa: E402
 from tstdepth.train.registration import RegistrationConfig, register  # noqa: E402
 
@@ -45,7 +46,7 @@ def main(argv=None):
     lines = []
     for i in range(len(frames)):
         rgb, depth = frames[i]
-        out_rgb, out_depth = register(rgb.astype(np.float32) / 255.0, depth, cfg, rng)
+        out_rgb, out_depth = register(to_float(rgb), depth, cfg, rng)
         name_rgb, name_depth = "rgb_%05d.png" % i, "depth_%05d.png" % i
         bgr = cv2.cvtColor(np.round(out_rgb * 255.0).astype(np.uint8), cv2.COLOR_RGB2BGR)
         coded = np.clip(np.round(out_depth * DEPTH_SCALES[args.depth_encoding]), 0, 65535).astype(np.uint16)
