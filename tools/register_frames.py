@@ -15,6 +15,7 @@ encoding.
 
 import argparse
 import os
+import shutil
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -41,22 +42,36 @@ def main(argv=None):
     except (IOError, OSError, ValueError) as e:
         ap.error(str(e))
     os.makedirs(args.output)
-    rng = np.random.default_rng(args.seed)
+    try:
+        count = write_registered(frames, args.output, args.seed, DEPTH_SCALES[args.depth_encoding])
+    except (IOError, OSError, ValueError) as e:
+        # a half-written copy would pass for a whole one in a later evaluation: leave nothing
+        shutil.rmtree(args.output, ignore_errors=True)
+        ap.exit(2, "register_frames: %s; nothing written\n" % e)
+    print("%d frames into %s" % (count, args.output))
+
+
+def write_registered(frames, output, seed, depth_scale):
+    """Registers every frame of the list into output (images rgb_N.png, depths depth_N.png, and
+    list.txt last) and returns how many; raises IOError / ValueError on a frame it cannot use."""
+    rng = np.random.default_rng(seed)
     cfg = RegistrationConfig(p=1.0)
     lines = []
     for i in range(len(frames)):
         rgb, depth = frames[i]
+        if rgb.shape[:2] != depth.shape:
+            raise ValueError("frame %d of the list: image %dx%d but depth %dx%d (they must be registered "
+                             "to the same pixels)" % (i + 1, rgb.shape[1], rgb.shape[0], depth.shape[1], depth.shape[0]))
         out_rgb, out_depth = register(to_float(rgb), depth, cfg, rng)
         name_rgb, name_depth = "rgb_%05d.png" % i, "depth_%05d.png" % i
         bgr = cv2.cvtColor(np.round(out_rgb * 255.0).astype(np.uint8), cv2.COLOR_RGB2BGR)
-        coded = np.clip(np.round(out_depth * DEPTH_SCALES[args.depth_encoding]), 0, 65535).astype(np.uint16)
-        if not (cv2.imwrite(os.path.join(args.output, name_rgb), bgr)
-                and cv2.imwrite(os.path.join(args.output, name_depth), coded)):
-            raise SystemExit("register_frames: cannot write into %s" % args.output)
+        coded = np.clip(np.round(out_depth * depth_scale), 0, 65535).astype(np.uint16)
+        if not (cv2.imwrite(os.path.join(output, name_rgb), bgr) and cv2.imwrite(os.path.join(output, name_depth), coded)):
+            raise IOError("cannot write into %s" % output)
         lines.append("%s %s\n" % (name_rgb, name_depth))
-    with open(os.path.join(args.output, "list.txt"), "w") as f:
+    with open(os.path.join(output, "list.txt"), "w") as f:
         f.writelines(lines)
-    print("%d frames into %s" % (len(lines), args.output))
+    return len(lines)
 
 
 if __name__ == "__main__":

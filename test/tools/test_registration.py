@@ -181,6 +181,27 @@ class TestRegisterFramesTool(unittest.TestCase):
         self.assertEqual(r.returncode, 2)
         self.assertIn("exists: give a new folder", r.stderr)
 
+    def test_a_frame_it_cannot_read_partway_leaves_no_output(self):
+        # the second frame's files exist (the list passes its check) but do not decode
+        with open(os.path.join(self.dir, "c1.png"), "wb") as f:
+            f.write(b"not a png")
+        out = os.path.join(self.dir, "reg")
+        r = self.run_tool("--list", os.path.join(self.dir, "list.txt"), "--output", out)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("cannot read image", r.stderr)
+        self.assertIn("c1.png", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+        self.assertFalse(os.path.exists(out))
+
+    def test_refuses_an_image_and_depth_of_different_sizes(self):
+        cv2.imwrite(os.path.join(self.dir, "d1.png"), np.full((20, 50), 2500, np.uint16))
+        out = os.path.join(self.dir, "reg")
+        r = self.run_tool("--list", os.path.join(self.dir, "list.txt"), "--output", out)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("frame 2 of the list: image 50x40 but depth 50x20", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+        self.assertFalse(os.path.exists(out))
+
 
 if __name__ == "__main__":
     unittest.main()
