@@ -59,25 +59,37 @@ for m in $models; do
 done
 
 # 2. Real frames: one list per encoding, over symlinks so frame names stay short and KITTI finds
-# calib/ next to velodyne/. Columns: name, folder, image, depth, encoding, protocol, network size.
+# calib/ next to velodyne/. Columns: name, folder, image, depth, encoding, protocol, network size,
+# camera ("-": not given, the model's training camera assumed; else tstdepth_eval's --fx / --fy).
+# FastDepth's frame is NYU's 640x480 image shrunk by 250/480 (to 333x250), centre-cropped to 304x228
+# and resized to 224x224 (dwofk/fast-depth, dataloaders/nyu.py, val_transform), so NYU's Kinect
+# (fx 518.86, fy 519.47 px at 640x480) became fx 518.86 x 333/640 x 224/304 = 198.93 and fy
+# 519.47 x 250/480 x 224/228 = 265.81 px: a lens other than the training camera's, told as a user
+# tells the estimator theirs (doc/evaluation.md §7); nyu_fastdepth_nocam runs it without.
 lists=$out/real_lists
 rm -rf "$lists"; mkdir -p "$lists"
+fastdepth_camera=fx=198.93,fy=265.81
 real_sets=(
-  "nyu_fastdepth    nyu_fastdepth        rgb.png                depth.npy           metres   none       224x224"
-  "nyu_raw          open3d_other_formats NYU_color.ppm          NYU_depth.pgm       nyu_raw  nyu        240x320"
-  "tum              open3d_other_formats TUM_color.png          TUM_depth.png       tum      none       240x320"
-  "sun_open3d       open3d_other_formats SUN_color.jpg          SUN_depth.png       sun      none       240x320"
-  "sun_esanet       sunrgbd_esanet       sample_rgb.png         sample_depth.png    tenth_mm none       256x320"
-  "kitti            kitti_object         image_2/%s.png         velodyne/%s.bin     velodyne kitti_garg 192x640"
+  "nyu_fastdepth    nyu_fastdepth        rgb.png                depth.npy           metres   none       240x320 $fastdepth_camera"
+  "nyu_raw          open3d_other_formats NYU_color.ppm          NYU_depth.pgm       nyu_raw  nyu        240x320 -"
+  "tum              open3d_other_formats TUM_color.png          TUM_depth.png       tum      none       240x320 -"
+  "sun_open3d       open3d_other_formats SUN_color.jpg          SUN_depth.png       sun      none       240x320 -"
+  "sun_esanet       sunrgbd_esanet       sample_rgb.png         sample_depth.png    tenth_mm none       256x320 -"
+  "kitti            kitti_object         image_2/%s.png         velodyne/%s.bin     velodyne kitti_garg 192x640 -"
   # the indoor frames again at twice the pixel scale (480x640 for 640x480 frames: NYU's full size)
-  "nyu_fastdepth_2x nyu_fastdepth        rgb.png                depth.npy           metres   none       448x448"
-  "nyu_raw_2x       open3d_other_formats NYU_color.ppm          NYU_depth.pgm       nyu_raw  nyu        480x640"
-  "tum_2x           open3d_other_formats TUM_color.png          TUM_depth.png       tum      none       480x640"
-  "sun_open3d_2x    open3d_other_formats SUN_color.jpg          SUN_depth.png       sun      none       480x640"
-  "sun_esanet_2x    sunrgbd_esanet       sample_rgb.png         sample_depth.png    tenth_mm none       512x640"
+  "nyu_fastdepth_2x nyu_fastdepth        rgb.png                depth.npy           metres   none       480x640 $fastdepth_camera"
+  "nyu_raw_2x       open3d_other_formats NYU_color.ppm          NYU_depth.pgm       nyu_raw  nyu        480x640 -"
+  "tum_2x           open3d_other_formats TUM_color.png          TUM_depth.png       tum      none       480x640 -"
+  "sun_open3d_2x    open3d_other_formats SUN_color.jpg          SUN_depth.png       sun      none       480x640 -"
+  "sun_esanet_2x    sunrgbd_esanet       sample_rgb.png         sample_depth.png    tenth_mm none       512x640 -"
+  # FastDepth's frame as before 2026-12-25: its camera not given, the network at the frame's size
+  "nyu_fastdepth_nocam    nyu_fastdepth  rgb.png                depth.npy           metres   none       224x224 -"
+  "nyu_fastdepth_nocam_2x nyu_fastdepth  rgb.png                depth.npy           metres   none       448x448 -"
 )
 for line in "${real_sets[@]}"; do
-  read -r name folder image depth encoding protocol size <<< "$line"
+  read -r name folder image depth encoding protocol size camera <<< "$line"
+  camera_args=()
+  if [ "$camera" != - ]; then IFS=, read -r -a parts <<< "$camera"; camera_args=("${parts[@]/#/--}"); fi
   [ -d "$real/$folder" ] || { echo "missing $real/$folder (set REAL_DIR)"; exit 1; }
   mkdir -p "$lists/$name"; ln -s "$real/$folder" "$lists/$name/data"
   if [ "$name" = kitti ]; then
@@ -87,12 +99,12 @@ for line in "${real_sets[@]}"; do
   else
     echo "data/$image data/$depth" > "$lists/$name/list.txt"
   fi
-  echo "$name $protocol $size" >> "$lists/sets.txt"
+  echo "$name $protocol $size $camera" >> "$lists/sets.txt"
   for m in $models; do
     run_eval "$m/real_$name.json" "$m" "$lists/$name/list.txt" "$size" "$protocol" "$encoding" \
-        --save-predictions="$out/$m/pred_$name" --save-ground-truth="$out/gt_$name"
+        --save-predictions="$out/$m/pred_$name" --save-ground-truth="$out/gt_$name" ${camera_args[@]+"${camera_args[@]}"}
     run_eval "$m/real_${name}_median.json" "$m" "$lists/$name/list.txt" "$size" "$protocol" "$encoding" \
-        --median-scaling
+        --median-scaling ${camera_args[@]+"${camera_args[@]}"}
   done
 done
 

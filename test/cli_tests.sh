@@ -190,6 +190,20 @@ d = json.load(open(sys.argv[1]))
 assert d["images"] == 10 and d["protocol"] == "none" and d["medianScaling"] is False, d
 assert 0 < d["delta1"] <= 1 and d["rmse"] > 0, d
 print("json ok")' "$tmp/whole.json"
+# --fx / --fy / --camera: told the training camera itself (NYU's Kinect at these 320x240 frames'
+# scale) it runs exactly as untold; told a longer lens it runs another network input
+expect eval_told_the_training_camera 0 "camera fx 259.429 fy 259.735 px" -- "$bin/tstdepth_eval" "${eval_args[@]}" \
+  --fx=259.42895 --fy=259.7348 --json="$tmp/told_nyu.json"
+expect eval_told_the_training_camera_same_metrics 0 "identical" -- sh -c 'cmp "$1" "$2" && echo identical' _ \
+  "$tmp/whole.json" "$tmp/told_nyu.json"
+expect eval_told_a_longer_lens 0 "camera fx 518.858" -- "$bin/tstdepth_eval" "${eval_args[@]}" --fx=518.8579 \
+  --json="$tmp/told_long.json"
+expect eval_told_a_longer_lens_other_metrics 1 "differ" -- cmp "$tmp/whole.json" "$tmp/told_long.json"
+expect eval_camera_and_fx 1 "not both" -- "$bin/tstdepth_eval" "${eval_args[@]}" --camera="$tmp/camera.yml" --fx=500
+expect eval_negative_fx 1 "focal lengths in pixels" -- "$bin/tstdepth_eval" "${eval_args[@]}" --fx=-5
+expect eval_fy_without_fx 1 "give --fx" -- "$bin/tstdepth_eval" "${eval_args[@]}" --fy=300
+expect eval_camera_size_mismatch 1 "is for 640x480 images" -- "$bin/tstdepth_eval" "${eval_args[@]}" --camera="$tmp/camera.yml"
+expect eval_camera_needs_model 2 "need --model" -- "$bin/tstdepth_eval" --predictions="$tmp" --list="$heldout" --fx=500
 for sig in TERM KILL; do
   "$bin/tstdepth_eval" "${eval_args[@]}" --save-predictions="$tmp/resume_$sig" >/dev/null 2>&1 &
   pid=$!   # stopped once three predictions are saved (0.1-0.3 s a frame at 480x640)

@@ -13,7 +13,8 @@ import os
 import cv2
 import numpy as np
 
-NAMES = {"nyu_fastdepth": "NYU Depth V2 (FastDepth's val. frame)", "nyu_raw": "NYU raw (Open3D; unregistered)",
+NAMES = {"nyu_fastdepth": "NYU Depth V2 (FastDepth's val. frame)",
+         "nyu_fastdepth_nocam": "NYU Depth V2 (FastDepth's val. frame), its camera not given", "nyu_raw": "NYU raw (Open3D; unregistered)",
          "tum": "TUM RGB-D (Open3D)", "sun_open3d": "SUN RGB-D (Open3D)", "sun_esanet": "SUN RGB-D (ESANet)",
          "kitti": "KITTI object (Velodyne)"}
 MODEL_NAMES = {"tst": "TST", "tst-s": "TST-S", "tst_kitti": "TST (outdoor)", "tst-s_kitti": "TST-S (outdoor)"}
@@ -40,12 +41,18 @@ def row(m):
 
 
 def real_sets(out):
+    """(name, protocol, network size, camera) per line of sets.txt; camera is "-" when the frames
+    were run as the training camera's, else the --fx / --fy given ("fx=..,fy=..")."""
     sets = []
     with open(os.path.join(out, "real_lists", "sets.txt")) as f:
         for line in f:
-            name, protocol, size = line.split()
-            sets.append((name, protocol, size))
+            fields = line.split()
+            sets.append(tuple(fields) if len(fields) == 4 else tuple(fields) + ("-",))
     return sets
+
+
+def input_label(size, camera):
+    return size if camera == "-" else "%s, told %s px" % (size, camera.replace("=", " ").replace(",", ", "))
 
 
 def tables(out, models):
@@ -58,16 +65,17 @@ def tables(out, models):
     lines += ["", "### Real frames (`../shared/data/real/`; a handful of frames, not a benchmark)", "",
               "| frames | protocol | net input | model | d1 | AbsRel | RMSE (m) | median-scaled d1 | AbsRel | RMSE (m) | scale |",
               "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for name, protocol, size in real_sets(out):
+    for name, protocol, size, camera in real_sets(out):
         for m in models:
             a = load(os.path.join(out, m, "real_%s.json" % name))
             b = load(os.path.join(out, m, "real_%s_median.json" % name))
             lines.append("| %s (%d) | %s | %s | %s | %s | %s | %.2f |" % (
-                set_name(name), a["images"], protocol, size, model_name(m), row(a), row(b), b["meanScale"]))
+                set_name(name), a["images"], protocol, input_label(size, camera), model_name(m), row(a), row(b),
+                b["meanScale"]))
     lines += ["", "### The five real indoor frames, summarised (the sim-to-real goals)", "",
               "| model | pixel scale | raw d1 mean | median-scaled d1 mean | median scale, min-max |",
               "|---|---|---|---|---|"]
-    sets = {n for n, _, _ in real_sets(out)}
+    sets = {n for n, _, _, _ in real_sets(out)}
     for m in models:
         for suffix, label in (("", "1x (e.g. 240x320)"), (HI, "2x (e.g. 480x640)")):
             names = [n + suffix for n in INDOOR if n + suffix in sets]
@@ -78,6 +86,11 @@ def tables(out, models):
             scales = [j["meanScale"] for j in med]
             lines.append("| %s | %s | %.3f | %.3f | %.2f-%.2f |" % (model_name(m), label, np.mean(raw),
                                                                     np.mean([j["delta1"] for j in med]), min(scales), max(scales)))
+    told = ["%s (%s)" % (set_name(n), input_label(size, camera)) for n, _, size, camera in real_sets(out)
+            if camera != "-" and (n in INDOOR or n[:-len(HI)] in INDOOR)]
+    if told:
+        lines += ["", "Run with their camera's focal lengths (as a user with that camera would): " + "; ".join(told) +
+                  ". The rest as the training camera's."]
     return "\n".join(lines) + "\n"
 
 
@@ -117,8 +130,9 @@ def fit(img, w):
 
 def figure(out, model, path, width=240):
     rows = []
-    for name, _, _ in real_sets(out):
-        if name.endswith(HI):
+    shown = set(INDOOR) | {"kitti"}  # one row a frame, as the summary counts it
+    for name, _, _, _ in real_sets(out):
+        if name not in shown:
             continue
         lists = os.path.join(out, "real_lists", name)
         first = open(os.path.join(lists, "list.txt")).readline().split()

@@ -23,12 +23,12 @@ def metrics(d1, scale=1.0):
     return {"images": 1, "delta1": d1, "absRel": 0.2, "rmse": 0.8, "meanScale": scale}
 
 
-def fake_evaluation(out, model):
+def fake_evaluation(out, model, sets_line="tum none 240x320\n"):
     """One real set (TUM at 240x320) and the synthetic split, measured for ``model`` alone."""
     lists = os.path.join(out, "real_lists")
     os.makedirs(os.path.join(lists, "tum", "data"))
     with open(os.path.join(lists, "sets.txt"), "w") as f:
-        f.write("tum none 240x320\n")
+        f.write(sets_line)
     with open(os.path.join(lists, "tum", "list.txt"), "w") as f:
         f.write("data/rgb.png data/depth.png\n")
     cv2.imwrite(os.path.join(lists, "tum", "data", "rgb.png"), np.full((24, 32, 3), 128, np.uint8))
@@ -66,6 +66,24 @@ class TestEvalReport(unittest.TestCase):
         figure = cv2.imread(os.path.join(self.out, "real_frames.png"))
         self.assertIsNotNone(figure)
         self.assertGreaterEqual(figure.shape[1], 4 * 240)  # input, prediction, x median scale, ground truth
+
+    def test_a_set_run_with_its_camera_says_so(self):
+        # sets.txt's fourth field: the --fx / --fy scripts/evaluate_models.sh gave tstdepth_eval
+        fake_evaluation(self.out, "tst", "tum none 240x320 fx=198.93,fy=265.81\n")
+        code, text = run_report(self.out, "--models", "tst")
+        self.assertEqual(code, 0, text)
+        report = open(os.path.join(self.out, "report.md")).read()
+        self.assertIn("| TUM RGB-D (Open3D) (1) | none | 240x320, told fx 198.93, fy 265.81 px | TST | 0.333 |", report)
+        self.assertIn("focal lengths (as a user with that camera would): TUM RGB-D (Open3D) (240x320, told fx "
+                      "198.93, fy 265.81 px).", report)
+
+    def test_sets_without_a_camera_say_nothing_of_one(self):
+        fake_evaluation(self.out, "tst")
+        code, text = run_report(self.out, "--models", "tst")
+        self.assertEqual(code, 0, text)
+        report = open(os.path.join(self.out, "report.md")).read()
+        self.assertIn("| TUM RGB-D (Open3D) (1) | none | 240x320 | TST | 0.333 |", report)
+        self.assertNotIn("told", report)
 
     def test_figure_model_must_be_measured(self):
         fake_evaluation(self.out, "tst-s")

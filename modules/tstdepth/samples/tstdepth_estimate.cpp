@@ -110,8 +110,8 @@ int main(int argc, char** argv)
     const std::string precisionText = parser.get<std::string>("precision");
     const std::string cameraPath = parser.get<std::string>("camera");
     const std::string depthUnit = parser.get<std::string>("depth-unit");
-    double fx = parser.get<double>("fx"), fy = parser.get<double>("fy");
-    double cxArg = parser.get<double>("cx"), cyArg = parser.get<double>("cy");
+    const double fxArg = parser.get<double>("fx"), fyArg = parser.get<double>("fy");
+    const double cxArg = parser.get<double>("cx"), cyArg = parser.get<double>("cy");
     const int maxFrames = parser.get<int>("frames");
     const bool flip = parser.get<bool>("flip");
     if (!parser.check())
@@ -124,23 +124,9 @@ int main(int argc, char** argv)
     try
     {
         tstdepth::DepthEstimator::Params params;
-        Size cameraSize;  // the size the camera file's intrinsics belong to (Size(): unknown)
-        if (!cameraPath.empty())
-        {
-            if (fx > 0 || fy > 0)
-                CV_Error(Error::StsBadArg, "give either --camera or --fx/--fy, not both");
-            Matx33d K;
-            tstdepth::readCameraIntrinsics(cameraPath, K, cameraSize);
-            fx = K(0, 0);
-            fy = K(1, 1);
-            if (cxArg < 0)
-                cxArg = K(0, 2);
-            if (cyArg < 0)
-                cyArg = K(1, 2);
-        }
-        if (fx < 0 || fy < 0 || (fy > 0 && !(fx > 0)))
-            CV_Error(Error::StsBadArg,
-                     "--fx and --fy are focal lengths in pixels: > 0 (give --fx; --fy defaults to it)");
+        const tstdepth_samples::CameraOption camera =
+            tstdepth_samples::readCameraOption(cameraPath, fxArg, fyArg, cxArg, cyArg);
+        const double fx = camera.fx, fy = camera.fy;
         params.fx = fx;
         params.fy = fy;
         if (!sizeText.empty())
@@ -172,12 +158,7 @@ int main(int argc, char** argv)
         int frames = 0;
         auto process = [&](const Mat& image, const std::string& depthOut, const std::string& colorOut,
                            const std::string& label) {
-            if (cameraSize != Size() && image.size() != cameraSize)
-                CV_Error(Error::StsBadArg,
-                         format("%s is %dx%d (WxH) but the camera file '%s' is for %dx%d images: "
-                                "give images of the calibrated size, or scale the intrinsics",
-                                label.c_str(), image.cols, image.rows, cameraPath.c_str(), cameraSize.width,
-                                cameraSize.height));
+            camera.checkImageSize(image.size(), label);
             estimator->estimate(image, depth);
             double forwardMs, totalMs;
             estimator->getLastTimings(forwardMs, totalMs);
@@ -231,8 +212,8 @@ int main(int argc, char** argv)
                     CV_Error(
                         Error::StsBadArg,
                         "--ply needs the camera's focal lengths: --fx (and --fy) in pixels, or --camera");
-                const Matx33d K(fx, 0, cxArg >= 0 ? cxArg : image.cols / 2.0, 0, fy > 0 ? fy : fx,
-                                cyArg >= 0 ? cyArg : image.rows / 2.0, 0, 0, 1);
+                const Matx33d K(fx, 0, camera.cx >= 0 ? camera.cx : image.cols / 2.0, 0, fy > 0 ? fy : fx,
+                                camera.cy >= 0 ? camera.cy : image.rows / 2.0, 0, 0, 1);
                 Mat xyz, bgr;
                 tstdepth::depthToPointCloud(depth, K, xyz);
                 if (image.type() == CV_8UC3)

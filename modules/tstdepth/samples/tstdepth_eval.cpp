@@ -37,6 +37,12 @@ static const char* const kKeys =
     "metres, "
     "velodyne; auto = 16-bit mm, float m, .bin Velodyne (kitti for the kitti datasets) }"
     "{size s           |        | network input HxW (e.g. 480x640); default: the model's own }"
+    "{camera           |        | with --model: the frames' camera intrinsics file (OpenCV YAML/XML/JSON "
+    "with camera_matrix, as calibrateCamera's sample writes), for frames of another lens than the "
+    "model's training camera }"
+    "{fx               | 0      | with --model: the frames' focal length x in pixels (0: the model's "
+    "training camera) }"
+    "{fy               | 0      | the frames' focal length y in pixels (0: = fx) }"
     "{median-scaling   | false  | scale each prediction by median(gt)/median(pred) first }"
     "{flip             | false  | average the prediction with that of the mirrored image }"
     "{json             |        | write the dataset's metrics as JSON to this path }"
@@ -216,6 +222,8 @@ int main(int argc, char** argv)
     const std::string datasetName = parser.get<std::string>("dataset");
     const std::string encodingName = parser.get<std::string>("depth-encoding");
     const std::string sizeText = parser.get<std::string>("size");
+    const std::string cameraPath = parser.get<std::string>("camera");
+    const double fxArg = parser.get<double>("fx"), fyArg = parser.get<double>("fy");
     const std::string precisionText = parser.get<std::string>("precision");
     const bool medianScaling = parser.get<bool>("median-scaling");
     const bool flip = parser.get<bool>("flip");
@@ -247,9 +255,11 @@ int main(int argc, char** argv)
             << "tstdepth_eval: --resume needs --save-predictions (the folder an interrupted run saved to)\n";
         return 2;
     }
-    if (!predDir.empty() && (flip || !saveDir.empty() || !sizeText.empty()))
+    if (!predDir.empty() &&
+        (flip || !saveDir.empty() || !sizeText.empty() || !cameraPath.empty() || fxArg != 0 || fyArg != 0))
     {
-        std::cerr << "tstdepth_eval: --flip, --size and --save-predictions need --model\n";
+        std::cerr
+            << "tstdepth_eval: --flip, --size, --camera, --fx, --fy and --save-predictions need --model\n";
         return 2;
     }
     try
@@ -267,9 +277,13 @@ int main(int argc, char** argv)
             dataset = td::DepthDataset::createNyuLabeled(nyuMat, splitPath);
 
         cv::Ptr<td::DepthEstimator> estimator;
+        tstdepth_samples::CameraOption camera;
         if (!modelPath.empty())
         {
             td::DepthEstimator::Params params;
+            camera = tstdepth_samples::readCameraOption(cameraPath, fxArg, fyArg);
+            params.fx = camera.fx;
+            params.fy = camera.fy;
             if (!sizeText.empty())
                 params.inputSize = tstdepth_samples::parseSizeHxW(sizeText);
             params.precision = tstdepth_samples::parsePrecision(precisionText);
@@ -277,9 +291,10 @@ int main(int argc, char** argv)
             estimator = td::DepthEstimator::create(modelPath, params);
             if (!saveDir.empty())
                 checkResumeStamp(saveDir,
-                                 cv::format("model: %s\nsize: %s\nprecision: %s\nflip: %d\n",
+                                 cv::format("model: %s\nsize: %s\nprecision: %s\nflip: %d\nfx: %.17g\n"
+                                            "fy: %.17g\n",
                                             modelPath.c_str(), sizeText.c_str(), precisionText.c_str(),
-                                            (int)flip),
+                                            (int)flip, camera.fx, camera.fy),
                                  resume);
         }
 
@@ -310,6 +325,7 @@ int main(int argc, char** argv)
                     ;  // saved by the interrupted run
                 else if (estimator)
                 {
+                    camera.checkImageSize(s.image.size(), "the image");
                     estimator->estimate(s.image, pred);
                     if (!saveDir.empty())
                         saveFrameNpy(saveDir, s.name, pred);
@@ -342,7 +358,11 @@ int main(int argc, char** argv)
         if (dataset->skipped())
             std::cout << " (" << dataset->skipped() << " list entries without ground truth skipped)";
         std::cout << "\nprotocol: " << datasetName << (medianScaling ? ", median scaling" : "")
-                  << (flip ? ", flip averaging" : "") << "\n";
+                  << (flip ? ", flip averaging" : "")
+                  << (camera.fx > 0 ? cv::format(", camera fx %g fy %g px", camera.fx,
+                                                 camera.fy > 0 ? camera.fy : camera.fx)
+                                    : std::string())
+                  << "\n";
         if (medianScaling)
             std::cout << cv::format("mean scale: %.4f\n", m.scale);
         std::cout << "    d1      d2      d3  AbsRel   SqRel    RMSE | RMSElog   log10   SILog\n";
