@@ -14,7 +14,8 @@ import cv2
 import numpy as np
 
 NAMES = {"nyu_fastdepth": "NYU Depth V2 (FastDepth's val. frame)",
-         "nyu_fastdepth_nocam": "NYU Depth V2 (FastDepth's val. frame), its camera not given", "nyu_raw": "NYU raw (Open3D; unregistered)",
+         "nyu_fastdepth_nocam": "NYU Depth V2 (FastDepth's val. frame), its camera not given",
+         "nyu_raw": "NYU raw (Open3D; unregistered)",
          "tum": "TUM RGB-D (Open3D)", "sun_open3d": "SUN RGB-D (Open3D)", "sun_esanet": "SUN RGB-D (ESANet)",
          "kitti": "KITTI object (Velodyne)"}
 MODEL_NAMES = {"tst": "TST", "tst-s": "TST-S", "tst_kitti": "TST (outdoor)", "tst-s_kitti": "TST-S (outdoor)"}
@@ -27,8 +28,13 @@ def model_name(m):
     return MODEL_NAMES.get(m, m)
 
 
+def base_name(name):
+    """The frame a set runs: its name without the 2x suffix."""
+    return name[:-len(HI)] if name.endswith(HI) else name
+
+
 def set_name(name):
-    return NAMES.get(name[:-len(HI)] if name.endswith(HI) else name, name)
+    return NAMES.get(base_name(name), name)
 
 
 def load(path):
@@ -87,7 +93,7 @@ def tables(out, models):
             lines.append("| %s | %s | %.3f | %.3f | %.2f-%.2f |" % (model_name(m), label, np.mean(raw),
                                                                     np.mean([j["delta1"] for j in med]), min(scales), max(scales)))
     told = ["%s (%s)" % (set_name(n), input_label(size, camera)) for n, _, size, camera in real_sets(out)
-            if camera != "-" and (n in INDOOR or n[:-len(HI)] in INDOOR)]
+            if camera != "-" and base_name(n) in INDOOR]
     if told:
         lines += ["", "Run with their camera's focal lengths (as a user with that camera would): " + "; ".join(told) +
                   ". The rest as the training camera's."]
