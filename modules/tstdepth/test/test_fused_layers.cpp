@@ -341,6 +341,9 @@ TEST(SelectiveFeatureFusion, errors_are_exceptions)
     EXPECT_THROW(runLayer(type, sffParams(w),
                           {randomTensor(rng, {1, 6, 5, 5}), randomTensor(rng, {1, 6, 5, 5})}),
                  cv::Exception);  // channels
+    const dnn::MatShape huge = dnn::shape(1, 8, 65536, 65536);  // H x W overflows int
+    expectShapesRefusedAsTooLarge(cv::tstdepth::SelectiveFeatureFusionLayer::create(sffParams(w)),
+                                  {huge, huge});
     dnn::LayerParams lp = sffParams(w);
     lp.blobs.pop_back();
     EXPECT_THROW(cv::tstdepth::SelectiveFeatureFusionLayer::create(lp), cv::Exception);  // blob count
@@ -439,6 +442,8 @@ TEST(DepthHead, errors_are_exceptions)
     EXPECT_THROW(runLayer(type, headParams(w, 10), {x, x}), cv::Exception);  // 2 inputs
     EXPECT_THROW(runLayer(type, headParams(w, 10), {randomTensor(rng, {1, 4, 5, 5})}),
                  cv::Exception);  // channels
+    expectShapesRefusedAsTooLarge(cv::tstdepth::DepthHeadLayer::create(headParams(w, 10)),
+                                  {dnn::shape(1, 8, 65536, 65536)});  // H x W overflows int
     dnn::LayerParams lp = headParams(w, 10);
     lp.erase("max_depth");
     EXPECT_THROW(cv::tstdepth::DepthHeadLayer::create(lp), cv::Exception);  // max_depth missing

@@ -57,6 +57,23 @@ inline double relativeError(const Mat& a, const Mat& b)
     return cv::norm(ad, bd, NORM_INF) / scale;
 }
 
+//! The layer refuses these input shapes (too large for cv::dnn's int-sized blobs) at shape
+//! inference, with a message naming the limit, instead of overflowing int.
+inline void expectShapesRefusedAsTooLarge(const Ptr<dnn::Layer>& layer,
+                                          const std::vector<dnn::MatShape>& inputs)
+{
+    std::vector<dnn::MatShape> outputs, internals;
+    try
+    {
+        layer->getMemoryShapes(inputs, 1, outputs, internals);
+        ADD_FAILURE() << "no error for " << dnn::toString(inputs[0]);
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(e.err.find("blob size limit"), std::string::npos) << e.err;
+    }
+}
+
 }}  // namespace opencv_test::tstdepth_helpers
 
 #endif

@@ -284,7 +284,10 @@ INSTANTIATE_TEST_CASE_P(
         // Found by test/fuzz/fuzz_model_loading: a Conv whose weight and bias inputs name no tensor made
         // OpenCV 4.6's importer dereference a null pointer (SIGSEGV); now rejected.
         BadModel("fuzz_conv_inputs_name_nothing",
-                 "which is no graph input, initializer or earlier node's output")),
+                 "which is no graph input, initializer or earlier node's output"),
+        // Found by test/fuzz/fuzz_model_loading: a token grid whose H x W overflows int made
+        // SharedTokenAttention's size check itself overflow (UBSan report); now refused as too large.
+        BadModel("fuzz_attention_grid_overflows_int", "blob size limit")),
     [](const testing::TestParamInfo<BadModel>& info) { return info.param.first; });
 
 TEST(Reliability_Model, readModel_checks_what_readNetFromONNX_does_not)

@@ -317,6 +317,24 @@ TEST(SharedTokenAttention, attention_maps_larger_than_a_dnn_blob_are_an_error)
     std::vector<dnn::MatShape> outs, internals;
     const dnn::MatShape big = dnn::shape(1, 3, 200, 200);
     EXPECT_THROW(layer->getMemoryShapes({big, big}, 1, outs, internals), cv::Exception);
+    // grids whose H x W alone overflows int (a corrupt model's shapes, found by the model fuzzer):
+    // the same error, computed without integer overflow
+    const dnn::MatShape huge = dnn::shape(1, 3, 65536, 65536), one = dnn::shape(1, 3, 1, 1);
+    for (const auto& pair :
+         {std::make_pair(huge, one), std::make_pair(one, huge), std::make_pair(huge, huge)})
+        EXPECT_THROW(
+            {
+                try
+                {
+                    layer->getMemoryShapes({pair.first, pair.second}, 1, outs, internals);
+                }
+                catch (const cv::Exception& e)
+                {
+                    EXPECT_NE(e.err.find("blob size limit"), std::string::npos) << e.err;
+                    throw;
+                }
+            },
+            cv::Exception);
     const dnn::MatShape ok = dnn::shape(1, 3, 20, 20);
     EXPECT_NO_THROW(layer->getMemoryShapes({ok, ok}, 1, outs, internals));
 }

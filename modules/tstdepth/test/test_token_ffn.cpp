@@ -134,6 +134,11 @@ TEST(TokenFFN, errors_are_exceptions)
     EXPECT_THROW(runLayer(cv::tstdepth::TokenFFNLayer::kType, ffnParams(w), {randomTensor(rng, {8, 4, 4})}),
                  cv::Exception);  // 3-D
 
+    // a token grid whose scratch (16 x H * W) or H x W alone overflows int
+    const Ptr<dnn::Layer> ffn = cv::tstdepth::TokenFFNLayer::create(ffnParams(w));
+    expectShapesRefusedAsTooLarge(ffn, {dnn::shape(1, 8, 16384, 16384)});
+    expectShapesRefusedAsTooLarge(ffn, {dnn::shape(1, 8, 65536, 65536)});
+
     dnn::LayerParams lp = ffnParams(w);
     lp.blobs.pop_back();
     EXPECT_THROW(cv::tstdepth::TokenFFNLayer::create(lp), cv::Exception);  // blob count

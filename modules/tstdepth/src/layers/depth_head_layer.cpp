@@ -74,7 +74,8 @@ public:
                                                       "the input has %d",
                                                       label.c_str(), channels_, inputs[0][1]));
         outputs.assign(1, dnn::shape(inputs[0][0], 1, inputs[0][2], inputs[0][3]));
-        internals.assign(1, dnn::shape(conv1_.outChannels, inputs[0][2] * inputs[0][3]));
+        internals.assign(1, dnn::shape(conv1_.outChannels,
+                                       scratchPositions(inputs[0], conv1_.outChannels, label)));
         return false;
     }
 

@@ -29,6 +29,17 @@ void checkInputs4D(const std::vector<dnn::MatShape>& inputs, size_t count, const
     }
 }
 
+int scratchPositions(const dnn::MatShape& shape, int rows, const std::string& label)
+{
+    CV_Assert(shape.size() == 4);
+    const double positions = (double)shape[2] * shape[3];
+    if ((double)rows * positions > INT_MAX)
+        CV_Error(Error::StsOutOfRange, format("%s: a %d x %.0f scratch blob for a %d x %d input exceeds "
+                                              "cv::dnn's blob size limit; use a smaller input size",
+                                              label.c_str(), rows, positions, shape[2], shape[3]));
+    return (int)positions;
+}
+
 int requiredPositiveInt(const dnn::LayerParams& params, const char* key, const std::string& label)
 {
     if (!params.has(key))

@@ -64,8 +64,8 @@ public:
                                                       "input, the inputs have %d",
                                                       label.c_str(), channels_, inputs[0][1]));
         outputs.assign(1, inputs[0]);
-        const int positions = inputs[0][2] * inputs[0][3];
-        internals.assign(1, dnn::shape(channels_ + conv2_.outChannels + 2, positions));
+        const int rows = channels_ + conv2_.outChannels + 2;
+        internals.assign(1, dnn::shape(rows, scratchPositions(inputs[0], rows, label)));
         return false;
     }
 

@@ -85,13 +85,15 @@ public:
             CV_Error(Error::StsUnmatchedSizes, format("%s: local and global tokens must have the "
                                                       "same batch size, got %d and %d",
                                                       label.c_str(), t[0], g[0]));
-        const int n = t[0], local = t[2] * t[3], global = g[2] * g[3];
         // cv::dnn sizes blobs with int: refuse token grids whose attention maps would overflow it.
-        if ((int64)n * numHeads_ * local * global > INT_MAX)
+        // The products in double: a token grid of a corrupt model may overflow even int64.
+        const double local64 = (double)t[2] * t[3], global64 = (double)g[2] * g[3];
+        if ((double)t[0] * numHeads_ * local64 * global64 > INT_MAX)
             CV_Error(Error::StsOutOfRange,
-                     format("%s: %d x %d heads x %d x %d attention weights "
+                     format("%s: %d x %d heads x %.0f x %.0f attention weights "
                             "exceed cv::dnn's blob size limit; use a smaller input size",
-                            label.c_str(), n, numHeads_, local, global));
+                            label.c_str(), t[0], numHeads_, local64, global64));
+        const int n = t[0], local = (int)local64, global = (int)global64;
         outputs.assign(1, t);
         internals.clear();
         internals.push_back(dnn::shape(n, numHeads_ * keyDim_, local));  // q
@@ -172,16 +174,16 @@ public:
         // Real floating-point operations (2 per MAC, the bias/BN/residual adds, ~5 per softmax
         // element for max, subtract, exp, sum, scale), not the paper's convention.
         const LayerCost c = cost(inputs);
-        const double n = inputs[0][0], local = inputs[0][2] * inputs[0][3];
-        const double global = inputs[1][2] * inputs[1][3];
+        const double n = inputs[0][0], local = (double)inputs[0][2] * inputs[0][3];
+        const double global = (double)inputs[1][2] * inputs[1][3];
         const double softmax = 5.0 * n * numHeads_ * local * global;
         return (int64)(2.0 * (c.macs + c.attentionMacs) + softmax + n * localChannels_ * local);
     }
 
     LayerCost cost(const std::vector<dnn::MatShape>& inputs) const CV_OVERRIDE
     {
-        const double n = inputs[0][0], local = inputs[0][2] * inputs[0][3];
-        const double global = inputs[1][2] * inputs[1][3];
+        const double n = inputs[0][0], local = (double)inputs[0][2] * inputs[0][3];
+        const double global = (double)inputs[1][2] * inputs[1][3];
         LayerCost c;
         c.learnableParams =
             q_.learnableParams() + k_.learnableParams() + v_.learnableParams() + proj_.learnableParams();

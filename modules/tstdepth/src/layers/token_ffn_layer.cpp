@@ -59,7 +59,7 @@ public:
             CV_Error(Error::StsUnmatchedSizes, format("%s: the weights expect %d input channels, "
                                                       "the input has %d",
                                                       label.c_str(), channels_, inputs[0][1]));
-        const int positions = inputs[0][2] * inputs[0][3];
+        const int positions = scratchPositions(inputs[0], hidden_, label);
         outputs.assign(1, inputs[0]);
         // Scratch for one sample at a time: fc1 output and depthwise output.
         internals.assign(2, dnn::shape(hidden_, positions));
