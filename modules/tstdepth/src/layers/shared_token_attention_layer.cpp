@@ -87,13 +87,13 @@ public:
                                                       label.c_str(), t[0], g[0]));
         // cv::dnn sizes blobs with int: refuse token grids whose attention maps would overflow it.
         // The products in double: a token grid of a corrupt model may overflow even int64.
-        const double local64 = (double)t[2] * t[3], global64 = (double)g[2] * g[3];
-        if ((double)t[0] * numHeads_ * local64 * global64 > INT_MAX)
+        const double localTokens = (double)t[2] * t[3], globalTokens = (double)g[2] * g[3];
+        if ((double)t[0] * numHeads_ * localTokens * globalTokens > INT_MAX)
             CV_Error(Error::StsOutOfRange,
                      format("%s: %d x %d heads x %.0f x %.0f attention weights "
                             "exceed cv::dnn's blob size limit; use a smaller input size",
-                            label.c_str(), t[0], numHeads_, local64, global64));
-        const int n = t[0], local = (int)local64, global = (int)global64;
+                            label.c_str(), t[0], numHeads_, localTokens, globalTokens));
+        const int n = t[0], local = (int)localTokens, global = (int)globalTokens;
         outputs.assign(1, t);
         internals.clear();
         internals.push_back(dnn::shape(n, numHeads_ * keyDim_, local));  // q
