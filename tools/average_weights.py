@@ -26,15 +26,12 @@ from tstdepth.train import checkpoint as ckpt  # noqa: E402
 def load_weights(path):
     """The model's state_dict from a training checkpoint (under 'model') or a bare state_dict."""
     try:
-        sd = ckpt.load(path)
+        sd = ckpt.load_weights(path)
     except Exception as e:  # torch raises several types for unreadable files
         raise ValueError("cannot read checkpoint '%s': %s" % (path, e))
-    for key in ("model", "state_dict"):
-        if isinstance(sd, dict) and isinstance(sd.get(key), dict):
-            sd = sd[key]
     if not isinstance(sd, dict) or not sd or not all(torch.is_tensor(v) for v in sd.values()):
         raise ValueError("'%s' holds no state_dict of tensors" % path)
-    return ckpt.strip_module(sd)
+    return sd
 
 
 def average(state_dicts, names=None):

@@ -11,6 +11,7 @@ from onnx import helper, numpy_helper
 
 from .model import IMAGENET_MEAN, IMAGENET_STD, TRAIN_SIZE, TST
 from .onnx_ops import DOMAIN
+from .train.checkpoint import load_weights
 
 DEFAULT_OPSET = 11
 # Op types that must not appear in the dnn form (it has to serve every input size).
@@ -175,12 +176,7 @@ def build_model(variant="TST", attention="cross", max_depth=10.0, attn_scale=Non
                 seed=0, random_bn_stats=False):
     model = TST(variant, max_depth=max_depth, attention=attention, attn_scale=attn_scale)
     if checkpoint:
-        sd = torch.load(checkpoint, map_location="cpu")
-        for key in ("state_dict", "model"):
-            if isinstance(sd, dict) and key in sd and isinstance(sd[key], dict):
-                sd = sd[key]
-        sd = {k[len("module."):] if k.startswith("module.") else k: v for k, v in sd.items()}
-        model.load_state_dict(sd)
+        model.load_state_dict(load_weights(checkpoint))
     elif random_bn_stats:
         from .random_init import randomize
         randomize(model, seed)

@@ -39,3 +39,13 @@ def load(path):
 def strip_module(sd):
     """state_dict of a DDP-wrapped model -> plain TST keys."""
     return {k[len("module."):] if k.startswith("module.") else k: v for k, v in sd.items()}
+
+
+def load_weights(path):
+    """The model's weights from a training checkpoint (under 'model'), a checkpoint that keeps
+    them under 'state_dict', or a bare state_dict; DDP's 'module.' prefixes removed."""
+    sd = load(path)
+    for key in ("model", "state_dict"):
+        if isinstance(sd, dict) and isinstance(sd.get(key), dict):
+            sd = sd[key]
+    return strip_module(sd) if isinstance(sd, dict) else sd

@@ -126,11 +126,7 @@ class Trainer:
         self.memory_format = torch.channels_last if getattr(cfg, "channels_last", False) else torch.contiguous_format
         self.model.to(memory_format=self.memory_format)
         if cfg.init_weights:
-            sd = ckpt.load(cfg.init_weights)
-            for key in ("model", "state_dict"):
-                if isinstance(sd, dict) and isinstance(sd.get(key), dict):
-                    sd = sd[key]
-            self.model.load_state_dict(ckpt.strip_module(sd))
+            self.model.load_state_dict(ckpt.load_weights(cfg.init_weights))
             self.log("initial weights from %s" % cfg.init_weights)
         if self.dist.enabled:
             self.net = torch.nn.parallel.DistributedDataParallel(
