@@ -322,19 +322,7 @@ TEST(SharedTokenAttention, attention_maps_larger_than_a_dnn_blob_are_an_error)
     const dnn::MatShape huge = dnn::shape(1, 3, 65536, 65536), one = dnn::shape(1, 3, 1, 1);
     for (const auto& pair :
          {std::make_pair(huge, one), std::make_pair(one, huge), std::make_pair(huge, huge)})
-        EXPECT_THROW(
-            {
-                try
-                {
-                    layer->getMemoryShapes({pair.first, pair.second}, 1, outs, internals);
-                }
-                catch (const cv::Exception& e)
-                {
-                    EXPECT_NE(e.err.find("blob size limit"), std::string::npos) << e.err;
-                    throw;
-                }
-            },
-            cv::Exception);
+        expectShapesRefusedAsTooLarge(layer, {pair.first, pair.second});
     const dnn::MatShape ok = dnn::shape(1, 3, 20, 20);
     EXPECT_NO_THROW(layer->getMemoryShapes({ok, ok}, 1, outs, internals));
 }
