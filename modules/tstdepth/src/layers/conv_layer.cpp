@@ -129,10 +129,7 @@ private:
         const std::string label = layerLabel(*this, "Conv");
         checkInputs4D(inputs, 1, label);
         const dnn::MatShape& x = inputs[0];
-        if (x[1] != conv_.inChannels)
-            CV_Error(Error::StsUnmatchedSizes, format("%s: the weights expect %d input channels, the "
-                                                      "input has %d",
-                                                      label.c_str(), conv_.inChannels, x[1]));
+        checkInputChannels(x, conv_.inChannels, label);
         return dnn::shape(x[0], conv_.outChannels, kernels::convOutputExtent(x[2], kernel_, stride_),
                           kernels::convOutputExtent(x[3], kernel_, stride_));
     }

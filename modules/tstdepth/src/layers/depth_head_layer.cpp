@@ -69,10 +69,7 @@ public:
     {
         const std::string label = layerLabel(*this, "DepthHead");
         checkInputs4D(inputs, 1, label);
-        if (inputs[0][1] != channels_)
-            CV_Error(Error::StsUnmatchedSizes, format("%s: the weights expect %d input channels, "
-                                                      "the input has %d",
-                                                      label.c_str(), channels_, inputs[0][1]));
+        checkInputChannels(inputs[0], channels_, label);
         outputs.assign(1, dnn::shape(inputs[0][0], 1, inputs[0][2], inputs[0][3]));
         internals.assign(1, dnn::shape(conv1_.outChannels,
                                        scratchPositions(inputs[0], conv1_.outChannels, label)));

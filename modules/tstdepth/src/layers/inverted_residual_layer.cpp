@@ -87,10 +87,7 @@ public:
     {
         const std::string label = layerLabel(*this, "InvertedResidual");
         checkInputs4D(inputs, 1, label);
-        if (inputs[0][1] != inChannels_)
-            CV_Error(Error::StsUnmatchedSizes, format("%s: the weights expect %d input channels, "
-                                                      "the input has %d",
-                                                      label.c_str(), inChannels_, inputs[0][1]));
+        checkInputChannels(inputs[0], inChannels_, label);
         outputs.assign(1, outputShape(inputs[0]));
         return false;
     }

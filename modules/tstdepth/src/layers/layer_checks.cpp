@@ -29,6 +29,14 @@ void checkInputs4D(const std::vector<dnn::MatShape>& inputs, size_t count, const
     }
 }
 
+void checkInputChannels(const dnn::MatShape& shape, int expected, const std::string& label)
+{
+    CV_Assert(shape.size() == 4);
+    if (shape[1] != expected)
+        CV_Error(Error::StsUnmatchedSizes, format("%s: the weights expect %d input channels, the input has %d",
+                                                  label.c_str(), expected, shape[1]));
+}
+
 int scratchPositions(const dnn::MatShape& shape, int rows, const std::string& label)
 {
     CV_Assert(shape.size() == 4);

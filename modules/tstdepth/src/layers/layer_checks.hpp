@@ -14,6 +14,9 @@ std::string layerLabel(const dnn::Layer& layer, const char* op);
 //! Throws unless there are exactly `count` inputs and each is 4-D (N x C x H x W); 0 = not known yet.
 void checkInputs4D(const std::vector<dnn::MatShape>& inputs, size_t count, const std::string& label);
 
+//! Throws unless the 4-D input `shape` has the `expected` channels the layer's weights were read for.
+void checkInputChannels(const dnn::MatShape& shape, int expected, const std::string& label);
+
 /** H * W of a 4-D shape, for a rows x (H * W) scratch blob; throws when the blob would exceed
  *  cv::dnn's int-sized blobs (a corrupt model's or a huge input's shapes), computed without
  *  integer overflow. */

@@ -55,10 +55,7 @@ public:
     {
         const std::string label = layerLabel(*this, "TokenFFN");
         checkInputs4D(inputs, 1, label);
-        if (inputs[0][1] != channels_)
-            CV_Error(Error::StsUnmatchedSizes, format("%s: the weights expect %d input channels, "
-                                                      "the input has %d",
-                                                      label.c_str(), channels_, inputs[0][1]));
+        checkInputChannels(inputs[0], channels_, label);
         const int positions = scratchPositions(inputs[0], hidden_, label);
         outputs.assign(1, inputs[0]);
         // Scratch for one sample at a time: fc1 output and depthwise output.
