@@ -33,8 +33,9 @@ void checkInputChannels(const dnn::MatShape& shape, int expected, const std::str
 {
     CV_Assert(shape.size() == 4);
     if (shape[1] != expected)
-        CV_Error(Error::StsUnmatchedSizes, format("%s: the weights expect %d input channels, the input has %d",
-                                                  label.c_str(), expected, shape[1]));
+        CV_Error(Error::StsUnmatchedSizes,
+                 format("%s: the weights expect %d input channels, the input has %d", label.c_str(), expected,
+                        shape[1]));
 }
 
 int scratchPositions(const dnn::MatShape& shape, int rows, const std::string& label)
