@@ -25,6 +25,7 @@ import torch  # noqa: E402
 
 from tstdepth.bn_statistics import batchnorm_layers  # noqa: E402
 from tstdepth.train import augment as A  # noqa: E402
+from tstdepth.train import checkpoint as ckpt  # noqa: E402
 from tstdepth.train.config import parse  # noqa: E402
 from tstdepth.train.datasets import ListDataset, NyuMatDataset, read_depth  # noqa: E402
 from tstdepth.train.loss import SiLogLoss, make_loss  # noqa: E402
@@ -502,6 +503,26 @@ class TestMultiScale(unittest.TestCase):
         a = parse(["--scales", "48x64:40x56,96x128", "--val-size", "48x64,96x128"])
         self.assertIsNone(a.crop)
         self.assertIsNone(a.train_size)
+
+
+class TestCheckpointWeights(unittest.TestCase):
+    """load_weights: the weights the trainer's --init-weights, the exporter and average_weights.py
+    read, whichever of the three forms a file holds them in."""
+
+    def test_every_form_gives_the_same_plain_state_dict(self):
+        sd = {"a.weight": torch.arange(6.0).reshape(2, 3), "a.bias": torch.tensor([1.0, -2.0])}
+        forms = {"bare": sd,
+                 "training checkpoint, DDP-wrapped": {"model": {"module." + k: v for k, v in sd.items()},
+                                                      "epoch": 3},
+                 "under state_dict": {"state_dict": sd, "meta": "x"}}
+        with tempfile.TemporaryDirectory() as tmp:
+            for name, obj in forms.items():
+                path = os.path.join(tmp, "w.pt")
+                torch.save(obj, path)
+                got = ckpt.load_weights(path)
+                self.assertEqual(sorted(got), sorted(sd), name)
+                for k, v in sd.items():
+                    self.assertTrue(torch.equal(got[k], v), (name, k))
 
 
 class TestTraining(unittest.TestCase):
