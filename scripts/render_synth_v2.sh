@@ -4,7 +4,8 @@
 # Renders the v2 synthetic indoor training data (tstdepth_synth's default NYU camera, 640x480, JPEG
 # colour): training seeds 101.. (SEEDS, COUNT frames each), the validation split (seed 900001) and
 # the held-out test split (seed 900002, never trained on or used to choose a model), into
-# OUT/train<seed>, OUT/val, OUT/test, and the combined training list OUT/train.txt.
+# OUT/train<seed>, OUT/val, OUT/test, and the combined training list OUT/train.txt (the seed
+# folders of this run and of every earlier run that completed into OUT).
 # Resumable: run it again after an interruption and it continues each split where it stopped
 # (tstdepth_synth --resume); one SIGTERM to this script's process group stops it cleanly.
 #   bash scripts/render_synth_v2.sh [BUILD_DIR=build] [OUT=data/synth_v2]
@@ -45,7 +46,17 @@ render() {  # render FOLDER SEED COUNT
 render val "$val_seed" "$val_count"
 render test "$test_seed" "$val_count"
 for s in $seeds; do render "train$s" "$s" "$count"; done
+# train.txt accumulates: the seed folders an earlier run completed stay listed beside this run's, so
+# that rendering one more seed adds its frames instead of replacing the list with that seed alone.
+folders=$(for s in $seeds; do echo "train$s"; done
+          if [ -f "$out/train.txt" ]; then cut -d/ -f1 "$out/train.txt" | grep -v '^$' || true; fi)
+folders=$(echo "$folders" | sort -u -V)
 : > "$out/train.txt.tmp"
-for s in $seeds; do sed "s#^\([^ ]*\) \([^ ]*\)#train$s/\1 train$s/\2#" "$out/train$s/list.txt" >> "$out/train.txt.tmp"; done
+for f in $folders; do
+  if [ ! -f "$out/$f/list.txt" ]; then
+    echo "render_synth_v2: $out/$f/list.txt is gone; its frames are dropped from train.txt" >&2; continue
+  fi
+  sed "s#^\([^ ]*\) \([^ ]*\)#$f/\1 $f/\2#" "$out/$f/list.txt" >> "$out/train.txt.tmp"
+done
 mv "$out/train.txt.tmp" "$out/train.txt"
-echo "render_synth_v2: $(wc -l < "$out/train.txt") training frames in $out/train.txt"
+echo "render_synth_v2: $(wc -l < "$out/train.txt") training frames from" $folders "in $out/train.txt"
