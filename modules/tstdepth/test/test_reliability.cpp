@@ -287,7 +287,11 @@ INSTANTIATE_TEST_CASE_P(
                  "which is no graph input, initializer or earlier node's output"),
         // Found by test/fuzz/fuzz_model_loading: a token grid whose H x W overflows int made
         // SharedTokenAttention's size check itself overflow (UBSan report); now refused as too large.
-        BadModel("fuzz_attention_grid_overflows_int", "blob size limit")),
+        BadModel("fuzz_attention_grid_overflows_int", "blob size limit"),
+        // Found by test/fuzz/fuzz_model_loading: the same overflow behind a batch of 0 (a dynamic axis at
+        // import time), which made the size check's product 0 and the int cast after it undefined
+        // (UBSan report); a 0 extent now counts as 1 in the check.
+        BadModel("fuzz_attention_zero_batch_hides_overflow", "blob size limit")),
     [](const testing::TestParamInfo<BadModel>& info) { return info.param.first; });
 
 TEST(Reliability_Model, readModel_checks_what_readNetFromONNX_does_not)

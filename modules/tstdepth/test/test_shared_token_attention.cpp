@@ -323,8 +323,17 @@ TEST(SharedTokenAttention, attention_maps_larger_than_a_dnn_blob_are_an_error)
     for (const auto& pair :
          {std::make_pair(huge, one), std::make_pair(one, huge), std::make_pair(huge, huge)})
         expectShapesRefusedAsTooLarge(layer, {pair.first, pair.second});
-    const dnn::MatShape ok = dnn::shape(1, 3, 20, 20);
+    // a 0 extent (a dynamic axis at import time) beside a huge one is no smaller grid: the batch of 0
+    // found by the model fuzzer, and a side of 0
+    const dnn::MatShape zeroBatch = dnn::shape(0, 3, 65536, 65536), zeroSide = dnn::shape(1, 3, 0, 1 << 30);
+    expectShapesRefusedAsTooLarge(layer, {zeroBatch, zeroBatch});
+    expectShapesRefusedAsTooLarge(layer, {zeroSide, one});
+    // the projections count too: 2^29 local tokens x 1 global make 2^30 attention weights (within
+    // the limit) but 2 heads x key_dim 2 x 2^29 = 2^31 q values (beyond it)
+    expectShapesRefusedAsTooLarge(layer, {dnn::shape(1, 3, 1, 1 << 29), one});
+    const dnn::MatShape ok = dnn::shape(1, 3, 20, 20), importTime = dnn::shape(0, 3, 0, 0);
     EXPECT_NO_THROW(layer->getMemoryShapes({ok, ok}, 1, outs, internals));
+    EXPECT_NO_THROW(layer->getMemoryShapes({importTime, importTime}, 1, outs, internals));
 }
 
 }}  // namespace

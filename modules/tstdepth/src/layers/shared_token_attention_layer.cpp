@@ -85,15 +85,25 @@ public:
             CV_Error(Error::StsUnmatchedSizes, format("%s: local and global tokens must have the "
                                                       "same batch size, got %d and %d",
                                                       label.c_str(), t[0], g[0]));
-        // cv::dnn sizes blobs with int: refuse token grids whose attention maps would overflow it.
-        // The products in double: a token grid of a corrupt model may overflow even int64.
-        const double localTokens = (double)t[2] * t[3], globalTokens = (double)g[2] * g[3];
-        if ((double)t[0] * numHeads_ * localTokens * globalTokens > INT_MAX)
+        // cv::dnn sizes blobs with int: refuse token grids for which any blob below would overflow
+        // it. The products in double: a token grid of a corrupt model may overflow even int64. A 0
+        // extent (a dynamic axis at import time) counts as 1 here, so that it cannot hide a huge
+        // extent beside it: forward() then sees the real sizes.
+        const auto atLeast1 = [](int extent) { return std::max(1.0, (double)extent); };
+        const double batch = atLeast1(t[0]);
+        const double localTokens = atLeast1(t[2]) * atLeast1(t[3]);
+        const double globalTokens = atLeast1(g[2]) * atLeast1(g[3]);
+        const double widestProjection = (double)numHeads_ * std::max(keyDim_, valueDim_);
+        const double largestBlob =
+            batch * std::max({numHeads_ * localTokens * globalTokens, widestProjection * localTokens,
+                              widestProjection * globalTokens});
+        if (largestBlob > INT_MAX)
             CV_Error(Error::StsOutOfRange,
-                     format("%s: %d x %d heads x %.0f x %.0f attention weights "
-                            "exceed cv::dnn's blob size limit; use a smaller input size",
-                            label.c_str(), t[0], numHeads_, localTokens, globalTokens));
-        const int n = t[0], local = (int)localTokens, global = (int)globalTokens;
+                     format("%s: %d x %d local and %d x %d global token grids need a blob of %.3g "
+                            "values (attention weights or projections), beyond cv::dnn's blob size "
+                            "limit; use a smaller input size",
+                            label.c_str(), t[2], t[3], g[2], g[3], largestBlob));
+        const int n = t[0], local = t[2] * t[3], global = g[2] * g[3];
         outputs.assign(1, t);
         internals.clear();
         internals.push_back(dnn::shape(n, numHeads_ * keyDim_, local));  // q
